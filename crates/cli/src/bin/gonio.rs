@@ -1,0 +1,2 @@
+//! `gonio`: inspect, render and view goniometric lighting.
+fn main() {}

@@ -1,0 +1,2 @@
+//! `ies2ldt`: convert IES files to Light Distribution Textures.
+fn main() {}

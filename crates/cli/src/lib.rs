@@ -1,0 +1,1 @@
+//! Shared plumbing for the `gonio` and `ies2ldt` binaries: file access, exit codes, output.
