@@ -1,0 +1,102 @@
+//! How the library reads the files a scene refers to without touching the file system itself.
+//!
+//! A scene names its OBJ models, LDT images and IES files by paths relative to the scene file (and
+//! an OBJ names its MTL libraries relative to the OBJ). The library joins these paths lexically and
+//! asks an [`AssetReader`] for the bytes. The CLI implements it over the file system rooted at the
+//! scene's folder; tests and the demo generator can use [`MemoryAssets`].
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Supplies the bytes of the files a scene refers to.
+pub trait AssetReader {
+    /// Reads `path`, which is relative to the scene file's folder (or absolute, if the scene wrote
+    /// an absolute path). The error is a human-readable reason such as "No such file or directory".
+    fn read(&self, path: &Path) -> Result<Vec<u8>, String>;
+
+    /// How `path` should appear in error messages (e.g. resolved against the scene folder).
+    fn display(&self, path: &Path) -> String {
+        path.display().to_string()
+    }
+}
+
+impl<F: Fn(&Path) -> Result<Vec<u8>, String>> AssetReader for F {
+    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
+        self(path)
+    }
+}
+
+/// An in-memory set of files, keyed by their path relative to the scene's folder.
+#[derive(Debug, Default, Clone)]
+pub struct MemoryAssets {
+    files: HashMap<PathBuf, Vec<u8>>,
+}
+
+impl MemoryAssets {
+    /// An empty set.
+    pub fn new() -> MemoryAssets {
+        MemoryAssets::default()
+    }
+    /// Adds (or replaces) a file.
+    pub fn insert(&mut self, path: impl Into<PathBuf>, bytes: impl Into<Vec<u8>>) -> &mut MemoryAssets {
+        self.files.insert(normalise(&path.into()), bytes.into());
+        self
+    }
+}
+
+impl AssetReader for MemoryAssets {
+    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
+        self.files.get(&normalise(path)).cloned().ok_or_else(|| "no such file".to_string())
+    }
+}
+
+/// Lexically joins `relative` onto the folder of `base` (a file path), removing `.` and resolving
+/// `..` where possible, so `models/room.obj` + `room.mtl` gives `models/room.mtl`.
+pub fn sibling(base: &Path, relative: &Path) -> PathBuf {
+    if relative.is_absolute() {
+        return normalise(relative);
+    }
+    let dir = base.parent().unwrap_or(Path::new(""));
+    normalise(&dir.join(relative))
+}
+
+/// Removes `.` components and folds `a/..` pairs, without touching the file system.
+pub fn normalise(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component<'_>> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => match out.last() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                Some(Component::RootDir) | Some(Component::Prefix(_)) => {}
+                _ => out.push(c),
+            },
+            _ => out.push(c),
+        }
+    }
+    out.iter().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn siblings_resolve_against_the_referring_file() {
+        assert_eq!(sibling(Path::new("models/room.obj"), Path::new("room.mtl")), PathBuf::from("models/room.mtl"));
+        assert_eq!(sibling(Path::new("a/b/c.obj"), Path::new("../m/./x.mtl")), PathBuf::from("a/m/x.mtl"));
+        assert_eq!(sibling(Path::new("c.obj"), Path::new("../x.mtl")), PathBuf::from("../x.mtl"));
+        assert_eq!(sibling(Path::new("c.obj"), Path::new("/abs/x.mtl")), PathBuf::from("/abs/x.mtl"));
+    }
+
+    #[test]
+    fn memory_assets_find_files_by_normalised_path() {
+        let mut m = MemoryAssets::new();
+        m.insert("./a/b.obj", b"v 0 0 0".to_vec());
+        assert_eq!(m.read(Path::new("a/x/../b.obj")).unwrap(), b"v 0 0 0");
+        assert!(m.read(Path::new("a/c.obj")).is_err());
+    }
+}

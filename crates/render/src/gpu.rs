@@ -1,0 +1,966 @@
+//! The wgpu renderer: device setup, the scene and display pipelines, GPU scenes and read-back.
+//!
+//! A [`Renderer`] owns the device and queue and the pipelines; it can render any number of
+//! [`GpuScene`]s (the uploaded form of a [`Scene`]) into [`RenderTarget`]s, then display a target
+//! through the tone-mapping pass into an offscreen texture or a window surface. Light edits go
+//! through [`GpuScene::set_lights`], which only rewrites the light storage buffer.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use crate::camera::Camera;
+use crate::error::Error;
+use crate::ldt::{Ldt, resample};
+use crate::load::{Light, Scene};
+use crate::scene::{Exposure, Shading, ToneCurve};
+
+/// The WGSL of the scene pass (`shaders/scene.wgsl`).
+pub const SCENE_WGSL: &str = include_str!("../../../shaders/scene.wgsl");
+/// The WGSL of the display pass (`shaders/tonemap.wgsl`).
+pub const TONEMAP_WGSL: &str = include_str!("../../../shaders/tonemap.wgsl");
+
+/// Format of the HDR luminance and illuminance attachments (renderable and filterable everywhere).
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Format of the LDT texture array.
+pub const LDT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Format of the offscreen display image (8-bit sRGB).
+pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// The light record in the storage buffer (80 bytes; the shader's `Light`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuLight {
+    /// Position, metres.
+    pub position: [f32; 3],
+    /// LDT layer, −1 for none.
+    pub layer: i32,
+    /// S, unit.
+    pub aim: [f32; 3],
+    /// 1 = on.
+    pub enabled: u32,
+    /// O, unit, ⟂ S.
+    pub orient: [f32; 3],
+    /// Padding.
+    pub _pad0: f32,
+    /// O × S.
+    pub side: [f32; 3],
+    /// Padding.
+    pub _pad1: f32,
+    /// Candela per channel for an LDT value of 1.
+    pub colour: [f32; 3],
+    /// Padding.
+    pub _pad2: f32,
+}
+
+impl GpuLight {
+    /// Packs a light for the GPU.
+    pub fn from_light(l: &Light) -> GpuLight {
+        let (s, o, p) = l.frame();
+        let f = |v: [f64; 3]| v.map(|c| c as f32);
+        GpuLight {
+            position: f(l.position),
+            layer: l.ldt.map_or(-1, |k| k as i32),
+            aim: f(s),
+            enabled: u32::from(l.enabled && l.intensity > 0.0),
+            orient: f(o),
+            _pad0: 0.0,
+            side: f(p),
+            _pad1: 0.0,
+            colour: l.colour(),
+            _pad2: 0.0,
+        }
+    }
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct Globals {
+    view_proj: [[f32; 4]; 4],
+    camera_pos: [f32; 3],
+    light_count: u32,
+    ambient: f32,
+    _pad: [f32; 3],
+}
+
+const MAX_BANDS: usize = 16;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct DisplayParams {
+    exposure: f32,
+    mode: u32,
+    encode_srgb: u32,
+    band_count: u32,
+    log2_lux_min: f32,
+    log2_step: f32,
+    _pad: [f32; 2],
+    palette: [[f32; 4]; MAX_BANDS + 1],
+}
+
+/// What to draw for one frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameSettings {
+    /// The camera.
+    pub camera: Camera,
+    /// Shading model.
+    pub shading: Shading,
+    /// Ambient luminance of a white surface, cd/m².
+    pub ambient_cd_m2: f64,
+}
+
+/// How a rendered frame becomes a displayable image.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Display {
+    /// Exposure then a tone curve, for a picture.
+    Tone {
+        /// Exposure value, EV100 (see [`Exposure::Ev100`]).
+        ev100: f64,
+        /// The tone curve.
+        curve: ToneCurve,
+    },
+    /// Illuminance mapped to false colour bands.
+    FalseColour(crate::false_colour::Scale),
+}
+
+/// Adapter choice.
+#[derive(Debug, Clone, Default)]
+pub struct GpuOptions {
+    /// Backends to try; `None` honours `WGPU_BACKEND` and otherwise tries all.
+    pub backends: Option<wgpu::Backends>,
+    /// Prefer a discrete GPU (`HighPerformance`) or an integrated one.
+    pub power_preference: wgpu::PowerPreference,
+}
+
+/// The HDR attachments (and depth) one frame renders into.
+pub struct RenderTarget {
+    width: u32,
+    height: u32,
+    hdr: wgpu::Texture,
+    lux: wgpu::Texture,
+    hdr_view: wgpu::TextureView,
+    lux_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+}
+
+impl RenderTarget {
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// The luminance attachment (cd/m², [`HDR_FORMAT`]).
+    pub fn luminance_texture(&self) -> &wgpu::Texture {
+        &self.hdr
+    }
+    /// The illuminance attachment (lux, [`HDR_FORMAT`]).
+    pub fn illuminance_texture(&self) -> &wgpu::Texture {
+        &self.lux
+    }
+}
+
+/// A scene uploaded to the GPU.
+pub struct GpuScene {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    materials: wgpu::Buffer,
+    lights: wgpu::Buffer,
+    light_capacity: usize,
+    light_count: u32,
+    ldt_texture: wgpu::Texture,
+    ldt_size: u32,
+    ldt_layers: u32,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    triangles: usize,
+}
+
+impl GpuScene {
+    /// Number of triangles drawn.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles
+    }
+    /// Side of the LDT texture array.
+    pub fn ldt_size(&self) -> u32 {
+        self.ldt_size
+    }
+    /// Number of lights in the buffer.
+    pub fn light_count(&self) -> usize {
+        self.light_count as usize
+    }
+
+    /// Rewrites the light storage buffer from `lights` (grown if there are more lights than
+    /// before). Light `ldt` indices must be below the number of uploaded LDT layers.
+    pub fn set_lights(&mut self, renderer: &Renderer, lights: &[Light]) -> Result<(), Error> {
+        if let Some(l) = lights.iter().find(|l| l.ldt.is_some_and(|k| k as u32 >= self.ldt_layers)) {
+            return Err(Error::Invalid {
+                what: format!("light \"{}\"", l.name),
+                message: format!("LDT index {:?} but only {} LDTs are uploaded", l.ldt, self.ldt_layers),
+            });
+        }
+        let data = pack_lights(lights);
+        if lights.len() > self.light_capacity {
+            self.lights = renderer.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lights"),
+                contents: bytemuck::cast_slice(&data),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            });
+            self.light_capacity = lights.len();
+            self.rebind(renderer);
+        } else {
+            renderer.queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(&data));
+        }
+        self.light_count = lights.len() as u32;
+        Ok(())
+    }
+
+    /// Replaces the distribution in texture-array layer `layer` (e.g. the viewer picked another
+    /// file for a light, or a watched file changed); it is resampled to [`GpuScene::ldt_size`].
+    pub fn set_ldt(&mut self, renderer: &Renderer, layer: usize, ldt: &Ldt) -> Result<(), Error> {
+        if layer as u32 >= self.ldt_layers {
+            return Err(Error::Invalid {
+                what: "LDT layer".into(),
+                message: format!("{layer} but only {} layers exist; use set_ldts to add", self.ldt_layers),
+            });
+        }
+        write_ldt_layer(&renderer.queue, &self.ldt_texture, self.ldt_size, layer as u32, ldt);
+        Ok(())
+    }
+
+    /// Replaces all distributions (the texture array is rebuilt at `size`).
+    pub fn set_ldts(&mut self, renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<(), Error> {
+        self.ldt_texture = create_ldt_array(renderer, ldts, size)?;
+        self.ldt_size = size;
+        self.ldt_layers = ldts.len().max(1) as u32;
+        self.rebind(renderer);
+        Ok(())
+    }
+
+    fn rebind(&mut self, renderer: &Renderer) {
+        self.bind_group = renderer.scene_bind_group(&self.globals, &self.lights, &self.materials, &self.ldt_texture);
+    }
+}
+
+fn pack_lights(lights: &[Light]) -> Vec<GpuLight> {
+    let mut data: Vec<GpuLight> = lights.iter().map(GpuLight::from_light).collect();
+    if data.is_empty() {
+        // A storage binding must not be empty; the shader reads light_count = 0 entries of it.
+        data.push(GpuLight::zeroed());
+    }
+    data
+}
+
+fn write_ldt_layer(queue: &wgpu::Queue, texture: &wgpu::Texture, size: u32, layer: u32, ldt: &Ldt) {
+    let texels = resample(ldt, size);
+    let data: Vec<u16> = texels
+        .iter()
+        .flat_map(|c| [c[0], c[1], c[2], 1.0])
+        .map(|v| half::f16::from_f32(v).to_bits())
+        .collect();
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d { x: 0, y: 0, z: layer },
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytemuck::cast_slice(&data),
+        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(size * 8), rows_per_image: Some(size) },
+        wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+    );
+}
+
+fn create_ldt_array(renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<wgpu::Texture, Error> {
+    let max = renderer.device.limits().max_texture_dimension_2d;
+    if size < 2 || size > max {
+        return Err(Error::Invalid { what: "LDT size".into(), message: format!("{size}; expected 2..={max}") });
+    }
+    let layers = ldts.len().max(1) as u32;
+    let max_layers = renderer.device.limits().max_texture_array_layers;
+    if layers > max_layers {
+        return Err(Error::Invalid {
+            what: "number of LDTs".into(),
+            message: format!("{layers}; this adapter holds at most {max_layers} in one texture array"),
+        });
+    }
+    let texture = renderer.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("ldt array"),
+        size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: layers },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: LDT_FORMAT,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    for (k, ldt) in ldts.iter().enumerate() {
+        write_ldt_layer(&renderer.queue, &texture, size, k as u32, ldt);
+    }
+    Ok(texture)
+}
+
+/// Linear HDR pixels read back from a [`RenderTarget`], row-major from the top-left.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HdrImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// RGBA per pixel; alpha is 1 where geometry was drawn and 0 on the background.
+    pub pixels: Vec<[f32; 4]>,
+}
+
+impl HdrImage {
+    /// The pixel in column `x`, row `y`.
+    pub fn get(&self, x: u32, y: u32) -> [f32; 4] {
+        self.pixels[(y * self.width + x) as usize]
+    }
+}
+
+/// A finished frame: physical buffers and the displayable picture.
+#[derive(Debug, Clone)]
+pub struct RenderedImage {
+    /// Luminance towards the camera, cd/m² per channel.
+    pub luminance: HdrImage,
+    /// Direct illuminance at the visible surface, lux per channel.
+    pub illuminance: HdrImage,
+    /// The displayed image, 8-bit sRGB RGBA, row-major from the top-left (with the legend drawn
+    /// in for false colour).
+    pub rgba8: Vec<u8>,
+    /// The exposure used, EV100 (the metered value when the exposure was automatic).
+    pub ev100: f64,
+}
+
+/// Owns the GPU and the pipelines.
+pub struct Renderer {
+    instance: wgpu::Instance,
+    adapter: wgpu::Adapter,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    scene_layout: wgpu::BindGroupLayout,
+    scene_pipelines: [wgpu::RenderPipeline; 3],
+    display_layout: wgpu::BindGroupLayout,
+    display_pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
+    display_params: wgpu::Buffer,
+    sampler: wgpu::Sampler,
+}
+
+/// The backends selected by `WGPU_BACKEND` (e.g. `vulkan`, `gl`), or all.
+pub fn backends_from_env() -> wgpu::Backends {
+    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all())
+}
+
+/// A wgpu instance for `backends` (use [`backends_from_env`] to honour `WGPU_BACKEND`). Create
+/// window surfaces from it, then pass it to [`Renderer::with_instance`].
+pub fn create_instance(backends: wgpu::Backends) -> wgpu::Instance {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
+    desc.backends = backends;
+    wgpu::Instance::new(desc)
+}
+
+impl Renderer {
+    /// A renderer on any adapter: `WGPU_BACKEND` is honoured, no surface is needed.
+    pub fn new(options: &GpuOptions) -> Result<Renderer, Error> {
+        let backends = options.backends.unwrap_or_else(backends_from_env);
+        let instance = create_instance(backends);
+        pollster::block_on(Renderer::with_instance(instance, None, options.power_preference))
+    }
+
+    /// A renderer on an adapter of `instance` that can present to `surface` (for a window).
+    pub async fn with_instance(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+        power_preference: wgpu::PowerPreference,
+    ) -> Result<Renderer, Error> {
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference,
+                force_fallback_adapter: false,
+                compatible_surface: surface,
+                apply_limit_buckets: false,
+            })
+            .await
+            .map_err(|_| Error::NoAdapter {
+                backend: match std::env::var("WGPU_BACKEND") {
+                    Ok(b) => format!(" for WGPU_BACKEND={b}"),
+                    Err(_) => String::new(),
+                },
+            })?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("gonio"),
+                required_features: wgpu::Features::empty(),
+                required_limits: adapter.limits(),
+                experimental_features: wgpu::ExperimentalFeatures::disabled(),
+                memory_hints: wgpu::MemoryHints::Performance,
+                trace: wgpu::Trace::Off,
+            })
+            .await
+            .map_err(|e| Error::Gpu(format!("cannot open the adapter: {e}")))?;
+        Ok(Renderer::from_parts(instance, adapter, device, queue))
+    }
+
+    /// Builds the pipelines on an existing device.
+    pub fn from_parts(instance: wgpu::Instance, adapter: wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Renderer {
+        let entry = |binding, visibility, ty| wgpu::BindGroupLayoutEntry { binding, visibility, ty, count: None };
+        let storage = wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        };
+        let uniform =
+            wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None };
+        let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT;
+        let fs = wgpu::ShaderStages::FRAGMENT;
+        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("scene"),
+            entries: &[
+                entry(0, vf, uniform),
+                entry(1, fs, storage),
+                entry(2, fs, storage),
+                entry(
+                    3,
+                    fs,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                ),
+                entry(4, fs, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+            ],
+        });
+        let display_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("display"),
+            entries: &[
+                entry(0, fs, uniform),
+                entry(
+                    1,
+                    fs,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
+                entry(
+                    2,
+                    fs,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&scene_layout)],
+            immediate_size: 0,
+        });
+        let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Uint32];
+        let make = |mode: f64| {
+            let constants = [("SHADING", mode)];
+            let options = wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("scene"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: options.clone(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<crate::mesh::Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    // Reversed depth: nearer is larger.
+                    depth_compare: Some(wgpu::CompareFunction::Greater),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: options,
+                    targets: &[Some(HDR_FORMAT.into()), Some(HDR_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let scene_pipelines = [make(0.0), make(1.0), make(2.0)];
+        let display_params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("display params"),
+            size: std::mem::size_of::<DisplayParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("ldt"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        Renderer {
+            instance,
+            adapter,
+            device,
+            queue,
+            scene_layout,
+            scene_pipelines,
+            display_layout,
+            display_pipelines: Mutex::new(HashMap::new()),
+            display_params,
+            sampler,
+        }
+    }
+
+    /// The adapter in use (name, backend, driver).
+    pub fn adapter_info(&self) -> wgpu::AdapterInfo {
+        self.adapter.get_info()
+    }
+    /// A one-line description of the adapter, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
+    pub fn adapter_summary(&self) -> String {
+        let i = self.adapter_info();
+        format!("{} ({:?}, {:?}{})", i.name, i.backend, i.device_type, if i.driver_info.is_empty() { String::new() } else { format!(", {}", i.driver_info) })
+    }
+    /// The wgpu instance (for creating surfaces).
+    pub fn instance(&self) -> &wgpu::Instance {
+        &self.instance
+    }
+    /// The adapter.
+    pub fn adapter(&self) -> &wgpu::Adapter {
+        &self.adapter
+    }
+    /// The device.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+    /// The queue.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    fn scene_bind_group(&self, globals: &wgpu::Buffer, lights: &wgpu::Buffer, materials: &wgpu::Buffer, ldt: &wgpu::Texture) -> wgpu::BindGroup {
+        let view = ldt.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("scene"),
+            layout: &self.scene_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: materials.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&view) },
+                wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+            ],
+        })
+    }
+
+    /// Uploads a scene: geometry, materials, lights and every LDT resampled to `ldt_size`.
+    pub fn upload(&self, scene: &Scene, ldt_size: u32) -> Result<GpuScene, Error> {
+        let mesh = &scene.mesh;
+        // Empty buffers are not allowed; a scene without geometry draws nothing.
+        let vertices: &[u8] = if mesh.vertices.is_empty() { &[0u8; 28] } else { bytemuck::cast_slice(&mesh.vertices) };
+        let indices: &[u8] = if mesh.indices.is_empty() { &[0u8; 12] } else { bytemuck::cast_slice(&mesh.indices) };
+        let init = |label, contents, usage| self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage });
+        let vertices = init("vertices", vertices, wgpu::BufferUsages::VERTEX);
+        let indices = init("indices", indices, wgpu::BufferUsages::INDEX);
+        let materials = init("materials", bytemuck::cast_slice(&mesh.materials), wgpu::BufferUsages::STORAGE);
+        let light_data = pack_lights(&scene.lights);
+        let lights = init("lights", bytemuck::cast_slice(&light_data), wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST);
+        let globals = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let ldt_texture = create_ldt_array(self, &scene.ldts, ldt_size)?;
+        let bind_group = self.scene_bind_group(&globals, &lights, &materials, &ldt_texture);
+        Ok(GpuScene {
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            materials,
+            lights,
+            light_capacity: light_data.len(),
+            light_count: scene.lights.len() as u32,
+            ldt_texture,
+            ldt_size,
+            ldt_layers: scene.ldts.len().max(1) as u32,
+            globals,
+            bind_group,
+            triangles: mesh.triangle_count(),
+        })
+    }
+
+    /// Creates the attachments for `width × height` frames.
+    pub fn create_target(&self, width: u32, height: u32) -> Result<RenderTarget, Error> {
+        let max = self.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(Error::Invalid { what: "image size".into(), message: format!("{width}×{height}; expected 1..={max} per side") });
+        }
+        let make = |label, format, usage| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+        let hdr = make("luminance", HDR_FORMAT, usage);
+        let lux = make("illuminance", HDR_FORMAT, usage);
+        let depth = make("depth", DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        Ok(RenderTarget {
+            width,
+            height,
+            hdr_view: hdr.create_view(&Default::default()),
+            lux_view: lux.create_view(&Default::default()),
+            depth_view: depth.create_view(&Default::default()),
+            hdr,
+            lux,
+        })
+    }
+
+    /// Records and submits the scene pass into `target`.
+    pub fn render(&self, scene: &GpuScene, frame: &FrameSettings, target: &RenderTarget) {
+        let globals = Globals {
+            view_proj: frame.camera.view_proj(target.width, target.height).to_cols_array_2d(),
+            camera_pos: frame.camera.position.map(|c| c as f32),
+            light_count: scene.light_count,
+            ambient: frame.ambient_cd_m2 as f32,
+            _pad: [0.0; 3],
+        };
+        self.queue.write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("scene") });
+        {
+            let clear = |view| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                })
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[clear(&target.hdr_view), clear(&target.lux_view)],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if scene.index_count > 0 {
+                let mode = match frame.shading {
+                    Shading::Physical => 0,
+                    Shading::Paper => 1,
+                    Shading::Point => 2,
+                };
+                pass.set_pipeline(&self.scene_pipelines[mode]);
+                pass.set_bind_group(0, &scene.bind_group, &[]);
+                pass.set_vertex_buffer(0, scene.vertices.slice(..));
+                pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..scene.index_count, 0, 0..1);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+    }
+
+    fn display_pipeline(&self, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+        let mut cache = self.display_pipelines.lock().unwrap_or_else(|p| p.into_inner());
+        cache
+            .entry(format)
+            .or_insert_with(|| {
+                let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("tonemap.wgsl"),
+                    source: wgpu::ShaderSource::Wgsl(TONEMAP_WGSL.into()),
+                });
+                let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("display"),
+                    bind_group_layouts: &[Some(&self.display_layout)],
+                    immediate_size: 0,
+                });
+                self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("display"),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    primitive: Default::default(),
+                    depth_stencil: None,
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(format.into())],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            })
+            .clone()
+    }
+
+    /// Draws `target` through the display pass into `view` (of `format`, the same size as the
+    /// target: an offscreen texture or a surface texture). sRGB encoding is done by the hardware for
+    /// `*Srgb` formats and by the shader otherwise.
+    pub fn display(&self, target: &RenderTarget, display: &Display, view: &wgpu::TextureView, format: wgpu::TextureFormat) {
+        let mut params = DisplayParams::zeroed();
+        params.encode_srgb = u32::from(!format.is_srgb());
+        match display {
+            Display::Tone { ev100, curve } => {
+                params.exposure = exposure_scale(*ev100) as f32;
+                params.mode = match curve {
+                    ToneCurve::Aces => 0,
+                    ToneCurve::Agx => 1,
+                };
+            }
+            Display::FalseColour(scale) => {
+                params.mode = 2;
+                params.band_count = scale.bands.min(MAX_BANDS as u32).max(1);
+                params.log2_lux_min = scale.min_lux.log2() as f32;
+                params.log2_step = scale.log2_step as f32;
+                for (k, c) in params.palette.iter_mut().enumerate() {
+                    let rgb = scale.colour(k);
+                    *c = [rgb[0], rgb[1], rgb[2], 1.0];
+                }
+            }
+        }
+        self.queue.write_buffer(&self.display_params, 0, bytemuck::bytes_of(&params));
+        let pipeline = self.display_pipeline(format);
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("display"),
+            layout: &self.display_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.display_params.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&target.hdr_view) },
+                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&target.lux_view) },
+            ],
+        });
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("display") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("display"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        self.queue.submit([encoder.finish()]);
+    }
+
+    fn read_texture(&self, texture: &wgpu::Texture, bytes_per_pixel: u32) -> Result<Vec<u8>, Error> {
+        let (w, h) = (texture.width(), texture.height());
+        let row = w * bytes_per_pixel;
+        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("read-back"),
+            size: (padded * h) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("read-back") });
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+            },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        self.queue.submit([encoder.finish()]);
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
+        rx.recv()
+            .map_err(|_| Error::Gpu("read-back was cancelled".into()))?
+            .map_err(|e| Error::Gpu(format!("mapping the read-back buffer: {e}")))?;
+        let data = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("reading the read-back buffer: {e}")))?;
+        let mut out = Vec::with_capacity((row * h) as usize);
+        for y in 0..h {
+            let start = (y * padded) as usize;
+            out.extend_from_slice(&data[start..start + row as usize]);
+        }
+        drop(data);
+        buffer.unmap();
+        Ok(out)
+    }
+
+    fn read_hdr(&self, texture: &wgpu::Texture) -> Result<HdrImage, Error> {
+        let bytes = self.read_texture(texture, 8)?;
+        let f = |c: &[u8]| half::f16::from_le_bytes([c[0], c[1]]).to_f32();
+        let pixels = bytes.chunks_exact(8).map(|c| [f(&c[0..2]), f(&c[2..4]), f(&c[4..6]), f(&c[6..8])]).collect();
+        Ok(HdrImage { width: texture.width(), height: texture.height(), pixels })
+    }
+
+    /// Reads the luminance attachment back (cd/m²).
+    pub fn read_luminance(&self, target: &RenderTarget) -> Result<HdrImage, Error> {
+        self.read_hdr(&target.hdr)
+    }
+    /// Reads the illuminance attachment back (lux).
+    pub fn read_illuminance(&self, target: &RenderTarget) -> Result<HdrImage, Error> {
+        self.read_hdr(&target.lux)
+    }
+
+    /// Renders one frame of `scene` at `width × height` and reads everything back: luminance,
+    /// illuminance and the displayed 8-bit image (exposure metered on the luminance when `Auto`;
+    /// false colour with its legend when `false_colour` is given).
+    pub fn render_image(
+        &self,
+        scene: &GpuScene,
+        frame: &FrameSettings,
+        width: u32,
+        height: u32,
+        exposure: Exposure,
+        curve: ToneCurve,
+        false_colour: Option<&crate::false_colour::FalseColour>,
+    ) -> Result<RenderedImage, Error> {
+        let target = self.create_target(width, height)?;
+        self.render(scene, frame, &target);
+        let luminance = self.read_luminance(&target)?;
+        let illuminance = self.read_illuminance(&target)?;
+        let ev100 = match exposure {
+            Exposure::Ev100(ev) => ev,
+            Exposure::Auto => auto_ev100(&luminance),
+        };
+        let (display, scale) = match false_colour {
+            Some(fc) => {
+                let scale = fc.scale_for(&illuminance);
+                (Display::FalseColour(scale.clone()), Some(scale))
+            }
+            None => (Display::Tone { ev100, curve }, None),
+        };
+        let ldr = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("display"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: LDR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        self.display(&target, &display, &ldr.create_view(&Default::default()), LDR_FORMAT);
+        let mut rgba8 = self.read_texture(&ldr, 4)?;
+        if let Some(scale) = scale {
+            crate::false_colour::draw_legend(&mut rgba8, width, height, &scale);
+        }
+        Ok(RenderedImage { luminance, illuminance, rgba8, ev100 })
+    }
+}
+
+/// The factor that maps cd/m² to display-referred values for an exposure of `ev100`: a luminance
+/// of `2^EV · 12.5/100` (what a reflected-light meter calls EV at ISO 100) becomes middle grey 0.18.
+pub fn exposure_scale(ev100: f64) -> f64 {
+    0.18 / (2f64.powf(ev100) * 12.5 / 100.0)
+}
+
+/// The EV100 a reflected-light meter would choose: log-average luminance of the pixels that show
+/// geometry (alpha > 0), mapped to middle grey. An image without lit geometry gives EV 0.
+pub fn auto_ev100(luminance: &HdrImage) -> f64 {
+    // The floor keeps black pixels from sending the log-average to −∞.
+    let floor = 1e-4;
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for p in &luminance.pixels {
+        if p[3] > 0.0 {
+            let y = crate::colour::luminance([p[0] as f64, p[1] as f64, p[2] as f64]);
+            sum += y.max(floor).ln();
+            n += 1;
+        }
+    }
+    if n == 0 {
+        return 0.0;
+    }
+    let avg = (sum / n as f64).exp();
+    if avg <= floor * 1.0001 {
+        return 0.0;
+    }
+    (avg * 100.0 / 12.5).log2()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exposure_maps_the_metered_luminance_to_middle_grey() {
+        // A uniform 100 cd/m² frame meters as EV = log2(100 · 100/12.5) = log2(800).
+        let img = HdrImage { width: 2, height: 1, pixels: vec![[100.0, 100.0, 100.0, 1.0], [0.0, 0.0, 0.0, 0.0]] };
+        let ev = auto_ev100(&img);
+        assert!((ev - 800f64.log2()).abs() < 1e-9, "{ev}");
+        assert!((100.0 * exposure_scale(ev) - 0.18).abs() < 1e-12);
+        // Sunny-16: EV 15 is about 4096 cd/m².
+        assert!((exposure_scale(15.0) * 4096.0 - 0.18).abs() < 1e-12);
+    }
+
+    #[test]
+    fn gpu_light_has_an_orthonormal_frame_and_photometric_colour() {
+        let l = Light {
+            name: "a".into(),
+            ldt: Some(0),
+            position: [0.0, 2.0, 0.0],
+            aim: [0.0, -2.0, 0.0],
+            orient: [1.0, 0.5, 0.0],
+            intensity: 0.5,
+            candela_scale: 1000.0,
+            cct_k: None,
+            enabled: true,
+        };
+        let g = GpuLight::from_light(&l);
+        assert_eq!(g.aim, [0.0, -1.0, 0.0]);
+        assert_eq!(g.orient, [1.0, 0.0, 0.0]);
+        // O × S for S = −Y, O = +X is +Z... X × (−Y) = −Z.
+        assert_eq!(g.side, [0.0, 0.0, -1.0]);
+        assert_eq!(g.colour, [500.0; 3]);
+        assert_eq!(std::mem::size_of::<GpuLight>(), 80);
+    }
+}

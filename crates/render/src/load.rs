@@ -1,0 +1,160 @@
+//! Loading a scene: the parsed description plus its geometry and light distributions, ready to
+//! upload. Still CPU-only and file-system-free: bytes come through an [`AssetReader`].
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use crate::assets::{AssetReader, normalise};
+use crate::error::{Error, Location};
+use crate::ldt::{Format, Ldt};
+use crate::mesh::Mesh;
+use crate::scene::{LightDesc, LightSource, SceneDesc, default_orient, orthogonalise, parse_scene};
+
+/// A luminaire's live state: what the viewer edits and the GPU light buffer is built from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Light {
+    /// Unique name.
+    pub name: String,
+    /// Index into [`Scene::ldts`] (and the GPU texture array), or `None` for an isotropic light.
+    pub ldt: Option<usize>,
+    /// Photometric centre, metres.
+    pub position: [f64; 3],
+    /// S, the main axis (θ = 0). Any non-zero length.
+    pub aim: [f64; 3],
+    /// O, where φ = 0 points; made orthogonal to `aim` when packed.
+    pub orient: [f64; 3],
+    /// Dimming factor.
+    pub intensity: f64,
+    /// Candela of an LDT value (luminance) of 1.0.
+    pub candela_scale: f64,
+    /// Colour temperature; `None` keeps the LDT's own colour.
+    pub cct_k: Option<f64>,
+    /// On or off.
+    pub enabled: bool,
+}
+
+impl Light {
+    /// The orthonormal frame (S, O, O × S) used for the LDT lookup. An orientation parallel to the
+    /// aim falls back to [`default_orient`] rather than producing NaN on the GPU.
+    pub fn frame(&self) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let s = glam::DVec3::from(self.aim).normalize_or(glam::DVec3::NEG_Y);
+        let o = orthogonalise(s.into(), self.orient).unwrap_or_else(|| default_orient(s.into()));
+        let p = glam::DVec3::from(o).cross(s);
+        (s.into(), o, p.into())
+    }
+
+    /// Candela per channel for an LDT value of 1.0, colour temperature included:
+    /// `candela_scale · intensity · white(cct)`.
+    pub fn colour(&self) -> [f32; 3] {
+        let w = self.cct_k.map_or([1.0; 3], crate::colour::white);
+        let k = self.candela_scale * self.intensity;
+        w.map(|c| (c as f64 * k) as f32)
+    }
+}
+
+/// A loaded scene: description, merged geometry, LDTs and lights.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The parsed scene file (camera and render settings are read from here).
+    pub desc: SceneDesc,
+    /// All models merged, transforms applied.
+    pub mesh: Mesh,
+    /// Distinct light distributions; lights refer to them by index.
+    pub ldts: Vec<Ldt>,
+    /// Lights in file order.
+    pub lights: Vec<Light>,
+    /// Non-fatal problems (e.g. a missing MTL) for the caller to show.
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    /// Parses `text` (the scene file, named `file` in messages) and loads everything it refers to.
+    pub fn load(text: &str, file: &str, assets: &dyn AssetReader) -> Result<Scene, Error> {
+        let desc = parse_scene(text, file)?;
+        Scene::from_desc(desc, file, assets)
+    }
+
+    /// Loads the models and light distributions of an already parsed scene.
+    pub fn from_desc(desc: SceneDesc, file: &str, assets: &dyn AssetReader) -> Result<Scene, Error> {
+        let missing = |what: &str, key: String, location: Option<Location>, path: &Path, why: String| Error::Scene {
+            file: file.to_string(),
+            location: location.unwrap_or(Location { line: 1, column: 1 }),
+            key,
+            message: format!("cannot read {what} {}: {why}", assets.display(path)),
+        };
+        let mut mesh = Mesh::new();
+        let mut warnings = Vec::new();
+        for (i, m) in desc.models.iter().enumerate() {
+            let path = normalise(Path::new(&m.path));
+            let bytes = assets
+                .read(&path)
+                .map_err(|e| missing("model", format!("model[{i}].path"), m.location, &path, e))?;
+            warnings.extend(mesh.add_obj(&bytes, &path, &m.transform, assets)?);
+        }
+
+        let mut ldts: Vec<Ldt> = Vec::new();
+        let mut by_path: HashMap<PathBuf, usize> = HashMap::new();
+        let mut lights = Vec::new();
+        for (i, l) in desc.lights.iter().enumerate() {
+            let path = normalise(Path::new(l.source.path()));
+            let index = match by_path.get(&path) {
+                Some(&k) => k,
+                None => {
+                    let key = match l.source {
+                        LightSource::Ldt(_) => format!("light[{i}].ldt"),
+                        LightSource::Ies(_) => format!("light[{i}].ies"),
+                    };
+                    let bytes = assets.read(&path).map_err(|e| missing("file", key.clone(), l.location, &path, e))?;
+                    let ldt = load_distribution(l, &bytes, &path, assets, file, &key)?;
+                    ldts.push(ldt);
+                    by_path.insert(path, ldts.len() - 1);
+                    ldts.len() - 1
+                }
+            };
+            lights.push(light_from_desc(l, index, &ldts[index]));
+        }
+        Ok(Scene { desc, mesh, ldts, lights, warnings })
+    }
+
+    /// The index of the light called `name`.
+    pub fn light_index(&self, name: &str) -> Option<usize> {
+        self.lights.iter().position(|l| l.name == name)
+    }
+}
+
+fn light_from_desc(l: &LightDesc, ldt: usize, data: &Ldt) -> Light {
+    Light {
+        name: l.name.clone(),
+        ldt: Some(ldt),
+        position: l.position,
+        aim: l.aim,
+        orient: l.orient,
+        intensity: l.intensity,
+        candela_scale: l.candela.unwrap_or(data.meta.candela_scale),
+        cct_k: l.cct_k,
+        enabled: l.enabled,
+    }
+}
+
+fn load_distribution(
+    l: &LightDesc,
+    bytes: &[u8],
+    path: &Path,
+    assets: &dyn AssetReader,
+    file: &str,
+    key: &str,
+) -> Result<Ldt, Error> {
+    match &l.source {
+        LightSource::Ldt(_) => {
+            let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+            let format = Format::from_extension(ext).ok_or_else(|| Error::Scene {
+                file: file.to_string(),
+                location: l.location.unwrap_or(Location { line: 1, column: 1 }),
+                key: key.to_string(),
+                message: format!("{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png", assets.display(path)),
+            })?;
+            Ldt::decode(bytes, format).map_err(|e| Error::Ldt { file: assets.display(path), message: e.to_string() })
+        }
+        LightSource::Ies(_) => crate::ldt::bake_ies(bytes, path).map_err(|message| Error::Ies { file: assets.display(path), message }),
+    }
+}

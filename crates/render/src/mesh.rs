@@ -1,0 +1,223 @@
+//! OBJ/MTL loading into one GPU-ready triangle list.
+//!
+//! Every model of a scene is merged into one vertex and index buffer, with the scene transform
+//! applied on the CPU: the geometry is static, so the shader needs no model matrix. Materials map
+//! MTL terms to our BRDF: `Kd` is the diffuse reflectance ρ (clamped to [0, 1], since a surface
+//! cannot reflect more than it receives), `Ks` and `Ns` drive the specular lobe. OBJ files without
+//! normals get flat face normals.
+
+use std::io::Cursor;
+use std::path::Path;
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::assets::{AssetReader, sibling};
+use crate::error::Error;
+use crate::scene::Transform;
+
+/// One vertex as the GPU reads it (28 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Vertex {
+    /// World position, metres.
+    pub position: [f32; 3],
+    /// Unit world normal.
+    pub normal: [f32; 3],
+    /// Index into [`Mesh::materials`].
+    pub material: u32,
+}
+
+/// A surface material (32 bytes, the layout of the shader's `Material`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Material {
+    /// Diffuse reflectance per channel, 0..1.
+    pub kd: [f32; 3],
+    /// Blinn–Phong exponent (MTL `Ns`), ≥ 1.
+    pub ns: f32,
+    /// Specular reflectance per channel, 0..1.
+    pub ks: [f32; 3],
+    /// Padding to 16-byte alignment.
+    pub _pad: f32,
+}
+
+impl Default for Material {
+    /// A mid-grey matte surface, for faces without a material.
+    fn default() -> Self {
+        Material { kd: [0.8; 3], ns: 1.0, ks: [0.0; 3], _pad: 0.0 }
+    }
+}
+
+/// All scene geometry, merged.
+#[derive(Debug, Clone, Default)]
+pub struct Mesh {
+    /// Vertices.
+    pub vertices: Vec<Vertex>,
+    /// Triangle list indices into `vertices`.
+    pub indices: Vec<u32>,
+    /// Materials; index 0 is the default material.
+    pub materials: Vec<Material>,
+}
+
+impl Mesh {
+    /// An empty mesh holding only the default material.
+    pub fn new() -> Mesh {
+        Mesh { vertices: Vec::new(), indices: Vec::new(), materials: vec![Material::default()] }
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// Axis-aligned bounds `(min, max)`, or `None` for an empty mesh.
+    pub fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
+        let mut it = self.vertices.iter();
+        let first = it.next()?.position;
+        Some(it.fold((first, first), |(lo, hi), v| {
+            (
+                [lo[0].min(v.position[0]), lo[1].min(v.position[1]), lo[2].min(v.position[2])],
+                [hi[0].max(v.position[0]), hi[1].max(v.position[1]), hi[2].max(v.position[2])],
+            )
+        }))
+    }
+
+    /// Appends a model read from OBJ bytes. MTL libraries are read through `assets`, relative to
+    /// `obj_path`. A missing or broken MTL is not fatal (the geometry is still worth seeing): it is
+    /// reported in the returned warnings and its faces get the default material.
+    pub fn add_obj(
+        &mut self,
+        obj_bytes: &[u8],
+        obj_path: &Path,
+        transform: &Transform,
+        assets: &dyn AssetReader,
+    ) -> Result<Vec<String>, Error> {
+        let mut warnings = Vec::new();
+        let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+        let mtl_errors = std::cell::RefCell::new(Vec::new());
+        let loader = |p: &Path| {
+            let path = sibling(obj_path, p);
+            match assets.read(&path) {
+                Ok(bytes) => tobj::load_mtl_buf(&mut Cursor::new(bytes)),
+                Err(e) => {
+                    mtl_errors.borrow_mut().push(format!("{}: cannot read material library: {e}", assets.display(&path)));
+                    Err(tobj::LoadError::OpenFileFailed)
+                }
+            }
+        };
+        let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(obj_bytes), &opts, loader).map_err(|e| Error::Obj {
+            file: assets.display(obj_path),
+            message: e.to_string(),
+        })?;
+        warnings.extend(mtl_errors.into_inner());
+        let materials = match materials {
+            Ok(m) => m,
+            Err(e) => {
+                if warnings.is_empty() {
+                    warnings.push(format!("{}: material library: {e}; using the default material", assets.display(obj_path)));
+                }
+                Vec::new()
+            }
+        };
+        let base = self.materials.len() as u32;
+        for m in &materials {
+            let kd = m.diffuse.unwrap_or([0.8; 3]).map(|c| c.clamp(0.0, 1.0));
+            let ks = m.specular.unwrap_or([0.0; 3]).map(|c| c.clamp(0.0, 1.0));
+            let ns = m.shininess.unwrap_or(1.0).clamp(1.0, 10000.0);
+            self.materials.push(Material { kd, ns, ks, _pad: 0.0 });
+        }
+
+        for model in &models {
+            let mesh = &model.mesh;
+            let material = match mesh.material_id {
+                Some(id) if id < materials.len() => base + id as u32,
+                _ => 0,
+            };
+            let pos = |i: usize| -> [f64; 3] {
+                let p = &mesh.positions[3 * i..3 * i + 3];
+                transform.point([p[0] as f64, p[1] as f64, p[2] as f64])
+            };
+            let vertex_count = mesh.positions.len() / 3;
+            if mesh.indices.iter().any(|&i| i as usize >= vertex_count) {
+                return Err(Error::Obj {
+                    file: assets.display(obj_path),
+                    message: format!("object `{}` has a face index out of range", model.name),
+                });
+            }
+            let has_normals = mesh.normals.len() == mesh.positions.len();
+            if has_normals {
+                let first = self.vertices.len() as u32;
+                for i in 0..vertex_count {
+                    let n = &mesh.normals[3 * i..3 * i + 3];
+                    let n = glam::DVec3::from(transform.normal([n[0] as f64, n[1] as f64, n[2] as f64])).normalize_or_zero();
+                    self.vertices.push(Vertex { position: pos(i).map(|c| c as f32), normal: n.as_vec3().into(), material });
+                }
+                self.indices.extend(mesh.indices.iter().map(|&i| first + i));
+            } else {
+                // Flat shading: each triangle gets its own three vertices with the face normal.
+                for tri in mesh.indices.chunks_exact(3) {
+                    let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| glam::DVec3::from(pos(i as usize)));
+                    let n = (b - a).cross(c - a).normalize_or_zero().as_vec3();
+                    let first = self.vertices.len() as u32;
+                    for p in [a, b, c] {
+                        self.vertices.push(Vertex { position: p.as_vec3().into(), normal: n.into(), material });
+                    }
+                    self.indices.extend([first, first + 1, first + 2]);
+                }
+            }
+        }
+        Ok(warnings)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assets::MemoryAssets;
+
+    const QUAD: &str = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 -1\nv 0 0 -1\nusemtl red\nf 1 2 3 4\n";
+
+    #[test]
+    fn a_quad_becomes_two_flat_triangles_with_its_material() {
+        let mut assets = MemoryAssets::new();
+        assets.insert("models/m.mtl", b"newmtl red\nKd 0.9 0.1 0.1\nKs 0.2 0.2 0.2\nNs 40\n".to_vec());
+        let mut mesh = Mesh::new();
+        let w = mesh.add_obj(QUAD.as_bytes(), Path::new("models/q.obj"), &Transform::default(), &assets).unwrap();
+        assert!(w.is_empty(), "{w:?}");
+        assert_eq!(mesh.triangle_count(), 2);
+        // Counter-clockwise seen from +Y: the normal points up.
+        assert!(mesh.vertices.iter().all(|v| v.normal == [0.0, 1.0, 0.0]));
+        let m = mesh.materials[mesh.vertices[0].material as usize];
+        assert_eq!(m.kd, [0.9, 0.1, 0.1]);
+        assert_eq!(m.ns, 40.0);
+    }
+
+    #[test]
+    fn a_missing_mtl_is_a_warning_not_an_error() {
+        let mut mesh = Mesh::new();
+        let w = mesh.add_obj(QUAD.as_bytes(), Path::new("q.obj"), &Transform::default(), &MemoryAssets::new()).unwrap();
+        assert_eq!(w.len(), 1);
+        assert!(w[0].contains("m.mtl"), "{w:?}");
+        assert_eq!(mesh.vertices[0].material, 0);
+    }
+
+    #[test]
+    fn transforms_apply_to_positions_and_normals() {
+        let t = Transform { translate: [0.0, 2.0, 0.0], rotate_y: 0.0, scale: 3.0 };
+        let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n";
+        let mut mesh = Mesh::new();
+        mesh.add_obj(obj.as_bytes(), Path::new("t.obj"), &t, &MemoryAssets::new()).unwrap();
+        let (lo, hi) = mesh.bounds().unwrap();
+        assert_eq!((lo, hi), ([0.0, 2.0, 0.0], [3.0, 5.0, 0.0]));
+        assert_eq!(mesh.vertices[0].normal, [0.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn broken_obj_is_an_error_naming_the_file() {
+        let mut mesh = Mesh::new();
+        let err = mesh
+            .add_obj(b"v 0 0 0\nf 1 2 3\n", Path::new("bad.obj"), &Transform::default(), &MemoryAssets::new())
+            .unwrap_err();
+        assert!(err.to_string().contains("bad.obj"), "{err}");
+    }
+}

@@ -1,0 +1,155 @@
+// The scene pass: OBJ geometry lit by goniometric luminaires, in photometric units.
+//
+// Outputs two Rgba16Float attachments: location 0 holds the luminance leaving the surface towards
+// the camera in cd/m², location 1 the direct illuminance arriving at the surface in lux (before the
+// BRDF). Alpha is 1 where geometry was drawn and stays 0 (the clear value) elsewhere, which lets
+// auto-exposure ignore the background.
+//
+// All lights live in one storage buffer and all Light Distribution Textures in one 2D texture
+// array, so the number and kind of luminaires never changes the pipeline. The shading mode is a
+// pipeline-overridable constant, so each mode gets its own specialised pipeline with no per-pixel
+// branch on it.
+
+// 0 = physical (Lambert + normalised Blinn–Phong), 1 = paper (the paper's Eq. 1), 2 = point
+// (physical shading, LDT ignored).
+override SHADING: u32 = 0u;
+
+const PI: f32 = 3.14159265358979;
+const INV_PI: f32 = 0.318309886183791;
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    camera_pos: vec3<f32>,
+    light_count: u32,
+    // Ambient luminance in cd/m² of a white (ρ = 1) surface.
+    ambient: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
+}
+
+// One luminaire. The frame (aim = S, orient = O, side = O × S) is orthonormal, made so on the CPU.
+struct Light {
+    position: vec3<f32>,
+    // Layer of the LDT texture array, or −1 for a light without an LDT (isotropic).
+    layer: i32,
+    aim: vec3<f32>,
+    enabled: u32,
+    orient: vec3<f32>,
+    _pad0: f32,
+    side: vec3<f32>,
+    _pad1: f32,
+    // candela_scale · intensity · white(cct): candela per channel for an LDT value of 1.
+    colour: vec3<f32>,
+    _pad2: f32,
+}
+
+struct Material {
+    kd: vec3<f32>,
+    ns: f32,
+    ks: vec3<f32>,
+    _pad: f32,
+}
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+@group(0) @binding(1) var<storage, read> lights: array<Light>;
+@group(0) @binding(2) var<storage, read> materials: array<Material>;
+@group(0) @binding(3) var ldts: texture_2d_array<f32>;
+@group(0) @binding(4) var ldt_sampler: sampler;
+
+struct VsIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) material: u32,
+}
+
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) @interpolate(flat) material: u32,
+}
+
+@vertex
+fn vs_main(v: VsIn) -> VsOut {
+    var out: VsOut;
+    out.clip = globals.view_proj * vec4<f32>(v.position, 1.0);
+    out.world = v.position;
+    out.normal = v.normal;
+    out.material = v.material;
+    return out;
+}
+
+struct FsOut {
+    @location(0) luminance: vec4<f32>,
+    @location(1) illuminance: vec4<f32>,
+}
+
+// Texture coordinates of the direction `dir` (unit, from the light outwards) in the LDT layout
+// polar-equidistant-v1: s = 0.5 + 0.5(θ/π)cos φ, t = 0.5 − 0.5(θ/π)sin φ. cos φ and sin φ are the
+// normalised projection of `dir` onto the plane ⟂ S, on O and O × S, so no atan2 is needed:
+// (θ/π)·cos φ = (θ/π)·x/r with r = |projection| = sin θ.
+fn ldt_st(dir: vec3<f32>, l: Light) -> vec2<f32> {
+    let c = clamp(dot(dir, l.aim), -1.0, 1.0);
+    let x = dot(dir, l.orient);
+    let y = dot(dir, l.side);
+    let r = sqrt(x * x + y * y);
+    let theta = acos(c);
+    // On the axis itself φ is undefined and the point is the centre whatever φ is.
+    var k = 0.0;
+    if r > 1e-7 {
+        k = 0.5 * theta * INV_PI / r;
+    }
+    return vec2<f32>(0.5 + k * x, 0.5 - k * y);
+}
+
+@fragment
+fn fs_main(in: VsOut) -> FsOut {
+    let m = materials[in.material];
+    let v = normalize(globals.camera_pos - in.world);
+    var n = normalize(in.normal);
+    // Surfaces are two-sided: the side facing the camera is the lit one.
+    if dot(n, v) < 0.0 {
+        n = -n;
+    }
+    var lum = vec3<f32>(0.0);
+    var ill = vec3<f32>(0.0);
+    for (var i = 0u; i < globals.light_count; i++) {
+        let l = lights[i];
+        if l.enabled == 0u {
+            continue;
+        }
+        let to_light = l.position - in.world;
+        let d2 = dot(to_light, to_light);
+        let dl = to_light * inverseSqrt(d2);
+        let ndl = dot(n, dl);
+        // A surface facing away from the light receives nothing: skip the texture fetch.
+        if ndl <= 0.0 {
+            continue;
+        }
+        var intensity = l.colour;
+        if SHADING != 2u && l.layer >= 0 {
+            let st = ldt_st(-dl, l);
+            intensity *= textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0).rgb;
+        }
+        // E = I · cos ε / d², lux.
+        let e = intensity * (ndl / d2);
+        ill += e;
+        if SHADING == 1u {
+            // The paper's Eq. (1): Phong terms times the LDT sample over d².
+            let r = reflect(-dl, n);
+            let spec = pow(max(dot(r, v), 0.0), m.ns);
+            lum += intensity / d2 * (m.kd * ndl + m.ks * spec);
+        } else {
+            // Lambert (ρ/π) plus energy-normalised Blinn–Phong ((n + 8)/(8π)), times E.
+            let h = normalize(dl + v);
+            let spec = (m.ns + 8.0) / (8.0 * PI) * pow(max(dot(n, h), 0.0), m.ns);
+            lum += (m.kd * INV_PI + m.ks * spec) * e;
+        }
+    }
+    lum += m.kd * globals.ambient;
+    var out: FsOut;
+    out.luminance = vec4<f32>(lum, 1.0);
+    out.illuminance = vec4<f32>(ill, 1.0);
+    return out;
+}
