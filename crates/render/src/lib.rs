@@ -20,10 +20,10 @@
 //! let scene = Scene::load(&std::fs::read_to_string("scene.toml")?, "scene.toml", &assets)?;
 //! let renderer = Renderer::new(&GpuOptions::default())?;
 //! let gpu = renderer.upload(&scene, scene.desc.render.ldt_size)?;
-//! let r = &scene.desc.render;
-//! let frame = FrameSettings { camera: scene.desc.camera, shading: r.shading, ambient_cd_m2: r.ambient_cd_m2 };
-//! let image = renderer.render_image(&gpu, &frame, r.width, r.height, r.exposure, r.tone_curve, None)?;
-//! std::fs::write("out.png", encode_png(r.width, r.height, &image.rgba8)?)?;
+//! let frame = FrameSettings::from_desc(&scene.desc);
+//! let output = OutputSettings::from_render(&scene.desc.render);
+//! let image = renderer.render_image(&gpu, &frame, &output)?;
+//! std::fs::write("out.png", encode_png(output.width, output.height, &image.rgba8)?)?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -46,12 +46,13 @@ pub use colour::white;
 pub use error::{Error, Location};
 pub use false_colour::FalseColour;
 pub use gpu::{
-    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, RenderTarget, RenderedImage, Renderer, auto_ev100,
-    exposure_scale,
+    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, OutputSettings, RenderTarget,
+    RenderedImage, Renderer, auto_ev100, exposure_scale,
 };
 pub use load::{Light, Scene};
 pub use mesh::{Material, Mesh, Vertex};
 pub use output::{encode_exr, encode_png};
 pub use scene::{
-    Exposure, LightDesc, LightSource, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve, Transform, parse_scene,
+    Exposure, LightDesc, LightSource, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve,
+    Transform, parse_scene,
 };
