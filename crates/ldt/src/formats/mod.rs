@@ -31,11 +31,7 @@ impl MetaBuilder {
     pub(crate) fn entry(&mut self, name: &str, value: &str) -> Result<(), Error> {
         let value = value.trim();
         match name {
-            KEY_LAYOUT => {
-                if value != LAYOUT {
-                    return Err(Error::Layout(value.to_owned()));
-                }
-            }
+            KEY_LAYOUT if value != LAYOUT => return Err(Error::Layout(value.to_owned())),
             KEY_SCALE => {
                 let v = parse_number(name, value, "a finite positive number of candela")?;
                 if v <= 0.0 {
