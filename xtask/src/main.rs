@@ -1,2 +1,51 @@
-//! `cargo xtask`: project automation.
-fn main() {}
+//! `cargo xtask`: project automation, in the cargo-xtask style.
+//!
+//! Each task lives in its own module; `main` only dispatches. Tasks run from the workspace root,
+//! whatever directory cargo was started in, so relative paths in them mean the same thing always.
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
+mod scenes;
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+
+const USAGE: &str = "\
+usage: cargo xtask <task> [options]
+
+tasks:
+  scenes              regenerate the demo scenes under fixtures/scenes/
+";
+
+fn main() {
+    if let Err(err) = run() {
+        eprintln!("xtask: error: {err:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<()> {
+    let mut args = std::env::args().skip(1);
+    let task = args.next();
+    let rest: Vec<String> = args.collect();
+    let root = workspace_root()?;
+    std::env::set_current_dir(&root)
+        .with_context(|| format!("cannot enter the workspace root {}", root.display()))?;
+    match task.as_deref() {
+        Some("scenes") => scenes::run(&root, &rest),
+        Some("-h" | "--help" | "help") | None => {
+            print!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => bail!("unknown task `{other}`\n\n{USAGE}"),
+    }
+}
+
+/// The workspace root: xtask's own manifest directory is `<root>/xtask`.
+fn workspace_root() -> Result<PathBuf> {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    manifest
+        .parent()
+        .map(PathBuf::from)
+        .context("xtask's manifest directory has no parent")
+}
