@@ -4,6 +4,7 @@
 //! whatever directory cargo was started in, so relative paths in them mean the same thing always.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod ldt_fixtures;
 mod scenes;
 
 use std::path::PathBuf;
@@ -15,6 +16,7 @@ usage: cargo xtask <task> [options]
 
 tasks:
   scenes              regenerate the demo scenes under fixtures/scenes/
+  ldt-fixtures        repaint the LDTs under fixtures/ldt/painted/ and fixtures/ldt/invalid/
 ";
 
 fn main() {
@@ -33,6 +35,7 @@ fn run() -> Result<()> {
         .with_context(|| format!("cannot enter the workspace root {}", root.display()))?;
     match task.as_deref() {
         Some("scenes") => scenes::run(&root, &rest),
+        Some("ldt-fixtures") => ldt_fixtures::run(&root, &rest),
         Some("-h" | "--help" | "help") | None => {
             print!("{USAGE}");
             Ok(())

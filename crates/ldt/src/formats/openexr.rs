@@ -22,6 +22,11 @@ fn exr_err(e: exr::error::Error) -> Error {
                 what: "the file ends before all pixel blocks are read".into(),
             }
         }
+        // The exr crate reports a chunk table pointing past the end of a cut-short file so.
+        exr::error::Error::Invalid(msg) if msg.contains("missing bytes") => Error::Truncated {
+            format: FORMAT,
+            what: "the pixel blocks the header lists are not all in the file".into(),
+        },
         other => Error::Exr(other.to_string()),
     }
 }

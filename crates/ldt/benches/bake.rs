@@ -1,0 +1,31 @@
+//! Bake time per texel: `Ldt::bake_fn` on an analytic beam (the cost of the layout, supersampling
+//! and normalisation, with a cheap intensity function), reported per texel via throughput.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use gonio_ldt::{BakeOptions, Ldt};
+use std::hint::black_box;
+
+fn bake(c: &mut Criterion) {
+    let mut group = c.benchmark_group("bake_fn");
+    group.sample_size(10);
+    for &size in &[128u32, 512] {
+        let opts = BakeOptions {
+            size,
+            samples: 4,
+            source: None,
+        };
+        group.throughput(Throughput::Elements(u64::from(size) * u64::from(size)));
+        group.bench_function(format!("{size}x{size}, 4x4 samples"), |b| {
+            b.iter(|| {
+                Ldt::bake_fn(
+                    |theta, phi| 1000.0 * theta.cos().max(0.0).powi(8) * (1.2 + phi.cos()),
+                    black_box(&opts),
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bake);
+criterion_main!(benches);
