@@ -1,0 +1,127 @@
+//! The numbers a lighting designer checks first: flux, peak and nadir candela, LOR, beam and
+//! field angles, efficacy.
+//!
+//! Flux is the zonal sum of [`Distribution::flux`] (the method Photometric Toolbox documents).
+//! Beam and field angles are read in two planes of the frame, C0–C180 (φ = 0/180°) and
+//! C90–C270 (φ = 90/270°): starting at the plane's peak and walking both ways along the plane in
+//! 0.05° steps until the intensity falls below 50 % (beam) or 10 % (field) of that peak, the
+//! crossing found by linear interpolation between steps. The result is the full angle between
+//! the two crossings, at most 360° (a plane that never falls that low).
+
+use crate::distribution::signed_plane;
+use crate::{Distribution, IesFile};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// A value measured in the two principal planes.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PlanePair {
+    /// In the C0–C180 plane.
+    pub c0_c180: f64,
+    /// In the C90–C270 plane.
+    pub c90_c270: f64,
+}
+
+/// Summary photometry of one file.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// Total luminous flux in lumens (zonal method, factors applied).
+    pub total_flux_lm: f64,
+    /// Largest intensity in candela.
+    pub max_candela: f64,
+    /// Its direction (θ, φ) in degrees in the luminaire frame.
+    pub max_direction_deg: (f64, f64),
+    /// Intensity along the main axis (θ = 0), in candela.
+    pub nadir_candela: f64,
+    /// Share of the flux going below the horizontal (θ 0–90°); `None` for types A/B, where
+    /// down depends on aiming, and for a file with no flux.
+    pub downward_flux_fraction: Option<f64>,
+    /// Total rated lamp lumens; `None` for absolute photometry.
+    pub lamp_lumens: Option<f64>,
+    /// Light output ratio, flux ÷ lamp lumens; `None` for absolute photometry or no lamp lumens.
+    pub lor: Option<f64>,
+    /// Full beam angle (50 % of the plane's peak), degrees.
+    pub beam_angle_deg: PlanePair,
+    /// Full field angle (10 % of the plane's peak), degrees.
+    pub field_angle_deg: PlanePair,
+    /// Input watts, when the file gives a positive figure.
+    pub input_watts: Option<f64>,
+    /// Luminous efficacy in lm/W, when watts are given.
+    pub efficacy_lm_per_w: Option<f64>,
+}
+
+impl Summary {
+    /// Summarise a file (builds its [`Distribution`]).
+    pub fn new(file: &IesFile) -> Summary {
+        Summary::with_distribution(file, &Distribution::from_ies(file))
+    }
+
+    /// Summarise a file whose distribution is already built.
+    pub fn with_distribution(file: &IesFile, dist: &Distribution) -> Summary {
+        let flux = dist.flux();
+        let (mt, mp) = dist.max_direction();
+        let lamp_lumens = file.lamp_lumens();
+        let watts = (file.input_watts > 0.0).then_some(file.input_watts);
+        Summary {
+            total_flux_lm: flux,
+            max_candela: dist.max_candela(),
+            max_direction_deg: (mt.to_degrees(), mp.to_degrees()),
+            nadir_candela: dist.intensity(0.0, 0.0),
+            downward_flux_fraction: dist
+                .downward_flux()
+                .filter(|_| flux > 0.0)
+                .map(|d| d / flux),
+            lamp_lumens,
+            lor: lamp_lumens.filter(|&l| l > 0.0).map(|l| flux / l),
+            beam_angle_deg: PlanePair {
+                c0_c180: spread_deg(dist, 0.0, 0.5),
+                c90_c270: spread_deg(dist, FRAC_PI_2, 0.5),
+            },
+            field_angle_deg: PlanePair {
+                c0_c180: spread_deg(dist, 0.0, 0.1),
+                c90_c270: spread_deg(dist, FRAC_PI_2, 0.1),
+            },
+            input_watts: watts,
+            efficacy_lm_per_w: watts.map(|w| flux / w),
+        }
+    }
+}
+
+/// Steps per degree when walking a plane.
+const STEPS_PER_DEG: usize = 20;
+
+/// Full angle (degrees) in the plane through φ0 and φ0 + 180° over which the intensity stays at
+/// or above `fraction` of the plane's peak.
+pub fn spread_deg(dist: &Distribution, phi0: f64, fraction: f64) -> f64 {
+    let n = 360 * STEPS_PER_DEG;
+    let step = 2.0 * PI / n as f64;
+    // Sample k at signed angle −π + k·step; the profile is periodic with period n.
+    let profile: Vec<f64> = (0..n)
+        .map(|k| {
+            let (t, p) = signed_plane(-PI + k as f64 * step, phi0);
+            dist.intensity(t, p)
+        })
+        .collect();
+    let (peak_at, peak) = profile
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, 0.0), |b, (i, x)| if x > b.1 { (i, x) } else { b });
+    if peak <= 0.0 {
+        return 0.0;
+    }
+    let threshold = fraction * peak;
+    // Distance in steps from the peak to the first crossing below the threshold, one direction.
+    let walk = |dir: isize| -> f64 {
+        let mut prev = peak;
+        for j in 1..=n {
+            let idx = (peak_at as isize + dir * j as isize).rem_euclid(n as isize) as usize;
+            let x = profile[idx];
+            if x < threshold {
+                return (j - 1) as f64 + (prev - threshold) / (prev - x);
+            }
+            prev = x;
+        }
+        n as f64
+    };
+    ((walk(1) + walk(-1)) / STEPS_PER_DEG as f64).min(360.0)
+}
