@@ -1,14 +1,19 @@
 //! The bridge to the Light Distribution Texture crate: decoding, IES baking and resampling every
 //! LDT to the one size of the GPU texture array.
 
-pub use crate::ldt_shim::{Format, Ldt, Metadata, luminance};
+pub use gonio_ldt::{BakeOptions, Format, Ldt, Metadata, luminance, st_from_angles};
 
-/// Bakes an IES file into an LDT at the default bake settings.
-pub fn bake_ies(_bytes: &[u8], _path: &std::path::Path) -> Result<Ldt, String> {
-    Err(
-        "IES files need gonio-photometry, which is not integrated yet; convert it with ies2ldt"
-            .into(),
-    )
+/// Parses an IES file and bakes it into a `size × size` LDT (4 × 4 supersamples per texel), the
+/// size of the texture array, so the GPU sees the bake without a second resampling.
+pub fn bake_ies(bytes: &[u8], source: &str, size: u32) -> Result<Ldt, String> {
+    let file = gonio_photometry::parse(bytes).map_err(|e| e.to_string())?;
+    let dist = gonio_photometry::Distribution::from_ies(&file);
+    let opts = BakeOptions {
+        size,
+        samples: 4,
+        source: Some(source.to_string()),
+    };
+    Ok(Ldt::bake_fn(|theta, phi| dist.intensity(theta, phi), &opts))
 }
 
 /// The texels of `ldt` resampled to `size × size` with the bilinear filter the GPU uses (the

@@ -34,7 +34,6 @@ pub mod error;
 pub mod false_colour;
 pub mod gpu;
 pub mod ldt;
-mod ldt_shim;
 pub mod load;
 pub mod mesh;
 pub mod output;

@@ -114,7 +114,15 @@ impl Scene {
                     let bytes = assets
                         .read(&path)
                         .map_err(|e| missing("file", key.clone(), l.location, &path, e))?;
-                    let ldt = load_distribution(l, &bytes, &path, assets, file, &key)?;
+                    let ldt = load_distribution(
+                        l,
+                        &bytes,
+                        &path,
+                        assets,
+                        file,
+                        &key,
+                        desc.render.ldt_size,
+                    )?;
                     ldts.push(ldt);
                     by_path.insert(path, ldts.len() - 1);
                     ldts.len() - 1
@@ -158,6 +166,7 @@ fn load_distribution(
     assets: &dyn AssetReader,
     file: &str,
     key: &str,
+    bake_size: u32,
 ) -> Result<Ldt, Error> {
     match &l.source {
         LightSource::Ldt(_) => {
@@ -176,9 +185,15 @@ fn load_distribution(
                 message: e.to_string(),
             })
         }
-        LightSource::Ies(_) => crate::ldt::bake_ies(bytes, path).map_err(|message| Error::Ies {
-            file: assets.display(path),
-            message,
-        }),
+        LightSource::Ies(_) => {
+            let source = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|message| Error::Ies {
+                file: assets.display(path),
+                message,
+            })
+        }
     }
 }
