@@ -1,1 +1,5 @@
 //! Shared plumbing for the `gonio` and `ies2ldt` binaries: file access, exit codes, output.
+//!
+//! Each subcommand lives in its own module; the binaries only parse arguments and print.
+
+pub mod info;

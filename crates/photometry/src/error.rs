@@ -24,7 +24,7 @@ pub enum Error {
     },
 
     /// A token that should be a number is not one.
-    #[error("line {line}, column {column}: expected {what} (a number) but found `{found}`")]
+    #[error("line {line}, column {column}: expected a number ({what}) but found `{found}`")]
     ExpectedNumber {
         /// 1-based line.
         line: usize,
@@ -37,7 +37,7 @@ pub enum Error {
     },
 
     /// A number too large to be represented (e.g. `1e999`).
-    #[error("line {line}, column {column}: {what} `{found}` is too large to be a real value")]
+    #[error("line {line}, column {column}: `{found}` ({what}) is too large to be a real value")]
     NotFinite {
         /// 1-based line.
         line: usize,
@@ -51,7 +51,7 @@ pub enum Error {
 
     /// The file ends before all the numbers its header announces.
     #[error(
-        "line {line}, column {column}: the file ends after {found} of the {expected} numbers that follow the ballast line ({detail}); it looks truncated"
+        "line {line}, column {column}: the file ends after {found} of the {expected} numbers that follow the ballast line, in {detail}; it looks truncated"
     )]
     Truncated {
         /// Line of the end of the file.

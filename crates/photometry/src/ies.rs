@@ -690,7 +690,7 @@ impl Table {
                     column,
                     expected: self.expected,
                     found: self.read,
-                    detail: format!("the file ended while reading {}", what()),
+                    detail: what(),
                 })
             }
         }

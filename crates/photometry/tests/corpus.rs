@@ -44,7 +44,7 @@ fn mdl_format_error_names_the_broken_token() {
     }
     assert!(
         e.to_string()
-            .starts_with("line 3, column 1: expected the number of lamps"),
+            .starts_with("line 3, column 1: expected a number (the number of lamps)"),
         "{e}"
     );
 }

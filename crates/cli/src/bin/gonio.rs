@@ -1,2 +1,39 @@
 //! `gonio`: inspect, render and view goniometric lighting.
-fn main() {}
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use gonio_cli::info;
+
+#[derive(Parser)]
+#[command(
+    name = "gonio",
+    version,
+    about = "Inspect, render and view goniometric lighting"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the photometry of an IES file: flux, peak candela, beam angles, keywords…
+    Info(info::Args),
+}
+
+fn main() -> ExitCode {
+    match Cli::parse().command {
+        Command::Info(args) => match info::run(&args) {
+            Ok(text) => {
+                print!("{text}");
+                ExitCode::SUCCESS
+            }
+            Err(f) => {
+                eprintln!("gonio info: {}", f.message());
+                ExitCode::from(f.exit_code())
+            }
+        },
+    }
+}
