@@ -104,6 +104,8 @@ fn ies_illuminance_on_the_floor_matches_the_photometry_and_the_ldt_sampler() {
             );
         }
     }
-    eprintln!("{checked} pixels; worst vs photometry {worst_p:.4}, vs LDT sampler {worst_s:.4}");
-    assert!(checked >= 50, "{checked}");
+    assert!(
+        checked >= 50,
+        "{checked} pixels; worst vs photometry {worst_p:.4}, vs sampler {worst_s:.4}"
+    );
 }
