@@ -3,3 +3,4 @@
 //! Each subcommand lives in its own module; the binaries only parse arguments and print.
 
 pub mod info;
+pub mod render;

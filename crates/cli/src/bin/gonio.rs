@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::info;
+use gonio_cli::{info, render};
 
 #[derive(Parser)]
 #[command(
@@ -21,6 +21,8 @@ struct Cli {
 enum Command {
     /// Print the photometry of an IES file: flux, peak candela, beam angles, keywords…
     Info(info::Args),
+    /// Render a scene file to a PNG (and linear EXRs of luminance and illuminance)
+    Render(render::Args),
 }
 
 fn main() -> ExitCode {
@@ -35,5 +37,14 @@ fn main() -> ExitCode {
                 ExitCode::from(f.exit_code())
             }
         },
+        Command::Render(args) => {
+            match render::run(&args, &mut |line| eprintln!("gonio render: {line}")) {
+                Ok(_) => ExitCode::SUCCESS,
+                Err(f) => {
+                    eprintln!("gonio render: {}", f.message());
+                    ExitCode::from(f.exit_code())
+                }
+            }
+        }
     }
 }
