@@ -276,14 +276,14 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     if let Some(t) = &args.tone {
         output.tone_curve = ToneCurve::from_name(t).unwrap_or_default();
     }
+    if let Some(m) = args.max_lux
+        && !(m.is_finite() && m > 0.0)
+    {
+        return Err(Failure::BadInput(format!(
+            "--max-lux {m}: expected lux > 0"
+        )));
+    }
     if args.false_colour {
-        if let Some(m) = args.max_lux {
-            if !(m.is_finite() && m > 0.0) {
-                return Err(Failure::BadInput(format!(
-                    "--max-lux {m}: expected lux > 0"
-                )));
-            }
-        }
         output.false_colour = Some(FalseColour {
             max_lux: args.max_lux,
             ..Default::default()

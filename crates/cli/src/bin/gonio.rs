@@ -22,7 +22,7 @@ enum Command {
     /// Print the photometry of an IES file: flux, peak candela, beam angles, keywords…
     Info(info::Args),
     /// Render a scene file to a PNG (and linear EXRs of luminance and illuminance)
-    Render(render::Args),
+    Render(Box<render::Args>),
 }
 
 fn main() -> ExitCode {

@@ -1,0 +1,199 @@
+//! `gonio render` end to end: the real binary on the scene-file fixtures.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scene-files")
+}
+
+/// Runs `gonio render ARGS…` on the CI adapter (lavapipe unless WGPU_BACKEND says otherwise).
+fn gonio(args: &[&str]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gonio"));
+    cmd.arg("render").args(args);
+    if std::env::var_os("WGPU_BACKEND").is_none() {
+        cmd.env("WGPU_BACKEND", "vulkan");
+    }
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        cmd.env("XDG_RUNTIME_DIR", "/tmp");
+    }
+    cmd.output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn renders_png_and_both_exrs_atomically() {
+    let out = tempfile::tempdir().unwrap();
+    let png = out.path().join("floor.png");
+    let hdr = out.path().join("floor.exr");
+    let lux = out.path().join("lux.exr");
+    let scene = fixtures().join("valid/floor.toml");
+    let o = gonio(&[
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--hdr",
+        hdr.to_str().unwrap(),
+        "--illuminance",
+        lux.to_str().unwrap(),
+        "--verbose",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("adapter: "),
+        "--verbose names the adapter: {}",
+        stderr(&o)
+    );
+    let img = image::open(&png).unwrap().into_rgb8();
+    assert_eq!(img.dimensions(), (64, 48));
+    // Lit: the floor under the spot is bright, not a flat image.
+    let max = img.pixels().map(|p| p[1]).max().unwrap();
+    assert!(max > 150, "max green {max}");
+    for exr in [&hdr, &lux] {
+        let bytes = std::fs::read(exr).unwrap();
+        assert_eq!(
+            &bytes[..4],
+            &[0x76, 0x2f, 0x31, 0x01],
+            "OpenEXR magic in {}",
+            exr.display()
+        );
+    }
+    // No temporary files are left behind.
+    assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 3);
+}
+
+#[test]
+fn width_alone_keeps_the_aspect_ratio_and_lights_can_be_switched_off() {
+    let out = tempfile::tempdir().unwrap();
+    let png = out.path().join("dark.png");
+    let scene = fixtures().join("valid/floor.toml");
+    let o = gonio(&[
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--width",
+        "32",
+        "--light",
+        "spot=off",
+        "--light",
+        "warm=off",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&png).unwrap().into_rgb8();
+    assert_eq!(img.dimensions(), (32, 24));
+    assert!(
+        img.pixels().all(|p| p.0 == [0, 0, 0]),
+        "all lights off, no ambient: black"
+    );
+}
+
+#[test]
+fn false_colour_draws_a_legend() {
+    let out = tempfile::tempdir().unwrap();
+    let png = out.path().join("fc.png");
+    let scene = fixtures().join("valid/floor.toml");
+    let o = gonio(&[
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--false-colour",
+        "--width",
+        "160",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&png).unwrap().into_rgb8();
+    // The legend's white label text sits at the top right.
+    let (w, _) = img.dimensions();
+    let white = (w - 40..w)
+        .flat_map(|x| (0..20).map(move |y| (x, y)))
+        .filter(|&(x, y)| img.get_pixel(x, y).0 == [255, 255, 255])
+        .count();
+    assert!(white > 10, "{white} white legend pixels");
+}
+
+#[test]
+fn every_invalid_scene_exits_2_naming_file_line_and_key() {
+    let out = tempfile::tempdir().unwrap();
+    let png = out.path().join("x.png");
+    let mut n = 0;
+    for entry in std::fs::read_dir(fixtures().join("invalid")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let spec = text
+            .lines()
+            .next()
+            .unwrap()
+            .strip_prefix("# expect: line ")
+            .unwrap()
+            .to_string();
+        let (line, key) = spec.split_once(", key ").unwrap();
+        let o = gonio(&[path.to_str().unwrap(), "-o", png.to_str().unwrap()]);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{}: {}",
+            path.display(),
+            stderr(&o)
+        );
+        let err = stderr(&o);
+        assert!(
+            err.contains(&format!("{}:{line}:", path.display())),
+            "{err}"
+        );
+        assert!(err.contains(key), "{err}");
+        assert!(!png.exists());
+        n += 1;
+    }
+    assert!(n >= 10);
+}
+
+#[test]
+fn bad_arguments_exit_2() {
+    let scene = fixtures().join("valid/floor.toml");
+    let s = scene.to_str().unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let png = out.path().join("x.png");
+    let p = png.to_str().unwrap();
+    for args in [
+        vec![s, "-o", p, "--light", "nobody=off"],
+        vec![s, "-o", p, "--light", "spot=dim"],
+        vec![s, "-o", p, "--exposure", "bright"],
+        vec![s, "-o", p, "--shading", "raytraced"],
+        vec![s, "-o", "x.jpg"],
+        vec!["no-such-scene.toml", "-o", p],
+    ] {
+        let o = gonio(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn an_input_is_never_overwritten() {
+    let dir = tempfile::tempdir().unwrap();
+    let ldt = std::fs::read(fixtures().join("../ldt/painted/sketch.png")).unwrap();
+    std::fs::write(dir.path().join("spot.png"), &ldt).unwrap();
+    std::fs::copy(
+        fixtures().join("valid/floor.obj"),
+        dir.path().join("floor.obj"),
+    )
+    .unwrap();
+    let scene = std::fs::read_to_string(fixtures().join("valid/floor.toml"))
+        .unwrap()
+        .replace("soft-spot.hdr", "spot.png");
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    let target = dir.path().join("spot.png");
+    let o = gonio(&[
+        dir.path().join("scene.toml").to_str().unwrap(),
+        "-o",
+        target.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("refusing to overwrite"));
+    assert_eq!(std::fs::read(&target).unwrap(), ldt);
+}
