@@ -28,6 +28,15 @@ impl Default for BakeOptions {
 }
 
 impl Ldt {
+    /// Bakes the photometric distribution `dist`: texel values are its intensity averaged over
+    /// each texel, normalised so the brightest texel has Y = 1.0; `candela_scale` is that
+    /// brightest value in candela and `flux_lm` the photometry's own (zonal) flux.
+    pub fn bake(dist: &gonio_photometry::Distribution, opts: &BakeOptions) -> Ldt {
+        let mut ldt = Ldt::bake_fn(|theta, phi| dist.intensity(theta, phi), opts);
+        ldt.meta.flux_lm = Some(dist.flux());
+        ldt
+    }
+
     /// Bakes `f(θ, φ)`, an intensity in candela (θ from S in [0, π], φ from O, radians), into a
     /// monochrome LDT (R = G = B), normalised so the brightest texel is 1.0 and
     /// `candela_scale` holds its candela. `flux_lm` is set to [`Ldt::flux`] of the result.
