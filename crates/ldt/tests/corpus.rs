@@ -97,8 +97,25 @@ fn check(path: &Path, dist: &Distribution, ldt: &Ldt, what: &str) -> usize {
         );
         compared += 1;
     }
-    let axis = dist.intensity(0.0, 0.0);
+    // At the centre of the centre texel (N/2, N/2), 0.25·√2 texels from the axis, steep or
+    // not: the sampler returns the texel itself there, the mean of the intensity over it.
+    let c = (f64::from(n / 2) + 0.5) / f64::from(n);
+    let (theta, phi) = gonio_ldt::angles_from_st(c, c);
+    let want = dist.intensity(theta, phi);
+    let got = ldt.intensity_angles(theta, phi);
+    assert_eq!(
+        ldt.sample_st(c as f32, c as f32),
+        ldt.texel(n / 2, n / 2),
+        "{name}: the sampler at a texel centre is that texel"
+    );
+    assert!(
+        (got - want).abs() <= 0.015 * want.max(FLOOR * peak),
+        "{name}: at the centre texel LDT {got} cd, photometry {want} cd"
+    );
+    // On the axis itself (a corner of four texels) where the distribution is smooth there; a
+    // distribution that peaks in a cone on the axis is lowered by the four texels' mean.
     if !steep(dist, 0.0, 0.0, n, peak) {
+        let axis = dist.intensity(0.0, 0.0);
         let got = ldt.intensity_angles(0.0, 0.0);
         assert!(
             (got - axis).abs() <= 0.015 * axis.max(FLOOR * peak),

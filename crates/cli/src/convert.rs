@@ -1,0 +1,500 @@
+//! `ies2ldt`: IES files to Light Distribution Textures, one at a time or in batches, and the
+//! polar candela diagram.
+//!
+//! ```text
+//! ies2ldt INPUT.ies [-o OUT.hdr|OUT.exr] [--size 512] [--samples 4] [--force]
+//! ies2ldt INPUT... --out-dir DIR [--format hdr|exr]        # batch: files and folders (recursive)
+//! ies2ldt INPUT.ies --diagram polar.svg|polar.png         # the polar candela diagram
+//! ```
+//!
+//! Everything here returns values; the binary prints them. Outputs are written atomically
+//! (a temporary file in the destination folder, then a rename), an existing output is kept
+//! unless `--force`, and an input is never overwritten, `--force` or not.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use gonio_ldt::{BakeOptions, Format, Ldt};
+use gonio_photometry::Distribution;
+use rayon::prelude::*;
+
+use crate::diagram::Diagram;
+
+/// The LDT file formats `ies2ldt` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutFormat {
+    /// Radiance RGBE `.hdr`.
+    Hdr,
+    /// OpenEXR `.exr` (32-bit float).
+    Exr,
+}
+
+impl OutFormat {
+    fn format(self) -> Format {
+        match self {
+            OutFormat::Hdr => Format::Hdr,
+            OutFormat::Exr => Format::Exr,
+        }
+    }
+}
+
+/// Arguments of `ies2ldt`.
+#[derive(Debug, Clone, clap::Parser)]
+#[command(
+    name = "ies2ldt",
+    version,
+    about = "Convert IES photometric files to Light Distribution Textures (.hdr, .exr)",
+    after_help = "Examples:\n  ies2ldt downlight.ies                     writes downlight.hdr beside it\n  \
+                  ies2ldt downlight.ies -o downlight.exr --size 1024\n  \
+                  ies2ldt lights/ more.ies --out-dir ldt/   converts every .ies, in parallel\n  \
+                  ies2ldt downlight.ies --diagram polar.svg"
+)]
+pub struct Args {
+    /// IES files; with --out-dir also folders, searched recursively for *.ies.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The LDT to write (.hdr or .exr); default: the input's name with the format's extension.
+    #[arg(short, long, conflicts_with = "out_dir")]
+    pub output: Option<PathBuf>,
+    /// Batch mode: write one LDT per input into this folder (made if missing).
+    #[arg(long)]
+    pub out_dir: Option<PathBuf>,
+    /// The LDT format; default hdr, or the extension of -o.
+    #[arg(long, value_enum)]
+    pub format: Option<OutFormat>,
+    /// LDT side length in texels.
+    #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=8192))]
+    pub size: u32,
+    /// Supersamples per texel along each axis (samples² per texel).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub samples: u32,
+    /// Replace outputs that already exist.
+    #[arg(long)]
+    pub force: bool,
+    /// Also (or, without -o, only) write the polar candela diagram: .svg or .png.
+    #[arg(long, conflicts_with = "out_dir")]
+    pub diagram: Option<PathBuf>,
+}
+
+/// Why `ies2ldt` failed, with its exit code.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Failure {
+    /// Bad input or arguments: exit code 2.
+    BadInput(String),
+    /// Anything else (an output exists, a write failed): exit code 1.
+    Failed(String),
+}
+
+impl Failure {
+    /// The process exit code.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Failure::BadInput(_) => 2,
+            Failure::Failed(_) => 1,
+        }
+    }
+
+    /// The message for stderr.
+    pub fn message(&self) -> &str {
+        match self {
+            Failure::BadInput(m) | Failure::Failed(m) => m,
+        }
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct Outcome {
+    /// Files written, in input order.
+    pub written: Vec<PathBuf>,
+    /// Inputs that could not be converted, with the reason, in input order.
+    pub failed: Vec<(PathBuf, String)>,
+    /// Whether this was a batch (`--out-dir`) run.
+    pub batch: bool,
+}
+
+impl Outcome {
+    /// The closing line of a batch: `converted N, failed M`.
+    pub fn summary(&self) -> String {
+        format!(
+            "converted {}, failed {}",
+            self.written.len(),
+            self.failed.len()
+        )
+    }
+}
+
+/// Reads and bakes one IES file.
+fn load(input: &Path) -> Result<(Distribution, String), Failure> {
+    let bytes = std::fs::read(input).map_err(|e| {
+        let msg = format!("{}: cannot read: {e}", input.display());
+        match e.kind() {
+            std::io::ErrorKind::NotFound | std::io::ErrorKind::IsADirectory => {
+                Failure::BadInput(msg)
+            }
+            _ => Failure::Failed(msg),
+        }
+    })?;
+    let file = gonio_photometry::parse(&bytes)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", input.display())))?;
+    let dist = Distribution::from_ies(&file);
+    if dist.max_candela().is_nan() || dist.max_candela() <= 0.0 {
+        return Err(Failure::BadInput(format!(
+            "{}: every candela value is zero; there is no distribution to bake",
+            input.display()
+        )));
+    }
+    let name = input
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    Ok((dist, name))
+}
+
+/// Whether `a` and `b` name the same existing file.
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
+
+/// Writes `bytes` to `path` atomically; an existing `path` is replaced only with `force`, and
+/// never when it is one of `inputs`.
+pub fn write_output(
+    path: &Path,
+    bytes: &[u8],
+    force: bool,
+    inputs: &[PathBuf],
+) -> Result<(), Failure> {
+    if let Some(input) = inputs.iter().find(|i| same_file(i, path)) {
+        return Err(Failure::BadInput(format!(
+            "{}: refusing to overwrite an input ({})",
+            path.display(),
+            input.display()
+        )));
+    }
+    if !force && path.exists() {
+        return Err(Failure::Failed(format!(
+            "{}: already exists; pass --force to replace it",
+            path.display()
+        )));
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let fail = |what: &str, e: &dyn std::fmt::Display| {
+        Failure::Failed(format!("{}: {what}: {e}", path.display()))
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".ies2ldt-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(|e| fail("cannot create a temporary file beside it", &e))?;
+    tmp.write_all(bytes)
+        .and_then(|()| tmp.as_file().sync_all())
+        .map_err(|e| fail("cannot write", &e))?;
+    // Temporary files are private (0600); an output should get what a plain write would give
+    // it: the replaced file's permissions, or rw-r--r--.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let perms = std::fs::metadata(path)
+            .map(|m| m.permissions())
+            .unwrap_or_else(|_| std::fs::Permissions::from_mode(0o644));
+        std::fs::set_permissions(tmp.path(), perms)
+            .map_err(|e| fail("cannot set the permissions of the temporary file", &e))?;
+    }
+    if force {
+        tmp.persist(path)
+            .map_err(|e| fail("cannot rename into place", &e.error))?;
+    } else {
+        // No-clobber rename: if another process made the file meanwhile, it is kept.
+        tmp.persist_noclobber(path).map_err(|e| {
+            if e.error.kind() == std::io::ErrorKind::AlreadyExists {
+                Failure::Failed(format!(
+                    "{}: already exists; pass --force to replace it",
+                    path.display()
+                ))
+            } else {
+                fail("cannot rename into place", &e.error)
+            }
+        })?;
+    }
+    Ok(())
+}
+
+fn bake_options(args: &Args, source: String) -> BakeOptions {
+    BakeOptions {
+        size: args.size,
+        samples: args.samples,
+        source: Some(source),
+    }
+}
+
+fn ldt_format_of(path: &Path) -> Result<OutFormat, Failure> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("hdr") => Ok(OutFormat::Hdr),
+        Some("exr") => Ok(OutFormat::Exr),
+        _ => Err(Failure::BadInput(format!(
+            "{}: the output must end in .hdr or .exr",
+            path.display()
+        ))),
+    }
+}
+
+/// Runs `ies2ldt`. `progress`: draw a progress bar on stderr during a batch (the binary passes
+/// whether stderr is a terminal).
+pub fn run(args: &Args, progress: bool) -> Result<Outcome, Failure> {
+    if args.out_dir.is_some() {
+        return run_batch(args, progress);
+    }
+    if args.inputs.len() > 1 {
+        return Err(Failure::BadInput(format!(
+            "{} inputs given; convert several at once with --out-dir DIR",
+            args.inputs.len()
+        )));
+    }
+    let input = &args.inputs[0];
+    if input.is_dir() {
+        return Err(Failure::BadInput(format!(
+            "{} is a folder; convert folders with --out-dir DIR",
+            input.display()
+        )));
+    }
+    let ldt_out = match (&args.output, &args.diagram) {
+        (Some(o), _) => {
+            let f = ldt_format_of(o)?;
+            if let Some(asked) = args.format.filter(|&a| a != f) {
+                return Err(Failure::BadInput(format!(
+                    "--format {asked:?} disagrees with the extension of {}",
+                    o.display()
+                )));
+            }
+            Some((o.clone(), f))
+        }
+        (None, Some(_)) => None,
+        (None, None) => {
+            let f = args.format.unwrap_or(OutFormat::Hdr);
+            Some((input.with_extension(f.format().extension()), f))
+        }
+    };
+    let diagram = match &args.diagram {
+        Some(p) => {
+            let ext = p
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            match ext.as_deref() {
+                Some("svg") => Some((p.clone(), false)),
+                Some("png") => Some((p.clone(), true)),
+                _ => {
+                    return Err(Failure::BadInput(format!(
+                        "{}: the diagram must end in .svg or .png",
+                        p.display()
+                    )));
+                }
+            }
+        }
+        None => None,
+    };
+    // Check both outputs before any work, so a refusal costs nothing and writes nothing.
+    for path in ldt_out
+        .iter()
+        .map(|o| &o.0)
+        .chain(diagram.iter().map(|d| &d.0))
+    {
+        if same_file(input, path) {
+            return Err(Failure::BadInput(format!(
+                "{}: refusing to overwrite the input",
+                path.display()
+            )));
+        }
+        if !args.force && path.exists() {
+            return Err(Failure::Failed(format!(
+                "{}: already exists; pass --force to replace it",
+                path.display()
+            )));
+        }
+    }
+    let (dist, name) = load(input)?;
+    let mut outcome = Outcome::default();
+    if let Some((path, f)) = ldt_out {
+        let ldt = Ldt::bake(&dist, &bake_options(args, name.clone()));
+        let bytes = ldt
+            .encode(f.format())
+            .map_err(|e| Failure::Failed(format!("{}: {e}", path.display())))?;
+        write_output(&path, &bytes, args.force, &args.inputs)?;
+        outcome.written.push(path);
+    }
+    if let Some((path, png)) = diagram {
+        let d = Diagram::polar(|t, p| dist.intensity(t, p), 800, &name);
+        let bytes = if png {
+            d.to_png()
+                .map_err(|e| Failure::Failed(format!("{}: {e}", path.display())))?
+        } else {
+            d.to_svg().into_bytes()
+        };
+        write_output(&path, &bytes, args.force, &args.inputs)?;
+        outcome.written.push(path);
+    }
+    Ok(outcome)
+}
+
+/// One conversion of a batch.
+#[derive(Debug, Clone)]
+struct Job {
+    input: PathBuf,
+    output: PathBuf,
+}
+
+/// Every `.ies` (any case) under `dir`, sorted, with its path relative to `dir`.
+fn walk(dir: &Path, rel: &Path, out: &mut Vec<(PathBuf, PathBuf)>) -> std::io::Result<()> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
+    entries.sort_by_key(|e| e.file_name());
+    for e in entries {
+        let path = e.path();
+        let rel = rel.join(e.file_name());
+        if path.is_dir() {
+            walk(&path, &rel, out)?;
+        } else if path
+            .extension()
+            .is_some_and(|x| x.eq_ignore_ascii_case("ies"))
+        {
+            out.push((path, rel));
+        }
+    }
+    Ok(())
+}
+
+fn run_batch(args: &Args, progress: bool) -> Result<Outcome, Failure> {
+    let out_dir = args.out_dir.as_ref().expect("batch mode has --out-dir");
+    let format = args.format.unwrap_or(OutFormat::Hdr).format();
+    let mut outcome = Outcome {
+        batch: true,
+        ..Outcome::default()
+    };
+    let mut jobs = Vec::new();
+    for input in &args.inputs {
+        if input.is_dir() {
+            let mut found = Vec::new();
+            if let Err(e) = walk(input, Path::new(""), &mut found) {
+                outcome
+                    .failed
+                    .push((input.clone(), format!("cannot read the folder: {e}")));
+                continue;
+            }
+            if found.is_empty() {
+                outcome
+                    .failed
+                    .push((input.clone(), "the folder holds no .ies files".into()));
+            }
+            // Folders keep their structure under the output folder, so equal names in
+            // different sub-folders do not collide.
+            for (path, rel) in found {
+                jobs.push(Job {
+                    input: path,
+                    output: out_dir.join(rel).with_extension(format.extension()),
+                });
+            }
+        } else {
+            let name = input.file_name().map(PathBuf::from).unwrap_or_default();
+            jobs.push(Job {
+                input: input.clone(),
+                output: out_dir.join(name).with_extension(format.extension()),
+            });
+        }
+    }
+    std::fs::create_dir_all(out_dir).map_err(|e| {
+        Failure::Failed(format!(
+            "{}: cannot create the folder: {e}",
+            out_dir.display()
+        ))
+    })?;
+    // Two inputs must not race for one output: the later one fails.
+    let mut seen: std::collections::HashMap<PathBuf, PathBuf> = std::collections::HashMap::new();
+    let mut unique = Vec::new();
+    for job in jobs {
+        if let Some(first) = seen.get(&job.output) {
+            outcome.failed.push((
+                job.input.clone(),
+                format!(
+                    "its output {} is also the output of {}",
+                    job.output.display(),
+                    first.display()
+                ),
+            ));
+        } else {
+            seen.insert(job.output.clone(), job.input.clone());
+            unique.push(job);
+        }
+    }
+    let all_inputs: Vec<PathBuf> = unique.iter().map(|j| j.input.clone()).collect();
+    let bar = progress.then(|| {
+        let bar = indicatif::ProgressBar::new(unique.len() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} {wide_msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let results: Mutex<Vec<(usize, Result<PathBuf, String>)>> = Mutex::new(Vec::new());
+    unique.par_iter().enumerate().for_each(|(k, job)| {
+        let r = convert_one(args, job, format, &all_inputs).map_err(|f| f.message().to_owned());
+        if let Some(bar) = &bar {
+            bar.set_message(job.input.display().to_string());
+            bar.inc(1);
+        }
+        results
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push((k, r));
+    });
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let mut results = results.into_inner().unwrap_or_else(|p| p.into_inner());
+    results.sort_by_key(|r| r.0);
+    for (k, r) in results {
+        match r {
+            Ok(path) => outcome.written.push(path),
+            Err(reason) => outcome.failed.push((unique[k].input.clone(), reason)),
+        }
+    }
+    Ok(outcome)
+}
+
+fn convert_one(
+    args: &Args,
+    job: &Job,
+    format: Format,
+    inputs: &[PathBuf],
+) -> Result<PathBuf, Failure> {
+    if !args.force && job.output.exists() {
+        return Err(Failure::Failed(format!(
+            "{}: already exists; pass --force to replace it",
+            job.output.display()
+        )));
+    }
+    let (dist, name) = load(&job.input)?;
+    let ldt = Ldt::bake(&dist, &bake_options(args, name));
+    let bytes = ldt
+        .encode(format)
+        .map_err(|e| Failure::Failed(format!("{}: {e}", job.output.display())))?;
+    if let Some(dir) = job.output.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            Failure::Failed(format!("{}: cannot create the folder: {e}", dir.display()))
+        })?;
+    }
+    write_output(&job.output, &bytes, args.force, inputs)?;
+    Ok(job.output.clone())
+}

@@ -1,0 +1,624 @@
+//! The polar candela diagram of `ies2ldt --diagram`: the C0–C180 and C90–C270 curves in candela
+//! with labelled rings, as manufacturers print them (nadir down, C0 and C90 on the right).
+//!
+//! The drawing is built once as a list of shapes in pixel coordinates, then written either as
+//! SVG (a few lines of text per shape) or rasterised into a PNG by a small anti-aliased painter
+//! with a built-in 5×7 pixel font, so no font files or plotting crates are needed.
+
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+
+/// A colour, 8-bit sRGB.
+pub type Rgb = [u8; 3];
+
+const GRID: Rgb = [200, 200, 200];
+const LABEL: Rgb = [90, 90, 90];
+/// The C0–C180 curve.
+pub const C0_COLOUR: Rgb = [200, 30, 30];
+/// The C90–C270 curve.
+pub const C90_COLOUR: Rgb = [30, 70, 200];
+
+/// One shape of the diagram, in pixels (y down).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A circle outline.
+    Circle {
+        /// Centre.
+        c: (f64, f64),
+        /// Radius.
+        r: f64,
+        /// Stroke colour.
+        colour: Rgb,
+    },
+    /// An open or closed line through points.
+    Path {
+        /// The points.
+        points: Vec<(f64, f64)>,
+        /// Stroke colour.
+        colour: Rgb,
+        /// Stroke width.
+        width: f64,
+        /// Dash length (0 = solid).
+        dash: f64,
+    },
+    /// A text label.
+    Text {
+        /// Anchor point: the left, centre or right of the baseline, by `anchor`.
+        at: (f64, f64),
+        /// The text.
+        text: String,
+        /// −1 left-aligned, 0 centred, 1 right-aligned.
+        anchor: i8,
+        /// Colour.
+        colour: Rgb,
+    },
+}
+
+/// A finished diagram: its size and shapes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagram {
+    /// Width and height in pixels.
+    pub size: u32,
+    /// The centre of the polar plot (the light).
+    pub centre: (f64, f64),
+    /// Pixel radius of the outermost ring.
+    pub radius: f64,
+    /// Candela of the outermost ring.
+    pub ring_max: f64,
+    /// Everything to draw, in order.
+    pub shapes: Vec<Shape>,
+}
+
+/// A "nice" ring step (1, 2, 2.5 or 5 × 10^k) giving 3 to 6 rings up to `max`.
+pub fn ring_step(max: f64) -> f64 {
+    if !(max.is_finite() && max > 0.0) {
+        return 1.0;
+    }
+    let raw = max / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    for m in [1.0, 2.0, 2.5, 5.0, 10.0] {
+        if m * mag >= raw {
+            return m * mag;
+        }
+    }
+    10.0 * mag
+}
+
+/// Candela with thousands grouped by a space, no needless decimals.
+pub fn format_cd(v: f64) -> String {
+    if v >= 1000.0 || v.fract() == 0.0 {
+        let s = format!("{}", v.round() as i64);
+        let mut out = String::new();
+        for (k, ch) in s.chars().enumerate() {
+            if k > 0 && (s.len() - k) % 3 == 0 {
+                out.push(' ');
+            }
+            out.push(ch);
+        }
+        out
+    } else {
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
+impl Diagram {
+    /// Draws the diagram of `intensity(θ, φ)` (radians, candela), `size` pixels square, titled
+    /// `title` (e.g. the file name).
+    pub fn polar(intensity: impl Fn(f64, f64) -> f64, size: u32, title: &str) -> Diagram {
+        let sz = f64::from(size);
+        let centre = (sz / 2.0, sz * 0.49);
+        let radius = sz * 0.36;
+        let steps = 360;
+        // Sample both planes first: the largest value sets the rings.
+        let plane = |phi_right: f64| -> Vec<(f64, f64)> {
+            (0..=2 * steps)
+                .map(|k| {
+                    // k in 0..=steps walks the right half from nadir to zenith, then the left
+                    // half back down, so the closed curve is one path.
+                    let (theta, phi) = if k <= steps {
+                        (PI * f64::from(k) / f64::from(steps), phi_right)
+                    } else {
+                        (
+                            PI * f64::from(2 * steps - k) / f64::from(steps),
+                            phi_right + PI,
+                        )
+                    };
+                    let side = if k <= steps { 1.0 } else { -1.0 };
+                    (side * theta, intensity(theta, phi).max(0.0))
+                })
+                .collect()
+        };
+        let c0 = plane(0.0);
+        let c90 = plane(PI / 2.0);
+        let max = c0.iter().chain(&c90).map(|p| p.1).fold(0.0, f64::max);
+        let step = ring_step(max);
+        let rings = (max / step).ceil().max(1.0) as u32;
+        let ring_max = step * f64::from(rings);
+        let mut d = Diagram {
+            size,
+            centre,
+            radius,
+            ring_max,
+            shapes: Vec::new(),
+        };
+        for k in 1..=rings {
+            d.shapes.push(Shape::Circle {
+                c: centre,
+                r: radius * f64::from(k) / f64::from(rings),
+                colour: GRID,
+            });
+        }
+        for deg in (0..360).step_by(30) {
+            let a = f64::from(deg).to_radians();
+            d.shapes.push(Shape::Path {
+                points: vec![centre, d.at(a, ring_max)],
+                colour: GRID,
+                width: 1.0,
+                dash: 0.0,
+            });
+        }
+        // Angle labels outside the outer ring: 0° at the bottom, 180° at the top, both sides.
+        for deg in (0..=180).step_by(30) {
+            for side in [1.0, -1.0] {
+                if side < 0.0 && (deg == 0 || deg == 180) {
+                    continue;
+                }
+                let a = side * f64::from(deg).to_radians();
+                let (x, y) = d.at(a, ring_max * 1.09);
+                let anchor = if deg == 0 || deg == 180 {
+                    0
+                } else if side > 0.0 {
+                    -1
+                } else {
+                    1
+                };
+                d.shapes.push(Shape::Text {
+                    at: (x, y + 5.0),
+                    text: format!("{deg}°"),
+                    anchor,
+                    colour: LABEL,
+                });
+            }
+        }
+        for k in 1..=rings {
+            let v = step * f64::from(k);
+            let (x, y) = d.at(PI, v);
+            d.shapes.push(Shape::Text {
+                at: (x + 4.0, y + 14.0),
+                text: format!("{} cd", format_cd(v)),
+                anchor: -1,
+                colour: LABEL,
+            });
+        }
+        for (points, colour, dash) in [(&c0, C0_COLOUR, 0.0), (&c90, C90_COLOUR, 8.0)] {
+            let pts = points.iter().map(|&(a, v)| d.at(a, v)).collect();
+            d.shapes.push(Shape::Path {
+                points: pts,
+                colour,
+                width: 2.0,
+                dash,
+            });
+        }
+        // Legend and title.
+        let y0 = sz - 0.03 * sz;
+        for (k, (label, colour, dash)) in
+            [("C0-C180", C0_COLOUR, 0.0), ("C90-C270", C90_COLOUR, 8.0)]
+                .into_iter()
+                .enumerate()
+        {
+            let x = 0.06 * sz + k as f64 * 0.3 * sz;
+            d.shapes.push(Shape::Path {
+                points: vec![(x, y0 - 5.0), (x + 40.0, y0 - 5.0)],
+                colour,
+                width: 2.0,
+                dash,
+            });
+            d.shapes.push(Shape::Text {
+                at: (x + 48.0, y0),
+                text: label.to_owned(),
+                anchor: -1,
+                colour: LABEL,
+            });
+        }
+        d.shapes.push(Shape::Text {
+            at: (sz - 0.04 * sz, y0),
+            text: format!("max {} cd", format_cd(max)),
+            anchor: 1,
+            colour: LABEL,
+        });
+        d.shapes.push(Shape::Text {
+            at: (sz / 2.0, 0.05 * sz),
+            text: title.to_owned(),
+            anchor: 0,
+            colour: [0, 0, 0],
+        });
+        d
+    }
+
+    /// The pixel position of intensity `v` at signed angle `a` from nadir (positive: right).
+    pub fn at(&self, a: f64, v: f64) -> (f64, f64) {
+        let r = self.radius * v / self.ring_max;
+        (self.centre.0 + r * a.sin(), self.centre.1 + r * a.cos())
+    }
+
+    /// The diagram as an SVG document.
+    pub fn to_svg(&self) -> String {
+        let mut s = String::new();
+        let n = self.size;
+        let hex = |c: Rgb| format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{n}" height="{n}" viewBox="0 0 {n} {n}" font-family="sans-serif" font-size="13">"#
+        );
+        let _ = writeln!(s, r#"<rect width="{n}" height="{n}" fill="white"/>"#);
+        for shape in &self.shapes {
+            match shape {
+                Shape::Circle { c, r, colour } => {
+                    let _ = writeln!(
+                        s,
+                        r#"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" fill="none" stroke="{}"/>"#,
+                        c.0,
+                        c.1,
+                        r,
+                        hex(*colour)
+                    );
+                }
+                Shape::Path {
+                    points,
+                    colour,
+                    width,
+                    dash,
+                } => {
+                    let pts: Vec<String> = points
+                        .iter()
+                        .map(|p| format!("{:.2},{:.2}", p.0, p.1))
+                        .collect();
+                    let dash = if *dash > 0.0 {
+                        format!(r#" stroke-dasharray="{dash} {}""#, dash * 0.6)
+                    } else {
+                        String::new()
+                    };
+                    let _ = writeln!(
+                        s,
+                        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{width}"{dash}/>"#,
+                        pts.join(" "),
+                        hex(*colour)
+                    );
+                }
+                Shape::Text {
+                    at,
+                    text,
+                    anchor,
+                    colour,
+                } => {
+                    let anchor = match anchor {
+                        -1 => "start",
+                        0 => "middle",
+                        _ => "end",
+                    };
+                    let _ = writeln!(
+                        s,
+                        r#"<text x="{:.2}" y="{:.2}" text-anchor="{anchor}" fill="{}">{}</text>"#,
+                        at.0,
+                        at.1,
+                        hex(*colour),
+                        xml_escape(text)
+                    );
+                }
+            }
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The diagram rasterised as 8-bit RGB pixels (row-major, top row first).
+    pub fn to_pixels(&self) -> Vec<u8> {
+        let mut canvas = Canvas::new(self.size);
+        for shape in &self.shapes {
+            match shape {
+                Shape::Circle { c, r, colour } => {
+                    let pts: Vec<(f64, f64)> = (0..=256)
+                        .map(|k| {
+                            let a = 2.0 * PI * f64::from(k) / 256.0;
+                            (c.0 + r * a.cos(), c.1 + r * a.sin())
+                        })
+                        .collect();
+                    canvas.path(&pts, 1.0, 0.0, *colour);
+                }
+                Shape::Path {
+                    points,
+                    colour,
+                    width,
+                    dash,
+                } => canvas.path(points, *width, *dash, *colour),
+                Shape::Text {
+                    at,
+                    text,
+                    anchor,
+                    colour,
+                } => canvas.text(*at, text, *anchor, *colour),
+            }
+        }
+        canvas.into_bytes()
+    }
+
+    /// The diagram as a PNG file.
+    pub fn to_png(&self) -> Result<Vec<u8>, image::ImageError> {
+        use image::ImageEncoder;
+        let mut out = Vec::new();
+        image::codecs::png::PngEncoder::new(&mut out).write_image(
+            &self.to_pixels(),
+            self.size,
+            self.size,
+            image::ExtendedColorType::Rgb8,
+        )?;
+        Ok(out)
+    }
+}
+
+fn xml_escape(s: &str) -> String {
+    s.chars()
+        .map(|c| match c {
+            '&' => "&amp;".to_owned(),
+            '<' => "&lt;".to_owned(),
+            '>' => "&gt;".to_owned(),
+            '"' => "&quot;".to_owned(),
+            c if c.is_control() => " ".to_owned(),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
+/// A white RGB canvas with anti-aliased strokes. A stroke's coverage is gathered in `mask`
+/// (the maximum over its segments, so joints are not drawn twice) and composited once.
+struct Canvas {
+    n: u32,
+    px: Vec<[f32; 3]>,
+    mask: Vec<f32>,
+}
+
+impl Canvas {
+    fn new(n: u32) -> Canvas {
+        Canvas {
+            n,
+            px: vec![[1.0; 3]; n as usize * n as usize],
+            mask: vec![0.0; n as usize * n as usize],
+        }
+    }
+
+    fn inside(&self, x: i64, y: i64) -> Option<usize> {
+        (x >= 0 && y >= 0 && x < i64::from(self.n) && y < i64::from(self.n))
+            .then(|| y as usize * self.n as usize + x as usize)
+    }
+
+    fn blend(&mut self, x: i64, y: i64, colour: Rgb, alpha: f32) {
+        let Some(i) = self.inside(x, y) else { return };
+        let a = alpha.clamp(0.0, 1.0);
+        let p = &mut self.px[i];
+        for k in 0..3 {
+            p[k] = p[k] * (1.0 - a) + f32::from(colour[k]) / 255.0 * a;
+        }
+    }
+
+    /// Adds a segment of width `w` to the mask: coverage from the distance of each pixel centre
+    /// to the segment.
+    fn segment(&mut self, a: (f64, f64), b: (f64, f64), w: f64) {
+        let half = w / 2.0;
+        let (x0, x1) = (a.0.min(b.0) - half - 1.0, a.0.max(b.0) + half + 1.0);
+        let (y0, y1) = (a.1.min(b.1) - half - 1.0, a.1.max(b.1) + half + 1.0);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len2 = dx * dx + dy * dy;
+        for y in y0.floor() as i64..=y1.ceil() as i64 {
+            for x in x0.floor() as i64..=x1.ceil() as i64 {
+                let Some(i) = self.inside(x, y) else { continue };
+                let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+                let t = if len2 > 0.0 {
+                    (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let (qx, qy) = (a.0 + t * dx - px, a.1 + t * dy - py);
+                let cover = (half + 0.5 - (qx * qx + qy * qy).sqrt()).clamp(0.0, 1.0) as f32;
+                self.mask[i] = self.mask[i].max(cover);
+            }
+        }
+    }
+
+    /// Paints the mask in `colour` and clears it.
+    fn composite(&mut self, colour: Rgb) {
+        let target = colour.map(|c| f32::from(c) / 255.0);
+        for (p, m) in self.px.iter_mut().zip(self.mask.iter_mut()) {
+            if *m > 0.0 {
+                for k in 0..3 {
+                    p[k] = p[k] * (1.0 - *m) + target[k] * *m;
+                }
+                *m = 0.0;
+            }
+        }
+    }
+
+    fn path(&mut self, pts: &[(f64, f64)], w: f64, dash: f64, colour: Rgb) {
+        let mut travelled = 0.0;
+        for pair in pts.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+            if dash <= 0.0 {
+                self.segment(a, b, w);
+            } else {
+                // Draw the parts of this segment that fall in the "on" phases of the dash.
+                let period = dash * 1.6;
+                let mut s = 0.0;
+                while s < len {
+                    let phase = (travelled + s) % period;
+                    let (on, left) = if phase < dash {
+                        (true, dash - phase)
+                    } else {
+                        (false, period - phase)
+                    };
+                    let e = (s + left).min(len);
+                    if on && len > 0.0 {
+                        let p = |u: f64| (a.0 + (b.0 - a.0) * u / len, a.1 + (b.1 - a.1) * u / len);
+                        self.segment(p(s), p(e), w);
+                    }
+                    s = e + 1e-9;
+                }
+            }
+            travelled += len;
+        }
+        self.composite(colour);
+    }
+
+    /// Text in the built-in 5×7 font at twice its size; characters it lacks are drawn as gaps.
+    fn text(&mut self, at: (f64, f64), text: &str, anchor: i8, colour: Rgb) {
+        const SCALE: i64 = 2;
+        let advance = 6 * SCALE;
+        let width = text.chars().count() as i64 * advance;
+        let x0 = match anchor {
+            -1 => at.0 as i64,
+            0 => at.0 as i64 - width / 2,
+            _ => at.0 as i64 - width,
+        };
+        let y0 = at.1 as i64 - 7 * SCALE;
+        for (k, ch) in text.chars().enumerate() {
+            let Some(rows) = glyph(ch) else { continue };
+            for (ry, bits) in rows.iter().enumerate() {
+                for rx in 0..5 {
+                    if bits >> (4 - rx) & 1 == 1 {
+                        for sy in 0..SCALE {
+                            for sx in 0..SCALE {
+                                self.blend(
+                                    x0 + k as i64 * advance + rx * SCALE + sx,
+                                    y0 + ry as i64 * SCALE + sy,
+                                    colour,
+                                    1.0,
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn into_bytes(self) -> Vec<u8> {
+        self.px
+            .iter()
+            .flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))
+            .collect()
+    }
+}
+
+/// 5×7 glyphs, one row per byte (bit 4 = leftmost column): digits, and the letters and signs the
+/// diagram's labels use. Lower-case letters the title may need but this font lacks are skipped.
+fn glyph(c: char) -> Option<[u8; 7]> {
+    Some(match c {
+        '0' => [0x0e, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0e],
+        '1' => [0x04, 0x0c, 0x04, 0x04, 0x04, 0x04, 0x0e],
+        '2' => [0x0e, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1f],
+        '3' => [0x1f, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0e],
+        '4' => [0x02, 0x06, 0x0a, 0x12, 0x1f, 0x02, 0x02],
+        '5' => [0x1f, 0x10, 0x1e, 0x01, 0x01, 0x11, 0x0e],
+        '6' => [0x06, 0x08, 0x10, 0x1e, 0x11, 0x11, 0x0e],
+        '7' => [0x1f, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08],
+        '8' => [0x0e, 0x11, 0x11, 0x0e, 0x11, 0x11, 0x0e],
+        '9' => [0x0e, 0x11, 0x11, 0x0f, 0x01, 0x02, 0x0c],
+        '.' => [0x00, 0x00, 0x00, 0x00, 0x00, 0x0c, 0x0c],
+        '-' | '–' => [0x00, 0x00, 0x00, 0x1f, 0x00, 0x00, 0x00],
+        '_' => [0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x1f],
+        '/' => [0x01, 0x02, 0x02, 0x04, 0x08, 0x08, 0x10],
+        '°' => [0x0c, 0x12, 0x12, 0x0c, 0x00, 0x00, 0x00],
+        'C' => [0x0e, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0e],
+        'a' => [0x00, 0x00, 0x0e, 0x01, 0x0f, 0x11, 0x0f],
+        'c' => [0x00, 0x00, 0x0e, 0x10, 0x10, 0x11, 0x0e],
+        'd' => [0x01, 0x01, 0x0d, 0x13, 0x11, 0x11, 0x0f],
+        'e' => [0x00, 0x00, 0x0e, 0x11, 0x1f, 0x10, 0x0e],
+        'i' => [0x04, 0x00, 0x0c, 0x04, 0x04, 0x04, 0x0e],
+        'k' => [0x10, 0x10, 0x12, 0x14, 0x18, 0x14, 0x12],
+        'l' => [0x0c, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0e],
+        'm' => [0x00, 0x00, 0x1a, 0x15, 0x15, 0x11, 0x11],
+        's' => [0x00, 0x00, 0x0e, 0x10, 0x0e, 0x01, 0x1e],
+        'x' => [0x00, 0x00, 0x11, 0x0a, 0x04, 0x0a, 0x11],
+        ' ' => [0; 7],
+        _ => return None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ring_steps_are_nice_numbers() {
+        assert_eq!(ring_step(1000.0), 200.0);
+        assert_eq!(ring_step(1200.0), 250.0);
+        assert_eq!(ring_step(4086.0), 1000.0);
+        assert_eq!(ring_step(37.0), 10.0);
+        assert_eq!(format_cd(12500.0), "12 500");
+        assert_eq!(format_cd(250.0), "250");
+        assert_eq!(format_cd(2.5), "2.5");
+    }
+
+    /// A lobe I = 1000·cos θ toward nadir, brighter toward φ = 0 than φ = 180°.
+    fn lobe(theta: f64, phi: f64) -> f64 {
+        1000.0 * theta.cos().max(0.0) * (0.75 + 0.25 * phi.cos())
+    }
+
+    #[test]
+    fn curves_are_placed_in_candela_with_nadir_down_and_c0_right() {
+        let d = Diagram::polar(lobe, 800, "lobe.ies");
+        assert_eq!(d.ring_max, 1000.0);
+        // The first red stroke is the curve (the legend's sample line comes later).
+        let Some(Shape::Path { points, .. }) = d.shapes.iter().find(
+            |s| matches!(s, Shape::Path { colour, width, .. } if *colour == C0_COLOUR && *width == 2.0),
+        ) else {
+            panic!("no C0 curve");
+        };
+        // Nadir: 1000 cd straight below the centre, on the outer ring.
+        let p = points[0];
+        assert!((p.0 - d.centre.0).abs() < 1e-9);
+        assert!((p.1 - (d.centre.1 + d.radius)).abs() < 1e-9);
+        // 60° on the C0 side (right): 1000·0.5 = 500 cd; on the C180 side (left) 0.5·0.5·1000.
+        let right = points[120];
+        let r = ((right.0 - d.centre.0).powi(2) + (right.1 - d.centre.1).powi(2)).sqrt();
+        assert!(right.0 > d.centre.0 && (r / d.radius - 0.5).abs() < 1e-9);
+        let left = points[720 - 120];
+        let r = ((left.0 - d.centre.0).powi(2) + (left.1 - d.centre.1).powi(2)).sqrt();
+        assert!(left.0 < d.centre.0 && (r / d.radius - 0.25).abs() < 1e-9);
+    }
+
+    #[test]
+    fn svg_has_labelled_rings_and_both_curves() {
+        let svg = Diagram::polar(lobe, 600, "a<b>.ies").to_svg();
+        assert!(svg.starts_with("<svg"));
+        assert!(svg.trim_end().ends_with("</svg>"));
+        for label in [
+            "200 cd",
+            "1 000 cd",
+            "30°",
+            "C0-C180",
+            "C90-C270",
+            "a&lt;b&gt;.ies",
+        ] {
+            assert!(svg.contains(label), "missing {label}");
+        }
+        assert_eq!(svg.matches("<circle").count(), 5);
+        assert!(svg.contains("stroke-dasharray"));
+    }
+
+    #[test]
+    fn png_pixels_show_the_curves_where_the_model_puts_them() {
+        let d = Diagram::polar(lobe, 400, "lobe");
+        let px = d.to_pixels();
+        let at = |p: (f64, f64)| {
+            let i = (p.1 as usize * 400 + p.0 as usize) * 3;
+            [px[i], px[i + 1], px[i + 2]]
+        };
+        // On the C0 curve at 30° right of nadir the pixel is red; the background is white.
+        let on = at(d.at(30f64.to_radians(), lobe(30f64.to_radians(), 0.0)));
+        assert!(on[0] > 150 && on[1] < 120 && on[2] < 120, "{on:?}");
+        assert_eq!(at((3.0, 3.0)), [255, 255, 255]);
+        let png = d.to_png().unwrap();
+        assert!(png.starts_with(b"\x89PNG"));
+    }
+}

@@ -1,0 +1,229 @@
+//! End-to-end tests of the `ies2ldt` binary on the IES fixtures: what it writes, what it refuses,
+//! its exit codes and messages.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use gonio_ldt::{Format, Ldt};
+
+const DOWNLIGHT: &str =
+    "fixtures/ies/valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies";
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn ies2ldt(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ies2ldt"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("ies2ldt runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A scratch folder holding a copy of the downlight as `dl.ies`.
+fn scratch() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(root().join(DOWNLIGHT), dir.path().join("dl.ies")).unwrap();
+    dir
+}
+
+fn photometry(path: &Path) -> gonio_photometry::Distribution {
+    let file = gonio_photometry::parse(&std::fs::read(path).unwrap()).unwrap();
+    gonio_photometry::Distribution::from_ies(&file)
+}
+
+#[test]
+fn single_file_default_output_is_an_hdr_beside_it() {
+    let dir = scratch();
+    let o = ies2ldt(dir.path(), &["dl.ies"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("wrote dl.hdr"));
+    let ldt = Ldt::decode(
+        &std::fs::read(dir.path().join("dl.hdr")).unwrap(),
+        Format::Hdr,
+    )
+    .unwrap();
+    assert_eq!(ldt.size(), 512);
+    assert_eq!(ldt.meta.source.as_deref(), Some("dl.ies"));
+    // The candela scale is the brightest texel: within a per cent of the photometry's peak
+    // (this one peaks sharply on the axis, which is a corner of four texels 0.5° from it).
+    let dist = photometry(&dir.path().join("dl.ies"));
+    let peak = dist.max_candela();
+    let scale = ldt.meta.candela_scale;
+    assert!(
+        scale <= peak * 1.0001 && scale > 0.98 * peak,
+        "{scale} vs {peak}"
+    );
+    assert_eq!(ldt.meta.flux_lm, Some(dist.flux()));
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(dir.path().join("dl.hdr"))
+            .unwrap()
+            .permissions()
+            .mode();
+        assert_eq!(mode & 0o777, 0o644);
+    }
+}
+
+#[test]
+fn existing_output_is_kept_without_force_and_replaced_with_it() {
+    let dir = scratch();
+    std::fs::write(dir.path().join("out.exr"), b"precious").unwrap();
+    let o = ies2ldt(dir.path(), &["dl.ies", "-o", "out.exr", "--size", "64"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("already exists; pass --force"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read(dir.path().join("out.exr")).unwrap(),
+        b"precious"
+    );
+    let o = ies2ldt(
+        dir.path(),
+        &["dl.ies", "-o", "out.exr", "--size", "64", "--force"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ldt = Ldt::decode(
+        &std::fs::read(dir.path().join("out.exr")).unwrap(),
+        Format::Exr,
+    )
+    .unwrap();
+    assert_eq!(ldt.size(), 64);
+    // No temporary files are left behind.
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+}
+
+#[test]
+fn an_input_is_never_overwritten() {
+    let dir = scratch();
+    let before = std::fs::read(dir.path().join("dl.ies")).unwrap();
+    // An input named like an output: the conversion of dl.hdr.ies... is refused by the check.
+    std::fs::copy(dir.path().join("dl.ies"), dir.path().join("dl.hdr")).unwrap();
+    let o = ies2ldt(dir.path(), &["dl.hdr", "-o", "dl.hdr", "--force"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite the input"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(dir.path().join("dl.hdr")).unwrap(), before);
+    let o = ies2ldt(dir.path(), &["dl.ies", "-o", "dl.ies"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read(dir.path().join("dl.ies")).unwrap(), before);
+}
+
+#[test]
+fn bad_input_and_bad_arguments_exit_2_with_the_file_named() {
+    let dir = scratch();
+    std::fs::write(dir.path().join("junk.ies"), "not an ies file\n").unwrap();
+    let o = ies2ldt(dir.path(), &["junk.ies"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("junk.ies"), "{}", stderr(&o));
+    assert!(!dir.path().join("junk.hdr").exists());
+    let o = ies2ldt(dir.path(), &["missing.ies"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = ies2ldt(dir.path(), &["dl.ies", "junk.ies"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--out-dir"));
+    let o = ies2ldt(dir.path(), &["dl.ies", "--size", "8"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = ies2ldt(dir.path(), &["dl.ies", "-o", "x.tiff"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn batch_converts_the_rest_past_a_bad_file_and_exits_1() {
+    let dir = scratch();
+    let lights = dir.path().join("lights");
+    std::fs::create_dir_all(lights.join("sub")).unwrap();
+    std::fs::copy(root().join(DOWNLIGHT), lights.join("a.ies")).unwrap();
+    std::fs::copy(
+        root().join("fixtures/ies/valid/corpus/appleseedhq+appleseed/test_iesparser_1.ies"),
+        lights.join("sub/b.IES"),
+    )
+    .unwrap();
+    std::fs::write(
+        lights.join("sub/broken.ies"),
+        "IESNA:LM-63-2002\nTILT=NONE\n1 2 3\n",
+    )
+    .unwrap();
+    let o = ies2ldt(
+        dir.path(),
+        &[
+            "lights",
+            "dl.ies",
+            "--out-dir",
+            "out",
+            "--format",
+            "exr",
+            "--size",
+            "64",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("converted 3, failed 1"), "{err}");
+    assert!(err.contains("broken.ies"), "{err}");
+    for out in ["out/a.exr", "out/sub/b.exr", "out/dl.exr"] {
+        let bytes = std::fs::read(dir.path().join(out)).unwrap_or_else(|e| panic!("{out}: {e}"));
+        assert_eq!(Ldt::decode(&bytes, Format::Exr).unwrap().size(), 64);
+    }
+    assert!(!dir.path().join("out/sub/broken.exr").exists());
+    // Run again: everything exists now, so without --force nothing is replaced and all fail.
+    let o = ies2ldt(
+        dir.path(),
+        &["lights", "--out-dir", "out", "--format", "exr"],
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("converted 0, failed 3"),
+        "{}",
+        stderr(&o)
+    );
+    // A batch where everything converts exits 0.
+    let o = ies2ldt(dir.path(), &["dl.ies", "--out-dir", "out2", "--size", "32"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("converted 1, failed 0"));
+    assert!(dir.path().join("out2/dl.hdr").exists());
+}
+
+#[test]
+fn diagram_is_written_as_svg_or_png() {
+    let dir = scratch();
+    let o = ies2ldt(dir.path(), &["dl.ies", "--diagram", "polar.svg"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Only the diagram: no LDT unless -o is given too.
+    assert!(!dir.path().join("dl.hdr").exists());
+    let svg = std::fs::read_to_string(dir.path().join("polar.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains(" cd</text>") && svg.contains("C90-C270"));
+    let o = ies2ldt(
+        dir.path(),
+        &[
+            "dl.ies",
+            "--diagram",
+            "polar.png",
+            "-o",
+            "dl.exr",
+            "--size",
+            "32",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let png = image::open(dir.path().join("polar.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (800, 800));
+    assert!(dir.path().join("dl.exr").exists());
+    let o = ies2ldt(dir.path(), &["dl.ies", "--diagram", "polar.pdf"]);
+    assert_eq!(o.status.code(), Some(2));
+}
