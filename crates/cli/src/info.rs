@@ -12,7 +12,7 @@ use serde_json::{Map, Value, json};
 /// Arguments of `gonio info`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
-    /// The IES LM-63 file to read.
+    /// The IES LM-63 file, or LDT image (.hdr, .exr, .png), to read.
     pub file: PathBuf,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -104,6 +104,10 @@ pub fn report(path: &Path) -> Result<Report, Failure> {
 
 /// Run `gonio info`: the text to print on stdout, or the failure.
 pub fn run(args: &Args) -> Result<String, Failure> {
+    // An LDT image (.hdr/.exr/.png) gets its own report.
+    if let Some(ldt) = crate::ldt_info::run(&args.file, args.json) {
+        return ldt;
+    }
     let r = report(&args.file)?;
     Ok(if args.json {
         let mut s = serde_json::to_string_pretty(&to_json(&r))

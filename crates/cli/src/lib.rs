@@ -5,3 +5,4 @@
 pub mod convert;
 pub mod diagram;
 pub mod info;
+pub mod ldt_info;

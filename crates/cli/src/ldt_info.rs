@@ -1,0 +1,170 @@
+//! `gonio info` for Light Distribution Texture images (`.hdr`, `.exr`, `.png`): size, layout,
+//! candela scale, source, peak, and the flux integrated from the texture itself.
+//!
+//! `info` hands a file here when it is not an `.ies` and starts with an image signature, so an
+//! LDT is recognised whatever it is called.
+
+use std::path::Path;
+
+use gonio_ldt::{Format, LAYOUT, Ldt, Metadata, luminance};
+use serde_json::{Value, json};
+
+use crate::info::Failure;
+
+/// If `path` is an LDT image, its report (text or JSON); `None` when it is not one, so the
+/// caller treats it as IES (or reports why it cannot read it).
+pub fn run(path: &Path, json: bool) -> Option<Result<String, Failure>> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if ext.as_deref() == Some("ies") {
+        return None;
+    }
+    let bytes = std::fs::read(path).ok()?;
+    let format =
+        Format::sniff(&bytes).or_else(|| ext.as_deref().and_then(Format::from_extension))?;
+    Some(describe(path, &bytes, format, json))
+}
+
+fn format_name(f: Format) -> &'static str {
+    match f {
+        Format::Hdr => "Radiance HDR (RGBE)",
+        Format::Exr => "OpenEXR",
+        Format::Png => "PNG (sRGB, no metadata)",
+    }
+}
+
+/// What the report says about one decoded LDT.
+struct Facts {
+    peak_cd: f64,
+    peak_theta_deg: f64,
+    peak_phi_deg: f64,
+    monochrome: bool,
+    flux: f64,
+    has_metadata: bool,
+}
+
+fn facts(ldt: &Ldt) -> Facts {
+    let n = ldt.size();
+    let (mut best, mut at) = (-1.0f32, (0, 0));
+    let mut monochrome = true;
+    for y in 0..n {
+        for x in 0..n {
+            let t = ldt.texel(x, y);
+            if t[0] != t[1] || t[1] != t[2] {
+                monochrome = false;
+            }
+            let v = luminance(t);
+            if v > best {
+                best = v;
+                at = (x, y);
+            }
+        }
+    }
+    let s = (f64::from(at.0) + 0.5) / f64::from(n);
+    let t = (f64::from(at.1) + 0.5) / f64::from(n);
+    let (theta, phi) = gonio_ldt::angles_from_st(s, t);
+    Facts {
+        peak_cd: ldt.meta.candela_scale * f64::from(best.max(0.0)),
+        peak_theta_deg: theta.to_degrees(),
+        peak_phi_deg: phi.to_degrees().rem_euclid(360.0),
+        monochrome,
+        flux: ldt.flux(),
+        has_metadata: ldt.meta != Metadata::default(),
+    }
+}
+
+fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result<String, Failure> {
+    let ldt = Ldt::decode(bytes, format)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
+    let f = facts(&ldt);
+    let n = ldt.size();
+    if json {
+        let v: Value = json!({
+            "file": path.display().to_string(),
+            "kind": "ldt",
+            "format": format.extension(),
+            "layout": LAYOUT,
+            "size": n,
+            "candela_scale": ldt.meta.candela_scale,
+            "has_metadata": f.has_metadata,
+            "source": ldt.meta.source,
+            "flux_lm": f.flux,
+            "stated_flux_lm": ldt.meta.flux_lm,
+            "max_candela": f.peak_cd,
+            "max_direction_deg": { "theta": f.peak_theta_deg, "phi": f.peak_phi_deg },
+            "monochrome": f.monochrome,
+        });
+        let mut s = serde_json::to_string_pretty(&v).map_err(|e| Failure::Failed(e.to_string()))?;
+        s.push('\n');
+        return Ok(s);
+    }
+    let mut rows: Vec<(&str, String)> = vec![
+        ("file", path.display().to_string()),
+        ("kind", "Light Distribution Texture".into()),
+        ("format", format_name(format).into()),
+        ("layout", format!("{LAYOUT}, {n} × {n} texels")),
+    ];
+    rows.push((
+        "candela scale",
+        if f.has_metadata {
+            format!("{} cd for Y = 1.0", fmt(ldt.meta.candela_scale))
+        } else {
+            "1 cd for Y = 1.0 (no GONIO_* metadata; a scene may set `candela`)".into()
+        },
+    ));
+    rows.push((
+        "source",
+        ldt.meta.source.clone().unwrap_or_else(|| "-".into()),
+    ));
+    rows.push((
+        "max intensity",
+        format!(
+            "{} cd at θ {:.1}°, φ {:.1}°",
+            fmt(f.peak_cd),
+            f.peak_theta_deg,
+            f.peak_phi_deg
+        ),
+    ));
+    rows.push(("flux (texture)", format!("{} lm", fmt(f.flux))));
+    if let Some(stated) = ldt.meta.flux_lm {
+        rows.push((
+            "flux (stated)",
+            format!(
+                "{} lm (GONIO_FLUX_LM; texture {:+.2} %)",
+                fmt(stated),
+                if stated > 0.0 {
+                    100.0 * (f.flux / stated - 1.0)
+                } else {
+                    0.0
+                }
+            ),
+        ));
+    }
+    rows.push((
+        "colour",
+        if f.monochrome {
+            "monochrome (R = G = B)"
+        } else {
+            "coloured"
+        }
+        .into(),
+    ));
+    let mut out = String::new();
+    for (k, v) in rows {
+        out.push_str(&format!("{k:<15} {v}\n"));
+    }
+    Ok(out)
+}
+
+/// A number with sensible precision for candela and lumens.
+fn fmt(v: f64) -> String {
+    if v.abs() >= 100.0 {
+        format!("{v:.1}")
+    } else if v.abs() >= 1.0 {
+        format!("{v:.3}")
+    } else {
+        format!("{v:.4}")
+    }
+}
