@@ -238,3 +238,39 @@ fn zonal_flux_agrees_with_an_independent_quadrature() {
         worst.0, worst.1
     );
 }
+
+#[test]
+fn flux_matches_the_lumens_manufacturers_declare() {
+    // Eleven absolute-photometry files state the luminaire's flux in their [LAMP] keyword as
+    // "<lumens> lm,<watts> W" (written by the manufacturers' own software): an external figure.
+    // The zonal sum of the tabulated grid agrees within 1 %; the largest gaps are the coarsest
+    // grids (5° steps under a narrow beam), where any two integration rules differ that much.
+    let mut checked = 0;
+    let mut worst = 0.0f64;
+    for p in ies_files(&fixtures().join("valid/corpus")) {
+        let f = parse(&std::fs::read(&p).unwrap()).unwrap();
+        let Some(lamp) = f.keyword("LAMP") else {
+            continue;
+        };
+        let Some((lm, rest)) = lamp.split_once(" lm,") else {
+            continue;
+        };
+        let declared: f64 = lm.trim().parse().unwrap();
+        assert!(
+            rest.trim().ends_with('W') && f.is_absolute(),
+            "{}",
+            p.display()
+        );
+        let flux = Distribution::from_ies(&f).flux();
+        let rel = (flux - declared).abs() / declared;
+        assert!(
+            rel < 0.01,
+            "{}: zonal {flux} lm, declared {declared} lm",
+            p.display()
+        );
+        worst = worst.max(rel);
+        checked += 1;
+    }
+    assert_eq!(checked, 11);
+    eprintln!("worst gap to declared lumens: {:.3} %", 100.0 * worst);
+}
