@@ -3,19 +3,18 @@
 //! # The frame
 //!
 //! ```text
-//!                         zenith (θ = 180°)
-//!                               │
-//!                               │        W = O × S   (φ = 90°, the C90 plane)
-//!                               │      ╱
-//!                        ┌──────┴─────╱┐
-//!                        │  luminaire ╱ │ ───────►  O   (φ = 0°, the C0 plane, length axis)
-//!                        └──────┬─────┘
-//!                               │ ╲
-//!                               │  ╲ θ  (angle from S)
-//!                               ▼   ╲
-//!                   S, main axis: nadir (θ = 0°)
+//!   side view of a downlight                     looking along S (from above)
 //!
-//!   looking along S (from above for a downlight), φ runs counter-clockwise from O towards W
+//!          θ = 180° (zenith)                            W = O × S (φ = 90°, C90)
+//!                ▲                                      ▲
+//!                │                                      │     φ grows
+//!      ┌─────────┴─────────┐                            │   counter-clockwise
+//!      │     luminaire     │ ──► O (φ = 0°, C0)    ─────S─────► O (φ = 0°, C0)
+//!      └─────────┬─────────┘                            │
+//!               ╱│                                      │
+//!            θ ╱ │                                      ▼ φ = 270° (C270)
+//!             ╱  ▼
+//!    direction   S: main axis, θ = 0° (nadir)        d = cos θ·S + sin θ·(cos φ·O + sin φ·W)
 //! ```
 //!
 //! θ is the angle from the luminaire's main axis S (θ = 0 on the axis, π opposite) and φ the
@@ -36,6 +35,14 @@
 //!
 //! **Type A**: the same with the poles turned a quarter turn counter-clockwise about S: the pole is
 //! W and H = +90° points along −O: `d = cos V · (cos H · S − sin H · O) + sin V · W`.
+//!
+//! Why these axes: LM-63 says the polar axis of type B photometry is the luminaire's minor axis
+//! (width) and that of type A its major axis (length), both across the photometric axis; the
+//! horizontal angles turn about the polar axis and the vertical angles, −90° to 90°, are
+//! elevations from the plane across it. So to place a type B floodlight, aim S along its beam and
+//! point O along its polar axis (its width, usually up for a flood aimed at the horizon). The two
+//! principal planes (H = 0 and V = 0) are great circles either way, so beam and field angles do
+//! not depend on this choice; off-axis directions and the zonal weights do.
 //!
 //! Types A and B only cover the hemisphere in front of the luminaire (|H| ≤ 90°); behind it the
 //! intensity is 0.
