@@ -197,3 +197,27 @@ fn an_input_is_never_overwritten() {
     assert!(stderr(&o).contains("refusing to overwrite"));
     assert_eq!(std::fs::read(&target).unwrap(), ldt);
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn no_adapter_exits_1_saying_what_to_install() {
+    // There is no Metal on Linux, so asking for it leaves no adapter.
+    let out = tempfile::tempdir().unwrap();
+    let png = out.path().join("x.png");
+    let scene = fixtures().join("valid/floor.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_gonio"))
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+        ])
+        .env("WGPU_BACKEND", "metal")
+        .env("XDG_RUNTIME_DIR", "/tmp")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("mesa-vulkan-drivers"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("WGPU_BACKEND=metal"), "{}", stderr(&o));
+    assert!(!png.exists());
+}

@@ -432,7 +432,6 @@ pub struct Renderer {
     scene_pipelines: [wgpu::RenderPipeline; 3],
     display_layout: wgpu::BindGroupLayout,
     display_pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
-    display_params: wgpu::Buffer,
     sampler: wgpu::Sampler,
 }
 
@@ -619,12 +618,6 @@ impl Renderer {
             })
         };
         let scene_pipelines = [make(0.0), make(1.0), make(2.0)];
-        let display_params = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("display params"),
-            size: std::mem::size_of::<DisplayParams>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("ldt"),
             address_mode_u: wgpu::AddressMode::ClampToEdge,
@@ -642,7 +635,6 @@ impl Renderer {
             scene_pipelines,
             display_layout,
             display_pipelines: Mutex::new(HashMap::new()),
-            display_params,
             sampler,
         }
     }
@@ -830,6 +822,28 @@ impl Renderer {
 
     /// Records and submits the scene pass into `target`.
     pub fn render(&self, scene: &GpuScene, frame: &FrameSettings, target: &RenderTarget) {
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("scene"),
+            });
+        self.record_render(&mut encoder, scene, frame, target, None);
+        self.queue.submit([encoder.finish()]);
+    }
+
+    /// Records the scene pass into `encoder` (the caller submits), optionally writing GPU
+    /// timestamps at the start and end of the pass (for benchmarks).
+    ///
+    /// The frame's camera goes into the scene's uniform buffer through the queue, so record at
+    /// most one render of a given [`GpuScene`] per submission.
+    pub fn record_render(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        frame: &FrameSettings,
+        target: &RenderTarget,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let globals = Globals {
             view_proj: frame
                 .camera
@@ -842,11 +856,6 @@ impl Renderer {
         };
         self.queue
             .write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("scene"),
-            });
         {
             let clear = |view| {
                 Some(wgpu::RenderPassColorAttachment {
@@ -870,7 +879,7 @@ impl Renderer {
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -887,7 +896,6 @@ impl Renderer {
                 pass.draw_indexed(0..scene.index_count, 0, 0..1);
             }
         }
-        self.queue.submit([encoder.finish()]);
     }
 
     fn display_pipeline(&self, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
@@ -947,6 +955,25 @@ impl Renderer {
         view: &wgpu::TextureView,
         format: wgpu::TextureFormat,
     ) {
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("display"),
+            });
+        self.record_display(&mut encoder, target, display, view, format);
+        self.queue.submit([encoder.finish()]);
+    }
+
+    /// Records the display pass into `encoder` (the caller submits; e.g. together with the scene
+    /// pass and a UI pass into a surface texture).
+    pub fn record_display(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &RenderTarget,
+        display: &Display,
+        view: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+    ) {
         let mut params = DisplayParams::zeroed();
         params.encode_srgb = u32::from(!format.is_srgb());
         match display {
@@ -968,8 +995,14 @@ impl Renderer {
                 }
             }
         }
-        self.queue
-            .write_buffer(&self.display_params, 0, bytemuck::bytes_of(&params));
+        // A buffer per call: several displays may be recorded into one submission.
+        let params = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("display params"),
+                contents: bytemuck::bytes_of(&params),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
         let pipeline = self.display_pipeline(format);
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("display"),
@@ -977,7 +1010,7 @@ impl Renderer {
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: self.display_params.as_entire_binding(),
+                    resource: params.as_entire_binding(),
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
@@ -989,11 +1022,6 @@ impl Renderer {
                 },
             ],
         });
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("display"),
-            });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("display"),
@@ -1015,7 +1043,14 @@ impl Renderer {
             pass.set_bind_group(0, &bind, &[]);
             pass.draw(0..3, 0..1);
         }
-        self.queue.submit([encoder.finish()]);
+    }
+
+    /// Blocks until the GPU has finished all submitted work (for timing and read-back).
+    pub fn wait_idle(&self) -> Result<(), Error> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))
     }
 
     fn read_texture(
