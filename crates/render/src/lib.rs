@@ -48,7 +48,7 @@ pub use gpu::{
     Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, OutputSettings, RenderTarget,
     RenderedImage, Renderer, auto_ev100, exposure_scale,
 };
-pub use load::{Light, Scene};
+pub use load::{Light, Scene, distribution_from_bytes};
 pub use mesh::{Material, Mesh, Vertex};
 pub use output::{encode_exr, encode_png};
 pub use scene::{

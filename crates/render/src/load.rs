@@ -197,3 +197,76 @@ fn load_distribution(
         }
     }
 }
+
+/// Reads a light distribution from file bytes, choosing by `name`'s extension: `.ies` is parsed
+/// and baked at `bake_size`; `.hdr`, `.exr` and `.png` are decoded as LDTs. For the viewer's "pick
+/// another LDT" and the previewer's live reload; `name` is only used for the format and messages.
+pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Result<Ldt, Error> {
+    let path = Path::new(name);
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if ext.eq_ignore_ascii_case("ies") {
+        let source = path
+            .file_name()
+            .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
+        return crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|message| Error::Ies {
+            file: name.to_string(),
+            message,
+        });
+    }
+    let format = Format::from_extension(ext).ok_or_else(|| Error::Ldt {
+        file: name.to_string(),
+        message: format!("unknown extension \"{ext}\"; expected .ies, .hdr, .exr or .png"),
+    })?;
+    Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
+        file: name.to_string(),
+        message: e.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distributions_load_by_extension_and_errors_name_the_file() {
+        let ldt = Ldt::new(16, vec![[0.5; 3]; 256], Default::default()).unwrap();
+        let bytes = ldt.encode(Format::Exr).unwrap();
+        let back = distribution_from_bytes(&bytes, "a/spot.EXR", 64).unwrap();
+        assert_eq!(back.size(), 16);
+        assert_eq!(back.texels()[0], [0.5; 3]);
+        let err = distribution_from_bytes(b"not an ies file", "x.ies", 64).unwrap_err();
+        assert!(
+            matches!(err, Error::Ies { ref file, .. } if file == "x.ies"),
+            "{err}"
+        );
+        let err = distribution_from_bytes(&bytes, "x.tga", 64).unwrap_err();
+        assert!(err.to_string().contains("x.tga"), "{err}");
+    }
+
+    #[test]
+    fn light_colour_is_photometric_and_frames_survive_bad_edits() {
+        let mut l = Light {
+            name: "a".into(),
+            ldt: None,
+            position: [0.0; 3],
+            aim: [0.0, 0.0, -3.0],
+            orient: [0.0, 0.0, 1.0],
+            intensity: 2.0,
+            candela_scale: 100.0,
+            cct_k: Some(4000.0),
+            enabled: true,
+        };
+        let c = l.colour();
+        let y = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        assert!((y - 200.0).abs() < 1e-3, "{y}");
+        // Orient parallel to aim: a valid frame anyway.
+        let (s, o, p) = l.frame();
+        assert_eq!(s, [0.0, 0.0, -1.0]);
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        assert!(
+            dot(s, o).abs() < 1e-12 && dot(s, p).abs() < 1e-12 && (dot(o, o) - 1.0).abs() < 1e-12
+        );
+        l.aim = [0.0; 3];
+        assert!(l.frame().0.iter().all(|c| c.is_finite()));
+    }
+}
