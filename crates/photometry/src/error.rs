@@ -148,14 +148,14 @@ pub enum Error {
         value: f64,
     },
 
-    /// A negative candela multiplier or ballast factor.
+    /// A negative candela multiplier, ballast factor or number of lamps.
     #[error("line {line}, column {column}: the {what} is {value}; it must not be negative")]
     NegativeFactor {
         /// 1-based line.
         line: usize,
         /// 1-based column.
         column: usize,
-        /// "candela multiplier" or "ballast factor".
+        /// "candela multiplier", "ballast factor" or "number of lamps".
         what: String,
         /// The value as read.
         value: f64,

@@ -14,6 +14,9 @@
 //! trailer     = separator* ["END"] separator*     (anything else: a warning)
 //! ```
 //!
+//! Header text is UTF-8 where it is valid and Latin-1 otherwise, line by line; a file saved as
+//! UTF-16 (recognised by its byte order mark) is transcoded first, with a warning.
+//!
 //! After the TILT line the file is a stream of numbers: line breaks carry no meaning there, so
 //! files wrapped at any width, one number per line, with commas or CRLF all read the same.
 //! Positions are byte offsets into the input; they become line:column only when an error or a
@@ -241,7 +244,42 @@ impl IesFile {
 ///
 /// Never panics, whatever the bytes; on failure the error names line and column.
 pub fn parse(bytes: &[u8]) -> Result<IesFile, Error> {
-    Parser_::new(bytes).file()
+    match utf16(bytes) {
+        Some(text) => {
+            let mut file = Parser_::new(text.as_bytes()).file()?;
+            file.warnings.insert(
+                0,
+                Warning {
+                    line: None,
+                    message: "the file is UTF-16 text; it was read as such".into(),
+                },
+            );
+            Ok(file)
+        }
+        None => Parser_::new(bytes).file(),
+    }
+}
+
+/// Text saved as UTF-16 (some Windows editors' "Unicode"), recognised by its byte order mark,
+/// as UTF-8. Unpaired surrogates become U+FFFD rather than failing the file.
+fn utf16(bytes: &[u8]) -> Option<String> {
+    let little = match bytes {
+        [0xFF, 0xFE, ..] => true,
+        [0xFE, 0xFF, ..] => false,
+        _ => return None,
+    };
+    let units = bytes[2..].chunks_exact(2).map(|c| {
+        if little {
+            u16::from_le_bytes([c[0], c[1]])
+        } else {
+            u16::from_be_bytes([c[0], c[1]])
+        }
+    });
+    Some(
+        char::decode_utf16(units)
+            .map(|c| c.unwrap_or(char::REPLACEMENT_CHARACTER))
+            .collect(),
+    )
 }
 
 /// Parse the contents of a separate tilt file (what `TILT=<file>` names): geometry, count,
@@ -586,10 +624,10 @@ fn photometric_line(nums: &mut Numbers) -> Result<PhotometricLine, Error> {
     let lamp_count = nums.whole(lamps, "the number of lamps")?;
     let lamp_count = u32::try_from(lamp_count).map_err(|_| {
         let (line, column) = nums.lc(lamps.at);
-        Error::CountNotPositive {
+        Error::NegativeFactor {
             line,
             column,
-            what: "the number of lamps".into(),
+            what: "number of lamps".into(),
             value: lamps.value,
         }
     })?;

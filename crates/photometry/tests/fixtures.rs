@@ -92,6 +92,12 @@ fn check_valid(name: &str, f: &IesFile) {
             no_warnings();
             expect_flux(base);
         }
+        "encoding-utf16le.ies" | "encoding-utf16be.ies" => {
+            assert_eq!(f.version, Version::Lm63_2002);
+            assert_eq!(f.keyword("LUMINAIRE"), Some("Leuchte für Büro"));
+            warned("UTF-16");
+            expect_flux(base);
+        }
         "keywords-mention-tilt.ies" => {
             assert_eq!(f.tilt, Tilt::None);
             assert!(f.keyword("OTHER").unwrap().contains("TILT=lamp.tlt"));
@@ -198,7 +204,7 @@ fn check_invalid(name: &str, e: &Error) {
         "fractional-count.ies" => matches!(e, Error::NotWholeNumber { .. }),
         "unknown-photometric-type.ies" => matches!(e, Error::UnknownPhotometricType { .. }),
         "unknown-units.ies" => matches!(e, Error::UnknownUnitsType { .. }),
-        "negative-multiplier.ies" | "negative-ballast-factor.ies" => {
+        "negative-multiplier.ies" | "negative-ballast-factor.ies" | "negative-lamp-count.ies" => {
             matches!(e, Error::NegativeFactor { .. })
         }
         "vertical-not-ascending.ies" => matches!(e, Error::NotAscending { index: 3, .. }),
