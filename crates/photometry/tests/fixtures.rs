@@ -154,7 +154,12 @@ fn check_valid(name: &str, f: &IesFile) {
             warned("without the closing 360° plane");
             expect_flux(base);
         }
-        "vertical-upper-only.ies" => expect_flux(base),
+        "vertical-upper-only.ies" => {
+            // Measured 90–180° only: all of it goes up, and θ < 90° is dark.
+            expect_flux(base);
+            assert_eq!(Distribution::from_ies(f).downward_flux(), Some(0.0));
+            assert_eq!(Distribution::from_ies(f).intensity(0.5, 0.0), 0.0);
+        }
         "type-b.ies" | "type-b-lateral-symmetric.ies" | "type-a.ies" => {
             // 1000 cd at the axis, 0 at the four neighbours 90° away: each of the four cells
             // has one lit corner, 250 cd mean × π/2 · (sin 90° − sin 0°).
