@@ -2,4 +2,7 @@
 //!
 //! Each subcommand lives in its own module; the binaries only parse arguments and print.
 
+pub mod convert;
+pub mod diagram;
 pub mod info;
+pub mod ldt_info;
