@@ -248,7 +248,13 @@ pub fn to_table(r: &Report) -> String {
             s.max_candela, s.max_direction_deg.0, s.max_direction_deg.1
         ),
     );
-    row("nadir candela", format!("{:.1} cd", s.nadir_candela));
+    // For a floodlight (types A/B) θ = 0 is the beam axis, not the nadir.
+    let axis = if f.photometric_type == gonio_photometry::PhotometricType::C {
+        "nadir candela"
+    } else {
+        "axis candela"
+    };
+    row(axis, format!("{:.1} cd", s.nadir_candela));
     row(
         "downward flux",
         opt(s.downward_flux_fraction, |d| format!("{:.1} %", 100.0 * d)),

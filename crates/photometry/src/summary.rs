@@ -5,7 +5,7 @@
 //! Beam and field angles are read in two planes of the frame, C0–C180 (φ = 0/180°) and
 //! C90–C270 (φ = 90/270°): starting at the plane's peak and walking both ways along the plane in
 //! 0.05° steps until the intensity falls below 50 % (beam) or 10 % (field) of that peak, the
-//! crossing found by linear interpolation between steps. The result is the full angle between
+//! crossing then found by bisection between the two steps. The result is the full angle between
 //! the two crossings, at most 360° (a plane that never falls that low).
 
 use crate::distribution::signed_plane;
@@ -94,13 +94,13 @@ const STEPS_PER_DEG: usize = 20;
 pub fn spread_deg(dist: &Distribution, phi0: f64, fraction: f64) -> f64 {
     let n = 360 * STEPS_PER_DEG;
     let step = 2.0 * PI / n as f64;
+    // Intensity at signed angle x along the plane (x > 0 towards φ0, x < 0 towards φ0 + 180°).
+    let at = |x: f64| {
+        let (t, p) = signed_plane((x + PI).rem_euclid(2.0 * PI) - PI, phi0);
+        dist.intensity(t, p)
+    };
     // Sample k at signed angle −π + k·step; the profile is periodic with period n.
-    let profile: Vec<f64> = (0..n)
-        .map(|k| {
-            let (t, p) = signed_plane(-PI + k as f64 * step, phi0);
-            dist.intensity(t, p)
-        })
-        .collect();
+    let profile: Vec<f64> = (0..n).map(|k| at(-PI + k as f64 * step)).collect();
     let (peak_at, peak) = profile
         .iter()
         .copied()
@@ -110,18 +110,30 @@ pub fn spread_deg(dist: &Distribution, phi0: f64, fraction: f64) -> f64 {
         return 0.0;
     }
     let threshold = fraction * peak;
-    // Distance in steps from the peak to the first crossing below the threshold, one direction.
-    let walk = |dir: isize| -> f64 {
-        let mut prev = peak;
+    let x_peak = -PI + peak_at as f64 * step;
+    // Angle from the peak to the first crossing below the threshold, one direction. The
+    // crossing between the last sample above and the first below is found by bisection on the
+    // intensity itself, which also puts it exactly on a hard edge (e.g. the end of the
+    // measured range) instead of part way into the dark.
+    let walk = |dir: f64| -> f64 {
         for j in 1..=n {
-            let idx = (peak_at as isize + dir * j as isize).rem_euclid(n as isize) as usize;
-            let x = profile[idx];
-            if x < threshold {
-                return (j - 1) as f64 + (prev - threshold) / (prev - x);
+            if profile
+                [(peak_at as isize + dir as isize * j as isize).rem_euclid(n as isize) as usize]
+                < threshold
+            {
+                let (mut lo, mut hi) = ((j - 1) as f64 * step, j as f64 * step);
+                for _ in 0..40 {
+                    let mid = 0.5 * (lo + hi);
+                    if at(x_peak + dir * mid) >= threshold {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                return 0.5 * (lo + hi);
             }
-            prev = x;
         }
-        n as f64
+        2.0 * PI
     };
-    ((walk(1) + walk(-1)) / STEPS_PER_DEG as f64).min(360.0)
+    (walk(1.0) + walk(-1.0)).to_degrees().min(360.0)
 }

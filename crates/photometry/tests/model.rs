@@ -305,3 +305,19 @@ fn type_b_uniform_front_hemisphere_and_lateral_symmetry() {
     let q = quadrature_flux(|t, p| u.intensity(t, p), 360, 360);
     assert!(rel(q, 2.0 * PI * 50.0) < 1e-3, "{q}");
 }
+
+#[test]
+fn hard_edge_spread_stops_at_the_edge() {
+    // 100 cd over the lower hemisphere and nothing above: beam and field are both exactly 180°,
+    // not a little more (the crossing is at the end of the measured range, not in the dark).
+    let f = parse(type_c(&steps(0.0, 90.0, 18), &[0.0], |_, _| 100.0).as_bytes()).unwrap();
+    let s = Summary::new(&f);
+    for a in [
+        s.beam_angle_deg.c0_c180,
+        s.beam_angle_deg.c90_c270,
+        s.field_angle_deg.c0_c180,
+        s.field_angle_deg.c90_c270,
+    ] {
+        assert!((a - 180.0).abs() < 1e-6, "{a}");
+    }
+}
