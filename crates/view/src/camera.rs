@@ -103,7 +103,12 @@ impl CameraController {
             return self.initial;
         }
         let eye = self.eye();
-        Pose { position: eye.into(), look_at: self.target.into(), up: [0.0, 1.0, 0.0], fov_y: self.fov_y }
+        Pose {
+            position: eye.into(),
+            look_at: self.target.into(),
+            up: [0.0, 1.0, 0.0],
+            fov_y: self.fov_y,
+        }
     }
 
     /// The eye position.
@@ -158,7 +163,9 @@ impl CameraController {
         }
         self.moved = true;
         match self.mode {
-            NavMode::Orbit => self.distance = (self.distance * 0.9f64.powf(steps)).max(MIN_DISTANCE),
+            NavMode::Orbit => {
+                self.distance = (self.distance * 0.9f64.powf(steps)).max(MIN_DISTANCE)
+            }
             NavMode::Fly => self.translate_local(0.0, 0.0, steps * 0.1 * self.distance),
         }
     }
@@ -240,7 +247,12 @@ mod tests {
     use super::*;
 
     fn pose() -> Pose {
-        Pose { position: [0.0, 1.7, 2.4], look_at: [0.2, 0.8, -1.2], up: [0.0, 1.0, 0.0], fov_y: 1.0 }
+        Pose {
+            position: [0.0, 1.7, 2.4],
+            look_at: [0.2, 0.8, -1.2],
+            up: [0.0, 1.0, 0.0],
+            fov_y: 1.0,
+        }
     }
 
     fn close(a: DVec3, b: DVec3, eps: f64) -> bool {
@@ -251,8 +263,16 @@ mod tests {
     fn direction_follows_the_documented_convention() {
         assert!(close(direction(0.0, 0.0), DVec3::NEG_Z, 1e-12));
         // Counter-clockwise seen from above: from −Z a quarter turn goes to −X.
-        assert!(close(direction(std::f64::consts::FRAC_PI_2, 0.0), DVec3::NEG_X, 1e-12));
-        assert!(close(direction(0.0, std::f64::consts::FRAC_PI_4), DVec3::new(0.0, 1.0, -1.0).normalize(), 1e-12));
+        assert!(close(
+            direction(std::f64::consts::FRAC_PI_2, 0.0),
+            DVec3::NEG_X,
+            1e-12
+        ));
+        assert!(close(
+            direction(0.0, std::f64::consts::FRAC_PI_4),
+            DVec3::new(0.0, 1.0, -1.0).normalize(),
+            1e-12
+        ));
         let d = DVec3::new(0.3, -0.4, 0.5).normalize();
         let (y, p) = yaw_pitch(d);
         assert!(close(direction(y, p), d, 1e-12));
@@ -299,7 +319,10 @@ mod tests {
         assert!((c.angles().1 - MAX_PITCH).abs() < 1e-12);
         let p = c.pose();
         let f = (DVec3::from(p.look_at) - DVec3::from(p.position)).normalize();
-        assert!(f.cross(DVec3::Y).length() > 0.01, "view direction must not be parallel to up");
+        assert!(
+            f.cross(DVec3::Y).length() > 0.01,
+            "view direction must not be parallel to up"
+        );
     }
 
     #[test]
@@ -321,7 +344,10 @@ mod tests {
         assert!(close(c.eye(), e0, 1e-12));
         let (yaw, pitch) = c.angles();
         // W for 2 s at 1.5 m/s: 3 m along the horizontal view direction, height unchanged.
-        let keys = FlyKeys { forward: true, ..Default::default() };
+        let keys = FlyKeys {
+            forward: true,
+            ..Default::default()
+        };
         c.fly_step(keys, 1.5, 2.0);
         let moved = c.eye() - e0;
         let d = direction(yaw, pitch);
@@ -329,7 +355,15 @@ mod tests {
         assert!(close(moved, flat * 3.0, 1e-9), "{moved:?}");
         // E lifts straight up; A goes left.
         let e1 = c.eye();
-        c.fly_step(FlyKeys { up: true, left: true, ..Default::default() }, 1.0, 1.0);
+        c.fly_step(
+            FlyKeys {
+                up: true,
+                left: true,
+                ..Default::default()
+            },
+            1.0,
+            1.0,
+        );
         let m = c.eye() - e1;
         assert!((m.y - 1.0).abs() < 1e-12);
         assert!((m.dot(flat.cross(DVec3::Y)) + 1.0).abs() < 1e-12);
@@ -340,7 +374,14 @@ mod tests {
         let mut c = CameraController::new(pose());
         c.mode = NavMode::Fly;
         c.rotate(1.0, 0.3);
-        c.fly_step(FlyKeys { back: true, ..Default::default() }, 2.0, 1.0);
+        c.fly_step(
+            FlyKeys {
+                back: true,
+                ..Default::default()
+            },
+            2.0,
+            1.0,
+        );
         c.pan(0.1, 0.1);
         c.reset();
         assert_eq!(c.pose(), pose());

@@ -1,1 +1,19 @@
-//! The interactive viewer.
+//! The interactive gonio viewer: `gonio view` (edit a scene's luminaires and see the result at
+//! once) and `gonio preview` (paint an LDT, watch it light the test room as you save).
+//!
+//! Unlike the other library crates this one is a front end: it opens windows, reads the files a
+//! user points it at and watches them, and writes the scene back on Ctrl+S. Everything that can be
+//! is plain data, tested without a window:
+//!
+//! - [`state`]: the lights as edited, validated edits, solo and master switch, GPU layer plans.
+//! - [`writeback`]: the edited lights written into the scene's TOML keeping comments and order.
+//! - [`watch`]: a file watched with notify, debounced, keeping the last good value on a bad save.
+//! - [`camera`]: orbit and fly navigation producing the renderer's camera model.
+
+pub mod camera;
+pub mod error;
+pub mod state;
+pub mod watch;
+pub mod writeback;
+
+pub use error::Error;

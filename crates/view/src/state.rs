@@ -1,0 +1,517 @@
+//! The viewer's model: the luminaires as the user is editing them, the global light switches, and
+//! what has to be sent to the GPU.
+//!
+//! The UI never writes to a light directly: it turns every widget change into an [`Edit`] and
+//! hands it to [`ViewState::apply`], which validates it (the same rules the scene file obeys, so a
+//! saved scene always loads again), updates the state and marks what changed. The frame loop then
+//! asks [`ViewState::render_lights`] for the lights as the renderer sees them (solo and the
+//! master switch applied) and rewrites the GPU light buffer only when [`ViewState::take_dirty`]
+//! says so. All of this is plain data and is unit-tested without a window or a GPU.
+
+use glam::DVec3;
+
+use crate::error::Error;
+
+/// Lowest colour temperature the scene format accepts, kelvin.
+pub const CCT_MIN_K: f64 = 1000.0;
+/// Highest colour temperature the scene format accepts, kelvin.
+pub const CCT_MAX_K: f64 = 25000.0;
+/// The colour-temperature range offered by the slider, kelvin (the range of real lamps).
+pub const CCT_SLIDER_K: std::ops::RangeInclusive<f64> = 1800.0..=12000.0;
+
+/// Where a light's distribution comes from, as written in the scene file (relative to it).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum SourceRef {
+    /// `ldt = "…"`: an LDT image.
+    Ldt(String),
+    /// `ies = "…"`: an IES file baked on load.
+    Ies(String),
+}
+
+impl SourceRef {
+    /// The path as written.
+    pub fn path(&self) -> &str {
+        match self {
+            SourceRef::Ldt(p) | SourceRef::Ies(p) => p,
+        }
+    }
+    /// The scene-file key: `ldt` or `ies`.
+    pub fn key(&self) -> &'static str {
+        match self {
+            SourceRef::Ldt(_) => "ldt",
+            SourceRef::Ies(_) => "ies",
+        }
+    }
+    /// The reference for a path, by its extension (`.ies` → IES, anything else → LDT image).
+    pub fn from_path(path: &str) -> SourceRef {
+        let is_ies = std::path::Path::new(path)
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("ies"));
+        if is_ies {
+            SourceRef::Ies(path.to_string())
+        } else {
+            SourceRef::Ldt(path.to_string())
+        }
+    }
+}
+
+/// One luminaire as the user currently has it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightState {
+    /// Unique name.
+    pub name: String,
+    /// The distribution file.
+    pub source: SourceRef,
+    /// Layer of the GPU LDT texture array that holds the distribution.
+    pub layer: usize,
+    /// Photometric centre, metres.
+    pub position: [f64; 3],
+    /// S, the main axis, unit length.
+    pub aim: [f64; 3],
+    /// O, unit length and orthogonal to `aim`.
+    pub orient: [f64; 3],
+    /// Dimming factor, ≥ 0.
+    pub intensity: f64,
+    /// The scene's `candela` override (cd for an LDT value of 1.0), if any.
+    pub candela: Option<f64>,
+    /// The LDT's own candela scale (its metadata; 1.0 when absent).
+    pub ldt_candela: f64,
+    /// Colour temperature, kelvin; `None` keeps the LDT's own colour.
+    pub cct_k: Option<f64>,
+    /// The light's own switch.
+    pub enabled: bool,
+}
+
+impl LightState {
+    /// Candela of an LDT value of 1.0: the scene's override, else the LDT's metadata.
+    pub fn candela_scale(&self) -> f64 {
+        self.candela.unwrap_or(self.ldt_candela)
+    }
+}
+
+/// A change to one light.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LightEdit {
+    /// Switch on or off.
+    Enabled(bool),
+    /// Dimming factor (≥ 0).
+    Intensity(f64),
+    /// Colour temperature in kelvin, or `None` for the LDT's own colour.
+    Cct(Option<f64>),
+    /// Photometric centre.
+    Position([f64; 3]),
+    /// Main axis S (any non-zero length); O is kept as close as possible and made orthogonal.
+    Aim([f64; 3]),
+    /// Orientation O (any length, not parallel to S); made orthogonal to S.
+    Orient([f64; 3]),
+    /// Candela override, or `None` for the LDT's own scale.
+    Candela(Option<f64>),
+}
+
+/// A change made in the UI.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Edit {
+    /// A change to light `index`.
+    Light(usize, LightEdit),
+    /// Show only this light (`None` ends solo).
+    Solo(Option<usize>),
+    /// Switch every light on or off (their own switches).
+    AllEnabled(bool),
+}
+
+/// What the frame loop must send to the GPU.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Dirty {
+    /// The light buffer must be rewritten.
+    pub lights: bool,
+}
+
+/// All lights and the switches over them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewState {
+    lights: Vec<LightState>,
+    /// The state as last loaded or saved, for writing back only what changed.
+    saved: Vec<LightState>,
+    solo: Option<usize>,
+    dirty: Dirty,
+}
+
+fn check_vector(v: [f64; 3], what: &str) -> Result<DVec3, Error> {
+    if v.iter().any(|c| !c.is_finite()) {
+        return Err(Error::Edit(format!("{what} {v:?} is not a finite vector")));
+    }
+    Ok(DVec3::from(v))
+}
+
+fn check_direction(v: [f64; 3], what: &str) -> Result<DVec3, Error> {
+    let d = check_vector(v, what)?;
+    if d.length() < 1e-9 {
+        return Err(Error::Edit(format!(
+            "{what} has zero length; expected a direction"
+        )));
+    }
+    Ok(d.normalize())
+}
+
+/// `o` made orthogonal to the unit vector `s` and normalised; `None` when (nearly) parallel.
+pub fn orthogonalise(s: DVec3, o: DVec3) -> Option<DVec3> {
+    let p = o - s * o.dot(s);
+    (p.length() > 1e-6 * o.length().max(1e-300)).then(|| p.normalize())
+}
+
+/// The orientation used when none fits: +X made orthogonal to the aim, or +Z for a light aimed
+/// along X (the scene format's default).
+pub fn default_orient(s: DVec3) -> DVec3 {
+    if s.x.abs() < 0.999
+        && let Some(o) = orthogonalise(s, DVec3::X)
+    {
+        return o;
+    }
+    orthogonalise(s, DVec3::Z).unwrap_or(DVec3::Z)
+}
+
+impl ViewState {
+    /// A state holding `lights` as loaded (they count as saved).
+    pub fn new(lights: Vec<LightState>) -> ViewState {
+        ViewState {
+            saved: lights.clone(),
+            lights,
+            solo: None,
+            dirty: Dirty { lights: true },
+        }
+    }
+
+    /// The lights as edited.
+    pub fn lights(&self) -> &[LightState] {
+        &self.lights
+    }
+
+    /// The lights as last loaded or saved.
+    pub fn saved(&self) -> &[LightState] {
+        &self.saved
+    }
+
+    /// True when the lights differ from the saved scene.
+    pub fn is_modified(&self) -> bool {
+        self.lights != self.saved
+    }
+
+    /// Records that the current lights have been written to the scene file.
+    pub fn mark_saved(&mut self) {
+        self.saved = self.lights.clone();
+    }
+
+    /// The soloed light, if any.
+    pub fn solo(&self) -> Option<usize> {
+        self.solo
+    }
+
+    /// Whether light `i` contributes to the picture: its own switch, and solo.
+    pub fn is_lit(&self, i: usize) -> bool {
+        self.lights.get(i).is_some_and(|l| l.enabled) && self.solo.is_none_or(|s| s == i)
+    }
+
+    /// Returns what changed since the last call and clears it.
+    pub fn take_dirty(&mut self) -> Dirty {
+        std::mem::take(&mut self.dirty)
+    }
+
+    /// Validates and applies an edit. An invalid edit changes nothing and says why.
+    pub fn apply(&mut self, edit: Edit) -> Result<(), Error> {
+        let n = self.lights.len();
+        let light = |i: usize| -> Result<(), Error> {
+            if i < n {
+                Ok(())
+            } else {
+                Err(Error::Edit(format!(
+                    "there is no light {i}; the scene has {n}"
+                )))
+            }
+        };
+        match edit {
+            Edit::Solo(s) => {
+                if let Some(i) = s {
+                    light(i)?;
+                }
+                if self.solo != s {
+                    self.solo = s;
+                    self.dirty.lights = true;
+                }
+            }
+            Edit::AllEnabled(on) => {
+                for l in &mut self.lights {
+                    l.enabled = on;
+                }
+                self.solo = None;
+                self.dirty.lights = true;
+            }
+            Edit::Light(i, e) => {
+                light(i)?;
+                let mut l = self.lights[i].clone();
+                apply_light_edit(&mut l, e)?;
+                if l != self.lights[i] {
+                    self.lights[i] = l;
+                    self.dirty.lights = true;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Points light `i` at another distribution already uploaded in `layer`, whose own candela
+    /// scale is `ldt_candela`.
+    pub fn set_source(
+        &mut self,
+        i: usize,
+        source: SourceRef,
+        layer: usize,
+        ldt_candela: f64,
+    ) -> Result<(), Error> {
+        let n = self.lights.len();
+        let l = self
+            .lights
+            .get_mut(i)
+            .ok_or_else(|| Error::Edit(format!("there is no light {i}; the scene has {n}")))?;
+        l.source = source;
+        l.layer = layer;
+        l.ldt_candela = ldt_candela;
+        self.dirty.lights = true;
+        Ok(())
+    }
+
+    /// Where a new distribution for light `i` should go in the texture array: the layer of another
+    /// light already using `source`, else its own layer if no other light shares it (overwritten
+    /// in place), else a new layer at the end.
+    pub fn plan_layer(&self, i: usize, source: &SourceRef, layer_count: usize) -> LayerPlan {
+        if let Some(other) = self.lights.iter().find(|l| &l.source == source) {
+            return LayerPlan::Reuse(other.layer);
+        }
+        let own = self.lights.get(i).map(|l| l.layer);
+        match own {
+            Some(k)
+                if self
+                    .lights
+                    .iter()
+                    .enumerate()
+                    .all(|(j, l)| j == i || l.layer != k) =>
+            {
+                LayerPlan::Replace(k)
+            }
+            _ => LayerPlan::Append(layer_count),
+        }
+    }
+
+    /// The lights whose distribution is in `layer`.
+    pub fn users_of_layer(&self, layer: usize) -> Vec<usize> {
+        (0..self.lights.len())
+            .filter(|&i| self.lights[i].layer == layer)
+            .collect()
+    }
+}
+
+/// Where to put a distribution in the texture array (see [`ViewState::plan_layer`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LayerPlan {
+    /// Already uploaded in this layer.
+    Reuse(usize),
+    /// Overwrite this layer (nobody else uses it).
+    Replace(usize),
+    /// Add this new layer (the texture array grows).
+    Append(usize),
+}
+
+fn apply_light_edit(l: &mut LightState, e: LightEdit) -> Result<(), Error> {
+    match e {
+        LightEdit::Enabled(on) => l.enabled = on,
+        LightEdit::Intensity(x) => {
+            if !x.is_finite() || x < 0.0 {
+                return Err(Error::Edit(format!(
+                    "intensity {x} is out of range; expected a factor ≥ 0"
+                )));
+            }
+            l.intensity = x;
+        }
+        LightEdit::Cct(c) => {
+            if let Some(k) = c
+                && (!k.is_finite() || !(CCT_MIN_K..=CCT_MAX_K).contains(&k))
+            {
+                return Err(Error::Edit(format!(
+                    "colour temperature {k} K is out of range; expected {CCT_MIN_K}–{CCT_MAX_K} K"
+                )));
+            }
+            l.cct_k = c;
+        }
+        LightEdit::Position(p) => {
+            check_vector(p, "position")?;
+            l.position = p;
+        }
+        LightEdit::Aim(a) => {
+            let s = check_direction(a, "aim")?;
+            // Keep O as close to what it was as the new S allows.
+            let o = orthogonalise(s, DVec3::from(l.orient)).unwrap_or_else(|| default_orient(s));
+            l.aim = s.into();
+            l.orient = o.into();
+        }
+        LightEdit::Orient(o) => {
+            let s = DVec3::from(l.aim);
+            let o = check_direction(o, "orient")?;
+            let o = orthogonalise(s, o).ok_or_else(|| {
+                Error::Edit("orient is parallel to aim; φ = 0 would be undefined".into())
+            })?;
+            l.orient = o.into();
+        }
+        LightEdit::Candela(c) => {
+            if let Some(x) = c
+                && (!x.is_finite() || x <= 0.0)
+            {
+                return Err(Error::Edit(format!(
+                    "candela {x} is out of range; expected a value > 0"
+                )));
+            }
+            l.candela = c;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    pub(crate) fn light(name: &str, layer: usize) -> LightState {
+        LightState {
+            name: name.into(),
+            source: SourceRef::Ies("downlight.ies".into()),
+            layer,
+            position: [0.0, 2.6, 0.0],
+            aim: [0.0, -1.0, 0.0],
+            orient: [1.0, 0.0, 0.0],
+            intensity: 1.0,
+            candela: None,
+            ldt_candela: 900.0,
+            cct_k: Some(3000.0),
+            enabled: true,
+        }
+    }
+
+    fn state() -> ViewState {
+        ViewState::new(vec![light("a", 0), light("b", 0), light("c", 0)])
+    }
+
+    #[test]
+    fn edits_change_the_light_and_mark_the_buffer_dirty() {
+        let mut s = state();
+        assert!(s.take_dirty().lights, "a new state must be uploaded once");
+        assert!(!s.take_dirty().lights);
+        s.apply(Edit::Light(1, LightEdit::Intensity(0.25))).unwrap();
+        assert_eq!(s.lights()[1].intensity, 0.25);
+        assert!(s.take_dirty().lights);
+        assert!(s.is_modified());
+        // The same value again changes nothing.
+        s.apply(Edit::Light(1, LightEdit::Intensity(0.25))).unwrap();
+        assert!(!s.take_dirty().lights);
+        s.mark_saved();
+        assert!(!s.is_modified());
+    }
+
+    #[test]
+    fn invalid_edits_are_refused_and_change_nothing() {
+        let mut s = state();
+        s.take_dirty();
+        let before = s.clone();
+        for e in [
+            LightEdit::Intensity(-1.0),
+            LightEdit::Intensity(f64::NAN),
+            LightEdit::Cct(Some(900.0)),
+            LightEdit::Cct(Some(30000.0)),
+            LightEdit::Aim([0.0, 0.0, 0.0]),
+            LightEdit::Position([0.0, f64::INFINITY, 0.0]),
+            LightEdit::Orient([0.0, 5.0, 0.0]),
+            LightEdit::Candela(Some(0.0)),
+        ] {
+            assert!(
+                s.apply(Edit::Light(0, e.clone())).is_err(),
+                "{e:?} must be refused"
+            );
+        }
+        assert!(s.apply(Edit::Light(7, LightEdit::Enabled(false))).is_err());
+        assert!(s.apply(Edit::Solo(Some(3))).is_err());
+        assert_eq!(s, before);
+    }
+
+    #[test]
+    fn aiming_keeps_the_frame_orthonormal() {
+        let mut s = state();
+        // Tilt 45° towards +X: O = +X loses its part along S.
+        s.apply(Edit::Light(0, LightEdit::Aim([1.0, -1.0, 0.0])))
+            .unwrap();
+        let l = &s.lights()[0];
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((DVec3::from(l.aim) - DVec3::new(h, -h, 0.0)).length() < 1e-12);
+        assert!((DVec3::from(l.orient) - DVec3::new(h, h, 0.0)).length() < 1e-12);
+        // Aim along +X, parallel to nothing left of O: it falls back to the default (+Z).
+        s.apply(Edit::Light(1, LightEdit::Aim([2.0, 0.0, 0.0])))
+            .unwrap();
+        let l = &s.lights()[1];
+        assert_eq!(l.aim, [1.0, 0.0, 0.0]);
+        assert!(DVec3::from(l.orient).dot(DVec3::X).abs() < 1e-12);
+        assert!((DVec3::from(l.orient).length() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn solo_and_master_switch_decide_which_lights_are_lit() {
+        let mut s = state();
+        s.apply(Edit::Light(2, LightEdit::Enabled(false))).unwrap();
+        assert_eq!(
+            (0..3).map(|i| s.is_lit(i)).collect::<Vec<_>>(),
+            [true, true, false]
+        );
+        s.apply(Edit::Solo(Some(1))).unwrap();
+        assert_eq!(
+            (0..3).map(|i| s.is_lit(i)).collect::<Vec<_>>(),
+            [false, true, false]
+        );
+        // Soloing a light that is off shows nothing.
+        s.apply(Edit::Solo(Some(2))).unwrap();
+        assert_eq!(
+            (0..3).map(|i| s.is_lit(i)).collect::<Vec<_>>(),
+            [false, false, false]
+        );
+        s.apply(Edit::AllEnabled(true)).unwrap();
+        assert_eq!(s.solo(), None);
+        assert_eq!(
+            (0..3).map(|i| s.is_lit(i)).collect::<Vec<_>>(),
+            [true, true, true]
+        );
+        s.apply(Edit::AllEnabled(false)).unwrap();
+        assert!((0..3).all(|i| !s.is_lit(i)));
+    }
+
+    #[test]
+    fn layers_are_shared_replaced_or_appended() {
+        let mut s = state();
+        let other = SourceRef::Ldt("painted.exr".into());
+        // Three lights share layer 0: a new file for one of them needs a new layer.
+        assert_eq!(s.plan_layer(0, &other, 1), LayerPlan::Append(1));
+        s.set_source(0, other.clone(), 1, 1.0).unwrap();
+        // Now light 1 asks for the same file: reuse.
+        assert_eq!(s.plan_layer(1, &other, 2), LayerPlan::Reuse(1));
+        // Light 0 alone uses layer 1: another file for it overwrites that layer.
+        assert_eq!(
+            s.plan_layer(0, &SourceRef::Ldt("x.hdr".into()), 2),
+            LayerPlan::Replace(1)
+        );
+        assert_eq!(s.users_of_layer(0), [1, 2]);
+        assert_eq!(s.lights()[0].candela_scale(), 1.0);
+    }
+
+    #[test]
+    fn source_kind_follows_the_extension() {
+        assert_eq!(
+            SourceRef::from_path("a/B.IES"),
+            SourceRef::Ies("a/B.IES".into())
+        );
+        assert_eq!(SourceRef::from_path("b.exr").key(), "ldt");
+    }
+}
