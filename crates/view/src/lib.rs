@@ -8,10 +8,12 @@
 //! - [`state`]: the lights as edited, validated edits, solo and master switch, GPU layer plans.
 //! - [`writeback`]: the edited lights written into the scene's TOML keeping comments and order.
 //! - [`watch`]: a file watched with notify, debounced, keeping the last good value on a bad save.
+//! - [`polar`]: the luminaire's polar diagram (C0–C180, C90–C270) for the panel.
 //! - [`camera`]: orbit and fly navigation producing the renderer's camera model.
 
 pub mod camera;
 pub mod error;
+pub mod polar;
 pub mod state;
 pub mod watch;
 pub mod writeback;
