@@ -6,3 +6,4 @@ pub mod convert;
 pub mod diagram;
 pub mod info;
 pub mod ldt_info;
+pub mod render;
