@@ -92,6 +92,12 @@ fn check_valid(name: &str, f: &IesFile) {
             no_warnings();
             expect_flux(base);
         }
+        "encoding-utf16le.ies" | "encoding-utf16be.ies" => {
+            assert_eq!(f.version, Version::Lm63_2002);
+            assert_eq!(f.keyword("LUMINAIRE"), Some("Leuchte für Büro"));
+            warned("UTF-16");
+            expect_flux(base);
+        }
         "keywords-mention-tilt.ies" => {
             assert_eq!(f.tilt, Tilt::None);
             assert!(f.keyword("OTHER").unwrap().contains("TILT=lamp.tlt"));
@@ -148,7 +154,12 @@ fn check_valid(name: &str, f: &IesFile) {
             warned("without the closing 360° plane");
             expect_flux(base);
         }
-        "vertical-upper-only.ies" => expect_flux(base),
+        "vertical-upper-only.ies" => {
+            // Measured 90–180° only: all of it goes up, and θ < 90° is dark.
+            expect_flux(base);
+            assert_eq!(Distribution::from_ies(f).downward_flux(), Some(0.0));
+            assert_eq!(Distribution::from_ies(f).intensity(0.5, 0.0), 0.0);
+        }
         "type-b.ies" | "type-b-lateral-symmetric.ies" | "type-a.ies" => {
             // 1000 cd at the axis, 0 at the four neighbours 90° away: each of the four cells
             // has one lit corner, 250 cd mean × π/2 · (sin 90° − sin 0°).
@@ -198,7 +209,7 @@ fn check_invalid(name: &str, e: &Error) {
         "fractional-count.ies" => matches!(e, Error::NotWholeNumber { .. }),
         "unknown-photometric-type.ies" => matches!(e, Error::UnknownPhotometricType { .. }),
         "unknown-units.ies" => matches!(e, Error::UnknownUnitsType { .. }),
-        "negative-multiplier.ies" | "negative-ballast-factor.ies" => {
+        "negative-multiplier.ies" | "negative-ballast-factor.ies" | "negative-lamp-count.ies" => {
             matches!(e, Error::NegativeFactor { .. })
         }
         "vertical-not-ascending.ies" => matches!(e, Error::NotAscending { index: 3, .. }),
