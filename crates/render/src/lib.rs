@@ -45,10 +45,10 @@ pub use colour::white;
 pub use error::{Error, Location};
 pub use false_colour::FalseColour;
 pub use gpu::{
-    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, OutputSettings, RenderTarget,
-    RenderedImage, Renderer, auto_ev100, exposure_scale,
+    DisplayMode, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, OutputSettings,
+    RenderTarget, RenderedImage, Renderer, auto_ev100, exposure_scale,
 };
-pub use load::{Light, Scene, distribution_from_bytes};
+pub use load::{BakeCache, Light, Scene, distribution_from_bytes};
 pub use mesh::{Material, Mesh, Vertex};
 pub use output::{encode_exr, encode_png};
 pub use scene::{

@@ -80,6 +80,17 @@ impl Scene {
         file: &str,
         assets: &dyn AssetReader,
     ) -> Result<Scene, Error> {
+        Scene::from_desc_cached(desc, file, assets, &mut BakeCache::new())
+    }
+
+    /// As [`Scene::from_desc`], reusing (and filling) `cache` so that IES files seen before are
+    /// not baked again: for tools that load many scenes or reload one (demos, the viewer).
+    pub fn from_desc_cached(
+        desc: SceneDesc,
+        file: &str,
+        assets: &dyn AssetReader,
+        cache: &mut BakeCache,
+    ) -> Result<Scene, Error> {
         let missing =
             |what: &str, key: String, location: Option<Location>, path: &Path, why: String| {
                 Error::Scene {
@@ -114,15 +125,15 @@ impl Scene {
                     let bytes = assets
                         .read(&path)
                         .map_err(|e| missing("file", key.clone(), l.location, &path, e))?;
-                    let ldt = load_distribution(
-                        l,
-                        &bytes,
-                        &path,
-                        assets,
-                        file,
-                        &key,
-                        desc.render.ldt_size,
-                    )?;
+                    let ldt = match l.source {
+                        LightSource::Ldt(_) => load_ldt(l, &bytes, &path, assets, file, &key)?,
+                        LightSource::Ies(_) => cache
+                            .get_or_bake(&bytes, &source_name(&path), desc.render.ldt_size)
+                            .map_err(|message| Error::Ies {
+                                file: assets.display(&path),
+                                message,
+                            })?,
+                    };
                     ldts.push(ldt);
                     by_path.insert(path, ldts.len() - 1);
                     ldts.len() - 1
@@ -159,42 +170,69 @@ fn light_from_desc(l: &LightDesc, ldt: usize, data: &Ldt) -> Light {
     }
 }
 
-fn load_distribution(
+fn source_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
+fn load_ldt(
     l: &LightDesc,
     bytes: &[u8],
     path: &Path,
     assets: &dyn AssetReader,
     file: &str,
     key: &str,
-    bake_size: u32,
 ) -> Result<Ldt, Error> {
-    match &l.source {
-        LightSource::Ldt(_) => {
-            let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-            let format = Format::from_extension(ext).ok_or_else(|| Error::Scene {
-                file: file.to_string(),
-                location: l.location.unwrap_or(Location { line: 1, column: 1 }),
-                key: key.to_string(),
-                message: format!(
-                    "{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png",
-                    assets.display(path)
-                ),
-            })?;
-            Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
-                file: assets.display(path),
-                message: e.to_string(),
-            })
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let format = Format::from_extension(ext).ok_or_else(|| Error::Scene {
+        file: file.to_string(),
+        location: l.location.unwrap_or(Location { line: 1, column: 1 }),
+        key: key.to_string(),
+        message: format!(
+            "{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png",
+            assets.display(path)
+        ),
+    })?;
+    Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
+        file: assets.display(path),
+        message: e.to_string(),
+    })
+}
+
+/// IES files baked into LDTs, keyed by their bytes and the bake size.
+#[derive(Debug, Default, Clone)]
+pub struct BakeCache {
+    entries: Vec<(Vec<u8>, u32, Ldt)>,
+}
+
+impl BakeCache {
+    /// An empty cache.
+    pub fn new() -> BakeCache {
+        BakeCache::default()
+    }
+    /// Number of baked distributions held.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+    /// Whether the cache is empty.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+    /// The bake of `bytes` at `size`, from the cache or parsed and baked now (`source` names the
+    /// file in the LDT's metadata).
+    pub fn get_or_bake(&mut self, bytes: &[u8], source: &str, size: u32) -> Result<Ldt, String> {
+        if let Some((_, _, ldt)) = self
+            .entries
+            .iter()
+            .find(|(b, s, _)| *s == size && b == bytes)
+        {
+            return Ok(ldt.clone());
         }
-        LightSource::Ies(_) => {
-            let source = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            );
-            crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|message| Error::Ies {
-                file: assets.display(path),
-                message,
-            })
-        }
+        let ldt = crate::ldt::bake_ies(bytes, source, size)?;
+        self.entries.push((bytes.to_vec(), size, ldt.clone()));
+        Ok(ldt)
     }
 }
 
@@ -241,6 +279,26 @@ mod tests {
         );
         let err = distribution_from_bytes(&bytes, "x.tga", 64).unwrap_err();
         assert!(err.to_string().contains("x.tga"), "{err}");
+    }
+
+    #[test]
+    fn the_bake_cache_bakes_each_file_and_size_once() {
+        let ies = std::fs::read(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/ies/valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies"
+        ))
+        .unwrap();
+        let mut cache = BakeCache::new();
+        let a = cache.get_or_bake(&ies, "a.ies", 32).unwrap();
+        let b = cache.get_or_bake(&ies, "b.ies", 32).unwrap();
+        assert_eq!((cache.len(), a.meta.source.as_deref()), (1, Some("a.ies")));
+        assert_eq!(a, b);
+        // The downlight's peak is its nadir value, 2160.3 cd; a 32² bake averages the central
+        // texel over a few degrees of the falling beam, so it is somewhat less, never more.
+        let peak = a.meta.candela_scale;
+        assert!(peak <= 2160.3 + 1e-6 && peak > 1200.0, "{peak}");
+        cache.get_or_bake(&ies, "a.ies", 64).unwrap();
+        assert_eq!(cache.len(), 2);
     }
 
     #[test]
