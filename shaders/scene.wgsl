@@ -16,6 +16,8 @@ override SHADING: u32 = 0u;
 
 const PI: f32 = 3.14159265358979;
 const INV_PI: f32 = 0.318309886183791;
+// The largest finite half-precision value.
+const F16_MAX: f32 = 65504.0;
 
 struct Globals {
     view_proj: mat4x4<f32>,
@@ -149,7 +151,9 @@ fn fs_main(in: VsOut) -> FsOut {
     }
     lum += m.kd * globals.ambient;
     var out: FsOut;
-    out.luminance = vec4<f32>(lum, 1.0);
-    out.illuminance = vec4<f32>(ill, 1.0);
+    // Rgba16Float holds at most 65504; saturate there rather than store infinity (which the
+    // tone curve would turn into NaN). That is 65504 cd/m² or lux, far above interior levels.
+    out.luminance = vec4<f32>(min(lum, vec3<f32>(F16_MAX)), 1.0);
+    out.illuminance = vec4<f32>(min(ill, vec3<f32>(F16_MAX)), 1.0);
     return out;
 }

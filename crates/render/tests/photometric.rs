@@ -329,3 +329,29 @@ fn point_mode_ignores_the_ldt_and_paper_mode_follows_eq_1() {
     );
     assert!(rel(lp, lf * PI) < 0.005, "paper {lp}, physical {lf}");
 }
+
+#[test]
+fn values_beyond_half_precision_saturate_instead_of_overflowing() {
+    let r = renderer();
+    // 1e6 cd at 2 m: E = 250 000 lx at the nadir, beyond f16's 65504.
+    let s = scene(
+        floor(),
+        vec![bake(64, 1e6, |_, _| 1.0)],
+        vec![downlight("a", [0.0, 2.0, 0.0], 1e6)],
+        top_camera(3.0, 60.0),
+        N,
+    );
+    let img = render(&r, &s, Shading::Physical);
+    let e = img.illuminance.get(C, C)[1];
+    assert_eq!(e, 65504.0);
+    assert!(
+        img.luminance
+            .pixels
+            .iter()
+            .all(|p| p.iter().all(|c| c.is_finite()))
+    );
+    assert!(
+        img.rgba8.iter().all(|&c| c > 0),
+        "tone-mapped, not NaN-black"
+    );
+}
