@@ -4,6 +4,7 @@
 //! whatever directory cargo was started in, so relative paths in them mean the same thing always.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod canvas;
 mod scenes;
 
 use std::path::PathBuf;
