@@ -5,6 +5,7 @@
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 mod canvas;
+mod gallery;
 mod scenes;
 
 use std::path::PathBuf;
