@@ -6,6 +6,7 @@
 
 mod canvas;
 mod gallery;
+mod ldt_fixtures;
 mod scenes;
 
 use std::path::PathBuf;
@@ -17,6 +18,7 @@ usage: cargo xtask <task> [options]
 
 tasks:
   scenes              regenerate the demo scenes under fixtures/scenes/
+  ldt-fixtures        repaint the LDTs under fixtures/ldt/painted/ and fixtures/ldt/invalid/
 ";
 
 fn main() {
@@ -35,6 +37,7 @@ fn run() -> Result<()> {
         .with_context(|| format!("cannot enter the workspace root {}", root.display()))?;
     match task.as_deref() {
         Some("scenes") => scenes::run(&root, &rest),
+        Some("ldt-fixtures") => ldt_fixtures::run(&root, &rest),
         Some("-h" | "--help" | "help") | None => {
             print!("{USAGE}");
             Ok(())
