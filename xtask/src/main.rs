@@ -5,6 +5,7 @@
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 mod canvas;
+mod demo;
 mod gallery;
 mod ldt_fixtures;
 mod scenes;
@@ -17,6 +18,7 @@ const USAGE: &str = "\
 usage: cargo xtask <task> [options]
 
 tasks:
+  render [--only NAME] the demo figures into target/demo/ (see `cargo xtask render --help`)
   scenes              regenerate the demo scenes under fixtures/scenes/
   ldt-fixtures        repaint the LDTs under fixtures/ldt/painted/ and fixtures/ldt/invalid/
 ";
@@ -36,6 +38,7 @@ fn run() -> Result<()> {
     std::env::set_current_dir(&root)
         .with_context(|| format!("cannot enter the workspace root {}", root.display()))?;
     match task.as_deref() {
+        Some("render") => demo::run(&root, &rest),
         Some("scenes") => scenes::run(&root, &rest),
         Some("ldt-fixtures") => ldt_fixtures::run(&root, &rest),
         Some("-h" | "--help" | "help") | None => {

@@ -38,7 +38,11 @@ impl MemoryAssets {
         MemoryAssets::default()
     }
     /// Adds (or replaces) a file.
-    pub fn insert(&mut self, path: impl Into<PathBuf>, bytes: impl Into<Vec<u8>>) -> &mut MemoryAssets {
+    pub fn insert(
+        &mut self,
+        path: impl Into<PathBuf>,
+        bytes: impl Into<Vec<u8>>,
+    ) -> &mut MemoryAssets {
         self.files.insert(normalise(&path.into()), bytes.into());
         self
     }
@@ -46,7 +50,10 @@ impl MemoryAssets {
 
 impl AssetReader for MemoryAssets {
     fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
-        self.files.get(&normalise(path)).cloned().ok_or_else(|| "no such file".to_string())
+        self.files
+            .get(&normalise(path))
+            .cloned()
+            .ok_or_else(|| "no such file".to_string())
     }
 }
 
@@ -86,10 +93,22 @@ mod tests {
 
     #[test]
     fn siblings_resolve_against_the_referring_file() {
-        assert_eq!(sibling(Path::new("models/room.obj"), Path::new("room.mtl")), PathBuf::from("models/room.mtl"));
-        assert_eq!(sibling(Path::new("a/b/c.obj"), Path::new("../m/./x.mtl")), PathBuf::from("a/m/x.mtl"));
-        assert_eq!(sibling(Path::new("c.obj"), Path::new("../x.mtl")), PathBuf::from("../x.mtl"));
-        assert_eq!(sibling(Path::new("c.obj"), Path::new("/abs/x.mtl")), PathBuf::from("/abs/x.mtl"));
+        assert_eq!(
+            sibling(Path::new("models/room.obj"), Path::new("room.mtl")),
+            PathBuf::from("models/room.mtl")
+        );
+        assert_eq!(
+            sibling(Path::new("a/b/c.obj"), Path::new("../m/./x.mtl")),
+            PathBuf::from("a/m/x.mtl")
+        );
+        assert_eq!(
+            sibling(Path::new("c.obj"), Path::new("../x.mtl")),
+            PathBuf::from("../x.mtl")
+        );
+        assert_eq!(
+            sibling(Path::new("c.obj"), Path::new("/abs/x.mtl")),
+            PathBuf::from("/abs/x.mtl")
+        );
     }
 
     #[test]

@@ -62,7 +62,11 @@ impl Camera {
             r = f.any_orthonormal_vector();
         }
         let u = r.cross(f);
-        Basis { forward: f.into(), right: r.into(), up: u.into() }
+        Basis {
+            forward: f.into(),
+            right: r.into(),
+            up: u.into(),
+        }
     }
 
     /// The world-space direction (unit length) of the ray through the centre of pixel `(i, j)` of a
@@ -118,7 +122,11 @@ mod tests {
     #[test]
     fn basis_is_right_handed_and_orthonormal() {
         let b = cam().basis();
-        let (f, r, u) = (DVec3::from(b.forward), DVec3::from(b.right), DVec3::from(b.up));
+        let (f, r, u) = (
+            DVec3::from(b.forward),
+            DVec3::from(b.right),
+            DVec3::from(b.up),
+        );
         assert!((f.length() - 1.0).abs() < 1e-12 && (r.length() - 1.0).abs() < 1e-12);
         assert!(f.dot(r).abs() < 1e-12 && f.dot(u).abs() < 1e-12);
         // right × up = −forward: camera space is right-handed with the camera looking down −Z.
@@ -154,7 +162,11 @@ mod tests {
             let py = (1.0 - ndc.y) * 0.5 * h as f64;
             assert!((px - (i as f64 + 0.5)).abs() < 1e-4, "x {px} for {i}");
             assert!((py - (j as f64 + 0.5)).abs() < 1e-4, "y {py} for {j}");
-            assert!(ndc.z > 0.0 && ndc.z < 1.0, "reversed depth in (0, 1): {}", ndc.z);
+            assert!(
+                ndc.z > 0.0 && ndc.z < 1.0,
+                "reversed depth in (0, 1): {}",
+                ndc.z
+            );
         }
     }
 }

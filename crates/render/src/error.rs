@@ -140,9 +140,18 @@ mod tests {
     #[test]
     fn location_counts_lines_and_columns_from_one() {
         let text = "a = 1\nbb = 2\n  c = 3";
-        assert_eq!(Location::from_offset(text, 0), Location { line: 1, column: 1 });
-        assert_eq!(Location::from_offset(text, 6), Location { line: 2, column: 1 });
-        assert_eq!(Location::from_offset(text, 15), Location { line: 3, column: 3 });
+        assert_eq!(
+            Location::from_offset(text, 0),
+            Location { line: 1, column: 1 }
+        );
+        assert_eq!(
+            Location::from_offset(text, 6),
+            Location { line: 2, column: 1 }
+        );
+        assert_eq!(
+            Location::from_offset(text, 15),
+            Location { line: 3, column: 3 }
+        );
     }
 
     #[test]

@@ -36,7 +36,11 @@ pub struct FalseColour {
 
 impl Default for FalseColour {
     fn default() -> Self {
-        FalseColour { max_lux: None, bands: 10, log2_step: 1.0 }
+        FalseColour {
+            max_lux: None,
+            bands: 10,
+            log2_step: 1.0,
+        }
     }
 }
 
@@ -67,31 +71,48 @@ pub fn nice_ceil(x: f64) -> f64 {
 
 fn srgb_to_linear(c: u8) -> f32 {
     let c = c as f32 / 255.0;
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 impl FalseColour {
     /// The scale for a frame: the top edge from `max_lux` or the frame's brightest pixel.
     pub fn scale_for(&self, illuminance: &HdrImage) -> Scale {
         let bands = self.bands.clamp(1, 16);
-        let step = if self.log2_step.is_finite() && self.log2_step > 0.0 { self.log2_step } else { 1.0 };
-        let max = self.max_lux.filter(|m| m.is_finite() && *m > 0.0).unwrap_or_else(|| {
-            let m = illuminance
-                .pixels
-                .iter()
-                .filter(|p| p[3] > 0.0)
-                .map(|p| crate::colour::luminance([p[0] as f64, p[1] as f64, p[2] as f64]))
-                .fold(0.0f64, f64::max);
-            nice_ceil(m)
-        });
-        Scale { min_lux: max / 2f64.powf(bands as f64 * step), log2_step: step, bands }
+        let step = if self.log2_step.is_finite() && self.log2_step > 0.0 {
+            self.log2_step
+        } else {
+            1.0
+        };
+        let max = self
+            .max_lux
+            .filter(|m| m.is_finite() && *m > 0.0)
+            .unwrap_or_else(|| {
+                let m = illuminance
+                    .pixels
+                    .iter()
+                    .filter(|p| p[3] > 0.0)
+                    .map(|p| crate::colour::luminance([p[0] as f64, p[1] as f64, p[2] as f64]))
+                    .fold(0.0f64, f64::max);
+                nice_ceil(m)
+            });
+        Scale {
+            min_lux: max / 2f64.powf(bands as f64 * step),
+            log2_step: step,
+            bands,
+        }
     }
 }
 
 impl Scale {
     /// The band edges in lux, lowest first (`bands + 1` values).
     pub fn edges(&self) -> Vec<f64> {
-        (0..=self.bands).map(|k| self.min_lux * 2f64.powf(k as f64 * self.log2_step)).collect()
+        (0..=self.bands)
+            .map(|k| self.min_lux * 2f64.powf(k as f64 * self.log2_step))
+            .collect()
     }
 
     /// The band a photometric illuminance falls in: `None` below the scale, the top band above it.
@@ -100,7 +121,11 @@ impl Scale {
             return None;
         }
         let b = ((lux.log2() - self.min_lux.log2()) / self.log2_step).floor();
-        if b < 0.0 { None } else { Some((b as u32).min(self.bands - 1)) }
+        if b < 0.0 {
+            None
+        } else {
+            Some((b as u32).min(self.bands - 1))
+        }
     }
 
     /// 8-bit sRGB colour of palette slot `k`: 0 is "below the scale", `k ≥ 1` is band `k − 1`.
@@ -110,7 +135,11 @@ impl Scale {
         }
         let band = (k - 1).min(self.bands as usize - 1);
         // Spread the bands evenly over the palette.
-        let x = if self.bands <= 1 { 0.0 } else { band as f32 / (self.bands - 1) as f32 * 9.0 };
+        let x = if self.bands <= 1 {
+            0.0
+        } else {
+            band as f32 / (self.bands - 1) as f32 * 9.0
+        };
         let i = (x.floor() as usize).min(8);
         let f = x - i as f32;
         let (a, b) = (PALETTE_SRGB[i], PALETTE_SRGB[i + 1]);
@@ -161,12 +190,23 @@ fn glyph(c: char) -> [u8; 7] {
     }
 }
 
-fn fill(img: &mut [u8], w: u32, h: u32, x0: i64, y0: i64, x1: i64, y1: i64, rgb: [u8; 3], alpha: f32) {
+fn fill(
+    img: &mut [u8],
+    w: u32,
+    h: u32,
+    x0: i64,
+    y0: i64,
+    x1: i64,
+    y1: i64,
+    rgb: [u8; 3],
+    alpha: f32,
+) {
     for y in y0.max(0)..y1.min(h as i64) {
         for x in x0.max(0)..x1.min(w as i64) {
             let i = ((y as u32 * w + x as u32) * 4) as usize;
             for c in 0..3 {
-                img[i + c] = (img[i + c] as f32 * (1.0 - alpha) + rgb[c] as f32 * alpha).round() as u8;
+                img[i + c] =
+                    (img[i + c] as f32 * (1.0 - alpha) + rgb[c] as f32 * alpha).round() as u8;
             }
             img[i + 3] = 255;
         }
@@ -174,7 +214,16 @@ fn fill(img: &mut [u8], w: u32, h: u32, x0: i64, y0: i64, x1: i64, y1: i64, rgb:
 }
 
 /// Draws `text` with its top-left at (x, y), each font pixel `px` image pixels.
-pub fn draw_text(img: &mut [u8], w: u32, h: u32, x: i64, y: i64, px: i64, text: &str, rgb: [u8; 3]) {
+pub fn draw_text(
+    img: &mut [u8],
+    w: u32,
+    h: u32,
+    x: i64,
+    y: i64,
+    px: i64,
+    text: &str,
+    rgb: [u8; 3],
+) {
     for (n, c) in text.chars().enumerate() {
         let g = glyph(c);
         let gx = x + n as i64 * 6 * px;
@@ -205,20 +254,58 @@ pub fn draw_legend(img: &mut [u8], w: u32, h: u32, scale: &Scale) {
         .map(|k| format_lux(edges[k]))
         .chain(std::iter::once(format!("<{}", format_lux(edges[0]))))
         .collect();
-    let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(3).max(3) as i64;
+    let chars = labels
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(3)
+        .max(3) as i64;
     let swatch = 8 * px;
     let panel_w = margin + swatch + 2 * px + chars * 6 * px + margin;
     let panel_h = 2 * margin + rows * row_h;
     let x0 = w as i64 - panel_w;
     let y0 = 0;
-    fill(img, w, h, x0, y0, x0 + panel_w, y0 + panel_h, [0, 0, 0], 0.7);
+    fill(
+        img,
+        w,
+        h,
+        x0,
+        y0,
+        x0 + panel_w,
+        y0 + panel_h,
+        [0, 0, 0],
+        0.7,
+    );
     let text_x = x0 + margin + swatch + 2 * px;
     draw_text(img, w, h, text_x, y0 + margin, px, "lux", [255, 255, 255]);
     for (r, label) in labels.iter().enumerate() {
         let y = y0 + margin + (r as i64 + 1) * row_h;
-        let slot = if r as u32 == scale.bands { 0 } else { scale.bands as usize - r };
-        fill(img, w, h, x0 + margin, y, x0 + margin + swatch, y + row_h - px, scale.colour_srgb8(slot), 1.0);
-        draw_text(img, w, h, text_x, y + (row_h - 7 * px) / 2, px, label, [255, 255, 255]);
+        let slot = if r as u32 == scale.bands {
+            0
+        } else {
+            scale.bands as usize - r
+        };
+        fill(
+            img,
+            w,
+            h,
+            x0 + margin,
+            y,
+            x0 + margin + swatch,
+            y + row_h - px,
+            scale.colour_srgb8(slot),
+            1.0,
+        );
+        draw_text(
+            img,
+            w,
+            h,
+            text_x,
+            y + (row_h - 7 * px) / 2,
+            px,
+            label,
+            [255, 255, 255],
+        );
     }
 }
 
@@ -237,11 +324,19 @@ mod tests {
 
     #[test]
     fn bands_double_from_the_rounded_maximum_down() {
-        let img = HdrImage { width: 2, height: 1, pixels: vec![[300.0, 300.0, 300.0, 1.0], [9e9, 9e9, 9e9, 0.0]] };
+        let img = HdrImage {
+            width: 2,
+            height: 1,
+            pixels: vec![[300.0, 300.0, 300.0, 1.0], [9e9, 9e9, 9e9, 0.0]],
+        };
         let s = FalseColour::default().scale_for(&img);
         // Background (alpha 0) is ignored; 300 lux rounds to 500; ten bands of one stop.
         let e = s.edges();
-        assert!((e[10] - 500.0).abs() < 1e-9 && (e[9] - 250.0).abs() < 1e-9 && (e[0] - 500.0 / 1024.0).abs() < 1e-12);
+        assert!(
+            (e[10] - 500.0).abs() < 1e-9
+                && (e[9] - 250.0).abs() < 1e-9
+                && (e[0] - 500.0 / 1024.0).abs() < 1e-12
+        );
         assert_eq!(s.band_of(300.0), Some(9));
         assert_eq!(s.band_of(250.0), Some(9));
         assert_eq!(s.band_of(249.0), Some(8));
@@ -255,7 +350,11 @@ mod tests {
     fn legend_paints_every_band_colour_and_white_text() {
         let (w, h) = (200u32, 240u32);
         let mut img = vec![128u8; (w * h * 4) as usize];
-        let s = Scale { min_lux: 1.0, log2_step: 1.0, bands: 10 };
+        let s = Scale {
+            min_lux: 1.0,
+            log2_step: 1.0,
+            bands: 10,
+        };
         draw_legend(&mut img, w, h, &s);
         let has = |rgb: [u8; 3]| img.chunks_exact(4).any(|p| p[..3] == rgb);
         for k in 0..=10 {

@@ -199,23 +199,33 @@ impl GpuScene {
     /// Rewrites the light storage buffer from `lights` (grown if there are more lights than
     /// before). Light `ldt` indices must be below the number of uploaded LDT layers.
     pub fn set_lights(&mut self, renderer: &Renderer, lights: &[Light]) -> Result<(), Error> {
-        if let Some(l) = lights.iter().find(|l| l.ldt.is_some_and(|k| k as u32 >= self.ldt_layers)) {
+        if let Some(l) = lights
+            .iter()
+            .find(|l| l.ldt.is_some_and(|k| k as u32 >= self.ldt_layers))
+        {
             return Err(Error::Invalid {
                 what: format!("light \"{}\"", l.name),
-                message: format!("LDT index {:?} but only {} LDTs are uploaded", l.ldt, self.ldt_layers),
+                message: format!(
+                    "LDT index {:?} but only {} LDTs are uploaded",
+                    l.ldt, self.ldt_layers
+                ),
             });
         }
         let data = pack_lights(lights);
         if lights.len() > self.light_capacity {
-            self.lights = renderer.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("lights"),
-                contents: bytemuck::cast_slice(&data),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-            });
+            self.lights = renderer
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("lights"),
+                    contents: bytemuck::cast_slice(&data),
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                });
             self.light_capacity = lights.len();
             self.rebind(renderer);
         } else {
-            renderer.queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(&data));
+            renderer
+                .queue
+                .write_buffer(&self.lights, 0, bytemuck::cast_slice(&data));
         }
         self.light_count = lights.len() as u32;
         Ok(())
@@ -227,10 +237,19 @@ impl GpuScene {
         if layer as u32 >= self.ldt_layers {
             return Err(Error::Invalid {
                 what: "LDT layer".into(),
-                message: format!("{layer} but only {} layers exist; use set_ldts to add", self.ldt_layers),
+                message: format!(
+                    "{layer} but only {} layers exist; use set_ldts to add",
+                    self.ldt_layers
+                ),
             });
         }
-        write_ldt_layer(&renderer.queue, &self.ldt_texture, self.ldt_size, layer as u32, ldt);
+        write_ldt_layer(
+            &renderer.queue,
+            &self.ldt_texture,
+            self.ldt_size,
+            layer as u32,
+            ldt,
+        );
         Ok(())
     }
 
@@ -244,7 +263,12 @@ impl GpuScene {
     }
 
     fn rebind(&mut self, renderer: &Renderer) {
-        self.bind_group = renderer.scene_bind_group(&self.globals, &self.lights, &self.materials, &self.ldt_texture);
+        self.bind_group = renderer.scene_bind_group(
+            &self.globals,
+            &self.lights,
+            &self.materials,
+            &self.ldt_texture,
+        );
     }
 }
 
@@ -268,31 +292,52 @@ fn write_ldt_layer(queue: &wgpu::Queue, texture: &wgpu::Texture, size: u32, laye
         wgpu::TexelCopyTextureInfo {
             texture,
             mip_level: 0,
-            origin: wgpu::Origin3d { x: 0, y: 0, z: layer },
+            origin: wgpu::Origin3d {
+                x: 0,
+                y: 0,
+                z: layer,
+            },
             aspect: wgpu::TextureAspect::All,
         },
         bytemuck::cast_slice(&data),
-        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(size * 8), rows_per_image: Some(size) },
-        wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(size * 8),
+            rows_per_image: Some(size),
+        },
+        wgpu::Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: 1,
+        },
     );
 }
 
 fn create_ldt_array(renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<wgpu::Texture, Error> {
     let max = renderer.device.limits().max_texture_dimension_2d;
     if size < 2 || size > max {
-        return Err(Error::Invalid { what: "LDT size".into(), message: format!("{size}; expected 2..={max}") });
+        return Err(Error::Invalid {
+            what: "LDT size".into(),
+            message: format!("{size}; expected 2..={max}"),
+        });
     }
     let layers = ldts.len().max(1) as u32;
     let max_layers = renderer.device.limits().max_texture_array_layers;
     if layers > max_layers {
         return Err(Error::Invalid {
             what: "number of LDTs".into(),
-            message: format!("{layers}; this adapter holds at most {max_layers} in one texture array"),
+            message: format!(
+                "{layers}; this adapter holds at most {max_layers} in one texture array"
+            ),
         });
     }
     let texture = renderer.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("ldt array"),
-        size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: layers },
+        size: wgpu::Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: layers,
+        },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -370,7 +415,11 @@ impl Renderer {
     pub fn new(options: &GpuOptions) -> Result<Renderer, Error> {
         let backends = options.backends.unwrap_or_else(backends_from_env);
         let instance = create_instance(backends);
-        pollster::block_on(Renderer::with_instance(instance, None, options.power_preference))
+        pollster::block_on(Renderer::with_instance(
+            instance,
+            None,
+            options.power_preference,
+        ))
     }
 
     /// A renderer on an adapter of `instance` that can present to `surface` (for a window).
@@ -408,15 +457,28 @@ impl Renderer {
     }
 
     /// Builds the pipelines on an existing device.
-    pub fn from_parts(instance: wgpu::Instance, adapter: wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Renderer {
-        let entry = |binding, visibility, ty| wgpu::BindGroupLayoutEntry { binding, visibility, ty, count: None };
+    pub fn from_parts(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> Renderer {
+        let entry = |binding, visibility, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility,
+            ty,
+            count: None,
+        };
         let storage = wgpu::BindingType::Buffer {
             ty: wgpu::BufferBindingType::Storage { read_only: true },
             has_dynamic_offset: false,
             min_binding_size: None,
         };
-        let uniform =
-            wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None };
+        let uniform = wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        };
         let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT;
         let fs = wgpu::ShaderStages::FRAGMENT;
         let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -434,7 +496,11 @@ impl Renderer {
                         multisampled: false,
                     },
                 ),
-                entry(4, fs, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+                entry(
+                    4,
+                    fs,
+                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ),
             ],
         });
         let display_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -473,7 +539,10 @@ impl Renderer {
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Uint32];
         let make = |mode: f64| {
             let constants = [("SHADING", mode)];
-            let options = wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
+            let options = wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                zero_initialize_workgroup_memory: false,
+            };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("scene"),
                 layout: Some(&layout),
@@ -487,7 +556,10 @@ impl Renderer {
                         attributes: &attributes,
                     })],
                 },
-                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: None,
+                    ..Default::default()
+                },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(true),
@@ -543,7 +615,17 @@ impl Renderer {
     /// A one-line description of the adapter, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
     pub fn adapter_summary(&self) -> String {
         let i = self.adapter_info();
-        format!("{} ({:?}, {:?}{})", i.name, i.backend, i.device_type, if i.driver_info.is_empty() { String::new() } else { format!(", {}", i.driver_info) })
+        format!(
+            "{} ({:?}, {:?}{})",
+            i.name,
+            i.backend,
+            i.device_type,
+            if i.driver_info.is_empty() {
+                String::new()
+            } else {
+                format!(", {}", i.driver_info)
+            }
+        )
     }
     /// The wgpu instance (for creating surfaces).
     pub fn instance(&self) -> &wgpu::Instance {
@@ -562,7 +644,13 @@ impl Renderer {
         &self.queue
     }
 
-    fn scene_bind_group(&self, globals: &wgpu::Buffer, lights: &wgpu::Buffer, materials: &wgpu::Buffer, ldt: &wgpu::Texture) -> wgpu::BindGroup {
+    fn scene_bind_group(
+        &self,
+        globals: &wgpu::Buffer,
+        lights: &wgpu::Buffer,
+        materials: &wgpu::Buffer,
+        ldt: &wgpu::Texture,
+    ) -> wgpu::BindGroup {
         let view = ldt.create_view(&wgpu::TextureViewDescriptor {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
@@ -571,11 +659,26 @@ impl Renderer {
             label: Some("scene"),
             layout: &self.scene_layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: materials.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&view) },
-                wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lights.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: materials.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
             ],
         })
     }
@@ -584,14 +687,37 @@ impl Renderer {
     pub fn upload(&self, scene: &Scene, ldt_size: u32) -> Result<GpuScene, Error> {
         let mesh = &scene.mesh;
         // Empty buffers are not allowed; a scene without geometry draws nothing.
-        let vertices: &[u8] = if mesh.vertices.is_empty() { &[0u8; 28] } else { bytemuck::cast_slice(&mesh.vertices) };
-        let indices: &[u8] = if mesh.indices.is_empty() { &[0u8; 12] } else { bytemuck::cast_slice(&mesh.indices) };
-        let init = |label, contents, usage| self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage });
+        let vertices: &[u8] = if mesh.vertices.is_empty() {
+            &[0u8; 28]
+        } else {
+            bytemuck::cast_slice(&mesh.vertices)
+        };
+        let indices: &[u8] = if mesh.indices.is_empty() {
+            &[0u8; 12]
+        } else {
+            bytemuck::cast_slice(&mesh.indices)
+        };
+        let init = |label, contents, usage| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage,
+                })
+        };
         let vertices = init("vertices", vertices, wgpu::BufferUsages::VERTEX);
         let indices = init("indices", indices, wgpu::BufferUsages::INDEX);
-        let materials = init("materials", bytemuck::cast_slice(&mesh.materials), wgpu::BufferUsages::STORAGE);
+        let materials = init(
+            "materials",
+            bytemuck::cast_slice(&mesh.materials),
+            wgpu::BufferUsages::STORAGE,
+        );
         let light_data = pack_lights(&scene.lights);
-        let lights = init("lights", bytemuck::cast_slice(&light_data), wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST);
+        let lights = init(
+            "lights",
+            bytemuck::cast_slice(&light_data),
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        );
         let globals = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -621,12 +747,19 @@ impl Renderer {
     pub fn create_target(&self, width: u32, height: u32) -> Result<RenderTarget, Error> {
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
-            return Err(Error::Invalid { what: "image size".into(), message: format!("{width}×{height}; expected 1..={max} per side") });
+            return Err(Error::Invalid {
+                what: "image size".into(),
+                message: format!("{width}×{height}; expected 1..={max} per side"),
+            });
         }
         let make = |label, format, usage| {
             self.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
-                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
@@ -635,10 +768,16 @@ impl Renderer {
                 view_formats: &[],
             })
         };
-        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC;
         let hdr = make("luminance", HDR_FORMAT, usage);
         let lux = make("illuminance", HDR_FORMAT, usage);
-        let depth = make("depth", DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let depth = make(
+            "depth",
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
         Ok(RenderTarget {
             width,
             height,
@@ -653,21 +792,32 @@ impl Renderer {
     /// Records and submits the scene pass into `target`.
     pub fn render(&self, scene: &GpuScene, frame: &FrameSettings, target: &RenderTarget) {
         let globals = Globals {
-            view_proj: frame.camera.view_proj(target.width, target.height).to_cols_array_2d(),
+            view_proj: frame
+                .camera
+                .view_proj(target.width, target.height)
+                .to_cols_array_2d(),
             camera_pos: frame.camera.position.map(|c| c as f32),
             light_count: scene.light_count,
             ambient: frame.ambient_cd_m2 as f32,
             _pad: [0.0; 3],
         };
-        self.queue.write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("scene") });
+        self.queue
+            .write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("scene"),
+            });
         {
             let clear = |view| {
                 Some(wgpu::RenderPassColorAttachment {
                     view,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })
             };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -675,7 +825,10 @@ impl Renderer {
                 color_attachments: &[clear(&target.hdr_view), clear(&target.lux_view)],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -699,40 +852,48 @@ impl Renderer {
     }
 
     fn display_pipeline(&self, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
-        let mut cache = self.display_pipelines.lock().unwrap_or_else(|p| p.into_inner());
+        let mut cache = self
+            .display_pipelines
+            .lock()
+            .unwrap_or_else(|p| p.into_inner());
         cache
             .entry(format)
             .or_insert_with(|| {
-                let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("tonemap.wgsl"),
-                    source: wgpu::ShaderSource::Wgsl(TONEMAP_WGSL.into()),
-                });
-                let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("display"),
-                    bind_group_layouts: &[Some(&self.display_layout)],
-                    immediate_size: 0,
-                });
-                self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("display"),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
-                        buffers: &[],
-                    },
-                    primitive: Default::default(),
-                    depth_stencil: None,
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(format.into())],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+                let module = self
+                    .device
+                    .create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some("tonemap.wgsl"),
+                        source: wgpu::ShaderSource::Wgsl(TONEMAP_WGSL.into()),
+                    });
+                let layout = self
+                    .device
+                    .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                        label: Some("display"),
+                        bind_group_layouts: &[Some(&self.display_layout)],
+                        immediate_size: 0,
+                    });
+                self.device
+                    .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                        label: Some("display"),
+                        layout: Some(&layout),
+                        vertex: wgpu::VertexState {
+                            module: &module,
+                            entry_point: Some("vs_main"),
+                            compilation_options: Default::default(),
+                            buffers: &[],
+                        },
+                        primitive: Default::default(),
+                        depth_stencil: None,
+                        multisample: Default::default(),
+                        fragment: Some(wgpu::FragmentState {
+                            module: &module,
+                            entry_point: Some("fs_main"),
+                            compilation_options: Default::default(),
+                            targets: &[Some(format.into())],
+                        }),
+                        multiview_mask: None,
+                        cache: None,
+                    })
             })
             .clone()
     }
@@ -740,7 +901,13 @@ impl Renderer {
     /// Draws `target` through the display pass into `view` (of `format`, the same size as the
     /// target: an offscreen texture or a surface texture). sRGB encoding is done by the hardware for
     /// `*Srgb` formats and by the shader otherwise.
-    pub fn display(&self, target: &RenderTarget, display: &Display, view: &wgpu::TextureView, format: wgpu::TextureFormat) {
+    pub fn display(
+        &self,
+        target: &RenderTarget,
+        display: &Display,
+        view: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+    ) {
         let mut params = DisplayParams::zeroed();
         params.encode_srgb = u32::from(!format.is_srgb());
         match display {
@@ -762,18 +929,32 @@ impl Renderer {
                 }
             }
         }
-        self.queue.write_buffer(&self.display_params, 0, bytemuck::bytes_of(&params));
+        self.queue
+            .write_buffer(&self.display_params, 0, bytemuck::bytes_of(&params));
         let pipeline = self.display_pipeline(format);
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("display"),
             layout: &self.display_layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: self.display_params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&target.hdr_view) },
-                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&target.lux_view) },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: self.display_params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&target.hdr_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&target.lux_view),
+                },
             ],
         });
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("display") });
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("display"),
+            });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("display"),
@@ -781,7 +962,10 @@ impl Renderer {
                     view,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })],
                 depth_stencil_attachment: None,
                 timestamp_writes: None,
@@ -795,24 +979,41 @@ impl Renderer {
         self.queue.submit([encoder.finish()]);
     }
 
-    fn read_texture(&self, texture: &wgpu::Texture, bytes_per_pixel: u32) -> Result<Vec<u8>, Error> {
+    fn read_texture(
+        &self,
+        texture: &wgpu::Texture,
+        bytes_per_pixel: u32,
+    ) -> Result<Vec<u8>, Error> {
         let (w, h) = (texture.width(), texture.height());
         let row = w * bytes_per_pixel;
-        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded =
+            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("read-back"),
             size: (padded * h) as u64,
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("read-back") });
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("read-back"),
+            });
         encoder.copy_texture_to_buffer(
             texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &buffer,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(h),
+                },
             },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
         );
         self.queue.submit([encoder.finish()]);
         let slice = buffer.slice(..);
@@ -820,11 +1021,15 @@ impl Renderer {
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
-        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
         rx.recv()
             .map_err(|_| Error::Gpu("read-back was cancelled".into()))?
             .map_err(|e| Error::Gpu(format!("mapping the read-back buffer: {e}")))?;
-        let data = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("reading the read-back buffer: {e}")))?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| Error::Gpu(format!("reading the read-back buffer: {e}")))?;
         let mut out = Vec::with_capacity((row * h) as usize);
         for y in 0..h {
             let start = (y * padded) as usize;
@@ -838,8 +1043,15 @@ impl Renderer {
     fn read_hdr(&self, texture: &wgpu::Texture) -> Result<HdrImage, Error> {
         let bytes = self.read_texture(texture, 8)?;
         let f = |c: &[u8]| half::f16::from_le_bytes([c[0], c[1]]).to_f32();
-        let pixels = bytes.chunks_exact(8).map(|c| [f(&c[0..2]), f(&c[2..4]), f(&c[4..6]), f(&c[6..8])]).collect();
-        Ok(HdrImage { width: texture.width(), height: texture.height(), pixels })
+        let pixels = bytes
+            .chunks_exact(8)
+            .map(|c| [f(&c[0..2]), f(&c[2..4]), f(&c[4..6]), f(&c[6..8])])
+            .collect();
+        Ok(HdrImage {
+            width: texture.width(),
+            height: texture.height(),
+            pixels,
+        })
     }
 
     /// Reads the luminance attachment back (cd/m²).
@@ -881,7 +1093,11 @@ impl Renderer {
         };
         let ldr = self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("display"),
-            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -889,12 +1105,22 @@ impl Renderer {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
-        self.display(&target, &display, &ldr.create_view(&Default::default()), LDR_FORMAT);
+        self.display(
+            &target,
+            &display,
+            &ldr.create_view(&Default::default()),
+            LDR_FORMAT,
+        );
         let mut rgba8 = self.read_texture(&ldr, 4)?;
         if let Some(scale) = scale {
             crate::false_colour::draw_legend(&mut rgba8, width, height, &scale);
         }
-        Ok(RenderedImage { luminance, illuminance, rgba8, ev100 })
+        Ok(RenderedImage {
+            luminance,
+            illuminance,
+            rgba8,
+            ev100,
+        })
     }
 }
 
@@ -934,7 +1160,11 @@ mod tests {
     #[test]
     fn exposure_maps_the_metered_luminance_to_middle_grey() {
         // A uniform 100 cd/m² frame meters as EV = log2(100 · 100/12.5) = log2(800).
-        let img = HdrImage { width: 2, height: 1, pixels: vec![[100.0, 100.0, 100.0, 1.0], [0.0, 0.0, 0.0, 0.0]] };
+        let img = HdrImage {
+            width: 2,
+            height: 1,
+            pixels: vec![[100.0, 100.0, 100.0, 1.0], [0.0, 0.0, 0.0, 0.0]],
+        };
         let ev = auto_ev100(&img);
         assert!((ev - 800f64.log2()).abs() < 1e-9, "{ev}");
         assert!((100.0 * exposure_scale(ev) - 0.18).abs() < 1e-12);

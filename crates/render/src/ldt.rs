@@ -5,7 +5,10 @@ pub use crate::ldt_shim::{Format, Ldt, Metadata, luminance};
 
 /// Bakes an IES file into an LDT at the default bake settings.
 pub fn bake_ies(_bytes: &[u8], _path: &std::path::Path) -> Result<Ldt, String> {
-    Err("IES files need gonio-photometry, which is not integrated yet; convert it with ies2ldt".into())
+    Err(
+        "IES files need gonio-photometry, which is not integrated yet; convert it with ies2ldt"
+            .into(),
+    )
 }
 
 /// The texels of `ldt` resampled to `size × size` with the bilinear filter the GPU uses (the
@@ -33,7 +36,9 @@ mod tests {
     fn resampling_a_linear_ramp_keeps_it_linear() {
         // A ramp in s is reproduced exactly by bilinear filtering away from the clamped border.
         let n = 16u32;
-        let texels = (0..n * n).map(|k| [((k % n) as f32 + 0.5) / n as f32; 3]).collect();
+        let texels = (0..n * n)
+            .map(|k| [((k % n) as f32 + 0.5) / n as f32; 3])
+            .collect();
         let ldt = Ldt::new(n, texels, Metadata::default()).unwrap();
         let out = resample(&ldt, 40);
         for i in 8..32u32 {

@@ -18,7 +18,11 @@ pub struct Metadata {
 
 impl Default for Metadata {
     fn default() -> Self {
-        Metadata { candela_scale: 1.0, source: None, flux_lm: None }
+        Metadata {
+            candela_scale: 1.0,
+            source: None,
+            flux_lm: None,
+        }
     }
 }
 
@@ -99,12 +103,15 @@ impl Ldt {
         if format != Format::Hdr {
             return Err(Error("only .hdr until gonio-ldt lands".into()));
         }
-        let dec = image::codecs::hdr::HdrDecoder::new(std::io::Cursor::new(bytes)).map_err(|e| Error(e.to_string()))?;
+        let dec = image::codecs::hdr::HdrDecoder::new(std::io::Cursor::new(bytes))
+            .map_err(|e| Error(e.to_string()))?;
         let (w, h) = dec.dimensions();
         if w != h {
             return Err(Error("not square".into()));
         }
-        let img = image::DynamicImage::from_decoder(dec).map_err(|e| Error(e.to_string()))?.into_rgb32f();
+        let img = image::DynamicImage::from_decoder(dec)
+            .map_err(|e| Error(e.to_string()))?
+            .into_rgb32f();
         let texels = img.pixels().map(|p| p.0).collect();
         Ldt::new(w, texels, Metadata::default())
     }
@@ -118,7 +125,10 @@ impl Ldt {
         let last = self.size as i64 - 1;
         let c = |i: f32| (i as i64).clamp(0, last) as u32;
         let (a, b) = (self.texel(c(u0), c(v0)), self.texel(c(u0 + 1.0), c(v0)));
-        let (cc, d) = (self.texel(c(u0), c(v0 + 1.0)), self.texel(c(u0 + 1.0), c(v0 + 1.0)));
+        let (cc, d) = (
+            self.texel(c(u0), c(v0 + 1.0)),
+            self.texel(c(u0 + 1.0), c(v0 + 1.0)),
+        );
         let mut out = [0.0f32; 3];
         for k in 0..3 {
             let top = a[k] + (b[k] - a[k]) * fu;

@@ -46,12 +46,13 @@ pub use colour::white;
 pub use error::{Error, Location};
 pub use false_colour::FalseColour;
 pub use gpu::{
-    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, RenderTarget, RenderedImage, Renderer, auto_ev100,
-    exposure_scale,
+    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, RenderTarget, RenderedImage,
+    Renderer, auto_ev100, exposure_scale,
 };
 pub use load::{Light, Scene};
 pub use mesh::{Material, Mesh, Vertex};
 pub use output::{encode_exr, encode_png};
 pub use scene::{
-    Exposure, LightDesc, LightSource, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve, Transform, parse_scene,
+    Exposure, LightDesc, LightSource, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve,
+    Transform, parse_scene,
 };

@@ -75,13 +75,20 @@ impl Scene {
     }
 
     /// Loads the models and light distributions of an already parsed scene.
-    pub fn from_desc(desc: SceneDesc, file: &str, assets: &dyn AssetReader) -> Result<Scene, Error> {
-        let missing = |what: &str, key: String, location: Option<Location>, path: &Path, why: String| Error::Scene {
-            file: file.to_string(),
-            location: location.unwrap_or(Location { line: 1, column: 1 }),
-            key,
-            message: format!("cannot read {what} {}: {why}", assets.display(path)),
-        };
+    pub fn from_desc(
+        desc: SceneDesc,
+        file: &str,
+        assets: &dyn AssetReader,
+    ) -> Result<Scene, Error> {
+        let missing =
+            |what: &str, key: String, location: Option<Location>, path: &Path, why: String| {
+                Error::Scene {
+                    file: file.to_string(),
+                    location: location.unwrap_or(Location { line: 1, column: 1 }),
+                    key,
+                    message: format!("cannot read {what} {}: {why}", assets.display(path)),
+                }
+            };
         let mut mesh = Mesh::new();
         let mut warnings = Vec::new();
         for (i, m) in desc.models.iter().enumerate() {
@@ -104,7 +111,9 @@ impl Scene {
                         LightSource::Ldt(_) => format!("light[{i}].ldt"),
                         LightSource::Ies(_) => format!("light[{i}].ies"),
                     };
-                    let bytes = assets.read(&path).map_err(|e| missing("file", key.clone(), l.location, &path, e))?;
+                    let bytes = assets
+                        .read(&path)
+                        .map_err(|e| missing("file", key.clone(), l.location, &path, e))?;
                     let ldt = load_distribution(l, &bytes, &path, assets, file, &key)?;
                     ldts.push(ldt);
                     by_path.insert(path, ldts.len() - 1);
@@ -113,7 +122,13 @@ impl Scene {
             };
             lights.push(light_from_desc(l, index, &ldts[index]));
         }
-        Ok(Scene { desc, mesh, ldts, lights, warnings })
+        Ok(Scene {
+            desc,
+            mesh,
+            ldts,
+            lights,
+            warnings,
+        })
     }
 
     /// The index of the light called `name`.
@@ -151,10 +166,19 @@ fn load_distribution(
                 file: file.to_string(),
                 location: l.location.unwrap_or(Location { line: 1, column: 1 }),
                 key: key.to_string(),
-                message: format!("{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png", assets.display(path)),
+                message: format!(
+                    "{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png",
+                    assets.display(path)
+                ),
             })?;
-            Ldt::decode(bytes, format).map_err(|e| Error::Ldt { file: assets.display(path), message: e.to_string() })
+            Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
+                file: assets.display(path),
+                message: e.to_string(),
+            })
         }
-        LightSource::Ies(_) => crate::ldt::bake_ies(bytes, path).map_err(|message| Error::Ies { file: assets.display(path), message }),
+        LightSource::Ies(_) => crate::ldt::bake_ies(bytes, path).map_err(|message| Error::Ies {
+            file: assets.display(path),
+            message,
+        }),
     }
 }

@@ -44,7 +44,12 @@ pub struct Material {
 impl Default for Material {
     /// A mid-grey matte surface, for faces without a material.
     fn default() -> Self {
-        Material { kd: [0.8; 3], ns: 1.0, ks: [0.0; 3], _pad: 0.0 }
+        Material {
+            kd: [0.8; 3],
+            ns: 1.0,
+            ks: [0.0; 3],
+            _pad: 0.0,
+        }
     }
 }
 
@@ -62,7 +67,11 @@ pub struct Mesh {
 impl Mesh {
     /// An empty mesh holding only the default material.
     pub fn new() -> Mesh {
-        Mesh { vertices: Vec::new(), indices: Vec::new(), materials: vec![Material::default()] }
+        Mesh {
+            vertices: Vec::new(),
+            indices: Vec::new(),
+            materials: vec![Material::default()],
+        }
     }
 
     /// Number of triangles.
@@ -76,8 +85,16 @@ impl Mesh {
         let first = it.next()?.position;
         Some(it.fold((first, first), |(lo, hi), v| {
             (
-                [lo[0].min(v.position[0]), lo[1].min(v.position[1]), lo[2].min(v.position[2])],
-                [hi[0].max(v.position[0]), hi[1].max(v.position[1]), hi[2].max(v.position[2])],
+                [
+                    lo[0].min(v.position[0]),
+                    lo[1].min(v.position[1]),
+                    lo[2].min(v.position[2]),
+                ],
+                [
+                    hi[0].max(v.position[0]),
+                    hi[1].max(v.position[1]),
+                    hi[2].max(v.position[2]),
+                ],
             )
         }))
     }
@@ -93,28 +110,39 @@ impl Mesh {
         assets: &dyn AssetReader,
     ) -> Result<Vec<String>, Error> {
         let mut warnings = Vec::new();
-        let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+        let opts = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ..Default::default()
+        };
         let mtl_errors = std::cell::RefCell::new(Vec::new());
         let loader = |p: &Path| {
             let path = sibling(obj_path, p);
             match assets.read(&path) {
                 Ok(bytes) => tobj::load_mtl_buf(&mut Cursor::new(bytes)),
                 Err(e) => {
-                    mtl_errors.borrow_mut().push(format!("{}: cannot read material library: {e}", assets.display(&path)));
+                    mtl_errors.borrow_mut().push(format!(
+                        "{}: cannot read material library: {e}",
+                        assets.display(&path)
+                    ));
                     Err(tobj::LoadError::OpenFileFailed)
                 }
             }
         };
-        let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(obj_bytes), &opts, loader).map_err(|e| Error::Obj {
-            file: assets.display(obj_path),
-            message: e.to_string(),
-        })?;
+        let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(obj_bytes), &opts, loader)
+            .map_err(|e| Error::Obj {
+                file: assets.display(obj_path),
+                message: e.to_string(),
+            })?;
         warnings.extend(mtl_errors.into_inner());
         let materials = match materials {
             Ok(m) => m,
             Err(e) => {
                 if warnings.is_empty() {
-                    warnings.push(format!("{}: material library: {e}; using the default material", assets.display(obj_path)));
+                    warnings.push(format!(
+                        "{}: material library: {e}; using the default material",
+                        assets.display(obj_path)
+                    ));
                 }
                 Vec::new()
             }
@@ -124,7 +152,12 @@ impl Mesh {
             let kd = m.diffuse.unwrap_or([0.8; 3]).map(|c| c.clamp(0.0, 1.0));
             let ks = m.specular.unwrap_or([0.0; 3]).map(|c| c.clamp(0.0, 1.0));
             let ns = m.shininess.unwrap_or(1.0).clamp(1.0, 10000.0);
-            self.materials.push(Material { kd, ns, ks, _pad: 0.0 });
+            self.materials.push(Material {
+                kd,
+                ns,
+                ks,
+                _pad: 0.0,
+            });
         }
 
         for model in &models {
@@ -149,18 +182,32 @@ impl Mesh {
                 let first = self.vertices.len() as u32;
                 for i in 0..vertex_count {
                     let n = &mesh.normals[3 * i..3 * i + 3];
-                    let n = glam::DVec3::from(transform.normal([n[0] as f64, n[1] as f64, n[2] as f64])).normalize_or_zero();
-                    self.vertices.push(Vertex { position: pos(i).map(|c| c as f32), normal: n.as_vec3().into(), material });
+                    let n = glam::DVec3::from(transform.normal([
+                        n[0] as f64,
+                        n[1] as f64,
+                        n[2] as f64,
+                    ]))
+                    .normalize_or_zero();
+                    self.vertices.push(Vertex {
+                        position: pos(i).map(|c| c as f32),
+                        normal: n.as_vec3().into(),
+                        material,
+                    });
                 }
                 self.indices.extend(mesh.indices.iter().map(|&i| first + i));
             } else {
                 // Flat shading: each triangle gets its own three vertices with the face normal.
                 for tri in mesh.indices.chunks_exact(3) {
-                    let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| glam::DVec3::from(pos(i as usize)));
+                    let [a, b, c] =
+                        [tri[0], tri[1], tri[2]].map(|i| glam::DVec3::from(pos(i as usize)));
                     let n = (b - a).cross(c - a).normalize_or_zero().as_vec3();
                     let first = self.vertices.len() as u32;
                     for p in [a, b, c] {
-                        self.vertices.push(Vertex { position: p.as_vec3().into(), normal: n.into(), material });
+                        self.vertices.push(Vertex {
+                            position: p.as_vec3().into(),
+                            normal: n.into(),
+                            material,
+                        });
                     }
                     self.indices.extend([first, first + 1, first + 2]);
                 }
@@ -175,14 +222,25 @@ mod tests {
     use super::*;
     use crate::assets::MemoryAssets;
 
-    const QUAD: &str = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 -1\nv 0 0 -1\nusemtl red\nf 1 2 3 4\n";
+    const QUAD: &str =
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 -1\nv 0 0 -1\nusemtl red\nf 1 2 3 4\n";
 
     #[test]
     fn a_quad_becomes_two_flat_triangles_with_its_material() {
         let mut assets = MemoryAssets::new();
-        assets.insert("models/m.mtl", b"newmtl red\nKd 0.9 0.1 0.1\nKs 0.2 0.2 0.2\nNs 40\n".to_vec());
+        assets.insert(
+            "models/m.mtl",
+            b"newmtl red\nKd 0.9 0.1 0.1\nKs 0.2 0.2 0.2\nNs 40\n".to_vec(),
+        );
         let mut mesh = Mesh::new();
-        let w = mesh.add_obj(QUAD.as_bytes(), Path::new("models/q.obj"), &Transform::default(), &assets).unwrap();
+        let w = mesh
+            .add_obj(
+                QUAD.as_bytes(),
+                Path::new("models/q.obj"),
+                &Transform::default(),
+                &assets,
+            )
+            .unwrap();
         assert!(w.is_empty(), "{w:?}");
         assert_eq!(mesh.triangle_count(), 2);
         // Counter-clockwise seen from +Y: the normal points up.
@@ -195,7 +253,14 @@ mod tests {
     #[test]
     fn a_missing_mtl_is_a_warning_not_an_error() {
         let mut mesh = Mesh::new();
-        let w = mesh.add_obj(QUAD.as_bytes(), Path::new("q.obj"), &Transform::default(), &MemoryAssets::new()).unwrap();
+        let w = mesh
+            .add_obj(
+                QUAD.as_bytes(),
+                Path::new("q.obj"),
+                &Transform::default(),
+                &MemoryAssets::new(),
+            )
+            .unwrap();
         assert_eq!(w.len(), 1);
         assert!(w[0].contains("m.mtl"), "{w:?}");
         assert_eq!(mesh.vertices[0].material, 0);
@@ -203,10 +268,15 @@ mod tests {
 
     #[test]
     fn transforms_apply_to_positions_and_normals() {
-        let t = Transform { translate: [0.0, 2.0, 0.0], rotate_y: 0.0, scale: 3.0 };
+        let t = Transform {
+            translate: [0.0, 2.0, 0.0],
+            rotate_y: 0.0,
+            scale: 3.0,
+        };
         let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n";
         let mut mesh = Mesh::new();
-        mesh.add_obj(obj.as_bytes(), Path::new("t.obj"), &t, &MemoryAssets::new()).unwrap();
+        mesh.add_obj(obj.as_bytes(), Path::new("t.obj"), &t, &MemoryAssets::new())
+            .unwrap();
         let (lo, hi) = mesh.bounds().unwrap();
         assert_eq!((lo, hi), ([0.0, 2.0, 0.0], [3.0, 5.0, 0.0]));
         assert_eq!(mesh.vertices[0].normal, [0.0, 0.0, 1.0]);
@@ -216,7 +286,12 @@ mod tests {
     fn broken_obj_is_an_error_naming_the_file() {
         let mut mesh = Mesh::new();
         let err = mesh
-            .add_obj(b"v 0 0 0\nf 1 2 3\n", Path::new("bad.obj"), &Transform::default(), &MemoryAssets::new())
+            .add_obj(
+                b"v 0 0 0\nf 1 2 3\n",
+                Path::new("bad.obj"),
+                &Transform::default(),
+                &MemoryAssets::new(),
+            )
             .unwrap_err();
         assert!(err.to_string().contains("bad.obj"), "{err}");
     }

@@ -5,10 +5,17 @@ use crate::gpu::HdrImage;
 
 /// Encodes an 8-bit RGBA image as PNG.
 pub fn encode_png(width: u32, height: u32, rgba8: &[u8]) -> Result<Vec<u8>, Error> {
-    let img = image::RgbaImage::from_raw(width, height, rgba8.to_vec())
-        .ok_or_else(|| Error::Encode { what: "PNG", message: "pixel buffer does not match the size".into() })?;
+    let img =
+        image::RgbaImage::from_raw(width, height, rgba8.to_vec()).ok_or_else(|| Error::Encode {
+            what: "PNG",
+            message: "pixel buffer does not match the size".into(),
+        })?;
     let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Png).map_err(|e| Error::Encode { what: "PNG", message: e.to_string() })?;
+    img.write_to(&mut out, image::ImageFormat::Png)
+        .map_err(|e| Error::Encode {
+            what: "PNG",
+            message: e.to_string(),
+        })?;
     Ok(out.into_inner())
 }
 
@@ -23,7 +30,14 @@ pub fn encode_exr(img: &HdrImage) -> Result<Vec<u8>, crate::error::Error> {
     });
     let image = Image::from_channels((w, h), channels);
     let mut out = std::io::Cursor::new(Vec::new());
-    image.write().non_parallel().to_buffered(&mut out).map_err(|e| crate::error::Error::Encode { what: "EXR", message: e.to_string() })?;
+    image
+        .write()
+        .non_parallel()
+        .to_buffered(&mut out)
+        .map_err(|e| crate::error::Error::Encode {
+            what: "EXR",
+            message: e.to_string(),
+        })?;
     Ok(out.into_inner())
 }
 
@@ -34,7 +48,13 @@ mod tests {
     #[test]
     fn exr_round_trips_float_values() {
         use exr::prelude::*;
-        let img = HdrImage { width: 3, height: 2, pixels: (0..6).map(|i| [i as f32 * 1000.5, 0.25, 7.0, 1.0]).collect() };
+        let img = HdrImage {
+            width: 3,
+            height: 2,
+            pixels: (0..6)
+                .map(|i| [i as f32 * 1000.5, 0.25, 7.0, 1.0])
+                .collect(),
+        };
         let bytes = encode_exr(&img).unwrap();
         let back = read()
             .no_deep_data()
@@ -47,9 +67,17 @@ mod tests {
         let layer = &back.layer_data;
         assert_eq!((layer.size.width(), layer.size.height()), (3, 2));
         // Channels are stored sorted by name: B, G, R.
-        let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
+        let names: Vec<String> = layer
+            .channel_data
+            .list
+            .iter()
+            .map(|c| c.name.to_string())
+            .collect();
         assert_eq!(names, ["B", "G", "R"]);
-        let red: Vec<f32> = layer.channel_data.list[2].sample_data.values_as_f32().collect();
+        let red: Vec<f32> = layer.channel_data.list[2]
+            .sample_data
+            .values_as_f32()
+            .collect();
         assert_eq!(red, (0..6).map(|i| i as f32 * 1000.5).collect::<Vec<_>>());
     }
 

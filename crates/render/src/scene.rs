@@ -167,7 +167,11 @@ pub struct Transform {
 
 impl Default for Transform {
     fn default() -> Self {
-        Transform { translate: [0.0; 3], rotate_y: 0.0, scale: 1.0 }
+        Transform {
+            translate: [0.0; 3],
+            rotate_y: 0.0,
+            scale: 1.0,
+        }
     }
 }
 
@@ -346,15 +350,29 @@ impl Ctx<'_> {
         let a = self.vector(v, key)?;
         let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         if len < 1e-9 {
-            return Err(self.err(v.span().start, key, "zero-length vector; expected a direction"));
+            return Err(self.err(
+                v.span().start,
+                key,
+                "zero-length vector; expected a direction",
+            ));
         }
         Ok(a.map(|c| c / len))
     }
 
-    fn number(&self, v: &Spanned<f64>, key: &str, ok: impl Fn(f64) -> bool, expected: &str) -> Result<f64, Error> {
+    fn number(
+        &self,
+        v: &Spanned<f64>,
+        key: &str,
+        ok: impl Fn(f64) -> bool,
+        expected: &str,
+    ) -> Result<f64, Error> {
         let x = *v.get_ref();
         if !x.is_finite() || !ok(x) {
-            return Err(self.err(v.span().start, key, format!("{x} is out of range; expected {expected}")));
+            return Err(self.err(
+                v.span().start,
+                key,
+                format!("{x} is out of range; expected {expected}"),
+            ));
         }
         Ok(x)
     }
@@ -362,7 +380,11 @@ impl Ctx<'_> {
     fn integer(&self, v: &Spanned<i64>, key: &str, lo: i64, hi: i64) -> Result<u32, Error> {
         let x = *v.get_ref();
         if x < lo || x > hi {
-            return Err(self.err(v.span().start, key, format!("{x} is out of range; expected {lo}..={hi}")));
+            return Err(self.err(
+                v.span().start,
+                key,
+                format!("{x} is out of range; expected {lo}..={hi}"),
+            ));
         }
         Ok(x as u32)
     }
@@ -408,7 +430,10 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
         let message = e.message().trim().to_string();
         let table = cx.table_at(offset);
         // toml names an unknown or missing field in backticks; make it part of the key.
-        let field = message.split('`').nth(1).filter(|_| message.contains("field"));
+        let field = message
+            .split('`')
+            .nth(1)
+            .filter(|_| message.contains("field"));
         let key = match (table.is_empty(), field) {
             (false, Some(f)) if message.starts_with("unknown") => format!("{table}.{f}"),
             (true, Some(f)) if message.starts_with("unknown") => f.to_string(),
@@ -427,18 +452,38 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             None => [0.0, 1.0, 0.0],
         };
         let fov_y_deg = match &c.fov_y_deg {
-            Some(f) => cx.number(f, "camera.fov_y_deg", |x| x > 0.0 && x < 180.0, "0 < degrees < 180")?,
+            Some(f) => cx.number(
+                f,
+                "camera.fov_y_deg",
+                |x| x > 0.0 && x < 180.0,
+                "0 < degrees < 180",
+            )?,
             None => 60.0,
         };
         let f = glam::DVec3::from(look_at) - glam::DVec3::from(position);
         if f.length() < 1e-9 {
-            return Err(cx.err(c.look_at.span().start, "camera.look_at", "the camera looks at its own position"));
+            return Err(cx.err(
+                c.look_at.span().start,
+                "camera.look_at",
+                "the camera looks at its own position",
+            ));
         }
         if f.normalize().cross(glam::DVec3::from(up)).length() < 1e-6 {
-            let at = c.up.as_ref().map_or(c.look_at.span().start, |u| u.span().start);
-            return Err(cx.err(at, "camera.up", "up is parallel to the view direction; the roll is undefined"));
+            let at =
+                c.up.as_ref()
+                    .map_or(c.look_at.span().start, |u| u.span().start);
+            return Err(cx.err(
+                at,
+                "camera.up",
+                "up is parallel to the view direction; the roll is undefined",
+            ));
         }
-        Camera { position, look_at, up, fov_y: fov_y_deg.to_radians() }
+        Camera {
+            position,
+            look_at,
+            up,
+            fov_y: fov_y_deg.to_radians(),
+        }
     };
 
     let mut render = RenderSettings::default();
@@ -464,7 +509,8 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             };
         }
         if let Some(a) = &r.ambient_cd_m2 {
-            render.ambient_cd_m2 = cx.number(a, "render.ambient_cd_m2", |x| x >= 0.0, "a luminance ≥ 0")?;
+            render.ambient_cd_m2 =
+                cx.number(a, "render.ambient_cd_m2", |x| x >= 0.0, "a luminance ≥ 0")?;
         }
         if let Some(s) = &r.shading {
             render.shading = Shading::from_name(s.get_ref()).ok_or_else(|| {
@@ -480,7 +526,10 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
                 cx.err(
                     s.span().start,
                     "render.tone_curve",
-                    format!("\"{}\" is not a tone curve; expected \"aces\" or \"agx\"", s.get_ref()),
+                    format!(
+                        "\"{}\" is not a tone curve; expected \"aces\" or \"agx\"",
+                        s.get_ref()
+                    ),
                 )
             })?;
         }
@@ -498,14 +547,21 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
                 transform.translate = cx.vector(v, &key("transform.translate"))?;
             }
             if let Some(r) = &t.rotate_y_deg {
-                transform.rotate_y = cx.number(r, &key("transform.rotate_y_deg"), |_| true, "degrees")?.to_radians();
+                transform.rotate_y = cx
+                    .number(r, &key("transform.rotate_y_deg"), |_| true, "degrees")?
+                    .to_radians();
             }
             if let Some(s) = &t.scale {
-                transform.scale = cx.number(s, &key("transform.scale"), |x| x > 0.0, "a scale > 0")?;
+                transform.scale =
+                    cx.number(s, &key("transform.scale"), |x| x > 0.0, "a scale > 0")?;
             }
         }
         if m.path.get_ref().trim().is_empty() {
-            return Err(cx.err(m.path.span().start, key("path"), "empty path; expected an OBJ file"));
+            return Err(cx.err(
+                m.path.span().start,
+                key("path"),
+                "empty path; expected an OBJ file",
+            ));
         }
         models.push(ModelDesc {
             path: m.path.get_ref().clone(),
@@ -523,7 +579,11 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             }
             Some(n) => {
                 if lights.iter().any(|o| o.name == *n.get_ref()) {
-                    return Err(cx.err(n.span().start, key("name"), format!("duplicate light name \"{}\"", n.get_ref())));
+                    return Err(cx.err(
+                        n.span().start,
+                        key("name"),
+                        format!("duplicate light name \"{}\"", n.get_ref()),
+                    ));
                 }
                 n.get_ref().clone()
             }
@@ -533,10 +593,18 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             (Some(p), None) => (LightSource::Ldt(p.get_ref().clone()), p.span()),
             (None, Some(p)) => (LightSource::Ies(p.get_ref().clone()), p.span()),
             (Some(_), Some(p)) => {
-                return Err(cx.err(p.span().start, key("ies"), "give either ldt or ies, not both"));
+                return Err(cx.err(
+                    p.span().start,
+                    key("ies"),
+                    "give either ldt or ies, not both",
+                ));
             }
             (None, None) => {
-                return Err(cx.err(l.position.span().start, format!("light[{i}]"), "missing key: ldt = \"….hdr\" or ies = \"….ies\""));
+                return Err(cx.err(
+                    l.position.span().start,
+                    format!("light[{i}]"),
+                    "missing key: ldt = \"….hdr\" or ies = \"….ies\"",
+                ));
             }
         };
         let position = cx.vector(&l.position, &key("position"))?;
@@ -545,7 +613,11 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             Some(o) => {
                 let o_unit = cx.direction(o, &key("orient"))?;
                 orthogonalise(aim, o_unit).ok_or_else(|| {
-                    cx.err(o.span().start, key("orient"), "orient is parallel to aim; φ = 0 is undefined")
+                    cx.err(
+                        o.span().start,
+                        key("orient"),
+                        "orient is parallel to aim; φ = 0 is undefined",
+                    )
                 })?
             }
             None => default_orient(aim),
@@ -581,7 +653,12 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
         });
     }
 
-    Ok(SceneDesc { camera, render, models, lights })
+    Ok(SceneDesc {
+        camera,
+        render,
+        models,
+        lights,
+    })
 }
 
 /// `o` made orthogonal to the unit vector `aim` and normalised, or `None` if they are parallel.
@@ -655,7 +732,13 @@ enabled = false
         // orient (1, 1, 0) loses its component along the aim: +X.
         assert!((a.orient[0] - 1.0).abs() < 1e-12 && a.orient[1].abs() < 1e-12);
         assert_eq!(a.cct_k, Some(3000.0));
-        assert_eq!(a.location, Some(Location { line: 21, column: 7 }));
+        assert_eq!(
+            a.location,
+            Some(Location {
+                line: 21,
+                column: 7
+            })
+        );
         let b = &s.lights[1];
         assert_eq!(b.name, "light-2");
         assert_eq!(b.source, LightSource::Ies("x.ies".into()));
@@ -665,15 +748,27 @@ enabled = false
 
     #[test]
     fn transform_is_scale_then_rotate_then_translate() {
-        let t = Transform { translate: [1.0, 0.0, 0.0], rotate_y: 90f64.to_radians(), scale: 2.0 };
+        let t = Transform {
+            translate: [1.0, 0.0, 0.0],
+            rotate_y: 90f64.to_radians(),
+            scale: 2.0,
+        };
         // +X rotated 90° counter-clockwise seen from above (+Y) goes to −Z.
         let p = t.point([1.0, 1.0, 0.0]);
-        assert!((p[0] - 1.0).abs() < 1e-12 && (p[1] - 2.0).abs() < 1e-12 && (p[2] + 2.0).abs() < 1e-12, "{p:?}");
+        assert!(
+            (p[0] - 1.0).abs() < 1e-12 && (p[1] - 2.0).abs() < 1e-12 && (p[2] + 2.0).abs() < 1e-12,
+            "{p:?}"
+        );
     }
 
     fn scene_error(text: &str) -> (usize, String, String) {
         match parse_scene(text, "bad.toml") {
-            Err(Error::Scene { file, location, key, message }) => {
+            Err(Error::Scene {
+                file,
+                location,
+                key,
+                message,
+            }) => {
                 assert_eq!(file, "bad.toml");
                 (location.line, key, message)
             }
@@ -685,7 +780,9 @@ enabled = false
 
     #[test]
     fn unknown_keys_are_named_with_their_line() {
-        let (line, key, msg) = scene_error(&format!("{CAM}[[light]]\nldt = \"a.hdr\"\nposition = [0,2,0]\naim = [0,-1,0]\ncolour = 3\n"));
+        let (line, key, msg) = scene_error(&format!(
+            "{CAM}[[light]]\nldt = \"a.hdr\"\nposition = [0,2,0]\naim = [0,-1,0]\ncolour = 3\n"
+        ));
         assert_eq!((line, key.as_str()), (8, "light[0].colour"));
         assert!(msg.contains("unknown field"), "{msg}");
         let (line, key, _) = scene_error(&format!("{CAM}fov = 3\n"));
@@ -695,7 +792,9 @@ enabled = false
     #[test]
     fn bad_vectors_are_rejected() {
         let light = |aim: &str, orient: &str| {
-            format!("{CAM}[[light]]\nldt = \"a.hdr\"\nposition = [0,2,0]\naim = {aim}\norient = {orient}\n")
+            format!(
+                "{CAM}[[light]]\nldt = \"a.hdr\"\nposition = [0,2,0]\naim = {aim}\norient = {orient}\n"
+            )
         };
         let (line, key, msg) = scene_error(&light("[0, 0, 0]", "[1, 0, 0]"));
         assert_eq!((line, key.as_str()), (7, "light[0].aim"));
@@ -730,11 +829,15 @@ enabled = false
 
     #[test]
     fn missing_keys_and_type_errors_name_the_table() {
-        let (line, key, msg) = scene_error(&format!("{CAM}[[light]]\nldt = \"a.hdr\"\naim = [0,-1,0]\n"));
+        let (line, key, msg) = scene_error(&format!(
+            "{CAM}[[light]]\nldt = \"a.hdr\"\naim = [0,-1,0]\n"
+        ));
         assert_eq!(key, "light[0]");
         assert!(msg.contains("position"), "{msg}");
         assert!(line >= 4);
-        let (line, key, _) = scene_error(&format!("{CAM}[[light]]\nldt = 3\nposition = [0,2,0]\naim = [0,-1,0]\n"));
+        let (line, key, _) = scene_error(&format!(
+            "{CAM}[[light]]\nldt = 3\nposition = [0,2,0]\naim = [0,-1,0]\n"
+        ));
         assert_eq!((line, key.as_str()), (5, "light[0]"));
         let (_, key, msg) = scene_error("[render]\nwidth = 3\n");
         assert!(msg.contains("camera"), "{key}: {msg}");
@@ -747,16 +850,26 @@ enabled = false
         let l = "[[light]]\nname = \"x\"\nldt = \"a.hdr\"\nposition = [0,2,0]\naim = [0,-1,0]\n";
         let (line, key, _) = scene_error(&format!("{CAM}{l}{l}"));
         assert_eq!((line, key.as_str()), (10, "light[1].name"));
-        let (_, key, _) = scene_error(&format!("{CAM}[[light]]\nldt = \"a.hdr\"\nies = \"a.ies\"\nposition = [0,2,0]\naim = [0,-1,0]\n"));
+        let (_, key, _) = scene_error(&format!(
+            "{CAM}[[light]]\nldt = \"a.hdr\"\nies = \"a.ies\"\nposition = [0,2,0]\naim = [0,-1,0]\n"
+        ));
         assert_eq!(key, "light[0].ies");
     }
 
     #[test]
     fn default_orient_is_orthogonal_to_any_aim() {
-        for aim in [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.577, 0.577, 0.577]] {
+        for aim in [
+            [0.0, -1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [0.577, 0.577, 0.577],
+        ] {
             let n = glam::DVec3::from(aim).normalize();
             let o = glam::DVec3::from(default_orient(n.into()));
-            assert!(o.dot(n).abs() < 1e-9 && (o.length() - 1.0).abs() < 1e-9, "{aim:?}");
+            assert!(
+                o.dot(n).abs() < 1e-9 && (o.length() - 1.0).abs() < 1e-9,
+                "{aim:?}"
+            );
         }
     }
 }

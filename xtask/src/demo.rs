@@ -1,0 +1,847 @@
+//! `cargo xtask render`: the paper's figures as demos, rendered in-process with `gonio-render`.
+//!
+//! Every figure is a composite of renders of the committed scenes under `fixtures/scenes/`, with
+//! labels drawn in, written to `target/demo/` next to an `index.html` gallery that says what each
+//! figure shows and the numbers behind it. Output is deterministic for a given adapter: no clocks
+//! or random numbers reach the pixels (render times appear only in the gallery text).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use gonio_ldt::{BakeOptions, Format, Ldt};
+use gonio_photometry::Distribution;
+use gonio_render::{
+    Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, Renderer, Scene, Shading,
+    auto_ev100,
+};
+use image::{Rgb, RgbImage};
+
+use crate::canvas::{self, grid, inset_bottom_right, labelled};
+use crate::gallery::{self, Entry};
+
+/// The figures, in gallery order, with the name `--only` selects them by.
+pub const FIGURES: [&str; 8] = [
+    "fig1",
+    "fig4",
+    "fig5",
+    "fig6",
+    "fig7",
+    "fig8",
+    "car",
+    "false-colour",
+];
+
+const USAGE: &str = "\
+usage: cargo xtask render [--only NAME[,NAME…]] [--width W] [--out DIR]
+
+Renders the demo figures into target/demo/ (or DIR) with an index.html gallery.
+  --only      figures to render: fig1 fig4 fig5 fig6 fig7 fig8 car false-colour
+  --width     width of one panel in pixels (default 640; height follows the scene's aspect)
+  --out       output folder (default target/demo)
+";
+
+/// Parsed command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Figures to render; all when empty.
+    pub only: Vec<String>,
+    /// Width of one panel, pixels.
+    pub panel_width: u32,
+    /// Output folder.
+    pub out: PathBuf,
+}
+
+impl Options {
+    /// Parses the arguments after `render`.
+    pub fn parse(args: &[String], root: &Path) -> Result<Options> {
+        let mut o = Options {
+            only: Vec::new(),
+            panel_width: 640,
+            out: root.join("target/demo"),
+        };
+        let mut it = args.iter();
+        while let Some(arg) = it.next() {
+            let mut value = |name: &str| {
+                it.next()
+                    .cloned()
+                    .with_context(|| format!("{name} needs a value\n\n{USAGE}"))
+            };
+            match arg.as_str() {
+                "--only" => {
+                    for name in value("--only")?.split(',').filter(|s| !s.is_empty()) {
+                        if !FIGURES.contains(&name) {
+                            bail!(
+                                "unknown figure `{name}`; the figures are {}",
+                                FIGURES.join(", ")
+                            );
+                        }
+                        o.only.push(name.to_string());
+                    }
+                }
+                "--width" => {
+                    let v = value("--width")?;
+                    o.panel_width = v
+                        .parse()
+                        .ok()
+                        .filter(|w| (64..=4096).contains(w))
+                        .with_context(|| format!("--width must be 64..4096 pixels, got `{v}`"))?;
+                }
+                "--out" => o.out = PathBuf::from(value("--out")?),
+                "-h" | "--help" => bail!("{USAGE}"),
+                other => bail!("unknown option `{other}`\n\n{USAGE}"),
+            }
+        }
+        Ok(o)
+    }
+
+    fn wants(&self, name: &str) -> bool {
+        self.only.is_empty() || self.only.iter().any(|n| n == name)
+    }
+}
+
+/// Entry point of `cargo xtask render`.
+pub fn run(root: &Path, args: &[String]) -> Result<()> {
+    let options = Options::parse(args, root)?;
+    std::fs::create_dir_all(&options.out)
+        .with_context(|| format!("cannot create {}", options.out.display()))?;
+    let started = Instant::now();
+    let demo = Demo::new(root, &options)?;
+    println!("adapter: {}", demo.adapter);
+    let mut entries = Vec::new();
+    for name in FIGURES {
+        if !options.wants(name) {
+            continue;
+        }
+        let t = Instant::now();
+        let entry = demo
+            .figure(name)
+            .with_context(|| format!("figure {name} failed"))?;
+        let path = options.out.join(&entry.gallery.file);
+        write_png(&path, &entry.image)?;
+        println!(
+            "{name:>12}: {} ({}×{}) in {:.1} s",
+            path.display(),
+            entry.image.width(),
+            entry.image.height(),
+            t.elapsed().as_secs_f64()
+        );
+        entries.push(entry.gallery);
+    }
+    let facts = vec![
+        ("adapter".to_string(), demo.adapter.clone()),
+        (
+            "panel width".to_string(),
+            format!("{} px", options.panel_width),
+        ),
+        (
+            "total time".to_string(),
+            format!("{:.1} s", started.elapsed().as_secs_f64()),
+        ),
+    ];
+    let html = gallery::page(&entries, &facts);
+    let index = options.out.join("index.html");
+    write_atomic(&index, html.as_bytes())?;
+    println!("gallery: {}", index.display());
+    Ok(())
+}
+
+/// A finished figure: the picture and its gallery entry.
+pub struct Figure {
+    /// The composite image.
+    pub image: RgbImage,
+    /// Title, caption and facts for the gallery.
+    pub gallery: Entry,
+}
+
+/// Everything the figures share: the GPU and the scenes' folder.
+pub struct Demo {
+    renderer: Renderer,
+    scenes: PathBuf,
+    corpus: PathBuf,
+    painted: PathBuf,
+    panel_width: u32,
+    /// The adapter's name and backend, for captions.
+    pub adapter: String,
+}
+
+/// One render: the picture plus what it took.
+struct Shot {
+    image: RgbImage,
+    ev100: f64,
+    ms: f64,
+}
+
+impl Demo {
+    /// Opens the GPU (any adapter; `WGPU_BACKEND` is honoured).
+    pub fn new(root: &Path, options: &Options) -> Result<Demo> {
+        let renderer =
+            Renderer::new(&GpuOptions::default()).context("cannot open a GPU adapter")?;
+        let adapter = renderer.adapter_summary();
+        Ok(Demo {
+            renderer,
+            scenes: root.join("fixtures/scenes"),
+            corpus: root.join("fixtures/ies/valid"),
+            painted: root.join("fixtures/ldt/painted"),
+            panel_width: options.panel_width,
+            adapter,
+        })
+    }
+
+    /// Renders the figure called `name` (one of [`FIGURES`]).
+    pub fn figure(&self, name: &str) -> Result<Figure> {
+        match name {
+            "fig1" => self.fig1(),
+            "fig4" => self.fig4(),
+            "fig5" => self.fig5(),
+            "fig6" => self.fig6(),
+            "fig7" => self.fig7(),
+            "fig8" => self.fig8(),
+            "car" => self.car(),
+            "false-colour" => self.false_colour(),
+            other => bail!("unknown figure `{other}`"),
+        }
+    }
+
+    fn load_scene(&self, rel: &str) -> Result<Scene> {
+        let path = self.scenes.join(rel);
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read the scene {}", path.display()))?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let assets = move |p: &Path| std::fs::read(dir.join(p)).map_err(|e| e.to_string());
+        Scene::load(&text, &path.display().to_string(), &assets)
+            .with_context(|| format!("cannot load the scene {}", path.display()))
+    }
+
+    fn panel_size(&self, scene: &Scene) -> (u32, u32) {
+        let r = &scene.desc.render;
+        let w = self.panel_width;
+        let h = (f64::from(w) * f64::from(r.height) / f64::from(r.width)).round() as u32;
+        (w, h.max(1))
+    }
+
+    fn upload(&self, scene: &Scene, ldt_size: u32) -> Result<GpuScene> {
+        Ok(self.renderer.upload(scene, ldt_size)?)
+    }
+
+    fn shot(
+        &self,
+        scene: &Scene,
+        gpu: &GpuScene,
+        shading: Shading,
+        exposure: Exposure,
+        false_colour: Option<&FalseColour>,
+    ) -> Result<Shot> {
+        let (w, h) = self.panel_size(scene);
+        let r = &scene.desc.render;
+        let frame = FrameSettings {
+            camera: scene.desc.camera,
+            shading,
+            ambient_cd_m2: r.ambient_cd_m2,
+        };
+        let t = Instant::now();
+        let img =
+            self.renderer
+                .render_image(gpu, &frame, w, h, exposure, r.tone_curve, false_colour)?;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        let image = rgba_to_rgb(w, h, &img.rgba8)?;
+        Ok(Shot {
+            image,
+            ev100: img.ev100,
+            ms,
+        })
+    }
+
+    /// Auto exposure metered on one render, to be shared by the panels of a comparison.
+    fn meter(&self, scene: &Scene, gpu: &GpuScene, shading: Shading) -> Result<f64> {
+        let (w, h) = self.panel_size(scene);
+        let frame = FrameSettings {
+            camera: scene.desc.camera,
+            shading,
+            ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+        };
+        let target = self.renderer.create_target(w, h)?;
+        self.renderer.render(gpu, &frame, &target);
+        Ok(auto_ev100(&self.renderer.read_luminance(&target)?))
+    }
+
+    /// A light distribution from the fixtures: IES files are baked, images decoded.
+    fn ldt(&self, path: &Path, size: u32) -> Result<Ldt> {
+        let bytes =
+            std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if ext.eq_ignore_ascii_case("ies") {
+            let file = gonio_photometry::parse(&bytes)
+                .with_context(|| format!("cannot parse {}", path.display()))?;
+            let dist = Distribution::from_ies(&file);
+            let opts = BakeOptions {
+                size,
+                samples: if size > 1024 { 2 } else { 4 },
+                source: path.file_name().map(|n| n.to_string_lossy().into_owned()),
+            };
+            Ok(Ldt::bake(&dist, &opts))
+        } else {
+            let format = Format::from_extension(ext)
+                .with_context(|| format!("{} is not an LDT image", path.display()))?;
+            Ldt::decode(&bytes, format).with_context(|| format!("cannot decode {}", path.display()))
+        }
+    }
+
+    /// Puts `ldt` on every light of `scene` (all demo scenes' lights share one distribution),
+    /// with `candela` for an LDT whose file does not say how bright it is.
+    fn use_ldt(scene: &mut Scene, ldt: Ldt, candela: Option<f64>) {
+        let scale = candela.unwrap_or(ldt.meta.candela_scale);
+        scene.ldts = vec![ldt];
+        for l in &mut scene.lights {
+            l.ldt = Some(0);
+            l.candela_scale = scale;
+        }
+    }
+
+    fn fig1(&self) -> Result<Figure> {
+        let path = self.scenes.join("living-room/downlight.ies");
+        let bytes =
+            std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let file = gonio_photometry::parse(&bytes)?;
+        let dist = Distribution::from_ies(&file);
+        let ldt = self.ldt(&path, 512)?;
+        let side = self.panel_width.clamp(128, 512);
+        let image_panel = ldt_picture(&ldt, side);
+        let diagram = polar_diagram(&dist, side);
+        let image = grid(
+            &[
+                labelled(&image_panel, "LDT (polar, θ=180° at the rim)"),
+                labelled(&diagram, "candela: C0-C180 red, C90-C270 blue"),
+            ],
+            2,
+            8,
+            "Fig. 1: a light distribution texture and its polar diagram",
+        );
+        let flux = dist.flux();
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "fig1-ldt-and-diagram.png".into(),
+                title: "Fig. 1 — an LDT beside its polar candela diagram".into(),
+                caption: "Left: the Light Distribution Texture baked from the BEGA 50899.2K3 downlight \
+                          (centre = main axis, rim = 180°, shown with brightness ∝ relative intensity). \
+                          Right: its polar candela diagram in the C0–C180 and C90–C270 planes."
+                    .into(),
+                facts: vec![
+                    ("source".into(), "downlight.ies (BEGA 50899.2K3)".into()),
+                    ("LDT size".into(), "512 × 512".into()),
+                    ("max candela".into(), format!("{:.0} cd", dist.max_candela())),
+                    ("flux (photometry)".into(), format!("{flux:.0} lm")),
+                    ("flux (texture)".into(), format!("{:.0} lm", ldt.flux())),
+                ],
+            },
+        })
+    }
+
+    fn fig4(&self) -> Result<Figure> {
+        let scene = self.load_scene("living-room/living-room.toml")?;
+        let gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
+        let ev = self.meter(&scene, &gpu, Shading::Physical)?;
+        let point = self.shot(&scene, &gpu, Shading::Point, Exposure::Ev100(ev), None)?;
+        let gonio = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
+        let image = grid(
+            &[
+                labelled(&point.image, "8 point lights"),
+                labelled(&gonio.image, "8 goniometric lights"),
+            ],
+            2,
+            8,
+            &format!("Fig. 4: point versus goniometric lights, same exposure (EV {ev:.1})"),
+        );
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "fig4-point-vs-goniometric.png".into(),
+                title: "Fig. 4 — point versus goniometric lights".into(),
+                caption: "The living room lit by the same eight luminaires, left as isotropic point lights \
+                          of the LDT's candela scale, right with their measured distribution. Same exposure."
+                    .into(),
+                facts: scene_facts(&scene, &gpu, &[&point, &gonio], ev, self.panel_size(&scene)),
+            },
+        })
+    }
+
+    fn fig5(&self) -> Result<Figure> {
+        let mut scene = self.load_scene("test-room/test-room.toml")?;
+        let mut gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
+        // Meter once on a neutral light so the three panels share one exposure.
+        scene.lights[0].cct_k = Some(6000.0);
+        gpu.set_lights(&self.renderer, &scene.lights)?;
+        let ev = self.meter(&scene, &gpu, Shading::Physical)?;
+        let mut panels = Vec::new();
+        let mut shots = Vec::new();
+        for cct in [2850.0, 6000.0, 7000.0] {
+            scene.lights[0].cct_k = Some(cct);
+            gpu.set_lights(&self.renderer, &scene.lights)?;
+            let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
+            panels.push(labelled(&shot.image, &format!("{cct:.0} K")));
+            shots.push(shot);
+        }
+        let image = grid(
+            &panels,
+            3,
+            8,
+            "Fig. 5: one LDT at three colour temperatures",
+        );
+        let refs: Vec<&Shot> = shots.iter().collect();
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "fig5-colour-temperature.png".into(),
+                title: "Fig. 5 — colour temperature".into(),
+                caption: "The test room's luminaire at 2850 K, 6000 K and 7000 K: Planck's law integrated \
+                          against the CIE 1931 observer, scaled to Y = 1 so the candela stays the same; \
+                          no chromatic adaptation, so warm light looks warm."
+                    .into(),
+                facts: scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene)),
+            },
+        })
+    }
+
+    fn fig6(&self) -> Result<Figure> {
+        let base = self.load_scene("living-room/living-room.toml")?;
+        let size = base.desc.render.ldt_size;
+        // Three measured luminaires and one painted distribution (1500 cd for 1.0).
+        let choices: [(&str, PathBuf, Option<f64>); 4] = [
+            (
+                "BEGA downlight",
+                self.scenes.join("living-room/downlight.ies"),
+                None,
+            ),
+            (
+                "narrow spot (BEGA 84693K4)",
+                self.corpus_file("00c6ce79e1d2cdf3a1fb491aaaa47ae0.ies")?,
+                None,
+            ),
+            (
+                "asymmetric 90-270",
+                self.corpus_file("02a7562c650498ebb301153dbbf59207.ies")?,
+                None,
+            ),
+            (
+                "painted star cookie",
+                self.painted.join("star-cookie.hdr"),
+                Some(1500.0),
+            ),
+        ];
+        let mut panels = Vec::new();
+        let mut shots = Vec::new();
+        let mut facts = Vec::new();
+        let mut gpu_for_facts = None;
+        for (label, path, candela) in choices {
+            let mut scene = base.clone();
+            let ldt = self.ldt(&path, size)?;
+            let inset = ldt_picture(&ldt, (self.panel_width / 5).max(32));
+            Self::use_ldt(&mut scene, ldt, candela);
+            let gpu = self.upload(&scene, size)?;
+            let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Auto, None)?;
+            let mut img = shot.image.clone();
+            inset_bottom_right(&mut img, &inset, 6);
+            panels.push(labelled(&img, label));
+            facts.push((
+                label.to_string(),
+                format!("{} (EV {:.1})", file_name(&path), shot.ev100),
+            ));
+            shots.push(shot);
+            gpu_for_facts = Some((scene, gpu));
+        }
+        let image = grid(
+            &panels,
+            2,
+            8,
+            "Fig. 6: the room under four light distributions",
+        );
+        let (scene, gpu) = gpu_for_facts.context("no panels")?;
+        let refs: Vec<&Shot> = shots.iter().collect();
+        let mut all = scene_facts(&scene, &gpu, &refs, f64::NAN, self.panel_size(&scene));
+        all.extend(facts);
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "fig6-ldts.png".into(),
+                title: "Fig. 6 — four light distributions".into(),
+                caption: "The living room with every luminaire given the LDT shown in the bottom-right \
+                          corner: three real IES files and one hand-painted texture. Auto exposure per panel."
+                    .into(),
+                facts: all,
+            },
+        })
+    }
+
+    fn fig7(&self) -> Result<Figure> {
+        let mut scene = self.load_scene("living-room/living-room.toml")?;
+        let mut gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
+        let ev = self.meter(&scene, &gpu, Shading::Physical)?;
+        let states: [(&str, &dyn Fn(&str) -> bool); 4] = [
+            ("all on", &|_| true),
+            ("sofa lights off", &|n| !n.starts_with("sofa")),
+            ("table lights off", &|n| !n.starts_with("table")),
+            ("rightmost sofa light off", &|n| n != "sofa-4"),
+        ];
+        let mut panels = Vec::new();
+        let mut shots = Vec::new();
+        for (label, on) in states {
+            for l in &mut scene.lights {
+                l.enabled = on(&l.name);
+            }
+            gpu.set_lights(&self.renderer, &scene.lights)?;
+            let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
+            panels.push(labelled(&shot.image, label));
+            shots.push(shot);
+        }
+        let image = grid(&panels, 2, 8, "Fig. 7: switching luminaires, same exposure");
+        let refs: Vec<&Shot> = shots.iter().collect();
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "fig7-switching.png".into(),
+                title: "Fig. 7 — switching".into(),
+                caption: "All eight luminaires on; the four over the sofa off; the four over the table off; \
+                          only the rightmost sofa light off. Switching rewrites only the light buffer."
+                    .into(),
+                facts: scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene)),
+            },
+        })
+    }
+
+    fn fig8(&self) -> Result<Figure> {
+        let base = self.load_scene("living-room/living-room.toml")?;
+        // A narrow beam shows what a coarse texture loses: its edge and peak.
+        let path = self.corpus_file("00c6ce79e1d2cdf3a1fb491aaaa47ae0.ies")?;
+        let mut panels = Vec::new();
+        let mut shots = Vec::new();
+        let mut last = None;
+        let mut ev = f64::NAN;
+        for size in [2048u32, 128] {
+            let mut scene = base.clone();
+            Self::use_ldt(&mut scene, self.ldt(&path, size)?, None);
+            let gpu = self.upload(&scene, size)?;
+            if ev.is_nan() {
+                ev = self.meter(&scene, &gpu, Shading::Physical)?;
+            }
+            let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
+            panels.push(labelled(&shot.image, &format!("LDT {size} × {size}")));
+            shots.push(shot);
+            last = Some((scene, gpu));
+        }
+        let image = grid(&panels, 2, 8, "Fig. 8: LDT resolution, 2048² versus 128²");
+        let (scene, gpu) = last.context("no panels")?;
+        let refs: Vec<&Shot> = shots.iter().collect();
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "fig8-ldt-resolution.png".into(),
+                title: "Fig. 8 — LDT resolution".into(),
+                caption: "The living room lit by a narrow-beam luminaire (BEGA 84693K4) whose LDT is baked at \
+                          2048² (left) and 128² (right): the coarse texture blurs the beam's edge. Same exposure."
+                    .into(),
+                facts: scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene)),
+            },
+        })
+    }
+
+    fn car(&self) -> Result<Figure> {
+        let scene = self.load_scene("showroom/showroom.toml")?;
+        let gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
+        let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Auto, None)?;
+        let image = grid(
+            &[shot.image.clone()],
+            1,
+            8,
+            "Car showroom: the Kenney sedan under four luminaires",
+        );
+        let ev = shot.ev100;
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "car.png".into(),
+                title: "Car showroom".into(),
+                caption: "The Kenney sedan (CC0) on a glossy floor under four 4000 K downlights aimed at it, \
+                          as the paper's car scene."
+                    .into(),
+                facts: scene_facts(&scene, &gpu, &[&shot], ev, self.panel_size(&scene)),
+            },
+        })
+    }
+
+    fn false_colour(&self) -> Result<Figure> {
+        let scene = self.load_scene("living-room/living-room.toml")?;
+        let gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
+        let fc = FalseColour::default();
+        let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Auto, Some(&fc))?;
+        let image = grid(
+            &[shot.image.clone()],
+            1,
+            8,
+            "Illuminance of the living room, lux",
+        );
+        Ok(Figure {
+            image,
+            gallery: Entry {
+                file: "false-colour.png".into(),
+                title: "Illuminance in false colour".into(),
+                caption: "Direct illuminance at every visible surface point of the living room, in lux, mapped to \
+                          bands that each double the one below; the legend gives the band edges."
+                    .into(),
+                facts: scene_facts(&scene, &gpu, &[&shot], f64::NAN, self.panel_size(&scene)),
+            },
+        })
+    }
+
+    fn corpus_file(&self, name: &str) -> Result<PathBuf> {
+        let path = self.corpus.join(name);
+        if path.exists() {
+            return Ok(path);
+        }
+        // The IES fixtures may be grouped in per-source folders; find the file by name.
+        find_file(&self.corpus, name)
+            .with_context(|| format!("the fixture {name} is not under {}", self.corpus.display()))
+    }
+}
+
+fn find_file(dir: &Path, name: &str) -> Option<PathBuf> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .ok()?
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            if let Some(found) = find_file(&p, name) {
+                return Some(found);
+            }
+        } else if p.file_name().is_some_and(|n| n == name) {
+            return Some(p);
+        }
+    }
+    None
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// The numbers behind a figure, for its caption.
+fn scene_facts(
+    scene: &Scene,
+    gpu: &GpuScene,
+    shots: &[&Shot],
+    ev: f64,
+    size: (u32, u32),
+) -> Vec<(String, String)> {
+    let mut facts = vec![
+        ("lights".to_string(), scene.lights.len().to_string()),
+        ("triangles".to_string(), gpu.triangle_count().to_string()),
+        (
+            "resolution per panel".to_string(),
+            format!("{} × {}", size.0, size.1),
+        ),
+        (
+            "LDT texture".to_string(),
+            format!("{0} × {0}", gpu.ldt_size()),
+        ),
+    ];
+    if ev.is_finite() {
+        facts.push(("exposure".to_string(), format!("EV100 {ev:.2}")));
+    }
+    let times: Vec<String> = shots.iter().map(|s| format!("{:.0} ms", s.ms)).collect();
+    facts.push(("render time per panel".to_string(), times.join(", ")));
+    facts
+}
+
+fn rgba_to_rgb(w: u32, h: u32, rgba: &[u8]) -> Result<RgbImage> {
+    if rgba.len() != (w * h * 4) as usize {
+        bail!(
+            "the renderer returned {} bytes for a {w}×{h} image",
+            rgba.len()
+        );
+    }
+    let rgb: Vec<u8> = rgba
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    RgbImage::from_raw(w, h, rgb).context("image size mismatch")
+}
+
+fn srgb8(linear: f32) -> u8 {
+    let c = linear.clamp(0.0, 1.0);
+    let s = if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
+/// The LDT as a person sees it in an image viewer (linear values, sRGB-encoded), resampled to
+/// `side` pixels with the crate's own bilinear sampler.
+fn ldt_picture(ldt: &Ldt, side: u32) -> RgbImage {
+    let mut img = RgbImage::new(side, side);
+    for (x, y, p) in img.enumerate_pixels_mut() {
+        let s = (x as f32 + 0.5) / side as f32;
+        let t = (y as f32 + 0.5) / side as f32;
+        let rgb = ldt.sample_st(s, t);
+        *p = Rgb([srgb8(rgb[0]), srgb8(rgb[1]), srgb8(rgb[2])]);
+    }
+    img
+}
+
+/// A polar candela diagram of the C0–C180 (red) and C90–C270 (blue) planes, nadir down, with
+/// labelled rings, like the right half of the paper's Fig. 1.
+fn polar_diagram(dist: &Distribution, side: u32) -> RgbImage {
+    let mut img = RgbImage::from_pixel(side, side, Rgb([250, 250, 250]));
+    let c = side as f64 / 2.0;
+    let radius = c * 0.9;
+    let max = nice_ceil(dist.max_candela());
+    let grey = Rgb([190, 190, 190]);
+    for k in 1..=4 {
+        let r = radius * k as f64 / 4.0;
+        circle(&mut img, c, c, r, grey);
+        let label = format!("{:.0}", max * k as f64 / 4.0);
+        canvas::draw_text(
+            &mut img,
+            (c + 3.0) as i64,
+            (c - r + 2.0) as i64,
+            &label,
+            1,
+            Rgb([90, 90, 90]),
+        );
+    }
+    for deg in (0..360).step_by(30) {
+        let a = f64::from(deg).to_radians();
+        line(
+            &mut img,
+            c,
+            c,
+            c + radius * a.sin(),
+            c + radius * a.cos(),
+            grey,
+        );
+    }
+    canvas::draw_text(&mut img, 4, 4, "cd", 1, Rgb([90, 90, 90]));
+    let planes = [(0.0, Rgb([200, 30, 30])), (90.0f64, Rgb([30, 60, 200]))];
+    for (phi0, colour) in planes {
+        // The curve runs from nadir up one half-plane (φ0) and down the other (φ0 + 180°); the
+        // first is drawn on the right, the second on the left, so nadir is at the bottom.
+        let mut prev: Option<(f64, f64)> = None;
+        for i in 0..=720 {
+            let u = f64::from(i) / 720.0 * 2.0 * std::f64::consts::PI - std::f64::consts::PI;
+            let (theta, phi, side_sign) = if u < 0.0 {
+                (-u, (phi0 + 180.0f64).to_radians(), -1.0)
+            } else {
+                (u, phi0.to_radians(), 1.0)
+            };
+            let r = radius * dist.intensity(theta, phi) / max;
+            let p = (c + side_sign * r * theta.sin(), c + r * theta.cos());
+            if let Some(q) = prev {
+                line(&mut img, q.0, q.1, p.0, p.1, colour);
+            }
+            prev = Some(p);
+        }
+    }
+    img
+}
+
+fn nice_ceil(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return 1.0;
+    }
+    let p = 10f64.powf(x.log10().floor());
+    [1.0, 2.0, 2.5, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|v| *v >= x)
+        .unwrap_or(10.0 * p)
+}
+
+fn line(img: &mut RgbImage, x0: f64, y0: f64, x1: f64, y1: f64, colour: Rgb<u8>) {
+    let steps = ((x1 - x0).abs().max((y1 - y0).abs()).ceil() as usize).max(1);
+    for i in 0..=steps {
+        let t = i as f64 / steps as f64;
+        let (x, y) = (x0 + (x1 - x0) * t, y0 + (y1 - y0) * t);
+        if x >= 0.0 && y >= 0.0 && (x as u32) < img.width() && (y as u32) < img.height() {
+            img.put_pixel(x as u32, y as u32, colour);
+        }
+    }
+}
+
+fn circle(img: &mut RgbImage, cx: f64, cy: f64, r: f64, colour: Rgb<u8>) {
+    let n = (r * 8.0).ceil().max(16.0) as usize;
+    for i in 0..n {
+        let a0 = i as f64 / n as f64 * std::f64::consts::TAU;
+        let a1 = (i + 1) as f64 / n as f64 * std::f64::consts::TAU;
+        line(
+            img,
+            cx + r * a0.cos(),
+            cy + r * a0.sin(),
+            cx + r * a1.cos(),
+            cy + r * a1.sin(),
+            colour,
+        );
+    }
+}
+
+fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
+    let mut bytes = Vec::new();
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .context("PNG encoding failed")?;
+    write_atomic(path, &bytes)
+}
+
+/// Writes through a temporary file in the same folder, then renames, so a reader never sees a
+/// half-written figure.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().context("output path has no folder")?;
+    let tmp = dir.join(format!(".{}.tmp", file_name(path)));
+    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot rename onto {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(s: &[&str]) -> Vec<String> {
+        s.iter().map(|a| a.to_string()).collect()
+    }
+
+    #[test]
+    fn options_parse_and_reject() {
+        let root = Path::new("/r");
+        let o = Options::parse(&args(&["--only", "fig5,car", "--width", "200"]), root).unwrap();
+        assert_eq!(o.only, vec!["fig5", "car"]);
+        assert_eq!(o.panel_width, 200);
+        assert_eq!(o.out, PathBuf::from("/r/target/demo"));
+        assert!(o.wants("car") && !o.wants("fig4"));
+        assert!(Options::parse(&args(&["--only", "fig2"]), root).is_err());
+        assert!(Options::parse(&args(&["--width", "10"]), root).is_err());
+        assert!(Options::parse(&args(&["--frobnicate"]), root).is_err());
+        assert!(Options::parse(&args(&["--only"]), root).is_err());
+    }
+
+    #[test]
+    fn nice_ceil_rounds_up_to_readable_values() {
+        assert_eq!(nice_ceil(2160.3), 2500.0);
+        assert_eq!(nice_ceil(39295.9), 50000.0);
+        assert_eq!(nice_ceil(100.0), 100.0);
+    }
+
+    #[test]
+    fn srgb_encoding_matches_the_standard() {
+        assert_eq!(srgb8(0.0), 0);
+        assert_eq!(srgb8(1.0), 255);
+        // 18 % grey is sRGB 118 (0.4613 × 255 = 117.6).
+        assert_eq!(srgb8(0.18), 118);
+    }
+}
