@@ -12,8 +12,8 @@ use anyhow::{Context, Result, bail};
 use gonio_ldt::{BakeOptions, Format, Ldt};
 use gonio_photometry::Distribution;
 use gonio_render::{
-    Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, Renderer, Scene, Shading,
-    auto_ev100,
+    Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, OutputSettings, Renderer, Scene,
+    Shading, auto_ev100,
 };
 use image::{Rgb, RgbImage};
 
@@ -240,9 +240,14 @@ impl Demo {
             ambient_cd_m2: r.ambient_cd_m2,
         };
         let t = Instant::now();
-        let img =
-            self.renderer
-                .render_image(gpu, &frame, w, h, exposure, r.tone_curve, false_colour)?;
+        let output = OutputSettings {
+            width: w,
+            height: h,
+            exposure,
+            tone_curve: r.tone_curve,
+            false_colour: false_colour.copied(),
+        };
+        let img = self.renderer.render_image(gpu, &frame, &output)?;
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let image = rgba_to_rgb(w, h, &img.rgba8)?;
         Ok(Shot {

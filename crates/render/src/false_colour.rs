@@ -117,7 +117,7 @@ impl Scale {
 
     /// The band a photometric illuminance falls in: `None` below the scale, the top band above it.
     pub fn band_of(&self, lux: f64) -> Option<u32> {
-        if !(lux > 0.0) {
+        if lux.is_nan() || lux <= 0.0 {
             return None;
         }
         let b = ((lux.log2() - self.min_lux.log2()) / self.log2_step).floor();
@@ -190,48 +190,42 @@ fn glyph(c: char) -> [u8; 7] {
     }
 }
 
-fn fill(
-    img: &mut [u8],
-    w: u32,
-    h: u32,
-    x0: i64,
-    y0: i64,
-    x1: i64,
-    y1: i64,
-    rgb: [u8; 3],
-    alpha: f32,
-) {
-    for y in y0.max(0)..y1.min(h as i64) {
-        for x in x0.max(0)..x1.min(w as i64) {
-            let i = ((y as u32 * w + x as u32) * 4) as usize;
-            for c in 0..3 {
-                img[i + c] =
-                    (img[i + c] as f32 * (1.0 - alpha) + rgb[c] as f32 * alpha).round() as u8;
-            }
-            img[i + 3] = 255;
-        }
-    }
+/// An RGBA8 image being drawn on.
+pub struct Canvas<'a> {
+    /// Pixels, row-major from the top-left, 4 bytes each.
+    pub rgba: &'a mut [u8],
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
 }
 
-/// Draws `text` with its top-left at (x, y), each font pixel `px` image pixels.
-pub fn draw_text(
-    img: &mut [u8],
-    w: u32,
-    h: u32,
-    x: i64,
-    y: i64,
-    px: i64,
-    text: &str,
-    rgb: [u8; 3],
-) {
-    for (n, c) in text.chars().enumerate() {
-        let g = glyph(c);
-        let gx = x + n as i64 * 6 * px;
-        for (row, bits) in g.iter().enumerate() {
-            for col in 0..5 {
-                if bits & (0x10 >> col) != 0 {
-                    let (cx, cy) = (gx + col * px, y + row as i64 * px);
-                    fill(img, w, h, cx, cy, cx + px, cy + px, rgb, 1.0);
+impl Canvas<'_> {
+    /// Blends `rgb` with opacity `alpha` over the rectangle [x0, x1) × [y0, y1), clipped.
+    pub fn fill(&mut self, (x0, y0): (i64, i64), (x1, y1): (i64, i64), rgb: [u8; 3], alpha: f32) {
+        let (w, h) = (self.width as i64, self.height as i64);
+        for y in y0.max(0)..y1.min(h) {
+            for x in x0.max(0)..x1.min(w) {
+                let i = ((y * w + x) * 4) as usize;
+                for (dst, &src) in self.rgba[i..i + 3].iter_mut().zip(&rgb) {
+                    *dst = (*dst as f32 * (1.0 - alpha) + src as f32 * alpha).round() as u8;
+                }
+                self.rgba[i + 3] = 255;
+            }
+        }
+    }
+
+    /// Draws `text` with its top-left corner at `(x, y)`, each font pixel `px` image pixels.
+    pub fn text(&mut self, (x, y): (i64, i64), px: i64, text: &str, rgb: [u8; 3]) {
+        for (n, c) in text.chars().enumerate() {
+            let g = glyph(c);
+            let gx = x + n as i64 * 6 * px;
+            for (row, bits) in g.iter().enumerate() {
+                for col in 0..5 {
+                    if bits & (0x10 >> col) != 0 {
+                        let (cx, cy) = (gx + col * px, y + row as i64 * px);
+                        self.fill((cx, cy), (cx + px, cy + px), rgb, 1.0);
+                    }
                 }
             }
         }
@@ -239,15 +233,20 @@ pub fn draw_text(
 }
 
 /// Draws the legend (band swatches labelled with their lower edge in lux, highest at the top,
-/// "<" the scale's minimum at the bottom) in a panel at the right edge of an RGBA8 image.
-pub fn draw_legend(img: &mut [u8], w: u32, h: u32, scale: &Scale) {
-    if img.len() < (w * h * 4) as usize {
+/// "<" the scale's minimum at the bottom) in a panel at the top right of an RGBA8 image.
+pub fn draw_legend(rgba: &mut [u8], width: u32, height: u32, scale: &Scale) {
+    if rgba.len() < (width as usize) * (height as usize) * 4 {
         return;
     }
-    let px = (h as i64 / 240).clamp(1, 4);
+    let mut canvas = Canvas {
+        rgba,
+        width,
+        height,
+    };
+    let px = (height as i64 / 240).clamp(1, 4);
     let margin = 4 * px;
     let rows = scale.bands as i64 + 2; // title, bands, "below"
-    let row_h = ((h as i64 - 2 * margin) / rows).clamp(7 * px + 2, 12 * px);
+    let row_h = ((height as i64 - 2 * margin) / rows).clamp(7 * px + 2, 12 * px);
     let edges = scale.edges();
     let labels: Vec<String> = (0..scale.bands as usize)
         .rev()
@@ -263,45 +262,25 @@ pub fn draw_legend(img: &mut [u8], w: u32, h: u32, scale: &Scale) {
     let swatch = 8 * px;
     let panel_w = margin + swatch + 2 * px + chars * 6 * px + margin;
     let panel_h = 2 * margin + rows * row_h;
-    let x0 = w as i64 - panel_w;
-    let y0 = 0;
-    fill(
-        img,
-        w,
-        h,
-        x0,
-        y0,
-        x0 + panel_w,
-        y0 + panel_h,
-        [0, 0, 0],
-        0.7,
-    );
+    let x0 = width as i64 - panel_w;
+    canvas.fill((x0, 0), (x0 + panel_w, panel_h), [0, 0, 0], 0.7);
     let text_x = x0 + margin + swatch + 2 * px;
-    draw_text(img, w, h, text_x, y0 + margin, px, "lux", [255, 255, 255]);
+    canvas.text((text_x, margin), px, "lux", [255, 255, 255]);
     for (r, label) in labels.iter().enumerate() {
-        let y = y0 + margin + (r as i64 + 1) * row_h;
+        let y = margin + (r as i64 + 1) * row_h;
         let slot = if r as u32 == scale.bands {
             0
         } else {
             scale.bands as usize - r
         };
-        fill(
-            img,
-            w,
-            h,
-            x0 + margin,
-            y,
-            x0 + margin + swatch,
-            y + row_h - px,
+        canvas.fill(
+            (x0 + margin, y),
+            (x0 + margin + swatch, y + row_h - px),
             scale.colour_srgb8(slot),
             1.0,
         );
-        draw_text(
-            img,
-            w,
-            h,
-            text_x,
-            y + (row_h - 7 * px) / 2,
+        canvas.text(
+            (text_x, y + (row_h - 7 * px) / 2),
             px,
             label,
             [255, 255, 255],

@@ -126,6 +126,45 @@ pub enum Display {
     FalseColour(crate::false_colour::Scale),
 }
 
+/// The size and look of an offscreen image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutputSettings {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Exposure (metered or fixed).
+    pub exposure: Exposure,
+    /// Tone curve.
+    pub tone_curve: ToneCurve,
+    /// Show illuminance in false colour (with a legend) instead of the tone-mapped picture.
+    pub false_colour: Option<crate::false_colour::FalseColour>,
+}
+
+impl OutputSettings {
+    /// The settings of a scene's `[render]` table.
+    pub fn from_render(r: &crate::scene::RenderSettings) -> OutputSettings {
+        OutputSettings {
+            width: r.width,
+            height: r.height,
+            exposure: r.exposure,
+            tone_curve: r.tone_curve,
+            false_colour: None,
+        }
+    }
+}
+
+impl FrameSettings {
+    /// The camera and shading of a scene file.
+    pub fn from_desc(desc: &crate::scene::SceneDesc) -> FrameSettings {
+        FrameSettings {
+            camera: desc.camera,
+            shading: desc.render.shading,
+            ambient_cd_m2: desc.render.ambient_cd_m2,
+        }
+    }
+}
+
 /// Adapter choice.
 #[derive(Debug, Clone, Default)]
 pub struct GpuOptions {
@@ -1063,19 +1102,23 @@ impl Renderer {
         self.read_hdr(&target.lux)
     }
 
-    /// Renders one frame of `scene` at `width × height` and reads everything back: luminance,
-    /// illuminance and the displayed 8-bit image (exposure metered on the luminance when `Auto`;
-    /// false colour with its legend when `false_colour` is given).
+    /// Renders one frame of `scene` and reads everything back: luminance, illuminance and the
+    /// displayed 8-bit image (exposure metered on the luminance when `Auto`; false colour with its
+    /// legend when asked for).
     pub fn render_image(
         &self,
         scene: &GpuScene,
         frame: &FrameSettings,
-        width: u32,
-        height: u32,
-        exposure: Exposure,
-        curve: ToneCurve,
-        false_colour: Option<&crate::false_colour::FalseColour>,
+        output: &OutputSettings,
     ) -> Result<RenderedImage, Error> {
+        let OutputSettings {
+            width,
+            height,
+            exposure,
+            tone_curve: curve,
+            false_colour,
+        } = *output;
+        let false_colour = false_colour.as_ref();
         let target = self.create_target(width, height)?;
         self.render(scene, frame, &target);
         let luminance = self.read_luminance(&target)?;
