@@ -86,9 +86,10 @@ pub fn labelled(panel: &RgbImage, label: &str) -> RgbImage {
     out
 }
 
-/// The largest text scale (1–3) at which `label` fits the panel's width.
+/// The largest text scale (1 or 2) at which `label` fits the panel's width, so that the panels of
+/// one figure get the same size of label whenever they fit.
 fn label_scale(width: u32, label: &str) -> u32 {
-    (1..=3u32)
+    (1..=2u32)
         .rev()
         .find(|&s| text_width(label, s) + 12 <= width)
         .unwrap_or(1)
@@ -102,20 +103,23 @@ pub fn grid(panels: &[RgbImage], columns: usize, gap: u32, title: &str) -> RgbIm
     let cell_w = panels.iter().map(|p| p.width()).max().unwrap_or(1);
     let cell_h = panels.iter().map(|p| p.height()).max().unwrap_or(1);
     let width = columns as u32 * cell_w + (columns as u32 + 1) * gap;
-    let title_scale = label_scale(width, title).min(3);
-    let title_h = if title.is_empty() {
+    let title_scale = label_scale(width, title);
+    let title_columns = (width.saturating_sub(2 * gap) / (8 * title_scale)).max(8) as usize;
+    let lines = wrap(title, title_columns);
+    let title_h = if lines.is_empty() {
         0
     } else {
-        8 * title_scale + 2 * gap
+        lines.len() as u32 * (8 * title_scale + 4) + 2 * gap
     };
     let height = title_h + rows as u32 * cell_h + (rows as u32 + 1) * gap;
     let mut out = RgbImage::from_pixel(width, height, BACKGROUND);
-    if !title.is_empty() {
+    for (i, line) in lines.iter().enumerate() {
+        let y = gap + i as u32 * (8 * title_scale + 4);
         draw_text(
             &mut out,
             i64::from(gap),
-            i64::from(gap),
-            title,
+            i64::from(y),
+            line,
             title_scale,
             INK,
         );
@@ -127,6 +131,22 @@ pub fn grid(panels: &[RgbImage], columns: usize, gap: u32, title: &str) -> RgbIm
         blit(&mut out, panel, x, y);
     }
     out
+}
+
+/// Splits `text` into lines of at most `columns` characters at spaces (a longer word gets a line
+/// of its own).
+fn wrap(text: &str, columns: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        match lines.last_mut() {
+            Some(line) if line.chars().count() + 1 + word.chars().count() <= columns => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
 }
 
 /// Pastes `inset` into the bottom-right corner of `img` with a thin frame (Fig. 6's LDT insets).
@@ -172,6 +192,13 @@ mod tests {
         assert_ne!(glyph('θ'), glyph('?'));
         assert_ne!(glyph('φ'), glyph('?'));
         assert_ne!(glyph('θ'), glyph('φ'));
+    }
+
+    #[test]
+    fn wrap_breaks_at_spaces_within_the_width() {
+        assert_eq!(wrap("one two three", 7), vec!["one two", "three"]);
+        assert_eq!(wrap("a verylongword b", 4), vec!["a", "verylongword", "b"]);
+        assert!(wrap("", 10).is_empty());
     }
 
     #[test]

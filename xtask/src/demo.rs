@@ -120,10 +120,11 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         let path = options.out.join(&entry.gallery.file);
         write_png(&path, &entry.image)?;
         println!(
-            "{name:>12}: {} ({}×{}) in {:.1} s",
+            "{name:>12}: {} ({}×{}, {} panels) in {:.1} s",
             path.display(),
             entry.image.width(),
             entry.image.height(),
+            entry.panels.len(),
             t.elapsed().as_secs_f64()
         );
         entries.push(entry.gallery);
@@ -146,10 +147,15 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// Which lights of a scene are on, by name.
+type LightFilter<'a> = &'a dyn Fn(&str) -> bool;
+
 /// A finished figure: the picture and its gallery entry.
 pub struct Figure {
     /// The composite image.
     pub image: RgbImage,
+    /// The renders it is made of, unlabelled, in reading order.
+    pub panels: Vec<RgbImage>,
     /// Title, caption and facts for the gallery.
     pub gallery: Entry,
 }
@@ -177,15 +183,20 @@ impl Demo {
     pub fn new(root: &Path, options: &Options) -> Result<Demo> {
         let renderer =
             Renderer::new(&GpuOptions::default()).context("cannot open a GPU adapter")?;
+        Ok(Demo::with_renderer(renderer, root, options))
+    }
+
+    /// The demo on an already opened renderer.
+    pub fn with_renderer(renderer: Renderer, root: &Path, options: &Options) -> Demo {
         let adapter = renderer.adapter_summary();
-        Ok(Demo {
+        Demo {
             renderer,
             scenes: root.join("fixtures/scenes"),
             corpus: root.join("fixtures/ies/valid"),
             painted: root.join("fixtures/ldt/painted"),
             panel_width: options.panel_width,
             adapter,
-        })
+        }
     }
 
     /// Renders the figure called `name` (one of [`FIGURES`]).
@@ -325,6 +336,7 @@ impl Demo {
         let flux = dist.flux();
         Ok(Figure {
             image,
+            panels: vec![image_panel, diagram],
             gallery: Entry {
                 file: "fig1-ldt-and-diagram.png".into(),
                 title: "Fig. 1 — an LDT beside its polar candela diagram".into(),
@@ -360,6 +372,7 @@ impl Demo {
         );
         Ok(Figure {
             image,
+            panels: vec![point.image.clone(), gonio.image.clone()],
             gallery: Entry {
                 file: "fig4-point-vs-goniometric.png".into(),
                 title: "Fig. 4 — point versus goniometric lights".into(),
@@ -396,6 +409,7 @@ impl Demo {
         let refs: Vec<&Shot> = shots.iter().collect();
         Ok(Figure {
             image,
+            panels: shots.iter().map(|s| s.image.clone()).collect(),
             gallery: Entry {
                 file: "fig5-colour-temperature.png".into(),
                 title: "Fig. 5 — colour temperature".into(),
@@ -467,6 +481,7 @@ impl Demo {
         all.extend(facts);
         Ok(Figure {
             image,
+            panels: shots.iter().map(|s| s.image.clone()).collect(),
             gallery: Entry {
                 file: "fig6-ldts.png".into(),
                 title: "Fig. 6 — four light distributions".into(),
@@ -482,7 +497,7 @@ impl Demo {
         let mut scene = self.load_scene("living-room/living-room.toml")?;
         let mut gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
         let ev = self.meter(&scene, &gpu, Shading::Physical)?;
-        let states: [(&str, &dyn Fn(&str) -> bool); 4] = [
+        let states: [(&str, LightFilter); 4] = [
             ("all on", &|_| true),
             ("sofa lights off", &|n| !n.starts_with("sofa")),
             ("table lights off", &|n| !n.starts_with("table")),
@@ -503,6 +518,7 @@ impl Demo {
         let refs: Vec<&Shot> = shots.iter().collect();
         Ok(Figure {
             image,
+            panels: shots.iter().map(|s| s.image.clone()).collect(),
             gallery: Entry {
                 file: "fig7-switching.png".into(),
                 title: "Fig. 7 — switching".into(),
@@ -539,6 +555,7 @@ impl Demo {
         let refs: Vec<&Shot> = shots.iter().collect();
         Ok(Figure {
             image,
+            panels: shots.iter().map(|s| s.image.clone()).collect(),
             gallery: Entry {
                 file: "fig8-ldt-resolution.png".into(),
                 title: "Fig. 8 — LDT resolution".into(),
@@ -555,7 +572,7 @@ impl Demo {
         let gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
         let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Auto, None)?;
         let image = grid(
-            &[shot.image.clone()],
+            std::slice::from_ref(&shot.image),
             1,
             8,
             "Car showroom: the Kenney sedan under four luminaires",
@@ -563,6 +580,7 @@ impl Demo {
         let ev = shot.ev100;
         Ok(Figure {
             image,
+            panels: vec![shot.image.clone()],
             gallery: Entry {
                 file: "car.png".into(),
                 title: "Car showroom".into(),
@@ -580,13 +598,14 @@ impl Demo {
         let fc = FalseColour::default();
         let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Auto, Some(&fc))?;
         let image = grid(
-            &[shot.image.clone()],
+            std::slice::from_ref(&shot.image),
             1,
             8,
             "Illuminance of the living room, lux",
         );
         Ok(Figure {
             image,
+            panels: vec![shot.image.clone()],
             gallery: Entry {
                 file: "false-colour.png".into(),
                 title: "Illuminance in false colour".into(),
@@ -833,6 +852,70 @@ mod tests {
         assert!(Options::parse(&args(&["--width", "10"]), root).is_err());
         assert!(Options::parse(&args(&["--frobnicate"]), root).is_err());
         assert!(Options::parse(&args(&["--only"]), root).is_err());
+    }
+
+    /// Renders Fig. 7 small on the CI adapter (lavapipe unless `WGPU_BACKEND` says otherwise) and
+    /// compares it with its committed reference using FLIP. A missing reference is written; on a
+    /// mismatch `reference-actual.png` and `reference-difference.png` are left beside it.
+    #[test]
+    fn fig7_renders_and_matches_its_golden_image() {
+        let root = crate::workspace_root().unwrap();
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+        let renderer = Renderer::new(&GpuOptions {
+            backends: Some(backends),
+            ..Default::default()
+        })
+        .expect("a wgpu adapter (install mesa-vulkan-drivers)");
+        let (pw, ph) = (128u32, 72u32);
+        let options = Options::parse(&args(&["--width", "128"]), &root).unwrap();
+        let demo = Demo::with_renderer(renderer, &root, &options);
+        let fig = demo.figure("fig7").unwrap();
+        let img = &fig.image;
+        assert!(img.width() > 2 * pw && img.height() > 2 * ph);
+
+        // Not blank: a lit room has a wide spread of values.
+        let values: Vec<u8> = img.pixels().map(|p| p[1]).collect();
+        let (lo, hi) = (values.iter().min().unwrap(), values.iter().max().unwrap());
+        assert!(hi - lo > 100, "figure is nearly flat ({lo}..{hi})");
+        // Switching lights off darkens the room: every panel is darker than "all on", and
+        // "sofa lights off" (4 of 8 off) darker than "rightmost sofa light off" (1 of 8).
+        let mean = |p: &RgbImage| {
+            p.as_raw().iter().map(|&v| f64::from(v)).sum::<f64>() / p.as_raw().len() as f64
+        };
+        let m: Vec<f64> = fig.panels.iter().map(mean).collect();
+        assert_eq!(m.len(), 4);
+        assert!(m[1] < m[0] && m[2] < m[0] && m[3] < m[0], "{m:?}");
+        assert!(m[1] < m[3], "{m:?}");
+
+        let dir = root.join("fixtures/golden/demo-fig7");
+        std::fs::create_dir_all(&dir).unwrap();
+        let reference = dir.join("reference.png");
+        if !reference.exists() {
+            img.save(&reference).unwrap();
+            eprintln!("no reference image; wrote {}", reference.display());
+            return;
+        }
+        let want = image::open(&reference).unwrap().into_rgb8();
+        assert_eq!(want.dimensions(), img.dimensions(), "reference size");
+        let (w, h) = img.dimensions();
+        let error = nv_flip::flip(
+            nv_flip::FlipImageRgb8::with_data(w, h, want.as_raw()),
+            nv_flip::FlipImageRgb8::with_data(w, h, img.as_raw()),
+            nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+        );
+        let mean_error = nv_flip::FlipPool::from_image(&error).mean();
+        if mean_error >= 0.02 {
+            img.save(dir.join("reference-actual.png")).unwrap();
+            let diff = error.apply_color_lut(&nv_flip::magma_lut());
+            RgbImage::from_raw(w, h, diff.to_vec())
+                .unwrap()
+                .save(dir.join("reference-difference.png"))
+                .unwrap();
+            panic!(
+                "mean FLIP error {mean_error:.4} ≥ 0.02; see {}",
+                dir.display()
+            );
+        }
     }
 
     #[test]
