@@ -585,8 +585,8 @@ transform = { translate = [0.0, 0.0, 0.0], rotate_y_deg = 30.0, scale = 1.6 }
 [[light]]
 name = "front-left"
 ies = "downlight.ies"
-position = [-1.5, 3.5, 1.5]
-aim = [0.3, -1.0, -0.3]
+position = [-3.0, 4.5, 2.5]
+aim = [0.6, -1.0, -0.5]
 orient = [1.0, 0.0, 0.0]
 intensity = 1.0
 cct_k = 4000
@@ -595,8 +595,8 @@ enabled = true
 [[light]]
 name = "front-right"
 ies = "downlight.ies"
-position = [1.5, 3.5, 1.5]
-aim = [-0.3, -1.0, -0.3]
+position = [3.0, 4.5, 2.5]
+aim = [-0.6, -1.0, -0.5]
 orient = [1.0, 0.0, 0.0]
 intensity = 1.0
 cct_k = 4000
@@ -605,8 +605,8 @@ enabled = true
 [[light]]
 name = "back-left"
 ies = "downlight.ies"
-position = [-1.5, 3.5, -1.5]
-aim = [0.3, -1.0, 0.3]
+position = [-3.0, 4.5, -2.5]
+aim = [0.6, -1.0, 0.5]
 orient = [1.0, 0.0, 0.0]
 intensity = 1.0
 cct_k = 4000
@@ -615,8 +615,8 @@ enabled = true
 [[light]]
 name = "back-right"
 ies = "downlight.ies"
-position = [1.5, 3.5, -1.5]
-aim = [-0.3, -1.0, 0.3]
+position = [3.0, 4.5, -2.5]
+aim = [-0.6, -1.0, 0.5]
 orient = [1.0, 0.0, 0.0]
 intensity = 1.0
 cct_k = 4000
