@@ -112,6 +112,8 @@ pub struct Outcome {
     pub failed: Vec<(PathBuf, String)>,
     /// Whether this was a batch (`--out-dir`) run.
     pub batch: bool,
+    /// What the IES parser found odd in a single input (batches stay quiet about it).
+    pub warnings: Vec<String>,
 }
 
 impl Outcome {
@@ -125,8 +127,8 @@ impl Outcome {
     }
 }
 
-/// Reads and bakes one IES file.
-fn load(input: &Path) -> Result<(Distribution, String), Failure> {
+/// Reads one IES file: its distribution, its file name and the parser's warnings.
+fn load(input: &Path) -> Result<(Distribution, String, Vec<String>), Failure> {
     let bytes = std::fs::read(input).map_err(|e| {
         let msg = format!("{}: cannot read: {e}", input.display());
         match e.kind() {
@@ -149,7 +151,12 @@ fn load(input: &Path) -> Result<(Distribution, String), Failure> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    Ok((dist, name))
+    let warnings = file
+        .warnings
+        .iter()
+        .map(|w| format!("{}: warning: {w}", input.display()))
+        .collect();
+    Ok((dist, name, warnings))
 }
 
 /// Whether `a` and `b` name the same existing file.
@@ -324,8 +331,11 @@ pub fn run(args: &Args, progress: bool) -> Result<Outcome, Failure> {
             )));
         }
     }
-    let (dist, name) = load(input)?;
-    let mut outcome = Outcome::default();
+    let (dist, name, warnings) = load(input)?;
+    let mut outcome = Outcome {
+        warnings,
+        ..Outcome::default()
+    };
     if let Some((path, f)) = ldt_out {
         let ldt = Ldt::bake(&dist, &bake_options(args, name.clone()));
         let bytes = ldt
@@ -485,7 +495,7 @@ fn convert_one(
             job.output.display()
         )));
     }
-    let (dist, name) = load(&job.input)?;
+    let (dist, name, _) = load(&job.input)?;
     let ldt = Ldt::bake(&dist, &bake_options(args, name));
     let bytes = ldt
         .encode(format)

@@ -43,6 +43,12 @@ fn single_file_default_output_is_an_hdr_beside_it() {
     let o = ies2ldt(dir.path(), &["dl.ies"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("wrote dl.hdr"));
+    // The parser's remarks reach the user: this file stops at 345° (see fixtures/ies/SOURCES.md).
+    assert!(
+        stderr(&o).contains("dl.ies: warning: line 15:"),
+        "{}",
+        stderr(&o)
+    );
     let ldt = Ldt::decode(
         &std::fs::read(dir.path().join("dl.hdr")).unwrap(),
         Format::Hdr,

@@ -11,6 +11,9 @@ fn main() -> ExitCode {
     let args = convert::Args::parse();
     match convert::run(&args, std::io::stderr().is_terminal()) {
         Ok(outcome) => {
+            for w in &outcome.warnings {
+                eprintln!("ies2ldt: {w}");
+            }
             for (input, reason) in &outcome.failed {
                 // Batch reasons already name the file when it matters; add the input for context.
                 if reason.contains(&input.display().to_string()) {
