@@ -189,43 +189,52 @@ fn invalid() -> Result<Vec<(&'static str, Vec<u8>)>> {
     ])
 }
 
+/// Every fixture: its path under the workspace root and its bytes.
+fn all() -> Result<Vec<(String, Vec<u8>)>> {
+    let mut out = vec![
+        (
+            "soft-spot.hdr".to_owned(),
+            soft_spot()?.encode(Format::Hdr)?,
+        ),
+        (
+            "narrow-spot.exr".to_owned(),
+            narrow_spot()?.encode(Format::Exr)?,
+        ),
+        (
+            "star-cookie.hdr".to_owned(),
+            plain_hdr(256, &star_cookie())?,
+        ),
+        (
+            "coloured-gobo.exr".to_owned(),
+            coloured_gobo()?.encode(Format::Exr)?,
+        ),
+        (
+            "wall-washer.hdr".to_owned(),
+            wall_washer()?.encode(Format::Hdr)?,
+        ),
+        ("sketch.png".to_owned(), sketch_png()?),
+    ]
+    .into_iter()
+    .map(|(name, bytes)| (format!("fixtures/ldt/painted/{name}"), bytes))
+    .collect::<Vec<_>>();
+    for (name, bytes) in invalid()? {
+        out.push((format!("fixtures/ldt/invalid/{name}"), bytes));
+    }
+    Ok(out)
+}
+
 /// Writes every fixture.
 pub fn run(root: &Path, args: &[String]) -> Result<()> {
     if let Some(arg) = args.first() {
         bail!("`cargo xtask ldt-fixtures` takes no arguments, got `{arg}`");
     }
-    let painted = root.join("fixtures/ldt/painted");
-    write(
-        &painted.join("soft-spot.hdr"),
-        &soft_spot()?.encode(Format::Hdr)?,
-    )?;
-    write(
-        &painted.join("narrow-spot.exr"),
-        &narrow_spot()?.encode(Format::Exr)?,
-    )?;
-    write(
-        &painted.join("star-cookie.hdr"),
-        &plain_hdr(256, &star_cookie())?,
-    )?;
-    write(
-        &painted.join("coloured-gobo.exr"),
-        &coloured_gobo()?.encode(Format::Exr)?,
-    )?;
-    write(
-        &painted.join("wall-washer.hdr"),
-        &wall_washer()?.encode(Format::Hdr)?,
-    )?;
-    write(&painted.join("sketch.png"), &sketch_png()?)?;
-    println!("painted: 6 LDTs in {}", painted.display());
-    let bad = root.join("fixtures/ldt/invalid");
-    let files = invalid()?;
-    for (name, bytes) in &files {
-        write(&bad.join(name), bytes)?;
+    let files = all()?;
+    for (rel, bytes) in &files {
+        write(&root.join(rel), bytes)?;
     }
     println!(
-        "invalid: {} broken images in {}",
-        files.len(),
-        bad.display()
+        "ldt-fixtures: {} files under fixtures/ldt/painted and fixtures/ldt/invalid",
+        files.len()
     );
     Ok(())
 }
@@ -244,4 +253,22 @@ fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
     fs::rename(&tmp, path).with_context(|| format!("cannot rename onto {}", path.display()))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed fixtures are exactly what this task paints: they can be made again.
+    #[test]
+    fn committed_fixtures_are_reproducible() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        for (rel, bytes) in all().unwrap() {
+            let on_disk = fs::read(root.join(&rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+            assert!(
+                on_disk == bytes,
+                "{rel} differs from what `cargo xtask ldt-fixtures` paints"
+            );
+        }
+    }
 }

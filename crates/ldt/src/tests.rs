@@ -380,6 +380,24 @@ fn exr_round_trip_is_exact_and_keeps_metadata() {
     assert_eq!(back, ldt);
 }
 
+#[test]
+fn exr_encoding_is_deterministic() {
+    // Attributes come out of a randomly seeded HashMap inside the exr crate; every encode in this
+    // process gets a fresh map, so without sorting these would differ now and then.
+    let ldt = Ldt {
+        meta: meta_full(),
+        ..representable(16)
+    };
+    let first = ldt.encode(Format::Exr).unwrap();
+    for _ in 0..20 {
+        assert_eq!(ldt.encode(Format::Exr).unwrap(), first);
+    }
+    let pos = |name: &[u8]| first.windows(name.len()).position(|w| w == name).unwrap();
+    assert!(pos(b"GONIO_CANDELA_SCALE\0") < pos(b"GONIO_FLUX_LM\0"));
+    assert!(pos(b"GONIO_LAYOUT\0") < pos(b"GONIO_SOURCE\0"));
+    assert!(pos(b"channels\0") < pos(b"compression\0"));
+}
+
 /// Writes an OpenEXR file with the exr crate directly, as another tool would.
 macro_rules! exr_bytes {
     ($size:expr, $channels:expr) => {{

@@ -163,5 +163,51 @@ pub(crate) fn encode(ldt: &Ldt) -> Result<Vec<u8>, Error> {
         .non_parallel()
         .to_buffered(&mut out)
         .map_err(|e| Error::Exr(e.to_string()))?;
-    Ok(out.into_inner())
+    Ok(sort_header(out.into_inner()))
+}
+
+/// Puts the header attributes of a single-part file in name order. The exr crate keeps custom
+/// attributes in a `HashMap` and writes them in its (per-process random) order, so the same
+/// LDT would give different bytes on every run; sorting makes files reproducible. The header's
+/// length does not change, so the chunk offsets that follow it stay valid.
+fn sort_header(bytes: Vec<u8>) -> Vec<u8> {
+    // Magic (4), version and flags (4); bit 12 of the flags marks a multi-part file.
+    if bytes.len() < 9 || bytes[5] & 0x10 != 0 {
+        return bytes;
+    }
+    let mut attrs: Vec<&[u8]> = Vec::new();
+    let mut pos = 8;
+    let cstr_end = |from: usize| bytes[from..].iter().position(|&b| b == 0).map(|n| from + n);
+    while pos < bytes.len() && bytes[pos] != 0 {
+        let start = pos;
+        let Some(name_end) = cstr_end(pos) else {
+            return bytes;
+        };
+        let Some(type_end) = cstr_end(name_end + 1) else {
+            return bytes;
+        };
+        let size_at = type_end + 1;
+        let Some(size) = bytes.get(size_at..size_at + 4) else {
+            return bytes;
+        };
+        let size = i32::from_le_bytes([size[0], size[1], size[2], size[3]]);
+        let Ok(size) = usize::try_from(size) else {
+            return bytes;
+        };
+        let end = size_at + 4 + size;
+        if end > bytes.len() {
+            return bytes;
+        }
+        attrs.push(&bytes[start..end]);
+        pos = end;
+    }
+    let mut sorted = attrs.clone();
+    sorted.sort_by_key(|a| &a[..a.iter().position(|&b| b == 0).unwrap_or(a.len())]);
+    let mut out = Vec::with_capacity(bytes.len());
+    out.extend_from_slice(&bytes[..8]);
+    for a in sorted {
+        out.extend_from_slice(a);
+    }
+    out.extend_from_slice(&bytes[pos..]);
+    out
 }
