@@ -310,6 +310,63 @@ impl ViewState {
     }
 }
 
+impl ViewState {
+    /// The state of a loaded scene: its lights, their sources as written, and the LDT layers the
+    /// loader assigned.
+    pub fn from_scene(scene: &gonio_render::Scene) -> ViewState {
+        let lights = scene
+            .desc
+            .lights
+            .iter()
+            .zip(&scene.lights)
+            .map(|(d, l)| {
+                let layer = l.ldt.unwrap_or(0);
+                LightState {
+                    name: l.name.clone(),
+                    source: match &d.source {
+                        gonio_render::LightSource::Ldt(p) => SourceRef::Ldt(p.clone()),
+                        gonio_render::LightSource::Ies(p) => SourceRef::Ies(p.clone()),
+                    },
+                    layer,
+                    position: l.position,
+                    aim: d.aim,
+                    orient: d.orient,
+                    intensity: l.intensity,
+                    candela: d.candela,
+                    ldt_candela: scene.ldts.get(layer).map_or(1.0, |x| x.meta.candela_scale),
+                    cct_k: l.cct_k,
+                    enabled: l.enabled,
+                }
+            })
+            .collect();
+        ViewState::new(lights)
+    }
+
+    /// The lights as the renderer sees them: solo and the master switch folded into `enabled`.
+    pub fn render_lights(&self) -> Vec<gonio_render::Light> {
+        self.lights
+            .iter()
+            .enumerate()
+            .map(|(i, l)| gonio_render::Light {
+                name: l.name.clone(),
+                ldt: Some(l.layer),
+                position: l.position,
+                aim: l.aim,
+                orient: l.orient,
+                intensity: l.intensity,
+                candela_scale: l.candela_scale(),
+                cct_k: l.cct_k,
+                enabled: self.is_lit(i),
+            })
+            .collect()
+    }
+
+    /// The contents of the GPU light buffer for the current state.
+    pub fn gpu_lights(&self) -> Vec<gonio_render::GpuLight> {
+        self.render_lights().iter().map(gonio_render::GpuLight::from_light).collect()
+    }
+}
+
 /// Where to put a distribution in the texture array (see [`ViewState::plan_layer`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LayerPlan {
@@ -504,6 +561,71 @@ pub(crate) mod tests {
         );
         assert_eq!(s.users_of_layer(0), [1, 2]);
         assert_eq!(s.lights()[0].candela_scale(), 1.0);
+    }
+
+    fn rec709_y(c: [f32; 3]) -> f64 {
+        0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64
+    }
+
+    #[test]
+    fn edits_reach_the_gpu_light_buffer() {
+        let mut s = state();
+        let g = s.gpu_lights();
+        assert_eq!(g.len(), 3);
+        // 900 cd LDT scale at full intensity; white(cct) keeps Y = 1, so the buffer's colour has
+        // luminance 900 cd whatever the colour temperature.
+        assert!((rec709_y(g[0].colour) - 900.0).abs() < 0.5, "{:?}", g[0].colour);
+        assert!(g[0].colour[0] > g[0].colour[2], "3000 K is warm");
+        assert_eq!(g.iter().map(|l| l.enabled).collect::<Vec<_>>(), [1, 1, 1]);
+
+        s.apply(Edit::Light(0, LightEdit::Intensity(0.5))).unwrap();
+        s.apply(Edit::Light(0, LightEdit::Cct(None))).unwrap();
+        s.apply(Edit::Light(1, LightEdit::Position([1.0, 2.0, 3.0]))).unwrap();
+        s.apply(Edit::Light(1, LightEdit::Candela(Some(2000.0)))).unwrap();
+        s.apply(Edit::Light(2, LightEdit::Aim([0.0, 0.0, -1.0]))).unwrap();
+        let g = s.gpu_lights();
+        // No CCT: the LDT's own (white) colour, 900 · 0.5 in every channel.
+        assert_eq!(g[0].colour, [450.0; 3]);
+        assert_eq!(g[1].position, [1.0, 2.0, 3.0]);
+        assert!((rec709_y(g[1].colour) - 2000.0).abs() < 1.0);
+        // Aimed at −Z with O = +X kept: the side vector O × S = X × (−Z) = +Y.
+        assert_eq!(g[2].aim, [0.0, 0.0, -1.0]);
+        assert_eq!(g[2].orient, [1.0, 0.0, 0.0]);
+        assert_eq!(g[2].side, [0.0, 1.0, 0.0]);
+
+        s.apply(Edit::Solo(Some(1))).unwrap();
+        assert_eq!(s.gpu_lights().iter().map(|l| l.enabled).collect::<Vec<_>>(), [0, 1, 0]);
+        s.apply(Edit::Solo(None)).unwrap();
+        s.apply(Edit::Light(2, LightEdit::Enabled(false))).unwrap();
+        assert_eq!(s.gpu_lights().iter().map(|l| l.enabled).collect::<Vec<_>>(), [1, 1, 0]);
+        // A dimmed-to-zero light is off on the GPU too.
+        s.apply(Edit::Light(0, LightEdit::Intensity(0.0))).unwrap();
+        assert_eq!(s.gpu_lights()[0].enabled, 0);
+        // The layer follows a source swap.
+        s.set_source(1, SourceRef::Ldt("x.exr".into()), 1, 50.0).unwrap();
+        assert_eq!(s.gpu_lights()[1].layer, 1);
+    }
+
+    #[test]
+    fn a_loaded_scene_becomes_the_state_and_back_into_the_same_lights() {
+        let text = "[camera]\nposition = [0, 1, 4]\nlook_at = [0, 1, 0]\n\
+                    [[light]]\nname = \"a\"\nldt = \"a.hdr\"\nposition = [0, 2, 0]\naim = [0, -2, 0]\ncct_k = 2700\n\
+                    [[light]]\nldt = \"a.hdr\"\nposition = [1, 2, 0]\naim = [1, 0, 0]\ncandela = 50\nenabled = false\n";
+        let ldt = gonio_ldt::Ldt::new(
+            16,
+            vec![[1.0; 3]; 256],
+            gonio_ldt::Metadata { candela_scale: 700.0, ..Default::default() },
+        )
+        .unwrap();
+        let mut assets = gonio_render::MemoryAssets::new();
+        assets.insert("a.hdr", ldt.encode(gonio_ldt::Format::Hdr).unwrap());
+        let scene = gonio_render::Scene::load(text, "s.toml", &assets).unwrap();
+        let s = ViewState::from_scene(&scene);
+        assert_eq!(s.lights()[1].name, "light-2");
+        assert_eq!(s.lights()[0].aim, [0.0, -1.0, 0.0]);
+        assert_eq!(s.lights()[0].source, SourceRef::Ldt("a.hdr".into()));
+        assert_eq!((s.lights()[0].candela_scale(), s.lights()[1].candela_scale()), (700.0, 50.0));
+        assert_eq!(s.render_lights(), scene.lights);
     }
 
     #[test]
