@@ -7,3 +7,4 @@ pub mod diagram;
 pub mod info;
 pub mod ldt_info;
 pub mod render;
+pub mod view;

@@ -14,7 +14,15 @@ pub enum Error {
         /// Why.
         message: String,
     },
-    /// A file could not be read or written.
+    /// An input file (scene, distribution) could not be read.
+    #[error("{path}: {message}")]
+    Read {
+        /// The file.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
+    /// A file could not be written (or re-read for saving).
     #[error("{path}: {message}")]
     Io {
         /// The file.
@@ -38,6 +46,9 @@ pub enum Error {
         /// What notify reported.
         message: String,
     },
+    /// Loading or rendering the scene failed.
+    #[error(transparent)]
+    Render(#[from] gonio_render::Error),
     /// The window or its surface could not be created.
     #[error("window: {0}")]
     Window(String),
@@ -50,6 +61,10 @@ impl Error {
     /// True for errors caused by the user's input (files, arguments), as opposed to the machine.
     /// The CLI maps these to exit codes 2 and 1.
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, Error::Edit(_) | Error::Distribution { .. })
+        match self {
+            Error::Edit(_) | Error::Read { .. } | Error::Distribution { .. } => true,
+            Error::Render(e) => e.is_bad_input(),
+            _ => false,
+        }
     }
 }

@@ -10,12 +10,18 @@
 //! - [`watch`]: a file watched with notify, debounced, keeping the last good value on a bad save.
 //! - [`polar`]: the luminaire's polar diagram (C0–C180, C90–C270) for the panel.
 //! - [`camera`]: orbit and fly navigation producing the renderer's camera model.
+//! - [`session`]: loading a scene, or the built-in test room for a previewed file.
+//! - [`ui`]: the egui panel; [`app`]: the window, the frame loop and gonio-render's pipeline.
 
+pub mod app;
 pub mod camera;
 pub mod error;
 pub mod polar;
+pub mod session;
 pub mod state;
+pub mod ui;
 pub mod watch;
 pub mod writeback;
 
+pub use app::{Launch, Options, Report, run};
 pub use error::Error;

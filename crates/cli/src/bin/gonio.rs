@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::{info, render};
+use gonio_cli::{info, render, view};
 
 #[derive(Parser)]
 #[command(
@@ -23,6 +23,10 @@ enum Command {
     Info(info::Args),
     /// Render a scene file to a PNG (and linear EXRs of luminance and illuminance)
     Render(Box<render::Args>),
+    /// Open a scene in a window: move, dim, recolour and switch luminaires live; Ctrl+S saves
+    View(view::ViewArgs),
+    /// Light the test room with one LDT or IES file, reloading it on every save
+    Preview(view::PreviewArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +49,18 @@ fn main() -> ExitCode {
                     ExitCode::from(f.exit_code())
                 }
             }
+        }
+        Command::View(args) => view_exit("view", view::view(&args, &mut |l| eprintln!("gonio view: {l}"))),
+        Command::Preview(args) => view_exit("preview", view::preview(&args, &mut |l| eprintln!("gonio preview: {l}"))),
+    }
+}
+
+fn view_exit(name: &str, r: Result<(), view::Failure>) -> ExitCode {
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("gonio {name}: {}", f.message);
+            ExitCode::from(f.code)
         }
     }
 }
