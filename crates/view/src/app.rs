@@ -182,6 +182,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         title,
         can_save,
         viewport: None,
+        aspect: size.0 as f32 / size.1 as f32,
     };
     let frame = FrameSettings::from_desc(&scene.desc);
     let mut app = App {
@@ -227,10 +228,17 @@ fn pick_format(caps: &wgpu::SurfaceCapabilities) -> Option<wgpu::TextureFormat> 
 
 impl App {
     fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
-        let panel = if self.options.no_ui { 0 } else { ui::PANEL_WIDTH as u32 };
+        // Without the panel the window is exactly the render size (the headless tests rely on
+        // it); with it, the panel sits beside a viewport of that size, and the window is tall
+        // enough for the panel.
+        let (w, h) = if self.options.no_ui {
+            self.size
+        } else {
+            (self.size.0 + ui::PANEL_WIDTH as u32, self.size.1.max(640))
+        };
         let attrs = Window::default_attributes()
             .with_title(format!("gonio — {}", self.model.title))
-            .with_inner_size(winit::dpi::PhysicalSize::new(self.size.0 + panel, self.size.1));
+            .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
         let window = Arc::new(event_loop.create_window(attrs).map_err(|e| Error::Window(e.to_string()))?);
         let backends = gonio_render::gpu::backends_from_env();
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(event_loop.owned_display_handle()));
@@ -260,6 +268,7 @@ impl App {
         self.model.adapter = renderer.adapter_summary();
         self.report.adapter = self.model.adapter.clone();
         let ctx = egui::Context::default();
+        ctx.set_fonts(fonts());
         let max_side = renderer.device().limits().max_texture_dimension_2d as usize;
         let egui_state = egui_winit::State::new(
             ctx.clone(),
@@ -453,7 +462,7 @@ impl App {
         let input = g.egui_state.take_egui_input(&g.window);
         let mut out = ui::UiOutput::default();
         let model = &mut self.model;
-        let full = g.ctx.run_ui(input, |ui| out = ui::draw(ui, model));
+        let mut full = g.ctx.run_ui(input, |ui| out = ui::draw(ui, model));
         g.egui_state.handle_platform_output(&g.window, full.platform_output);
         let ppp = full.pixels_per_point;
 
@@ -531,10 +540,22 @@ impl App {
             self.need_3d = false;
         }
 
-        // egui on top, into the surface.
+        // egui on top, into the surface. Texture updates go first: they must not be lost even
+        // when the surface is not ready this time (egui sends the font atlas only once).
+        let mut deltas = std::mem::take(&mut full.textures_delta);
+        for (id, set) in &deltas.set {
+            for delta in set {
+                g.egui.update_texture(g.renderer.device(), g.renderer.queue(), *id, delta);
+            }
+        }
+        let frees = std::mem::take(&mut deltas.free);
+        deltas.clear();
         let frame = match g.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             _ => {
+                for id in &frees {
+                    g.egui.free_texture(id);
+                }
                 g.surface.configure(g.renderer.device(), &g.config);
                 g.window.request_redraw();
                 return Ok(());
@@ -543,11 +564,6 @@ impl App {
         let surface_view = frame.texture.create_view(&Default::default());
         let device = g.renderer.device();
         let queue = g.renderer.queue();
-        for (id, deltas) in &full.textures_delta.set {
-            for delta in deltas {
-                g.egui.update_texture(device, queue, *id, delta);
-            }
-        }
         let jobs = g.ctx.tessellate(full.shapes, ppp);
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [g.config.width, g.config.height], pixels_per_point: ppp };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("egui") });
@@ -571,7 +587,7 @@ impl App {
             g.egui.render(&mut pass, &jobs, &screen);
         }
         queue.submit(extra.into_iter().chain([encoder.finish()]));
-        for id in &full.textures_delta.free {
+        for id in &frees {
             g.egui.free_texture(id);
         }
         g.window.pre_present_notify();
@@ -675,6 +691,22 @@ impl ApplicationHandler<UserEvent> for App {
         }
         event_loop.set_control_flow(ControlFlow::Wait);
     }
+}
+
+/// egui's usual faces: Ubuntu Light for text, Hack for monospace, egui's icon font for its symbols.
+fn fonts() -> egui::FontDefinitions {
+    use egui::{FontData, FontFamily};
+    let mut f = egui::FontDefinitions::empty();
+    for (name, bytes) in [
+        ("ubuntu", epaint_default_fonts::UBUNTU_LIGHT),
+        ("hack", epaint_default_fonts::HACK_REGULAR),
+        ("icons", epaint_default_fonts::EGUI_ICONS),
+    ] {
+        f.font_data.insert(name.to_string(), Arc::new(FontData::from_static(bytes)));
+    }
+    f.families.insert(FontFamily::Proportional, vec!["ubuntu".into(), "icons".into()]);
+    f.families.insert(FontFamily::Monospace, vec!["hack".into(), "ubuntu".into(), "icons".into()]);
+    f
 }
 
 /// The LDT as a small image for the panel: luminance normalised to its peak, sRGB-encoded.

@@ -78,6 +78,21 @@ pub struct Model {
     pub can_save: bool,
     /// The texture showing the 3D view.
     pub viewport: Option<egui::TextureId>,
+    /// Width / height of the scene's render settings.
+    pub aspect: f32,
+}
+
+/// The largest rectangle of aspect ratio `aspect` (width / height) centred in `area`.
+pub fn fit_aspect(area: Rect, aspect: f32) -> Rect {
+    if !(aspect.is_finite() && aspect > 0.0) || area.height() <= 0.0 {
+        return area;
+    }
+    let (w, h) = if area.width() / area.height() > aspect {
+        (area.height() * aspect, area.height())
+    } else {
+        (area.width(), area.width() / aspect)
+    };
+    Rect::from_center_size(area.center(), Vec2::new(w, h))
 }
 
 /// Something for the frame loop to do.
@@ -225,7 +240,10 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
     }
 
     egui::CentralPanel::no_frame().show(ui, |ui| {
-        let rect = ui.max_rect();
+        // The viewport keeps the scene's aspect ratio (letterboxed), so it frames the scene as
+        // `gonio render` does.
+        let area = ui.max_rect();
+        let rect = fit_aspect(area, m.aspect);
         out.viewport = Some(rect);
         let response = ui.allocate_rect(rect, Sense::click_and_drag());
         if let Some(id) = m.viewport {
@@ -477,6 +495,17 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_viewport_is_letterboxed_to_the_scene_aspect() {
+        let area = Rect::from_min_size(Pos2::new(0.0, 0.0), Vec2::new(480.0, 640.0));
+        let r = fit_aspect(area, 16.0 / 9.0);
+        assert_eq!((r.width(), r.height()), (480.0, 270.0));
+        assert_eq!(r.center(), area.center());
+        let wide = Rect::from_min_size(Pos2::new(10.0, 0.0), Vec2::new(1000.0, 100.0));
+        let r = fit_aspect(wide, 2.0);
+        assert_eq!((r.width(), r.height(), r.center().x), (200.0, 100.0, 510.0));
+    }
 
     #[test]
     fn aim_angles_round_trip_and_match_their_meaning() {

@@ -174,7 +174,7 @@ impl<T> WatchedFile<T> {
         decode: impl Fn(&[u8]) -> Result<T, String> + Send + 'static,
         wake: impl Fn() + Send + Sync + 'static,
     ) -> Result<WatchedFile<T>, Error> {
-        let bytes = read(path).map_err(|message| Error::Io {
+        let bytes = read(path).map_err(|message| Error::Read {
             path: path.display().to_string(),
             message,
         })?;
