@@ -5,7 +5,9 @@
 
 use std::path::PathBuf;
 
-use gonio_view::{Launch, Options};
+use std::sync::Arc;
+
+use gonio_view::{Launch, Logger, Options};
 
 /// Options shared by `view` and `preview`.
 #[derive(Debug, Clone, clap::Args)]
@@ -13,7 +15,8 @@ pub struct Common {
     /// Draw N frames, then exit (for tests and scripts).
     #[arg(long, value_name = "N")]
     pub frames: Option<u64>,
-    /// Write the 3D view to this PNG after the last frame (or when the window closes).
+    /// Write the 3D view to this PNG after the last of --frames; without --frames, every time
+    /// the view is redrawn (a script can watch a running viewer).
     #[arg(long, value_name = "OUT.png")]
     pub screenshot: Option<PathBuf>,
     /// Hide the panel: the window shows the 3D view alone (F1 toggles it).
@@ -66,9 +69,15 @@ pub struct Failure {
 fn check(common: &Common) -> Result<Options, Failure> {
     let bad = |message: String| Failure { message, code: 2 };
     if let Some(p) = &common.screenshot {
-        let ok = p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        let ok = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
         if !ok {
-            return Err(bad(format!("--screenshot {}: expected a .png file name", p.display())));
+            return Err(bad(format!(
+                "--screenshot {}: expected a .png file name",
+                p.display()
+            )));
         }
     }
     if common.frames == Some(0) {
@@ -86,11 +95,23 @@ fn check(common: &Common) -> Result<Options, Failure> {
         width: common.width,
         height: common.height,
         ldt_size: common.ldt_size,
+        log: None,
     })
 }
 
 fn run(launch: Launch, common: &Common, log: &mut dyn FnMut(String)) -> Result<(), Failure> {
-    let options = check(common)?;
+    let mut options = check(common)?;
+    // Reloads, failed reloads and saves are reported on stderr as they happen.
+    let name = match &launch {
+        Launch::Scene(_) => "view",
+        Launch::Preview(_) => "preview",
+    };
+    options.log = Some(Logger(Arc::new(move |line: &str| {
+        #[allow(clippy::print_stderr)]
+        {
+            eprintln!("gonio {name}: {line}");
+        }
+    })));
     // Refuse to overwrite an input with the screenshot before opening anything.
     let input = match &launch {
         Launch::Scene(p) | Launch::Preview(p) => p.clone(),
@@ -99,7 +120,10 @@ fn run(launch: Launch, common: &Common, log: &mut dyn FnMut(String)) -> Result<(
         && let (Ok(a), Ok(b)) = (std::fs::canonicalize(s), std::fs::canonicalize(&input))
         && a == b
     {
-        return Err(Failure { message: format!("{}: refusing to overwrite an input file", s.display()), code: 2 });
+        return Err(Failure {
+            message: format!("{}: refusing to overwrite an input file", s.display()),
+            code: 2,
+        });
     }
     let report = gonio_view::run(launch, options).map_err(|e| Failure {
         code: if e.is_bad_input() { 2 } else { 1 },
@@ -130,7 +154,15 @@ mod tests {
     use super::*;
 
     fn common() -> Common {
-        Common { frames: None, screenshot: None, no_ui: false, width: None, height: None, ldt_size: None, verbose: false }
+        Common {
+            frames: None,
+            screenshot: None,
+            no_ui: false,
+            width: None,
+            height: None,
+            ldt_size: None,
+            verbose: false,
+        }
     }
 
     #[test]
@@ -150,14 +182,28 @@ mod tests {
     #[test]
     fn bad_files_fail_before_any_window_with_exit_code_2() {
         // Loading comes first, so this needs no display.
-        let args = ViewArgs { scene: "/nonexistent/scene.toml".into(), common: common() };
+        let args = ViewArgs {
+            scene: "/nonexistent/scene.toml".into(),
+            common: common(),
+        };
         let f = view(&args, &mut |_| {}).unwrap_err();
         assert_eq!(f.code, 2, "{}", f.message);
-        assert!(f.message.contains("/nonexistent/scene.toml"), "{}", f.message);
+        assert!(
+            f.message.contains("/nonexistent/scene.toml"),
+            "{}",
+            f.message
+        );
         let dir = tempfile::tempdir().unwrap();
         let ldt = dir.path().join("broken.exr");
         std::fs::write(&ldt, b"not an exr").unwrap();
-        let f = preview(&PreviewArgs { file: ldt, common: common() }, &mut |_| {}).unwrap_err();
+        let f = preview(
+            &PreviewArgs {
+                file: ldt,
+                common: common(),
+            },
+            &mut |_| {},
+        )
+        .unwrap_err();
         assert_eq!(f.code, 2, "{}", f.message);
         assert!(f.message.contains("broken.exr"), "{}", f.message);
     }

@@ -15,7 +15,8 @@ use std::time::{Duration, Instant};
 
 use gonio_render::ldt::Ldt;
 use gonio_render::{
-    Display, Exposure, FalseColour, FrameSettings, GpuScene, RenderTarget, Renderer, Scene, auto_ev100,
+    Display, Exposure, FalseColour, FrameSettings, GpuScene, RenderTarget, Renderer, Scene,
+    auto_ev100,
 };
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
@@ -42,12 +43,24 @@ pub enum Launch {
     Preview(PathBuf),
 }
 
+/// Receives one-line messages about what the viewer did (reloads, failed reloads, saves), for the
+/// caller to print; the library itself never prints.
+#[derive(Clone)]
+pub struct Logger(pub Arc<dyn Fn(&str) + Send + Sync>);
+
+impl std::fmt::Debug for Logger {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Logger")
+    }
+}
+
 /// Command-line options shared by `view` and `preview`.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
     /// Draw this many frames, then exit.
     pub frames: Option<u64>,
-    /// After the last frame (or on exit), write the 3D view to this PNG.
+    /// Write the 3D view to this PNG: after the last of `frames`, or, without `frames`, every
+    /// time the 3D view is redrawn (so a script can watch a running viewer).
     pub screenshot: Option<PathBuf>,
     /// Hide the panel: the window is the 3D view alone.
     pub no_ui: bool,
@@ -57,6 +70,8 @@ pub struct Options {
     pub height: Option<u32>,
     /// Side of the LDT texture array (default: the scene's).
     pub ldt_size: Option<u32>,
+    /// Where messages go.
+    pub log: Option<Logger>,
 }
 
 /// What a finished session did.
@@ -124,7 +139,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             (scene, None, path.display().to_string(), true)
         }
         Launch::Preview(path) => {
-            let size = options.ldt_size.unwrap_or(gonio_render::scene::DEFAULT_LDT_SIZE);
+            let size = options
+                .ldt_size
+                .unwrap_or(gonio_render::scene::DEFAULT_LDT_SIZE);
             let p = path.clone();
             let wake = waker.clone();
             let watched = WatchedFile::open(
@@ -137,32 +154,60 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
                 },
             )?;
             let scene = session::preview_scene(watched.value().clone(), options.ldt_size)?;
-            (scene, Some(watched), format!("preview {}", path.display()), false)
+            (
+                scene,
+                Some(watched),
+                format!("preview {}", path.display()),
+                false,
+            )
         }
     };
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
-        .map_err(|e| Error::Window(format!("cannot open a window: {e} (is DISPLAY or WAYLAND_DISPLAY set?)")))?;
+        .map_err(|e| {
+            Error::Window(format!(
+                "cannot open a window: {e} (is DISPLAY or WAYLAND_DISPLAY set?)"
+            ))
+        })?;
     let proxy = event_loop.create_proxy();
     let _ = waker.set(proxy.clone());
     let mut state = ViewState::from_scene(&scene);
     if let Launch::Preview(path) = &launch {
-        state.set_source(0, SourceRef::from_path(&path.display().to_string()), 0, scene.ldts[0].meta.candela_scale)?;
+        state.set_source(
+            0,
+            SourceRef::from_path(&path.display().to_string()),
+            0,
+            scene.ldts[0].meta.candela_scale,
+        )?;
         state.mark_saved();
     }
     let r = &scene.desc.render;
     let size = session::output_size((r.width, r.height), options.width, options.height)?;
     let c = scene.desc.camera;
-    let camera = CameraController::new(Pose { position: c.position, look_at: c.look_at, up: c.up, fov_y: c.fov_y });
+    let camera = CameraController::new(Pose {
+        position: c.position,
+        look_at: c.look_at,
+        up: c.up,
+        fov_y: c.fov_y,
+    });
     let files = match &launch {
         Launch::Scene(p) => session::distribution_files(&folder_of(p)),
         Launch::Preview(_) => Vec::new(),
     };
     let model = Model {
-        source_text: state.lights().iter().map(|l| l.source.path().to_string()).collect(),
+        source_text: state
+            .lights()
+            .iter()
+            .map(|l| l.source.path().to_string())
+            .collect(),
         state,
         camera,
-        look: Look { exposure: r.exposure, shading: r.shading, tone_curve: r.tone_curve, false_colour: false },
+        look: Look {
+            exposure: r.exposure,
+            shading: r.shading,
+            tone_curve: r.tone_curve,
+            false_colour: false,
+        },
         ev100: 0.0,
         scale: None,
         adapter: String::new(),
@@ -207,7 +252,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         backup_written: false,
         animating: false,
     };
-    event_loop.run_app(&mut app).map_err(|e| Error::Window(e.to_string()))?;
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| Error::Window(e.to_string()))?;
     let _ = &app.proxy;
     if let Some(e) = app.error.take() {
         return Err(e);
@@ -218,7 +265,10 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
 
 fn pick_format(caps: &wgpu::SurfaceCapabilities) -> Option<wgpu::TextureFormat> {
     // egui writes gamma-encoded values: prefer a non-sRGB 8-bit format.
-    let preferred = [wgpu::TextureFormat::Bgra8Unorm, wgpu::TextureFormat::Rgba8Unorm];
+    let preferred = [
+        wgpu::TextureFormat::Bgra8Unorm,
+        wgpu::TextureFormat::Rgba8Unorm,
+    ];
     preferred
         .into_iter()
         .find(|f| caps.formats.contains(f))
@@ -239,15 +289,28 @@ impl App {
         let attrs = Window::default_attributes()
             .with_title(format!("gonio — {}", self.model.title))
             .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
-        let window = Arc::new(event_loop.create_window(attrs).map_err(|e| Error::Window(e.to_string()))?);
+        let window = Arc::new(
+            event_loop
+                .create_window(attrs)
+                .map_err(|e| Error::Window(e.to_string()))?,
+        );
         let backends = gonio_render::gpu::backends_from_env();
-        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(event_loop.owned_display_handle()));
+        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+            event_loop.owned_display_handle(),
+        ));
         desc.backends = backends;
         let instance = wgpu::Instance::new(desc);
-        let surface = instance.create_surface(window.clone()).map_err(|e| Error::Window(format!("cannot create a surface: {e}")))?;
-        let renderer = pollster::block_on(Renderer::with_instance(instance, Some(&surface), wgpu::PowerPreference::HighPerformance))?;
+        let surface = instance
+            .create_surface(window.clone())
+            .map_err(|e| Error::Window(format!("cannot create a surface: {e}")))?;
+        let renderer = pollster::block_on(Renderer::with_instance(
+            instance,
+            Some(&surface),
+            wgpu::PowerPreference::HighPerformance,
+        ))?;
         let caps = surface.get_capabilities(renderer.adapter());
-        let format = pick_format(&caps).ok_or_else(|| Error::Window("the surface supports no format".into()))?;
+        let format = pick_format(&caps)
+            .ok_or_else(|| Error::Window("the surface supports no format".into()))?;
         let inner = window.inner_size();
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -256,12 +319,19 @@ impl App {
             height: inner.height.max(1),
             present_mode: wgpu::PresentMode::AutoVsync,
             desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
             view_formats: vec![],
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(renderer.device(), &config);
-        let scene = self.scene.take().ok_or_else(|| Error::Gpu("the scene was already uploaded".into()))?;
+        let scene = self
+            .scene
+            .take()
+            .ok_or_else(|| Error::Gpu("the scene was already uploaded".into()))?;
         let mut gpu = renderer.upload(&scene, self.ldt_size)?;
         gpu.set_lights(&renderer, &self.model.state.render_lights())?;
         self.model.state.take_dirty();
@@ -279,12 +349,26 @@ impl App {
             Some(max_side),
         );
         // No dithering: the 3D view must reach the window (and the screenshot) unchanged.
-        let options = egui_wgpu::RendererOptions { dithering: false, ..Default::default() };
+        let options = egui_wgpu::RendererOptions {
+            dithering: false,
+            ..Default::default()
+        };
         let egui = egui_wgpu::Renderer::new(renderer.device(), format, options);
         if let Some(p) = &mut self.model.preview {
             p.image = Some(ldt_image(&ctx, &self.ldts[0]));
         }
-        self.gfx = Some(Gfx { window, surface, config, renderer, gpu, target: None, view: None, egui, egui_state, ctx });
+        self.gfx = Some(Gfx {
+            window,
+            surface,
+            config,
+            renderer,
+            gpu,
+            target: None,
+            view: None,
+            egui,
+            egui_state,
+            ctx,
+        });
         Ok(())
     }
 
@@ -294,7 +378,15 @@ impl App {
     }
 
     fn status(&mut self, msg: impl Into<String>, is_err: bool) {
-        self.model.status = Some((msg.into(), is_err));
+        let msg = msg.into();
+        self.log(&msg);
+        self.model.status = Some((msg, is_err));
+    }
+
+    fn log(&self, msg: &str) {
+        if let Some(l) = &self.options.log {
+            (l.0)(msg);
+        }
     }
 
     /// Takes in a change of the watched file.
@@ -303,14 +395,17 @@ impl App {
         match w.poll(Instant::now()) {
             Outcome::Unchanged => {}
             Outcome::Failed(e) => {
+                let msg = format!("{e} (keeping the last good LDT)");
                 if let Some(p) = &mut self.model.preview {
                     p.error = Some(e);
                 }
+                self.log(&msg);
                 self.need_3d = true;
             }
             Outcome::Reloaded => {
                 let ldt = w.value().clone();
                 let generation = w.generation();
+                let msg = format!("reloaded {}", w.path().display());
                 if let Some(p) = &mut self.model.preview {
                     p.error = None;
                     p.generation = generation;
@@ -319,6 +414,7 @@ impl App {
                 let src = self.model.state.lights()[0].source.clone();
                 let cd = self.ldts[0].meta.candela_scale;
                 let _ = self.model.state.set_source(0, src, 0, cd);
+                self.log(&msg);
                 self.need_3d = true;
             }
         }
@@ -326,7 +422,9 @@ impl App {
 
     /// Puts `ldt` into texture-array layer `layer` (growing the array for a new layer).
     fn install_ldt(&mut self, layer: usize, ldt: Ldt) {
-        self.model.polar.resize_with(layer + 1, || polar_curves(&ldt));
+        self.model
+            .polar
+            .resize_with(layer + 1, || polar_curves(&ldt));
         self.model.polar[layer] = polar_curves(&ldt);
         let grow = layer >= self.ldts.len();
         if grow {
@@ -352,7 +450,9 @@ impl App {
     }
 
     fn load_source(&mut self, i: usize, path: String) {
-        let Launch::Scene(scene_path) = &self.launch else { return };
+        let Launch::Scene(scene_path) = &self.launch else {
+            return;
+        };
         let full = folder_of(scene_path).join(&path);
         let src = SourceRef::from_path(&path);
         let plan = self.model.state.plan_layer(i, &src, self.ldts.len());
@@ -361,7 +461,10 @@ impl App {
             LayerPlan::Replace(k) | LayerPlan::Append(k) => {
                 let ldt = std::fs::read(&full)
                     .map_err(|e| format!("{}: {e}", full.display()))
-                    .and_then(|b| decode_distribution(&b, &full, self.ldt_size).map_err(|e| format!("{}: {e}", full.display())));
+                    .and_then(|b| {
+                        decode_distribution(&b, &full, self.ldt_size)
+                            .map_err(|e| format!("{}: {e}", full.display()))
+                    });
                 match ldt {
                     Ok(ldt) => {
                         self.install_ldt(k, ldt);
@@ -376,7 +479,10 @@ impl App {
         };
         let cd = self.ldts[layer].meta.candela_scale;
         match self.model.state.set_source(i, src, layer, cd) {
-            Ok(()) => self.status(format!("{}: now {path}", self.model.state.lights()[i].name), false),
+            Ok(()) => self.status(
+                format!("{}: now {path}", self.model.state.lights()[i].name),
+                false,
+            ),
             Err(e) => self.status(e.to_string(), true),
         }
     }
@@ -388,9 +494,16 @@ impl App {
         };
         let file = path.display().to_string();
         let result = (|| -> Result<bool, Error> {
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| Error::Io { path: file.clone(), message: format!("cannot read the scene file: {e}") })?;
-            let new = crate::writeback::write_lights(&text, &file, self.model.state.saved(), self.model.state.lights())?;
+            let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
+                path: file.clone(),
+                message: format!("cannot read the scene file: {e}"),
+            })?;
+            let new = crate::writeback::write_lights(
+                &text,
+                &file,
+                self.model.state.saved(),
+                self.model.state.lights(),
+            )?;
             if new == text {
                 return Ok(false);
             }
@@ -421,7 +534,10 @@ impl App {
     /// Writes the viewport as a PNG (legend included in false colour) and, if `hdr` is given, the
     /// luminance as an EXR.
     fn screenshot(&mut self, png: &Path, hdr: Option<&Path>) -> Result<(), Error> {
-        let g = self.gfx.as_ref().ok_or_else(|| Error::Gpu("no window".into()))?;
+        let g = self
+            .gfx
+            .as_ref()
+            .ok_or_else(|| Error::Gpu("no window".into()))?;
         let (Some(target), Some((tex, _))) = (&g.target, &g.view) else {
             return Err(Error::Gpu("nothing has been rendered yet".into()));
         };
@@ -429,7 +545,10 @@ impl App {
         if let (true, Some(scale)) = (self.model.look.false_colour, &self.model.scale) {
             gonio_render::false_colour::draw_legend(&mut rgba, tex.width(), tex.height(), scale);
         }
-        write_atomic(png, &gonio_render::encode_png(tex.width(), tex.height(), &rgba)?)?;
+        write_atomic(
+            png,
+            &gonio_render::encode_png(tex.width(), tex.height(), &rgba)?,
+        )?;
         self.report.written.push(png.to_path_buf());
         if let Some(h) = hdr {
             let lum = g.renderer.read_luminance(target)?;
@@ -441,13 +560,21 @@ impl App {
 
     fn f12(&mut self) {
         let stem = match &self.launch {
-            Launch::Scene(p) | Launch::Preview(p) => p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+            Launch::Scene(p) | Launch::Preview(p) => p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
         };
-        let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+        let secs = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
         let png = PathBuf::from(format!("{stem}-{secs}.png"));
         let exr = PathBuf::from(format!("{stem}-{secs}.exr"));
         match self.screenshot(&png, Some(&exr)) {
-            Ok(()) => self.status(format!("wrote {} and {}", png.display(), exr.display()), false),
+            Ok(()) => self.status(
+                format!("wrote {} and {}", png.display(), exr.display()),
+                false,
+            ),
             Err(e) => self.status(e.to_string(), true),
         }
     }
@@ -458,12 +585,15 @@ impl App {
             self.model.frame_ms = (now - t).as_secs_f64() * 1000.0;
         }
         self.last_frame = Some(now);
-        let Some(g) = &mut self.gfx else { return Ok(()) };
+        let Some(g) = &mut self.gfx else {
+            return Ok(());
+        };
         let input = g.egui_state.take_egui_input(&g.window);
         let mut out = ui::UiOutput::default();
         let model = &mut self.model;
         let mut full = g.ctx.run_ui(input, |ui| out = ui::draw(ui, model));
-        g.egui_state.handle_platform_output(&g.window, full.platform_output);
+        g.egui_state
+            .handle_platform_output(&g.window, full.platform_output);
         let ppp = full.pixels_per_point;
 
         for e in out.edits {
@@ -481,32 +611,62 @@ impl App {
             }
         }
 
-        let g = self.gfx.as_mut().ok_or_else(|| Error::Gpu("no window".into()))?;
-        let rect = out.viewport.unwrap_or(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1.0, 1.0)));
+        let g = self
+            .gfx
+            .as_mut()
+            .ok_or_else(|| Error::Gpu("no window".into()))?;
+        let rect = out.viewport.unwrap_or(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(1.0, 1.0),
+        ));
         let vw = ((rect.width() * ppp).round() as u32).max(1);
         let vh = ((rect.height() * ppp).round() as u32).max(1);
-        if g.target.as_ref().is_none_or(|t| t.width() != vw || t.height() != vh) {
+        if g.target
+            .as_ref()
+            .is_none_or(|t| t.width() != vw || t.height() != vh)
+        {
             g.target = Some(g.renderer.create_target(vw, vh)?);
-            let tex = g.renderer.device().create_texture(&wgpu::TextureDescriptor {
-                label: Some("viewport"),
-                size: wgpu::Extent3d { width: vw, height: vh, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: VIEW_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            });
+            let tex = g
+                .renderer
+                .device()
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("viewport"),
+                    size: wgpu::Extent3d {
+                        width: vw,
+                        height: vh,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: VIEW_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING
+                        | wgpu::TextureUsages::COPY_SRC,
+                    view_formats: &[],
+                });
             let view = tex.create_view(&Default::default());
             match self.model.viewport {
-                Some(id) => g.egui.update_egui_texture_from_wgpu_texture(g.renderer.device(), &view, wgpu::FilterMode::Nearest, id),
-                None => self.model.viewport = Some(g.egui.register_native_texture(g.renderer.device(), &view, wgpu::FilterMode::Nearest)),
+                Some(id) => g.egui.update_egui_texture_from_wgpu_texture(
+                    g.renderer.device(),
+                    &view,
+                    wgpu::FilterMode::Nearest,
+                    id,
+                ),
+                None => {
+                    self.model.viewport = Some(g.egui.register_native_texture(
+                        g.renderer.device(),
+                        &view,
+                        wgpu::FilterMode::Nearest,
+                    ))
+                }
             }
             g.view = Some((tex, view));
             self.need_3d = true;
         }
         if self.model.state.take_dirty().lights {
-            g.gpu.set_lights(&g.renderer, &self.model.state.render_lights())?;
+            g.gpu
+                .set_lights(&g.renderer, &self.model.state.render_lights())?;
             self.need_3d = true;
         }
         if self.options.frames.is_some() {
@@ -516,11 +676,18 @@ impl App {
             let t0 = Instant::now();
             let pose = self.model.camera.pose();
             self.frame = FrameSettings {
-                camera: gonio_render::Camera { position: pose.position, look_at: pose.look_at, up: pose.up, fov_y: pose.fov_y },
+                camera: gonio_render::Camera {
+                    position: pose.position,
+                    look_at: pose.look_at,
+                    up: pose.up,
+                    fov_y: pose.fov_y,
+                },
                 shading: self.model.look.shading,
                 ambient_cd_m2: self.ambient,
             };
-            let (Some(target), Some((_, view))) = (&g.target, &g.view) else { unreachable!("created above") };
+            let (Some(target), Some((_, view))) = (&g.target, &g.view) else {
+                unreachable!("created above")
+            };
             g.renderer.render(&g.gpu, &self.frame, target);
             let display = if self.model.look.false_colour {
                 let lux = g.renderer.read_illuminance(target)?;
@@ -533,25 +700,37 @@ impl App {
                     Exposure::Auto => auto_ev100(&g.renderer.read_luminance(target)?),
                 };
                 self.model.ev100 = ev100;
-                Display::Tone { ev100, curve: self.model.look.tone_curve }
+                Display::Tone {
+                    ev100,
+                    curve: self.model.look.tone_curve,
+                }
             };
             g.renderer.display(target, &display, view, VIEW_FORMAT);
             self.model.render_ms = t0.elapsed().as_secs_f64() * 1000.0;
             self.need_3d = false;
+            if let (None, Some(p)) = (self.options.frames, self.options.screenshot.clone()) {
+                self.screenshot(&p, None)?;
+            }
         }
+        let g = self
+            .gfx
+            .as_mut()
+            .ok_or_else(|| Error::Gpu("no window".into()))?;
 
         // egui on top, into the surface. Texture updates go first: they must not be lost even
         // when the surface is not ready this time (egui sends the font atlas only once).
         let mut deltas = std::mem::take(&mut full.textures_delta);
         for (id, set) in &deltas.set {
             for delta in set {
-                g.egui.update_texture(g.renderer.device(), g.renderer.queue(), *id, delta);
+                g.egui
+                    .update_texture(g.renderer.device(), g.renderer.queue(), *id, delta);
             }
         }
         let frees = std::mem::take(&mut deltas.free);
         deltas.clear();
         let frame = match g.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+            wgpu::CurrentSurfaceTexture::Success(f)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             _ => {
                 for id in &frees {
                     g.egui.free_texture(id);
@@ -565,9 +744,16 @@ impl App {
         let device = g.renderer.device();
         let queue = g.renderer.queue();
         let jobs = g.ctx.tessellate(full.shapes, ppp);
-        let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [g.config.width, g.config.height], pixels_per_point: ppp };
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("egui") });
-        let extra = g.egui.update_buffers(device, queue, &mut encoder, &jobs, &screen);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [g.config.width, g.config.height],
+            pixels_per_point: ppp,
+        };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("egui"),
+        });
+        let extra = g
+            .egui
+            .update_buffers(device, queue, &mut encoder, &jobs, &screen);
         {
             let mut pass = encoder
                 .begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -576,7 +762,10 @@ impl App {
                         view: &surface_view,
                         depth_slice: None,
                         resolve_target: None,
-                        ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
                     })],
                     depth_stencil_attachment: None,
                     timestamp_writes: None,
@@ -594,7 +783,10 @@ impl App {
         queue.present(frame);
         self.frames_drawn += 1;
 
-        let repaint = full.viewport_output.get(&egui::ViewportId::ROOT).map(|v| v.repaint_delay);
+        let repaint = full
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .map(|v| v.repaint_delay);
         if repaint == Some(Duration::ZERO) || self.animating {
             g.window.request_redraw();
         }
@@ -650,13 +842,11 @@ impl ApplicationHandler<UserEvent> for App {
                 if self.model.can_save && self.model.state.is_modified() && !self.close_warned {
                     self.close_warned = true;
                     g.window.request_redraw();
-                    self.status("unsaved light edits: Ctrl+S saves them; close again to discard", true);
+                    self.status(
+                        "unsaved light edits: Ctrl+S saves them; close again to discard",
+                        true,
+                    );
                 } else {
-                    if let (Some(p), None) = (self.options.screenshot.clone(), self.options.frames)
-                        && let Err(e) = self.screenshot(&p, None)
-                    {
-                        self.error = Some(e);
-                    }
                     event_loop.exit();
                 }
             }
@@ -702,10 +892,17 @@ fn fonts() -> egui::FontDefinitions {
         ("hack", epaint_default_fonts::HACK_REGULAR),
         ("icons", epaint_default_fonts::EGUI_ICONS),
     ] {
-        f.font_data.insert(name.to_string(), Arc::new(FontData::from_static(bytes)));
+        f.font_data
+            .insert(name.to_string(), Arc::new(FontData::from_static(bytes)));
     }
-    f.families.insert(FontFamily::Proportional, vec!["ubuntu".into(), "icons".into()]);
-    f.families.insert(FontFamily::Monospace, vec!["hack".into(), "ubuntu".into(), "icons".into()]);
+    f.families.insert(
+        FontFamily::Proportional,
+        vec!["ubuntu".into(), "icons".into()],
+    );
+    f.families.insert(
+        FontFamily::Monospace,
+        vec!["hack".into(), "ubuntu".into(), "icons".into()],
+    );
     f
 }
 
@@ -714,7 +911,12 @@ fn ldt_image(ctx: &egui::Context, ldt: &Ldt) -> egui::TextureHandle {
     let n = ldt.size() as usize;
     let step = n.div_ceil(256).max(1);
     let m = n / step;
-    let peak = ldt.texels().iter().map(|t| t[0].max(t[1]).max(t[2])).fold(0.0f32, f32::max).max(1e-12);
+    let peak = ldt
+        .texels()
+        .iter()
+        .map(|t| t[0].max(t[1]).max(t[2]))
+        .fold(0.0f32, f32::max)
+        .max(1e-12);
     let mut pixels = Vec::with_capacity(m * m);
     for y in 0..m {
         for x in 0..m {
@@ -731,7 +933,8 @@ fn ldt_image(ctx: &egui::Context, ldt: &Ldt) -> egui::TextureHandle {
 fn read_rgba8(renderer: &Renderer, texture: &wgpu::Texture) -> Result<Vec<u8>, Error> {
     let (w, h) = (texture.width(), texture.height());
     let row = w * 4;
-    let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let device = renderer.device();
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("screenshot"),
@@ -739,14 +942,24 @@ fn read_rgba8(renderer: &Renderer, texture: &wgpu::Texture) -> Result<Vec<u8>, E
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("screenshot") });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("screenshot"),
+    });
     encoder.copy_texture_to_buffer(
         texture.as_image_copy(),
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(h),
+            },
         },
-        wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
     );
     renderer.queue().submit([encoder.finish()]);
     let slice = buffer.slice(..);
@@ -754,11 +967,15 @@ fn read_rgba8(renderer: &Renderer, texture: &wgpu::Texture) -> Result<Vec<u8>, E
     slice.map_async(wgpu::MapMode::Read, move |r| {
         let _ = tx.send(r);
     });
-    device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
     rx.recv()
         .map_err(|_| Error::Gpu("read-back was cancelled".into()))?
         .map_err(|e| Error::Gpu(format!("mapping the read-back buffer: {e}")))?;
-    let data = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("reading the read-back buffer: {e}")))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| Error::Gpu(format!("reading the read-back buffer: {e}")))?;
     let mut out = Vec::with_capacity((row * h) as usize);
     for y in 0..h {
         let start = (y * padded) as usize;

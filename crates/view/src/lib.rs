@@ -23,5 +23,5 @@ pub mod ui;
 pub mod watch;
 pub mod writeback;
 
-pub use app::{Launch, Options, Report, run};
+pub use app::{Launch, Logger, Options, Report, run};
 pub use error::Error;

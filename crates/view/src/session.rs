@@ -46,33 +46,49 @@ pub fn folder_of(path: &Path) -> PathBuf {
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename, so a
 /// reader (or a crash) never sees half a file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = folder_of(path).join(format!(".{name}.{}.tmp", std::process::id()));
     let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    result.map_err(|e| Error::Io { path: path.display().to_string(), message: format!("cannot write: {e}") })
+    result.map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: format!("cannot write: {e}"),
+    })
 }
 
 /// Decodes a distribution file by its extension: an LDT image (`.hdr`, `.exr`, `.png`) or an IES
 /// file, baked at `ldt_size` (the texture array's size).
 pub fn decode_distribution(bytes: &[u8], path: &Path, ldt_size: u32) -> Result<Ldt, String> {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
     if ext == "ies" {
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         return bake_ies(bytes, &name, ldt_size);
     }
-    let format = Format::from_extension(&ext)
-        .ok_or_else(|| format!("unknown extension \".{ext}\"; expected .hdr, .exr, .png (an LDT) or .ies"))?;
+    let format = Format::from_extension(&ext).ok_or_else(|| {
+        format!("unknown extension \".{ext}\"; expected .hdr, .exr, .png (an LDT) or .ies")
+    })?;
     Ldt::decode(bytes, format).map_err(|e| e.to_string())
 }
 
 /// Reads and loads a scene file; returns the scene and its text.
 pub fn load_scene(path: &Path, ldt_size: Option<u32>) -> Result<(Scene, String), Error> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::Read { path: file.clone(), message: format!("cannot read the scene file: {e}") })?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Read {
+        path: file.clone(),
+        message: format!("cannot read the scene file: {e}"),
+    })?;
     let mut desc = gonio_render::parse_scene(&text, &file)?;
     if let Some(n) = ldt_size {
         desc.render.ldt_size = n;
@@ -108,7 +124,8 @@ pub fn distribution_files(folder: &Path) -> Vec<String> {
         .filter_map(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
             let ext = Path::new(&name).extension()?.to_str()?.to_ascii_lowercase();
-            (["hdr", "exr", "png", "ies"].contains(&ext.as_str()) && !name.starts_with('.')).then_some(name)
+            (["hdr", "exr", "png", "ies"].contains(&ext.as_str()) && !name.starts_with('.'))
+                .then_some(name)
         })
         .collect();
     v.sort();
@@ -117,7 +134,11 @@ pub fn distribution_files(folder: &Path) -> Vec<String> {
 
 /// The output size for optional `--width`/`--height` overrides: both given, or one keeping the
 /// scene's aspect ratio (the same rule as `gonio render`).
-pub fn output_size(scene: (u32, u32), width: Option<u32>, height: Option<u32>) -> Result<(u32, u32), Error> {
+pub fn output_size(
+    scene: (u32, u32),
+    width: Option<u32>,
+    height: Option<u32>,
+) -> Result<(u32, u32), Error> {
     let (sw, sh) = (scene.0 as u64, scene.1 as u64);
     let (w, h) = match (width, height) {
         (Some(w), Some(h)) => (w, h),
@@ -126,7 +147,9 @@ pub fn output_size(scene: (u32, u32), width: Option<u32>, height: Option<u32>) -
         (None, None) => scene,
     };
     if w == 0 || h == 0 || w > 8192 || h > 8192 {
-        return Err(Error::Edit(format!("window size {w}×{h}: expected 1..=8192 per side")));
+        return Err(Error::Edit(format!(
+            "window size {w}×{h}: expected 1..=8192 per side"
+        )));
     }
     Ok((w, h))
 }
@@ -137,8 +160,15 @@ mod tests {
 
     #[test]
     fn the_built_in_test_room_loads_with_the_given_ldt() {
-        let ldt = Ldt::new(16, vec![[2.0; 3]; 256], gonio_render::ldt::Metadata { candela_scale: 40.0, ..Default::default() })
-            .unwrap();
+        let ldt = Ldt::new(
+            16,
+            vec![[2.0; 3]; 256],
+            gonio_render::ldt::Metadata {
+                candela_scale: 40.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let scene = preview_scene(ldt, Some(32)).unwrap();
         assert_eq!(scene.lights.len(), 1);
         assert_eq!(scene.lights[0].candela_scale, 40.0);
@@ -149,8 +179,14 @@ mod tests {
     #[test]
     fn sizes_follow_the_render_rule() {
         assert_eq!(output_size((1280, 720), None, None).unwrap(), (1280, 720));
-        assert_eq!(output_size((1280, 720), Some(320), None).unwrap(), (320, 180));
-        assert_eq!(output_size((960, 720), None, Some(120)).unwrap(), (160, 120));
+        assert_eq!(
+            output_size((1280, 720), Some(320), None).unwrap(),
+            (320, 180)
+        );
+        assert_eq!(
+            output_size((960, 720), None, Some(120)).unwrap(),
+            (160, 120)
+        );
         assert!(output_size((1280, 720), Some(0), Some(3)).is_err());
     }
 

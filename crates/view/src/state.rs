@@ -363,7 +363,10 @@ impl ViewState {
 
     /// The contents of the GPU light buffer for the current state.
     pub fn gpu_lights(&self) -> Vec<gonio_render::GpuLight> {
-        self.render_lights().iter().map(gonio_render::GpuLight::from_light).collect()
+        self.render_lights()
+            .iter()
+            .map(gonio_render::GpuLight::from_light)
+            .collect()
     }
 }
 
@@ -574,15 +577,22 @@ pub(crate) mod tests {
         assert_eq!(g.len(), 3);
         // 900 cd LDT scale at full intensity; white(cct) keeps Y = 1, so the buffer's colour has
         // luminance 900 cd whatever the colour temperature.
-        assert!((rec709_y(g[0].colour) - 900.0).abs() < 0.5, "{:?}", g[0].colour);
+        assert!(
+            (rec709_y(g[0].colour) - 900.0).abs() < 0.5,
+            "{:?}",
+            g[0].colour
+        );
         assert!(g[0].colour[0] > g[0].colour[2], "3000 K is warm");
         assert_eq!(g.iter().map(|l| l.enabled).collect::<Vec<_>>(), [1, 1, 1]);
 
         s.apply(Edit::Light(0, LightEdit::Intensity(0.5))).unwrap();
         s.apply(Edit::Light(0, LightEdit::Cct(None))).unwrap();
-        s.apply(Edit::Light(1, LightEdit::Position([1.0, 2.0, 3.0]))).unwrap();
-        s.apply(Edit::Light(1, LightEdit::Candela(Some(2000.0)))).unwrap();
-        s.apply(Edit::Light(2, LightEdit::Aim([0.0, 0.0, -1.0]))).unwrap();
+        s.apply(Edit::Light(1, LightEdit::Position([1.0, 2.0, 3.0])))
+            .unwrap();
+        s.apply(Edit::Light(1, LightEdit::Candela(Some(2000.0))))
+            .unwrap();
+        s.apply(Edit::Light(2, LightEdit::Aim([0.0, 0.0, -1.0])))
+            .unwrap();
         let g = s.gpu_lights();
         // No CCT: the LDT's own (white) colour, 900 · 0.5 in every channel.
         assert_eq!(g[0].colour, [450.0; 3]);
@@ -594,15 +604,22 @@ pub(crate) mod tests {
         assert_eq!(g[2].side, [0.0, 1.0, 0.0]);
 
         s.apply(Edit::Solo(Some(1))).unwrap();
-        assert_eq!(s.gpu_lights().iter().map(|l| l.enabled).collect::<Vec<_>>(), [0, 1, 0]);
+        assert_eq!(
+            s.gpu_lights().iter().map(|l| l.enabled).collect::<Vec<_>>(),
+            [0, 1, 0]
+        );
         s.apply(Edit::Solo(None)).unwrap();
         s.apply(Edit::Light(2, LightEdit::Enabled(false))).unwrap();
-        assert_eq!(s.gpu_lights().iter().map(|l| l.enabled).collect::<Vec<_>>(), [1, 1, 0]);
+        assert_eq!(
+            s.gpu_lights().iter().map(|l| l.enabled).collect::<Vec<_>>(),
+            [1, 1, 0]
+        );
         // A dimmed-to-zero light is off on the GPU too.
         s.apply(Edit::Light(0, LightEdit::Intensity(0.0))).unwrap();
         assert_eq!(s.gpu_lights()[0].enabled, 0);
         // The layer follows a source swap.
-        s.set_source(1, SourceRef::Ldt("x.exr".into()), 1, 50.0).unwrap();
+        s.set_source(1, SourceRef::Ldt("x.exr".into()), 1, 50.0)
+            .unwrap();
         assert_eq!(s.gpu_lights()[1].layer, 1);
     }
 
@@ -614,7 +631,10 @@ pub(crate) mod tests {
         let ldt = gonio_ldt::Ldt::new(
             16,
             vec![[1.0; 3]; 256],
-            gonio_ldt::Metadata { candela_scale: 700.0, ..Default::default() },
+            gonio_ldt::Metadata {
+                candela_scale: 700.0,
+                ..Default::default()
+            },
         )
         .unwrap();
         let mut assets = gonio_render::MemoryAssets::new();
@@ -624,7 +644,10 @@ pub(crate) mod tests {
         assert_eq!(s.lights()[1].name, "light-2");
         assert_eq!(s.lights()[0].aim, [0.0, -1.0, 0.0]);
         assert_eq!(s.lights()[0].source, SourceRef::Ldt("a.hdr".into()));
-        assert_eq!((s.lights()[0].candela_scale(), s.lights()[1].candela_scale()), (700.0, 50.0));
+        assert_eq!(
+            (s.lights()[0].candela_scale(), s.lights()[1].candela_scale()),
+            (700.0, 50.0)
+        );
         assert_eq!(s.render_lights(), scene.lights);
     }
 

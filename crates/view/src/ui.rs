@@ -133,7 +133,11 @@ fn swatch(cct: Option<f64>) -> Color32 {
 /// Tilt from straight down and pan (azimuth from +X towards +Z), degrees, of a unit aim vector.
 pub fn aim_angles(aim: [f64; 3]) -> (f64, f64) {
     let tilt = (-aim[1]).clamp(-1.0, 1.0).acos().to_degrees();
-    let pan = if aim[0].abs() < 1e-12 && aim[2].abs() < 1e-12 { 0.0 } else { aim[2].atan2(aim[0]).to_degrees() };
+    let pan = if aim[0].abs() < 1e-12 && aim[2].abs() < 1e-12 {
+        0.0
+    } else {
+        aim[2].atan2(aim[0]).to_degrees()
+    };
     (tilt, pan)
 }
 
@@ -159,7 +163,9 @@ pub fn orient_from_roll(aim: [f64; 3], roll: f64) -> [f64; 3] {
     let s = glam::DVec3::from(aim).normalize();
     let base = crate::state::default_orient(s);
     // Counter-clockwise seen looking along S is clockwise about S by the right-hand rule.
-    glam::DQuat::from_axis_angle(s, -roll.to_radians()).mul_vec3(base).into()
+    glam::DQuat::from_axis_angle(s, -roll.to_radians())
+        .mul_vec3(base)
+        .into()
 }
 
 fn vec3_drag(ui: &mut egui::Ui, v: &mut [f64; 3], speed: f64, suffix: &str) -> bool {
@@ -167,7 +173,13 @@ fn vec3_drag(ui: &mut egui::Ui, v: &mut [f64; 3], speed: f64, suffix: &str) -> b
     ui.horizontal(|ui| {
         for (c, name) in v.iter_mut().zip(["x", "y", "z"]) {
             changed |= ui
-                .add(egui::DragValue::new(c).speed(speed).prefix(format!("{name} ")).suffix(suffix).max_decimals(3))
+                .add(
+                    egui::DragValue::new(c)
+                        .speed(speed)
+                        .prefix(format!("{name} "))
+                        .suffix(suffix)
+                        .max_decimals(3),
+                )
                 .changed();
         }
     });
@@ -187,13 +199,28 @@ pub fn polar_plot(ui: &mut egui::Ui, curves: &PolarCurves, size: f32) {
     p.line_segment([Pos2::new(c.x - r, c.y), Pos2::new(c.x + r, c.y)], grid);
     p.line_segment([Pos2::new(c.x, c.y - r), Pos2::new(c.x, c.y + r)], grid);
     let line = |pts: &[[f32; 2]], colour: Color32| {
-        let pts: Vec<Pos2> = pts.iter().map(|q| Pos2::new(c.x + q[0] * r, c.y + q[1] * r)).collect();
+        let pts: Vec<Pos2> = pts
+            .iter()
+            .map(|q| Pos2::new(c.x + q[0] * r, c.y + q[1] * r))
+            .collect();
         p.add(egui::Shape::line(pts, Stroke::new(1.5, colour)));
     };
     line(&curves.c0_c180, Color32::from_rgb(240, 90, 60));
     line(&curves.c90_c270, Color32::from_rgb(80, 160, 255));
-    p.text(rect.left_top(), egui::Align2::LEFT_TOP, format!("{:.0} cd", curves.max_cd), egui::FontId::proportional(11.0), Color32::GRAY);
-    p.text(rect.right_top(), egui::Align2::RIGHT_TOP, "C0–C180", egui::FontId::proportional(11.0), Color32::from_rgb(240, 90, 60));
+    p.text(
+        rect.left_top(),
+        egui::Align2::LEFT_TOP,
+        format!("{:.0} cd", curves.max_cd),
+        egui::FontId::proportional(11.0),
+        Color32::GRAY,
+    );
+    p.text(
+        rect.right_top(),
+        egui::Align2::RIGHT_TOP,
+        "C0–C180",
+        egui::FontId::proportional(11.0),
+        Color32::from_rgb(240, 90, 60),
+    );
     p.text(
         Pos2::new(rect.right(), rect.top() + 13.0),
         egui::Align2::RIGHT_TOP,
@@ -210,8 +237,13 @@ fn legend(ui: &mut egui::Ui, scale: &Scale) {
         let [r, g, b] = scale.colour_srgb8(k + 1);
         ui.horizontal(|ui| {
             let (rect, _) = ui.allocate_exact_size(Vec2::new(18.0, 12.0), Sense::hover());
-            ui.painter().rect_filled(rect, 0.0, Color32::from_rgb(r, g, b));
-            ui.label(format!("{} – {}", format_lux(edges[k]), format_lux(edges[k + 1])));
+            ui.painter()
+                .rect_filled(rect, 0.0, Color32::from_rgb(r, g, b));
+            ui.label(format!(
+                "{} – {}",
+                format_lux(edges[k]),
+                format_lux(edges[k + 1])
+            ));
         });
     }
 }
@@ -234,9 +266,11 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
     });
 
     if !m.no_ui {
-        egui::Panel::right("panel").exact_size(PANEL_WIDTH).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| panel(ui, m, &mut out));
-        });
+        egui::Panel::right("panel")
+            .exact_size(PANEL_WIDTH)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| panel(ui, m, &mut out));
+            });
     }
 
     egui::CentralPanel::no_frame().show(ui, |ui| {
@@ -247,16 +281,24 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
         out.viewport = Some(rect);
         let response = ui.allocate_rect(rect, Sense::click_and_drag());
         if let Some(id) = m.viewport {
-            ui.painter().image(id, rect, Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)), Color32::WHITE);
+            ui.painter().image(
+                id,
+                rect,
+                Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+                Color32::WHITE,
+            );
         }
         // Camera: left drag rotates, right or middle drag pans, the wheel zooms.
         let rad_per_point = 0.005;
         if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
-            m.camera.rotate(d.x as f64 * rad_per_point, d.y as f64 * rad_per_point);
+            m.camera
+                .rotate(d.x as f64 * rad_per_point, d.y as f64 * rad_per_point);
             out.camera_moved |= d != Vec2::ZERO;
         }
-        if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) {
+        if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+        {
             let d = response.drag_delta();
             let k = 1.0 / rect.height().max(1.0) as f64;
             m.camera.pan(-d.x as f64 * k, d.y as f64 * k);
@@ -294,11 +336,18 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
             }
         }
         if !m.no_ui {
-            let text = format!("{:.1} ms/frame · 3D {:.1} ms · {}", m.frame_ms, m.render_ms, m.adapter);
+            let text = format!(
+                "{:.1} ms/frame · 3D {:.1} ms · {}",
+                m.frame_ms, m.render_ms, m.adapter
+            );
             let p = ui.painter();
             let pos = rect.left_top() + Vec2::new(6.0, 4.0);
             let galley = p.layout_no_wrap(text, egui::FontId::monospace(11.0), Color32::WHITE);
-            p.rect_filled(Rect::from_min_size(pos - Vec2::splat(2.0), galley.size() + Vec2::splat(4.0)), 2.0, Color32::from_black_alpha(150));
+            p.rect_filled(
+                Rect::from_min_size(pos - Vec2::splat(2.0), galley.size() + Vec2::splat(4.0)),
+                2.0,
+                Color32::from_black_alpha(150),
+            );
             p.galley(pos, galley, Color32::WHITE);
         }
     });
@@ -308,7 +357,11 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
 fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
     ui.heading(&m.title);
     if let Some((msg, is_err)) = &m.status {
-        let colour = if *is_err { Color32::from_rgb(255, 110, 90) } else { Color32::from_rgb(140, 220, 140) };
+        let colour = if *is_err {
+            Color32::from_rgb(255, 110, 90)
+        } else {
+            Color32::from_rgb(140, 220, 140)
+        };
         ui.colored_label(colour, msg);
     }
     if let Some(p) = &m.preview {
@@ -316,7 +369,10 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
         ui.label(format!("Watching {}", p.path));
         ui.label(format!("reloaded {} times", p.generation));
         if let Some(e) = &p.error {
-            ui.colored_label(Color32::from_rgb(255, 110, 90), format!("Not reloaded, keeping the last good LDT:\n{e}"));
+            ui.colored_label(
+                Color32::from_rgb(255, 110, 90),
+                format!("Not reloaded, keeping the last good LDT:\n{e}"),
+            );
         }
         if let Some(img) = &p.image {
             ui.add(egui::Image::new((img.id(), Vec2::splat(200.0))));
@@ -332,11 +388,21 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
     ui.horizontal(|ui| {
         let mut auto = matches!(m.look.exposure, Exposure::Auto);
         if ui.checkbox(&mut auto, "auto exposure").changed() {
-            m.look.exposure = if auto { Exposure::Auto } else { Exposure::Ev100((m.ev100 * 10.0).round() / 10.0) };
+            m.look.exposure = if auto {
+                Exposure::Auto
+            } else {
+                Exposure::Ev100((m.ev100 * 10.0).round() / 10.0)
+            };
         }
         match &mut m.look.exposure {
             Exposure::Ev100(ev) => {
-                ui.add(egui::DragValue::new(ev).speed(0.05).range(-10.0..=25.0).prefix("EV ").max_decimals(2));
+                ui.add(
+                    egui::DragValue::new(ev)
+                        .speed(0.05)
+                        .range(-10.0..=25.0)
+                        .prefix("EV ")
+                        .max_decimals(2),
+                );
             }
             Exposure::Auto => {
                 ui.label(format!("EV {:.2}", m.ev100));
@@ -345,17 +411,21 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
     });
     ui.horizontal(|ui| {
         ui.label("shading");
-        egui::ComboBox::from_id_salt("shading").selected_text(m.look.shading.name()).show_ui(ui, |ui| {
-            for s in [Shading::Physical, Shading::Paper, Shading::Point] {
-                ui.selectable_value(&mut m.look.shading, s, s.name());
-            }
-        });
+        egui::ComboBox::from_id_salt("shading")
+            .selected_text(m.look.shading.name())
+            .show_ui(ui, |ui| {
+                for s in [Shading::Physical, Shading::Paper, Shading::Point] {
+                    ui.selectable_value(&mut m.look.shading, s, s.name());
+                }
+            });
         ui.label("tone");
-        egui::ComboBox::from_id_salt("tone").selected_text(m.look.tone_curve.name()).show_ui(ui, |ui| {
-            for t in [ToneCurve::Aces, ToneCurve::Agx] {
-                ui.selectable_value(&mut m.look.tone_curve, t, t.name());
-            }
-        });
+        egui::ComboBox::from_id_salt("tone")
+            .selected_text(m.look.tone_curve.name())
+            .show_ui(ui, |ui| {
+                for t in [ToneCurve::Aces, ToneCurve::Agx] {
+                    ui.selectable_value(&mut m.look.tone_curve, t, t.name());
+                }
+            });
     });
     ui.checkbox(&mut m.look.false_colour, "false-colour lux");
     if m.look.false_colour
@@ -375,7 +445,11 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
             out.camera_moved = true;
         }
     });
-    ui.add(egui::Slider::new(&mut m.fly_speed, 0.1..=10.0).logarithmic(true).text("WASD m/s"));
+    ui.add(
+        egui::Slider::new(&mut m.fly_speed, 0.1..=10.0)
+            .logarithmic(true)
+            .text("WASD m/s"),
+    );
     ui.small("drag: rotate · right/middle drag: pan · wheel: zoom · WASD QE: fly · R: reset");
 
     ui.separator();
@@ -392,7 +466,11 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
         }
     });
     if m.can_save {
-        let label = if m.state.is_modified() { "Save scene (Ctrl+S) •" } else { "Save scene (Ctrl+S)" };
+        let label = if m.state.is_modified() {
+            "Save scene (Ctrl+S) •"
+        } else {
+            "Save scene (Ctrl+S)"
+        };
         ui.horizontal(|ui| {
             if ui.button(label).clicked() {
                 out.actions.push(Action::Save);
@@ -421,27 +499,48 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
                 out.edits.push(Edit::Light(i, LightEdit::Enabled(on)));
             }
             let (rect, _) = ui.allocate_exact_size(Vec2::new(12.0, 12.0), Sense::hover());
-            ui.painter().rect_filled(rect, 2.0, if lit { swatch(l.cct_k) } else { Color32::from_gray(40) });
+            ui.painter().rect_filled(
+                rect,
+                2.0,
+                if lit {
+                    swatch(l.cct_k)
+                } else {
+                    Color32::from_gray(40)
+                },
+            );
             ui.label(&l.name);
             let solo = m.state.solo() == Some(i);
             if ui.selectable_label(solo, "solo").clicked() {
-                out.edits.push(Edit::Solo(if solo { None } else { Some(i) }));
+                out.edits
+                    .push(Edit::Solo(if solo { None } else { Some(i) }));
             }
         })
         .body(|ui| {
             let mut x = l.intensity;
-            if ui.add(egui::Slider::new(&mut x, 0.0..=4.0).text("intensity")).changed() {
+            if ui
+                .add(egui::Slider::new(&mut x, 0.0..=4.0).text("intensity"))
+                .changed()
+            {
                 out.edits.push(Edit::Light(i, LightEdit::Intensity(x)));
             }
             ui.horizontal(|ui| {
                 let mut has = l.cct_k.is_some();
                 if ui.checkbox(&mut has, "CCT").changed() {
-                    out.edits.push(Edit::Light(i, LightEdit::Cct(has.then_some(3000.0))));
+                    out.edits
+                        .push(Edit::Light(i, LightEdit::Cct(has.then_some(3000.0))));
                 }
                 if let Some(mut k) = l.cct_k {
                     let k0 = k;
                     k = k.clamp(*CCT_SLIDER_K.start(), *CCT_SLIDER_K.end());
-                    if ui.add(egui::Slider::new(&mut k, CCT_SLIDER_K).suffix(" K").step_by(50.0)).changed() && k != k0 {
+                    if ui
+                        .add(
+                            egui::Slider::new(&mut k, CCT_SLIDER_K)
+                                .suffix(" K")
+                                .step_by(50.0),
+                        )
+                        .changed()
+                        && k != k0
+                    {
                         out.edits.push(Edit::Light(i, LightEdit::Cct(Some(k))));
                     }
                 }
@@ -456,13 +555,39 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
             let (mut tilt, mut pan) = aim_angles(l.aim);
             let mut roll = roll_angle(l.aim, l.orient);
             ui.horizontal(|ui| {
-                let t = ui.add(egui::DragValue::new(&mut tilt).speed(0.5).range(0.0..=180.0).prefix("tilt ").suffix("°").max_decimals(1));
-                let p = ui.add(egui::DragValue::new(&mut pan).speed(0.5).prefix("pan ").suffix("°").max_decimals(1));
+                let t = ui.add(
+                    egui::DragValue::new(&mut tilt)
+                        .speed(0.5)
+                        .range(0.0..=180.0)
+                        .prefix("tilt ")
+                        .suffix("°")
+                        .max_decimals(1),
+                );
+                let p = ui.add(
+                    egui::DragValue::new(&mut pan)
+                        .speed(0.5)
+                        .prefix("pan ")
+                        .suffix("°")
+                        .max_decimals(1),
+                );
                 if t.changed() || p.changed() {
-                    out.edits.push(Edit::Light(i, LightEdit::Aim(aim_from_angles(tilt, pan))));
+                    out.edits
+                        .push(Edit::Light(i, LightEdit::Aim(aim_from_angles(tilt, pan))));
                 }
-                if ui.add(egui::DragValue::new(&mut roll).speed(0.5).prefix("roll ").suffix("°").max_decimals(1)).changed() {
-                    out.edits.push(Edit::Light(i, LightEdit::Orient(orient_from_roll(l.aim, roll))));
+                if ui
+                    .add(
+                        egui::DragValue::new(&mut roll)
+                            .speed(0.5)
+                            .prefix("roll ")
+                            .suffix("°")
+                            .max_decimals(1),
+                    )
+                    .changed()
+                {
+                    out.edits.push(Edit::Light(
+                        i,
+                        LightEdit::Orient(orient_from_roll(l.aim, roll)),
+                    ));
                 }
             });
             ui.small(format!(
@@ -473,14 +598,17 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
                 let text = &mut m.source_text[i];
                 ui.label(l.source.key());
                 ui.add(egui::TextEdit::singleline(text).desired_width(150.0));
-                egui::ComboBox::from_id_salt(("files", i)).selected_text("…").width(30.0).show_ui(ui, |ui| {
-                    for f in &m.files {
-                        if ui.selectable_label(*f == *text, f).clicked() {
-                            *text = f.clone();
-                            out.actions.push(Action::LoadSource(i, f.clone()));
+                egui::ComboBox::from_id_salt(("files", i))
+                    .selected_text("…")
+                    .width(30.0)
+                    .show_ui(ui, |ui| {
+                        for f in &m.files {
+                            if ui.selectable_label(*f == *text, f).clicked() {
+                                *text = f.clone();
+                                out.actions.push(Action::LoadSource(i, f.clone()));
+                            }
                         }
-                    }
-                });
+                    });
                 if ui.button("load").clicked() {
                     out.actions.push(Action::LoadSource(i, text.clone()));
                 }
@@ -511,7 +639,10 @@ mod tests {
     fn aim_angles_round_trip_and_match_their_meaning() {
         assert_eq!(aim_angles([0.0, -1.0, 0.0]), (0.0, 0.0));
         let a = aim_from_angles(90.0, 0.0);
-        assert!((a[0] - 1.0).abs() < 1e-12 && a[1].abs() < 1e-12, "tilt 90° pan 0° is +X: {a:?}");
+        assert!(
+            (a[0] - 1.0).abs() < 1e-12 && a[1].abs() < 1e-12,
+            "tilt 90° pan 0° is +X: {a:?}"
+        );
         let a = aim_from_angles(30.0, 120.0);
         let (t, p) = aim_angles(a);
         assert!((t - 30.0).abs() < 1e-9 && (p - 120.0).abs() < 1e-9);
@@ -524,7 +655,10 @@ mod tests {
         // Like φ: a quarter turn counter-clockwise seen looking along S goes to O × S, and for
         // S = −Y, O = +X that is X × (−Y) = −Z.
         let o = orient_from_roll(s, 90.0);
-        assert!((glam::DVec3::from(o) - glam::DVec3::NEG_Z).length() < 1e-12, "{o:?}");
+        assert!(
+            (glam::DVec3::from(o) - glam::DVec3::NEG_Z).length() < 1e-12,
+            "{o:?}"
+        );
         assert!((roll_angle(s, o) - 90.0).abs() < 1e-9);
     }
 }

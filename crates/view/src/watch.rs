@@ -254,8 +254,10 @@ impl<T> WatchedFile<T> {
         if !self.debounce.fire(now) {
             return Outcome::Unchanged;
         }
-        let decode = &self.decode;
-        self.reloader.offer(read(&self.path), |b| decode(b))
+        let (decode, path) = (&self.decode, &self.path);
+        self.reloader.offer(read(path), |b| {
+            decode(b).map_err(|e| format!("{}: {e}", path.display()))
+        })
     }
 
     /// When [`WatchedFile::poll`] should next be called, if a change is pending.

@@ -50,8 +50,14 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::View(args) => view_exit("view", view::view(&args, &mut |l| eprintln!("gonio view: {l}"))),
-        Command::Preview(args) => view_exit("preview", view::preview(&args, &mut |l| eprintln!("gonio preview: {l}"))),
+        Command::View(args) => view_exit(
+            "view",
+            view::view(&args, &mut |l| eprintln!("gonio view: {l}")),
+        ),
+        Command::Preview(args) => view_exit(
+            "preview",
+            view::preview(&args, &mut |l| eprintln!("gonio preview: {l}")),
+        ),
     }
 }
 

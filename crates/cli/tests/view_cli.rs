@@ -1,0 +1,395 @@
+//! `gonio view` and `gonio preview` end to end: the real binary in a real window on an X server.
+//!
+//! Each test uses `$DISPLAY` when it is set (e.g. under `xvfb-run`), and otherwise starts its own
+//! Xvfb, which picks a free display itself (`-displayfd`), so the tests run the same on a desktop,
+//! under `xvfb-run` and in CI where no display exists. Windows are kept small: lavapipe is slow.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::mpsc::{Receiver, channel};
+use std::time::{Duration, Instant};
+
+/// An X display for the test: `$DISPLAY`, or a private Xvfb stopped on drop.
+struct XDisplay {
+    name: String,
+    server: Option<Child>,
+}
+
+impl XDisplay {
+    fn get() -> XDisplay {
+        if let Some(d) = std::env::var_os("DISPLAY").filter(|d| !d.is_empty()) {
+            return XDisplay {
+                name: d.to_string_lossy().into_owned(),
+                server: None,
+            };
+        }
+        let mut server = Command::new("Xvfb")
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "1280x1024x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("cannot start Xvfb: install it (apt-get install xvfb) or set DISPLAY");
+        // Xvfb writes the display number once it accepts connections.
+        let mut line = String::new();
+        BufReader::new(server.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let n = line.trim();
+        assert!(
+            !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()),
+            "Xvfb did not start: {line:?}"
+        );
+        XDisplay {
+            name: format!(":{n}"),
+            server: Some(server),
+        }
+    }
+}
+
+impl Drop for XDisplay {
+    fn drop(&mut self) {
+        if let Some(s) = &mut self.server {
+            let _ = s.kill();
+            let _ = s.wait();
+        }
+    }
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn gonio(display: &XDisplay) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gonio"));
+    cmd.env("DISPLAY", &display.name)
+        .env_remove("WAYLAND_DISPLAY");
+    if std::env::var_os("WGPU_BACKEND").is_none() {
+        cmd.env("WGPU_BACKEND", "vulkan");
+    }
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        cmd.env("XDG_RUNTIME_DIR", "/tmp");
+    }
+    cmd
+}
+
+fn run(cmd: &mut Command) -> Output {
+    let o = cmd.output().unwrap();
+    assert!(
+        o.status.success(),
+        "{:?} failed: {}",
+        cmd,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn rgb(path: &Path) -> image::RgbImage {
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .into_rgb8()
+}
+
+/// Mean FLIP error between two images of the same size.
+fn flip(a: &image::RgbImage, b: &image::RgbImage) -> (f32, nv_flip::FlipImageFloat) {
+    assert_eq!(a.dimensions(), b.dimensions());
+    let (w, h) = a.dimensions();
+    let e = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, a.as_raw()),
+        nv_flip::FlipImageRgb8::with_data(w, h, b.as_raw()),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
+    (nv_flip::FlipPool::from_image(&e).mean(), e)
+}
+
+/// Fails with `*-actual.png` and `*-difference.png` written beside the test's files.
+fn assert_matches(
+    actual: &image::RgbImage,
+    reference: &image::RgbImage,
+    dir: &Path,
+    name: &str,
+    tolerance: f32,
+) {
+    let (mean, e) = flip(actual, reference);
+    if mean >= tolerance {
+        let keep = repo().join("target").join("view-test-failures");
+        let _ = std::fs::create_dir_all(&keep);
+        actual
+            .save(keep.join(format!("{name}-actual.png")))
+            .unwrap();
+        reference
+            .save(keep.join(format!("{name}-reference.png")))
+            .unwrap();
+        let (w, h) = actual.dimensions();
+        let diff =
+            image::RgbImage::from_raw(w, h, e.apply_color_lut(&nv_flip::magma_lut()).to_vec())
+                .unwrap();
+        diff.save(keep.join(format!("{name}-difference.png")))
+            .unwrap();
+        panic!(
+            "{name}: mean FLIP {mean:.4} ≥ {tolerance} (in {}); see {}",
+            dir.display(),
+            keep.display()
+        );
+    }
+}
+
+fn brightest(img: &image::RgbImage) -> u8 {
+    img.pixels()
+        .map(|p| p[0].max(p[1]).max(p[2]))
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn view_renders_the_living_room_like_gonio_render() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo().join("fixtures/scenes/living-room/living-room.toml");
+    let shot = dir.path().join("view.png");
+    let reference = dir.path().join("render.png");
+    let o = run(gonio(&x)
+        .arg("view")
+        .arg(&scene)
+        .args(["--no-ui", "--frames", "10", "--width", "320", "-v"])
+        .arg("--screenshot")
+        .arg(&shot));
+    let log = String::from_utf8_lossy(&o.stderr);
+    assert!(log.contains("10 frames"), "{log}");
+    assert!(log.contains("adapter: "), "{log}");
+    run(gonio(&x)
+        .arg("render")
+        .arg(&scene)
+        .args(["--width", "320", "-o"])
+        .arg(&reference));
+    let (a, b) = (rgb(&shot), rgb(&reference));
+    assert_eq!(
+        a.dimensions(),
+        (320, 180),
+        "the window is the scene's size (aspect kept)"
+    );
+    assert!(brightest(&b) > 150, "the reference is lit");
+    assert_matches(&a, &b, dir.path(), "living-room-view", 0.05);
+}
+
+#[test]
+fn view_and_preview_refuse_bad_input_with_exit_code_2() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[camera]\nposition = [0, 1, 4]\nlook_at = [0, 1, 0]\nfov = 3\n",
+    )
+    .unwrap();
+    let o = gonio(&x).arg("view").arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.toml:4") && err.contains("fov"), "{err}");
+    let o = gonio(&x)
+        .arg("preview")
+        .arg(repo().join("fixtures/ldt/invalid/truncated.exr"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("truncated.exr"));
+}
+
+/// The test room with one LDT, as `gonio render` sees it: a scene beside copies of its files.
+fn render_test_room(x: &XDisplay, dir: &Path, ldt: &Path, out: &Path) -> image::RgbImage {
+    let room = repo().join("fixtures/scenes/test-room");
+    let work = dir.join("reference-room");
+    std::fs::create_dir_all(&work).unwrap();
+    for f in ["test-room.obj", "test-room.mtl"] {
+        std::fs::copy(room.join(f), work.join(f)).unwrap();
+    }
+    let name = format!("light.{}", ldt.extension().unwrap().to_str().unwrap());
+    std::fs::copy(ldt, work.join(&name)).unwrap();
+    let text = std::fs::read_to_string(room.join("test-room.toml"))
+        .unwrap()
+        .replace("ies = \"downlight.ies\"", &format!("ldt = \"{name}\""));
+    assert!(text.contains(&name));
+    std::fs::write(work.join("room.toml"), text).unwrap();
+    run(gonio(x)
+        .arg("render")
+        .arg(work.join("room.toml"))
+        .args(["--width", "160", "-o"])
+        .arg(out));
+    rgb(out)
+}
+
+/// Collects the child's stderr lines on a thread.
+fn lines(child: &mut Child) -> Receiver<String> {
+    let (tx, rx) = channel();
+    let err = child.stderr.take().unwrap();
+    std::thread::spawn(move || {
+        for l in BufReader::new(err).lines().map_while(Result::ok) {
+            if tx.send(l).is_err() {
+                break;
+            }
+        }
+    });
+    rx
+}
+
+/// Waits (generously: lavapipe and a busy machine are slow; the test checks outcomes, not
+/// speed) until the running preview's screenshot matches `want`.
+fn wait_for_match(child: &mut Child, shot: &Path, want: &image::RgbImage, what: &str) {
+    let end = Instant::now() + Duration::from_secs(120);
+    let mut last = f32::NAN;
+    while Instant::now() < end {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "gonio preview exited while waiting for {what}"
+        );
+        if let Ok(img) = image::open(shot) {
+            let img = img.into_rgb8();
+            if img.dimensions() == want.dimensions() {
+                last = flip(&img, want).0;
+                if last < 0.05 {
+                    return;
+                }
+            }
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    panic!("{what}: the preview never matched (last mean FLIP {last})");
+}
+
+fn wait_for_line(rx: &Receiver<String>, needle: &str) -> String {
+    let end = Instant::now() + Duration::from_secs(120);
+    while Instant::now() < end {
+        if let Ok(l) = rx.recv_timeout(Duration::from_millis(200))
+            && l.contains(needle)
+        {
+            return l;
+        }
+    }
+    panic!("no line containing {needle:?} from gonio preview");
+}
+
+fn modified(p: &Path) -> std::time::SystemTime {
+    std::fs::metadata(p).and_then(|m| m.modified()).unwrap()
+}
+
+/// Waits until `p` has been replaced since `since`.
+fn wait_for_rewrite(p: &Path, since: std::time::SystemTime) {
+    let end = Instant::now() + Duration::from_secs(120);
+    while Instant::now() < end {
+        if std::fs::metadata(p)
+            .and_then(|m| m.modified())
+            .is_ok_and(|t| t > since)
+        {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    panic!("{} was not rewritten", p.display());
+}
+
+struct KillOnDrop(Child);
+
+impl Drop for KillOnDrop {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+#[test]
+fn preview_reloads_on_save_and_keeps_the_last_good_ldt_on_garbage() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let painted = repo().join("fixtures/ldt/painted");
+    let (spot, washer) = (
+        painted.join("narrow-spot.exr"),
+        painted.join("wall-washer.hdr"),
+    );
+    // The watched file. Both distributions go in under this one name, so both must be EXR:
+    // the wall washer fixture is Radiance HDR, re-encoded here by gonio-ldt.
+    let watched = dir.path().join("painting.exr");
+    let washer_exr = dir.path().join("washer.exr");
+    let ldt =
+        gonio_ldt::Ldt::decode(&std::fs::read(&washer).unwrap(), gonio_ldt::Format::Hdr).unwrap();
+    std::fs::write(&washer_exr, ldt.encode(gonio_ldt::Format::Exr).unwrap()).unwrap();
+    let want_spot = render_test_room(&x, dir.path(), &spot, &dir.path().join("ref-spot.png"));
+    let want_washer = render_test_room(&x, dir.path(), &washer, &dir.path().join("ref-washer.png"));
+    let (apart, _) = flip(&want_spot, &want_washer);
+    assert!(
+        apart > 0.1,
+        "the two distributions must look different for this test to mean anything ({apart})"
+    );
+
+    std::fs::copy(&spot, &watched).unwrap();
+    let shot = dir.path().join("shot.png");
+    let mut child = KillOnDrop(
+        gonio(&x)
+            .arg("preview")
+            .arg(&watched)
+            .args(["--no-ui", "--width", "160", "--screenshot"])
+            .arg(&shot)
+            .stderr(Stdio::piped())
+            .stdout(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let log = lines(&mut child.0);
+    wait_for_match(&mut child.0, &shot, &want_spot, "the first LDT");
+
+    // An atomic save, as editors do: a temporary file renamed over the watched one.
+    let tmp = dir.path().join(".painting.exr.swp");
+    std::fs::copy(&washer_exr, &tmp).unwrap();
+    std::fs::rename(&tmp, &watched).unwrap();
+    wait_for_match(
+        &mut child.0,
+        &shot,
+        &want_washer,
+        "the atomically saved LDT",
+    );
+
+    // A save in place.
+    std::fs::write(&watched, std::fs::read(&spot).unwrap()).unwrap();
+    wait_for_match(&mut child.0, &shot, &want_spot, "the LDT saved in place");
+
+    // Garbage (a half-written file): the error is reported, the process keeps running and the
+    // last good LDT stays on screen.
+    let bytes = std::fs::read(&washer_exr).unwrap();
+    std::fs::write(&watched, &bytes[..bytes.len() / 3]).unwrap();
+    let before = modified(&shot);
+    let line = wait_for_line(&log, "keeping the last good LDT");
+    assert!(line.contains("painting.exr"), "{line}");
+    assert!(
+        child.0.try_wait().unwrap().is_none(),
+        "still running after a bad save"
+    );
+    // The frame drawn after the failed reload still shows the last good LDT.
+    wait_for_rewrite(&shot, before);
+    wait_for_match(
+        &mut child.0,
+        &shot,
+        &want_spot,
+        "the last good LDT after garbage",
+    );
+
+    // The rest of the write arrives: the new LDT shows.
+    std::fs::write(&watched, &bytes).unwrap();
+    wait_for_match(
+        &mut child.0,
+        &shot,
+        &want_washer,
+        "the LDT after the bad save",
+    );
+}
