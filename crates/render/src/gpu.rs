@@ -114,7 +114,7 @@ pub struct FrameSettings {
 
 /// How a rendered frame becomes a displayable image.
 #[derive(Debug, Clone, PartialEq)]
-pub enum DisplayMode {
+pub enum Display {
     /// Exposure then a tone curve, for a picture.
     Tone {
         /// Exposure value, EV100 (see [`Exposure::Ev100`]).
@@ -951,7 +951,7 @@ impl Renderer {
     pub fn display(
         &self,
         target: &RenderTarget,
-        display: &DisplayMode,
+        display: &Display,
         view: &wgpu::TextureView,
         format: wgpu::TextureFormat,
     ) {
@@ -970,21 +970,21 @@ impl Renderer {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         target: &RenderTarget,
-        display: &DisplayMode,
+        display: &Display,
         view: &wgpu::TextureView,
         format: wgpu::TextureFormat,
     ) {
         let mut params = DisplayParams::zeroed();
         params.encode_srgb = u32::from(!format.is_srgb());
         match display {
-            DisplayMode::Tone { ev100, curve } => {
+            Display::Tone { ev100, curve } => {
                 params.exposure = exposure_scale(*ev100) as f32;
                 params.mode = match curve {
                     ToneCurve::Aces => 0,
                     ToneCurve::Agx => 1,
                 };
             }
-            DisplayMode::FalseColour(scale) => {
+            Display::FalseColour(scale) => {
                 params.mode = 2;
                 params.band_count = scale.bands.min(MAX_BANDS as u32).max(1);
                 params.log2_lux_min = scale.min_lux.log2() as f32;
@@ -1165,9 +1165,9 @@ impl Renderer {
         let (display, scale) = match false_colour {
             Some(fc) => {
                 let scale = fc.scale_for(&illuminance);
-                (DisplayMode::FalseColour(scale.clone()), Some(scale))
+                (Display::FalseColour(scale.clone()), Some(scale))
             }
-            None => (DisplayMode::Tone { ev100, curve }, None),
+            None => (Display::Tone { ev100, curve }, None),
         };
         let ldr = self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("display"),

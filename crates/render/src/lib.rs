@@ -45,8 +45,8 @@ pub use colour::white;
 pub use error::{Error, Location};
 pub use false_colour::FalseColour;
 pub use gpu::{
-    DisplayMode, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, OutputSettings,
-    RenderTarget, RenderedImage, Renderer, auto_ev100, exposure_scale,
+    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, OutputSettings, RenderTarget,
+    RenderedImage, Renderer, auto_ev100, exposure_scale,
 };
 pub use load::{BakeCache, Light, Scene, distribution_from_bytes};
 pub use mesh::{Material, Mesh, Vertex};
