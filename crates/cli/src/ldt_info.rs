@@ -90,10 +90,10 @@ fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result<Str
             "candela_scale": ldt.meta.candela_scale,
             "has_metadata": f.has_metadata,
             "source": ldt.meta.source,
-            "flux_lm": f.flux,
+            "total_flux_lm": f.flux,
             "stated_flux_lm": ldt.meta.flux_lm,
             "max_candela": f.peak_cd,
-            "max_direction_deg": { "theta": f.peak_theta_deg, "phi": f.peak_phi_deg },
+            "max_candela_direction_deg": { "theta": f.peak_theta_deg, "phi": f.peak_phi_deg },
             "monochrome": f.monochrome,
         });
         let mut s = serde_json::to_string_pretty(&v).map_err(|e| Failure::Failed(e.to_string()))?;

@@ -41,7 +41,7 @@ fn info_reports_an_ldt_with_its_flux_from_the_texture() {
     assert_eq!(v["monochrome"], true);
     // A uniform 25 000 cd cone of 8°: Φ = I·2π(1 − cos 8°) = 1 528 lm, less the painted staircase.
     let want = 25000.0 * 2.0 * PI * (1.0 - 8f64.to_radians().cos());
-    let flux = v["flux_lm"].as_f64().unwrap();
+    let flux = v["total_flux_lm"].as_f64().unwrap();
     assert!((flux / want - 1.0).abs() < 0.06, "{flux} vs {want}");
 }
 
@@ -63,8 +63,8 @@ fn info_table_for_an_ldt_without_metadata_and_a_coloured_one() {
     );
     // The wall-washer's peak is toward O (φ = 0) at about 50°.
     let v = json(&painted("wall-washer.hdr"));
-    let theta = v["max_direction_deg"]["theta"].as_f64().unwrap();
-    let phi = v["max_direction_deg"]["phi"].as_f64().unwrap();
+    let theta = v["max_candela_direction_deg"]["theta"].as_f64().unwrap();
+    let phi = v["max_candela_direction_deg"]["phi"].as_f64().unwrap();
     assert!((theta - 50.0).abs() < 2.0, "{theta}");
     assert!(!(3.0..=357.0).contains(&phi), "{phi}");
 }
