@@ -233,3 +233,32 @@ fn diagram_is_written_as_svg_or_png() {
     let o = ies2ldt(dir.path(), &["dl.ies", "--diagram", "polar.pdf"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn batch_shows_a_progress_bar_only_on_a_terminal() {
+    let dir = scratch();
+    for k in 0..3 {
+        std::fs::copy(root().join(DOWNLIGHT), dir.path().join(format!("l{k}.ies"))).unwrap();
+    }
+    // Piped stderr: no bar, just the summary.
+    let o = ies2ldt(
+        dir.path(),
+        &["l0.ies", "l1.ies", "--out-dir", "piped", "--size", "32"],
+    );
+    assert!(o.status.success());
+    assert!(!stderr(&o).contains("[00:"), "{}", stderr(&o));
+    // On a pseudo-terminal (util-linux `script`, part of every Debian system) the bar is drawn.
+    let cmd = format!(
+        "{} l0.ies l1.ies l2.ies --out-dir tty --size 32",
+        env!("CARGO_BIN_EXE_ies2ldt")
+    );
+    let o = Command::new("script")
+        .current_dir(dir.path())
+        .args(["-qec", &cmd, "/dev/null"])
+        .output()
+        .expect("util-linux `script` runs");
+    let shown = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{shown}");
+    assert!(shown.contains("[00:") && shown.contains("/3"), "{shown}");
+    assert!(shown.contains("converted 3, failed 0"), "{shown}");
+}
