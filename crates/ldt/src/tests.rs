@@ -125,6 +125,22 @@ fn sampling_a_bake_reproduces_a_smooth_distribution() {
 }
 
 #[test]
+fn the_guard_ring_keeps_the_rim_exact() {
+    // Right at θ = 180° a bilinear tap reaches texels outside the disc; they hold the
+    // directions beyond the pole, so an uplight's zenith is not blended with black.
+    let f = |theta: f64, phi: f64| 500.0 - 200.0 * theta.cos() + 30.0 * theta.sin() * phi.sin();
+    let ldt = Ldt::bake_fn(f, &opts(128));
+    let mut rng = Rng(3);
+    for _ in 0..500 {
+        let theta = PI * (1.0 - 0.01 * rng.next());
+        let phi = 2.0 * PI * rng.next();
+        let got = ldt.intensity_angles(theta, phi);
+        let want = f(theta, phi);
+        assert!((got / want - 1.0).abs() < 2e-3, "θ {theta} φ {phi}: {got} vs {want}");
+    }
+}
+
+#[test]
 fn asymmetric_distribution_lands_where_the_layout_says() {
     // A beam 40° off the axis toward φ = 90°: in the image, up from the centre; for a downlight
     // (S = −Z, O = +X) toward +Y.
