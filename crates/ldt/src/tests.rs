@@ -136,7 +136,10 @@ fn the_guard_ring_keeps_the_rim_exact() {
         let phi = 2.0 * PI * rng.next();
         let got = ldt.intensity_angles(theta, phi);
         let want = f(theta, phi);
-        assert!((got / want - 1.0).abs() < 2e-3, "θ {theta} φ {phi}: {got} vs {want}");
+        assert!(
+            (got / want - 1.0).abs() < 2e-3,
+            "θ {theta} φ {phi}: {got} vs {want}"
+        );
     }
 }
 
