@@ -393,3 +393,44 @@ fn preview_reloads_on_save_and_keeps_the_last_good_ldt_on_garbage() {
         "the LDT after the bad save",
     );
 }
+
+#[test]
+fn the_panel_leaves_the_viewport_at_the_scene_size_and_aspect() {
+    // With the panel shown the window is wider; the 3D view beside it keeps the scene's framing,
+    // so its screenshot is the same picture as without the panel.
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo().join("fixtures/scenes/test-room/test-room.toml");
+    let (with, without) = (dir.path().join("ui.png"), dir.path().join("no-ui.png"));
+    run(gonio(&x)
+        .arg("view")
+        .arg(&scene)
+        .args(["--frames", "3", "--width", "160", "--screenshot"])
+        .arg(&with));
+    run(gonio(&x)
+        .arg("view")
+        .arg(&scene)
+        .args(["--no-ui", "--frames", "3", "--width", "160", "--screenshot"])
+        .arg(&without));
+    let (a, b) = (rgb(&with), rgb(&without));
+    assert_eq!(a.dimensions(), (160, 120));
+    assert!(brightest(&b) > 100, "lit");
+    assert_matches(&a, &b, dir.path(), "test-room-panel", 0.05);
+    // The preview shows its panel (LDT image, polar diagram) the same way.
+    let shot = dir.path().join("preview.png");
+    let ies = repo().join("fixtures/scenes/test-room/downlight.ies");
+    run(gonio(&x)
+        .arg("preview")
+        .arg(&ies)
+        .args([
+            "--frames",
+            "3",
+            "--width",
+            "160",
+            "--ldt-size",
+            "128",
+            "--screenshot",
+        ])
+        .arg(&shot));
+    assert_eq!(rgb(&shot).dimensions(), (160, 120));
+}

@@ -493,30 +493,15 @@ impl App {
             return;
         };
         let file = path.display().to_string();
-        let result = (|| -> Result<bool, Error> {
-            let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
-                path: file.clone(),
-                message: format!("cannot read the scene file: {e}"),
-            })?;
-            let new = crate::writeback::write_lights(
-                &text,
-                &file,
-                self.model.state.saved(),
-                self.model.state.lights(),
-            )?;
-            if new == text {
-                return Ok(false);
-            }
-            // The first save of a session keeps the user's file as it was, beside it.
-            if !self.backup_written {
-                let mut bak = path.clone().into_os_string();
-                bak.push(".bak");
-                write_atomic(Path::new(&bak), text.as_bytes())?;
-                self.backup_written = true;
-            }
-            write_atomic(&path, new.as_bytes())?;
-            Ok(true)
-        })();
+        let result = session::save_scene(
+            &path,
+            self.model.state.saved(),
+            self.model.state.lights(),
+            !self.backup_written,
+        );
+        if result.as_ref().is_ok_and(|changed| *changed) {
+            self.backup_written = true;
+        }
         match result {
             Ok(changed) => {
                 self.model.state.mark_saved();

@@ -61,6 +61,34 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     })
 }
 
+/// Ctrl+S: writes the lights that changed from `saved` to `current` into the scene file at `path`
+/// (re-read now, so edits made meanwhile in an editor are kept). Before the first write of a
+/// session (`backup` true) the file as it was is copied to `SCENE.toml.bak`. Returns whether the
+/// file changed.
+pub fn save_scene(
+    path: &Path,
+    saved: &[crate::state::LightState],
+    current: &[crate::state::LightState],
+    backup: bool,
+) -> Result<bool, Error> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: file.clone(),
+        message: format!("cannot read the scene file: {e}"),
+    })?;
+    let new = crate::writeback::write_lights(&text, &file, saved, current)?;
+    if new == text {
+        return Ok(false);
+    }
+    if backup {
+        let mut bak = path.as_os_str().to_owned();
+        bak.push(".bak");
+        write_atomic(Path::new(&bak), text.as_bytes())?;
+    }
+    write_atomic(path, new.as_bytes())?;
+    Ok(true)
+}
+
 /// Decodes a distribution file by its extension: an LDT image (`.hdr`, `.exr`, `.png`) or an IES
 /// file, baked at `ldt_size` (the texture array's size).
 pub fn decode_distribution(bytes: &[u8], path: &Path, ldt_size: u32) -> Result<Ldt, String> {
@@ -197,6 +225,46 @@ mod tests {
         let ldt = decode_distribution(TEST_ROOM_IES, Path::new("d.IES"), 64).unwrap();
         assert_eq!(ldt.size(), 64);
         assert!(decode_distribution(b"garbage", Path::new("a.exr"), 64).is_err());
+    }
+
+    #[test]
+    fn saving_rewrites_the_scene_once_backed_up_and_reloads_with_the_edits() {
+        let dir = tempfile::tempdir().unwrap();
+        let room = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes/test-room");
+        for f in [
+            "test-room.toml",
+            "test-room.obj",
+            "test-room.mtl",
+            "downlight.ies",
+        ] {
+            std::fs::copy(room.join(f), dir.path().join(f)).unwrap();
+        }
+        let path = dir.path().join("test-room.toml");
+        let original = std::fs::read_to_string(&path).unwrap();
+        let (scene, _) = load_scene(&path, Some(32)).unwrap();
+        let mut state = crate::state::ViewState::from_scene(&scene);
+        assert!(
+            !save_scene(&path, state.saved(), state.lights(), true).unwrap(),
+            "nothing to save"
+        );
+        use crate::state::{Edit, LightEdit};
+        state
+            .apply(Edit::Light(0, LightEdit::Intensity(0.5)))
+            .unwrap();
+        state
+            .apply(Edit::Light(0, LightEdit::Cct(Some(2700.0))))
+            .unwrap();
+        assert!(save_scene(&path, state.saved(), state.lights(), true).unwrap());
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("test-room.toml.bak")).unwrap(),
+            original
+        );
+        // The saved file loads again with the edits, and keeps its comments.
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.starts_with("# The preview room"), "{text}");
+        let (again, _) = load_scene(&path, Some(32)).unwrap();
+        assert_eq!(again.lights[0].intensity, 0.5);
+        assert_eq!(again.lights[0].cct_k, Some(2700.0));
     }
 
     #[test]
