@@ -594,25 +594,29 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
                 "S = [{:.3}, {:.3}, {:.3}]  O = [{:.3}, {:.3}, {:.3}]",
                 l.aim[0], l.aim[1], l.aim[2], l.orient[0], l.orient[1], l.orient[2]
             ));
-            ui.horizontal(|ui| {
-                let text = &mut m.source_text[i];
-                ui.label(l.source.key());
-                ui.add(egui::TextEdit::singleline(text).desired_width(150.0));
-                egui::ComboBox::from_id_salt(("files", i))
-                    .selected_text("…")
-                    .width(30.0)
-                    .show_ui(ui, |ui| {
-                        for f in &m.files {
-                            if ui.selectable_label(*f == *text, f).clicked() {
-                                *text = f.clone();
-                                out.actions.push(Action::LoadSource(i, f.clone()));
+            // The previewed file is fixed (it is the one being watched); a scene's lights can
+            // switch to any distribution file.
+            if m.can_save {
+                ui.horizontal(|ui| {
+                    let text = &mut m.source_text[i];
+                    ui.label(l.source.key());
+                    ui.add(egui::TextEdit::singleline(text).desired_width(150.0));
+                    egui::ComboBox::from_id_salt(("files", i))
+                        .selected_text("…")
+                        .width(30.0)
+                        .show_ui(ui, |ui| {
+                            for f in &m.files {
+                                if ui.selectable_label(*f == *text, f).clicked() {
+                                    *text = f.clone();
+                                    out.actions.push(Action::LoadSource(i, f.clone()));
+                                }
                             }
-                        }
-                    });
-                if ui.button("load").clicked() {
-                    out.actions.push(Action::LoadSource(i, text.clone()));
-                }
-            });
+                        });
+                    if ui.button("load").clicked() {
+                        out.actions.push(Action::LoadSource(i, text.clone()));
+                    }
+                });
+            }
             ui.small(format!("{:.0} cd at LDT 1.0", l.candela_scale()));
             if let Some(c) = m.polar.get(l.layer) {
                 polar_plot(ui, c, 160.0);
