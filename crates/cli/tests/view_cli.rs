@@ -434,3 +434,90 @@ fn the_panel_leaves_the_viewport_at_the_scene_size_and_aspect() {
         .arg(&shot));
     assert_eq!(rgb(&shot).dimensions(), (160, 120));
 }
+
+/// Runs `xdotool ARGS…` on the test's display.
+fn xdotool(x: &XDisplay, args: &[&str]) -> String {
+    let o = Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", &x.name)
+        .output()
+        .expect("cannot run xdotool: install it (apt-get install xdotool)");
+    assert!(
+        o.status.success(),
+        "xdotool {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let room = repo().join("fixtures/scenes/test-room");
+    for f in [
+        "test-room.toml",
+        "test-room.obj",
+        "test-room.mtl",
+        "downlight.ies",
+    ] {
+        std::fs::copy(room.join(f), dir.path().join(f)).unwrap();
+    }
+    let scene = dir.path().join("test-room.toml");
+    let original = std::fs::read(&scene).unwrap();
+    let shot = dir.path().join("shot.png");
+    let mut child = KillOnDrop(
+        gonio(&x)
+            .current_dir(dir.path())
+            .arg("view")
+            .arg(&scene)
+            .args(["--width", "160", "--ldt-size", "128", "--screenshot"])
+            .arg(&shot)
+            .stderr(Stdio::piped())
+            .stdout(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let log = lines(&mut child.0);
+    let end = Instant::now() + Duration::from_secs(120);
+    while !shot.exists() {
+        assert!(Instant::now() < end, "no first frame");
+        assert!(child.0.try_wait().unwrap().is_none(), "gonio view exited");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    // The title names the scene's path, which is unique to this test's folder.
+    let unique = dir
+        .path()
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap()
+        .to_string();
+    let id = xdotool(&x, &["search", "--name", &unique]);
+    let id = id.lines().next().unwrap().trim().to_string();
+    xdotool(&x, &["windowfocus", "--sync", &id]);
+    xdotool(&x, &["key", "--clearmodifiers", "F12"]);
+    let line = wait_for_line(&log, "wrote ");
+    let files: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("test-room-"))
+        .collect();
+    let png = files
+        .iter()
+        .find(|n| n.ends_with(".png"))
+        .unwrap_or_else(|| panic!("{line}; {files:?}"));
+    let exr = files
+        .iter()
+        .find(|n| n.ends_with(".exr"))
+        .unwrap_or_else(|| panic!("{line}; {files:?}"));
+    assert_eq!(rgb(&dir.path().join(png)).dimensions(), (160, 120));
+    let bytes = std::fs::read(dir.path().join(exr)).unwrap();
+    assert_eq!(&bytes[..4], &[0x76, 0x2f, 0x31, 0x01], "OpenEXR magic");
+
+    xdotool(&x, &["key", "--clearmodifiers", "ctrl+s"]);
+    wait_for_line(&log, "nothing changed since the last save");
+    assert_eq!(std::fs::read(&scene).unwrap(), original);
+    assert!(!dir.path().join("test-room.toml.bak").exists());
+    assert!(child.0.try_wait().unwrap().is_none(), "still running");
+}

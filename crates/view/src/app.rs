@@ -818,7 +818,9 @@ impl ApplicationHandler<UserEvent> for App {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let Some(g) = &mut self.gfx else { return };
         let response = g.egui_state.on_window_event(&g.window, &event);
-        if response.repaint {
+        // egui asks for a repaint after every event, RedrawRequested included: honouring that
+        // one would redraw forever.
+        if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
             g.window.request_redraw();
         }
         match event {
