@@ -284,7 +284,12 @@ impl App {
         let (w, h) = if self.options.no_ui {
             self.size
         } else {
-            (self.size.0 + ui::PANEL_WIDTH as u32, self.size.1.max(640))
+            // The panel is laid out in points; on a HiDPI screen it takes more pixels.
+            let scale = event_loop
+                .primary_monitor()
+                .map_or(1.0, |m| m.scale_factor());
+            let panel = (f64::from(ui::PANEL_WIDTH) * scale).round() as u32;
+            (self.size.0 + panel, self.size.1.max((640.0 * scale) as u32))
         };
         let attrs = Window::default_attributes()
             .with_title(format!("gonio — {}", self.model.title))
