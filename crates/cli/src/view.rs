@@ -31,6 +31,18 @@ pub struct Common {
     /// Side of the LDT texture array (default: the scene's, else 512).
     #[arg(long, value_name = "N")]
     pub ldt_size: Option<u32>,
+    /// Start with this exposure: an EV100 number or `auto` (default: the scene's).
+    #[arg(long, value_name = "EV|auto", allow_hyphen_values = true)]
+    pub exposure: Option<String>,
+    /// Start with this shading model (default: the scene's).
+    #[arg(long, value_parser = ["physical", "paper", "point"])]
+    pub shading: Option<String>,
+    /// Start with this tone curve (default: the scene's).
+    #[arg(long, value_parser = ["aces", "agx"])]
+    pub tone: Option<String>,
+    /// Start in the false-colour illuminance view (lux bands and legend).
+    #[arg(long, alias = "false-color")]
+    pub false_colour: bool,
     /// Print the adapter and what was written.
     #[arg(short, long)]
     pub verbose: bool,
@@ -88,7 +100,29 @@ fn check(common: &Common) -> Result<Options, Failure> {
     {
         return Err(bad(format!("--ldt-size {n}: expected 2..=8192")));
     }
+    let exposure = match common.exposure.as_deref() {
+        None => None,
+        Some("auto") => Some(gonio_render::Exposure::Auto),
+        Some(v) => match v.parse::<f64>() {
+            Ok(x) if x.is_finite() => Some(gonio_render::Exposure::Ev100(x)),
+            _ => {
+                return Err(bad(format!(
+                    "--exposure {v}: expected a number (EV100) or auto"
+                )));
+            }
+        },
+    };
     Ok(Options {
+        exposure,
+        shading: common
+            .shading
+            .as_deref()
+            .and_then(gonio_render::Shading::from_name),
+        tone_curve: common
+            .tone
+            .as_deref()
+            .and_then(gonio_render::ToneCurve::from_name),
+        false_colour: common.false_colour,
         frames: common.frames,
         screenshot: common.screenshot.clone(),
         no_ui: common.no_ui,
@@ -161,6 +195,10 @@ mod tests {
             width: None,
             height: None,
             ldt_size: None,
+            exposure: None,
+            shading: None,
+            tone: None,
+            false_colour: false,
             verbose: false,
         }
     }
@@ -176,6 +214,14 @@ mod tests {
         let mut c = common();
         c.ldt_size = Some(1);
         assert_eq!(check(&c).unwrap_err().code, 2);
+        let mut c = common();
+        c.exposure = Some("bright".into());
+        assert_eq!(check(&c).unwrap_err().code, 2);
+        c.exposure = Some("-2.5".into());
+        assert_eq!(
+            check(&c).unwrap().exposure,
+            Some(gonio_render::Exposure::Ev100(-2.5))
+        );
         assert!(check(&common()).is_ok());
     }
 

@@ -521,3 +521,41 @@ fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
     assert!(!dir.path().join("test-room.toml.bak").exists());
     assert!(child.0.try_wait().unwrap().is_none(), "still running");
 }
+
+#[test]
+fn false_colour_and_fixed_look_match_gonio_render_too() {
+    // The viewer's false-colour view (bands and legend) and a fixed exposure with the other
+    // shading and tone curve go through the renderer's own display pass, like `gonio render`.
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo().join("fixtures/scenes/test-room/test-room.toml");
+    for (name, flags) in [
+        ("false-colour", &["--false-colour"][..]),
+        (
+            "fixed-look",
+            &["--exposure", "3", "--shading", "point", "--tone", "agx"][..],
+        ),
+    ] {
+        let (shot, reference) = (
+            dir.path().join(format!("{name}-view.png")),
+            dir.path().join(format!("{name}-render.png")),
+        );
+        run(gonio(&x)
+            .arg("view")
+            .arg(&scene)
+            .args(["--no-ui", "--frames", "2", "--width", "240"])
+            .args(flags)
+            .arg("--screenshot")
+            .arg(&shot));
+        run(gonio(&x)
+            .arg("render")
+            .arg(&scene)
+            .args(["--width", "240"])
+            .args(flags)
+            .arg("-o")
+            .arg(&reference));
+        let (a, b) = (rgb(&shot), rgb(&reference));
+        assert!(brightest(&b) > 100, "{name}: the reference shows something");
+        assert_matches(&a, &b, dir.path(), &format!("test-room-{name}"), 0.05);
+    }
+}

@@ -70,6 +70,14 @@ pub struct Options {
     pub height: Option<u32>,
     /// Side of the LDT texture array (default: the scene's).
     pub ldt_size: Option<u32>,
+    /// Start with this exposure instead of the scene's.
+    pub exposure: Option<Exposure>,
+    /// Start with this shading model instead of the scene's.
+    pub shading: Option<gonio_render::Shading>,
+    /// Start with this tone curve instead of the scene's.
+    pub tone_curve: Option<gonio_render::ToneCurve>,
+    /// Start in the false-colour illuminance view.
+    pub false_colour: bool,
     /// Where messages go.
     pub log: Option<Logger>,
 }
@@ -203,10 +211,10 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         state,
         camera,
         look: Look {
-            exposure: r.exposure,
-            shading: r.shading,
-            tone_curve: r.tone_curve,
-            false_colour: false,
+            exposure: options.exposure.unwrap_or(r.exposure),
+            shading: options.shading.unwrap_or(r.shading),
+            tone_curve: options.tone_curve.unwrap_or(r.tone_curve),
+            false_colour: options.false_colour,
         },
         ev100: 0.0,
         scale: None,
