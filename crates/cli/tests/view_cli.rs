@@ -393,3 +393,169 @@ fn preview_reloads_on_save_and_keeps_the_last_good_ldt_on_garbage() {
         "the LDT after the bad save",
     );
 }
+
+#[test]
+fn the_panel_leaves_the_viewport_at_the_scene_size_and_aspect() {
+    // With the panel shown the window is wider; the 3D view beside it keeps the scene's framing,
+    // so its screenshot is the same picture as without the panel.
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo().join("fixtures/scenes/test-room/test-room.toml");
+    let (with, without) = (dir.path().join("ui.png"), dir.path().join("no-ui.png"));
+    run(gonio(&x)
+        .arg("view")
+        .arg(&scene)
+        .args(["--frames", "3", "--width", "160", "--screenshot"])
+        .arg(&with));
+    run(gonio(&x)
+        .arg("view")
+        .arg(&scene)
+        .args(["--no-ui", "--frames", "3", "--width", "160", "--screenshot"])
+        .arg(&without));
+    let (a, b) = (rgb(&with), rgb(&without));
+    assert_eq!(a.dimensions(), (160, 120));
+    assert!(brightest(&b) > 100, "lit");
+    assert_matches(&a, &b, dir.path(), "test-room-panel", 0.05);
+    // The preview shows its panel (LDT image, polar diagram) the same way.
+    let shot = dir.path().join("preview.png");
+    let ies = repo().join("fixtures/scenes/test-room/downlight.ies");
+    run(gonio(&x)
+        .arg("preview")
+        .arg(&ies)
+        .args([
+            "--frames",
+            "3",
+            "--width",
+            "160",
+            "--ldt-size",
+            "128",
+            "--screenshot",
+        ])
+        .arg(&shot));
+    assert_eq!(rgb(&shot).dimensions(), (160, 120));
+}
+
+/// Runs `xdotool ARGS…` on the test's display.
+fn xdotool(x: &XDisplay, args: &[&str]) -> String {
+    let o = Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", &x.name)
+        .output()
+        .expect("cannot run xdotool: install it (apt-get install xdotool)");
+    assert!(
+        o.status.success(),
+        "xdotool {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let room = repo().join("fixtures/scenes/test-room");
+    for f in [
+        "test-room.toml",
+        "test-room.obj",
+        "test-room.mtl",
+        "downlight.ies",
+    ] {
+        std::fs::copy(room.join(f), dir.path().join(f)).unwrap();
+    }
+    let scene = dir.path().join("test-room.toml");
+    let original = std::fs::read(&scene).unwrap();
+    let shot = dir.path().join("shot.png");
+    let mut child = KillOnDrop(
+        gonio(&x)
+            .current_dir(dir.path())
+            .arg("view")
+            .arg(&scene)
+            .args(["--width", "160", "--ldt-size", "128", "--screenshot"])
+            .arg(&shot)
+            .stderr(Stdio::piped())
+            .stdout(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let log = lines(&mut child.0);
+    let end = Instant::now() + Duration::from_secs(120);
+    while !shot.exists() {
+        assert!(Instant::now() < end, "no first frame");
+        assert!(child.0.try_wait().unwrap().is_none(), "gonio view exited");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    // The title names the scene's path, which is unique to this test's folder.
+    let unique = dir
+        .path()
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap()
+        .to_string();
+    let id = xdotool(&x, &["search", "--name", &unique]);
+    let id = id.lines().next().unwrap().trim().to_string();
+    xdotool(&x, &["windowfocus", "--sync", &id]);
+    xdotool(&x, &["key", "--clearmodifiers", "F12"]);
+    let line = wait_for_line(&log, "wrote ");
+    let files: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("test-room-"))
+        .collect();
+    let png = files
+        .iter()
+        .find(|n| n.ends_with(".png"))
+        .unwrap_or_else(|| panic!("{line}; {files:?}"));
+    let exr = files
+        .iter()
+        .find(|n| n.ends_with(".exr"))
+        .unwrap_or_else(|| panic!("{line}; {files:?}"));
+    assert_eq!(rgb(&dir.path().join(png)).dimensions(), (160, 120));
+    let bytes = std::fs::read(dir.path().join(exr)).unwrap();
+    assert_eq!(&bytes[..4], &[0x76, 0x2f, 0x31, 0x01], "OpenEXR magic");
+
+    xdotool(&x, &["key", "--clearmodifiers", "ctrl+s"]);
+    wait_for_line(&log, "nothing changed since the last save");
+    assert_eq!(std::fs::read(&scene).unwrap(), original);
+    assert!(!dir.path().join("test-room.toml.bak").exists());
+    assert!(child.0.try_wait().unwrap().is_none(), "still running");
+}
+
+#[test]
+fn false_colour_and_fixed_look_match_gonio_render_too() {
+    // The viewer's false-colour view (bands and legend) and a fixed exposure with the other
+    // shading and tone curve go through the renderer's own display pass, like `gonio render`.
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo().join("fixtures/scenes/test-room/test-room.toml");
+    for (name, flags) in [
+        ("false-colour", &["--false-colour"][..]),
+        (
+            "fixed-look",
+            &["--exposure", "3", "--shading", "point", "--tone", "agx"][..],
+        ),
+    ] {
+        let (shot, reference) = (
+            dir.path().join(format!("{name}-view.png")),
+            dir.path().join(format!("{name}-render.png")),
+        );
+        run(gonio(&x)
+            .arg("view")
+            .arg(&scene)
+            .args(["--no-ui", "--frames", "2", "--width", "240"])
+            .args(flags)
+            .arg("--screenshot")
+            .arg(&shot));
+        run(gonio(&x)
+            .arg("render")
+            .arg(&scene)
+            .args(["--width", "240"])
+            .args(flags)
+            .arg("-o")
+            .arg(&reference));
+        let (a, b) = (rgb(&shot), rgb(&reference));
+        assert!(brightest(&b) > 100, "{name}: the reference shows something");
+        assert_matches(&a, &b, dir.path(), &format!("test-room-{name}"), 0.05);
+    }
+}

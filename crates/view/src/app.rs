@@ -70,6 +70,14 @@ pub struct Options {
     pub height: Option<u32>,
     /// Side of the LDT texture array (default: the scene's).
     pub ldt_size: Option<u32>,
+    /// Start with this exposure instead of the scene's.
+    pub exposure: Option<Exposure>,
+    /// Start with this shading model instead of the scene's.
+    pub shading: Option<gonio_render::Shading>,
+    /// Start with this tone curve instead of the scene's.
+    pub tone_curve: Option<gonio_render::ToneCurve>,
+    /// Start in the false-colour illuminance view.
+    pub false_colour: bool,
     /// Where messages go.
     pub log: Option<Logger>,
 }
@@ -203,10 +211,10 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         state,
         camera,
         look: Look {
-            exposure: r.exposure,
-            shading: r.shading,
-            tone_curve: r.tone_curve,
-            false_colour: false,
+            exposure: options.exposure.unwrap_or(r.exposure),
+            shading: options.shading.unwrap_or(r.shading),
+            tone_curve: options.tone_curve.unwrap_or(r.tone_curve),
+            false_colour: options.false_colour,
         },
         ev100: 0.0,
         scale: None,
@@ -284,7 +292,12 @@ impl App {
         let (w, h) = if self.options.no_ui {
             self.size
         } else {
-            (self.size.0 + ui::PANEL_WIDTH as u32, self.size.1.max(640))
+            // The panel is laid out in points; on a HiDPI screen it takes more pixels.
+            let scale = event_loop
+                .primary_monitor()
+                .map_or(1.0, |m| m.scale_factor());
+            let panel = (f64::from(ui::PANEL_WIDTH) * scale).round() as u32;
+            (self.size.0 + panel, self.size.1.max((640.0 * scale) as u32))
         };
         let attrs = Window::default_attributes()
             .with_title(format!("gonio — {}", self.model.title))
@@ -493,30 +506,15 @@ impl App {
             return;
         };
         let file = path.display().to_string();
-        let result = (|| -> Result<bool, Error> {
-            let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
-                path: file.clone(),
-                message: format!("cannot read the scene file: {e}"),
-            })?;
-            let new = crate::writeback::write_lights(
-                &text,
-                &file,
-                self.model.state.saved(),
-                self.model.state.lights(),
-            )?;
-            if new == text {
-                return Ok(false);
-            }
-            // The first save of a session keeps the user's file as it was, beside it.
-            if !self.backup_written {
-                let mut bak = path.clone().into_os_string();
-                bak.push(".bak");
-                write_atomic(Path::new(&bak), text.as_bytes())?;
-                self.backup_written = true;
-            }
-            write_atomic(&path, new.as_bytes())?;
-            Ok(true)
-        })();
+        let result = session::save_scene(
+            &path,
+            self.model.state.saved(),
+            self.model.state.lights(),
+            !self.backup_written,
+        );
+        if result.as_ref().is_ok_and(|changed| *changed) {
+            self.backup_written = true;
+        }
         match result {
             Ok(changed) => {
                 self.model.state.mark_saved();
@@ -833,7 +831,9 @@ impl ApplicationHandler<UserEvent> for App {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let Some(g) = &mut self.gfx else { return };
         let response = g.egui_state.on_window_event(&g.window, &event);
-        if response.repaint {
+        // egui asks for a repaint after every event, RedrawRequested included: honouring that
+        // one would redraw forever.
+        if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
             g.window.request_redraw();
         }
         match event {
