@@ -90,7 +90,7 @@ impl Camera {
     }
 
     /// The view matrix (world → camera, camera looking down −Z).
-    pub fn view(&self, _aspect: f64) -> DMat4 {
+    pub fn view(&self) -> DMat4 {
         let b = self.basis();
         let pos = DVec3::from(self.position);
         DMat4::look_to_rh(pos, DVec3::from(b.forward), DVec3::from(b.up))
@@ -101,7 +101,7 @@ impl Camera {
     pub fn view_proj(&self, width: u32, height: u32) -> Mat4 {
         let aspect = width as f64 / height.max(1) as f64;
         let proj = DMat4::perspective_infinite_reverse_rh(self.fov_y, aspect, NEAR_M);
-        (proj * self.view(aspect)).as_mat4()
+        (proj * self.view()).as_mat4()
     }
 }
 

@@ -124,7 +124,7 @@ impl Scale {
         if b < 0.0 {
             None
         } else {
-            Some((b as u32).min(self.bands - 1))
+            Some((b as u32).min(self.bands.max(1) - 1))
         }
     }
 
@@ -133,7 +133,7 @@ impl Scale {
         if k == 0 {
             return BELOW_SRGB;
         }
-        let band = (k - 1).min(self.bands as usize - 1);
+        let band = (k - 1).min(self.bands.max(1) as usize - 1);
         // Spread the bands evenly over the palette.
         let x = if self.bands <= 1 {
             0.0
@@ -342,6 +342,20 @@ mod tests {
         assert!(has([255, 255, 255]));
         // The left of the image is untouched.
         assert_eq!(&img[..4], &[128, 128, 128, 128]);
+    }
+
+    #[test]
+    fn a_hand_made_scale_without_bands_does_not_panic() {
+        let s = Scale {
+            min_lux: 1.0,
+            log2_step: 1.0,
+            bands: 0,
+        };
+        assert_eq!(s.band_of(5.0), Some(0));
+        let _ = s.colour_srgb8(3);
+        let mut img = vec![0u8; 64 * 64 * 4];
+        draw_legend(&mut img, 64, 64, &s);
+        draw_legend(&mut img[..10], 64, 64, &s);
     }
 
     #[test]
