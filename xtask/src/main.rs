@@ -4,6 +4,7 @@
 //! whatever directory cargo was started in, so relative paths in them mean the same thing always.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod bench;
 mod ldt_fixtures;
 mod scenes;
 
@@ -16,6 +17,7 @@ usage: cargo xtask <task> [options]
 
 tasks:
   scenes              regenerate the demo scenes under fixtures/scenes/
+  bench               time point vs goniometric shading; target/bench/report.{md,json} (--quick, --criterion)
   ldt-fixtures        repaint the LDTs under fixtures/ldt/painted/ and fixtures/ldt/invalid/
 ";
 
@@ -35,6 +37,7 @@ fn run() -> Result<()> {
         .with_context(|| format!("cannot enter the workspace root {}", root.display()))?;
     match task.as_deref() {
         Some("scenes") => scenes::run(&root, &rest),
+        Some("bench") => bench::run(&root, &rest),
         Some("ldt-fixtures") => ldt_fixtures::run(&root, &rest),
         Some("-h" | "--help" | "help") | None => {
             print!("{USAGE}");

@@ -495,12 +495,26 @@ impl Renderer {
         Ok(Renderer::from_parts(instance, adapter, device, queue))
     }
 
-    /// Builds the pipelines on an existing device.
+    /// Builds the pipelines on an existing device (e.g. one opened with extra features, such as
+    /// `TIMESTAMP_QUERY` for [`Renderer::render_timed`]).
     pub fn from_parts(
         instance: wgpu::Instance,
         adapter: wgpu::Adapter,
         device: wgpu::Device,
         queue: wgpu::Queue,
+    ) -> Renderer {
+        Renderer::from_parts_with_scene_shader(instance, adapter, device, queue, SCENE_WGSL)
+    }
+
+    /// Like [`Renderer::from_parts`], with `scene_wgsl` in place of `shaders/scene.wgsl`. It must
+    /// keep that shader's bindings, entry points and `SHADING` constant; this exists so that the
+    /// benchmarks can time variants of the lookup against the real pipelines.
+    pub fn from_parts_with_scene_shader(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        scene_wgsl: &str,
     ) -> Renderer {
         let entry = |binding, visibility, ty| wgpu::BindGroupLayoutEntry {
             binding,
@@ -568,7 +582,7 @@ impl Renderer {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(scene_wgsl.into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
@@ -830,6 +844,18 @@ impl Renderer {
 
     /// Records and submits the scene pass into `target`.
     pub fn render(&self, scene: &GpuScene, frame: &FrameSettings, target: &RenderTarget) {
+        self.render_timed(scene, frame, target, None);
+    }
+
+    /// [`Renderer::render`], writing the scene pass's start and end GPU timestamps as `timestamps`
+    /// says (the device must have `Features::TIMESTAMP_QUERY`; the caller resolves the queries).
+    pub fn render_timed(
+        &self,
+        scene: &GpuScene,
+        frame: &FrameSettings,
+        target: &RenderTarget,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let globals = Globals {
             view_proj: frame
                 .camera
@@ -870,7 +896,7 @@ impl Renderer {
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: timestamps,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

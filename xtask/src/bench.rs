@@ -1,0 +1,843 @@
+//! `cargo xtask bench`: the paper's performance experiment and how the cost grows with lights,
+//! triangles and LDT size; writes `target/bench/report.md` and `target/bench/report.json`.
+//!
+//! The paper (point lights 56 fps, goniometric 50 fps: a ratio of 1.12 for 8 lights and 103,379
+//! triangles) compares the same scene lit by the same lights with and without the LDT lookup. We do
+//! the same: every measurement renders one scene alternately with `point` and `physical` shading
+//! on the same adapter, frame by frame, so both modes see the same machine load, and reports the
+//! median frame time of each and their ratio (goniometric ÷ point).
+//!
+//! GPU time comes from timestamp queries around the scene pass where the adapter has
+//! `TIMESTAMP_QUERY`; otherwise from the wall clock around submit + wait. Both are recorded; the
+//! report says which one the tables use.
+//!
+//! The scenes are generated in memory from the committed living room (eight ceiling downlights):
+//! every triangle is split into n² smaller ones to reach a triangle count without changing what the
+//! camera sees, and extra lights are laid out on a grid under the ceiling. `--quick` runs the same
+//! code on tiny sizes; the test at the bottom runs it so the bench cannot rot.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use gonio_render::mesh::{Mesh, Vertex};
+use gonio_render::{FrameSettings, GpuScene, Light, Renderer, Scene, Shading};
+use serde::{Deserialize, Serialize};
+
+/// The committed scene every measurement starts from.
+const BASE_SCENE: &str = "fixtures/scenes/living-room/living-room.toml";
+
+/// What one run measures.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Smoke mode (tiny sizes); recorded in the report.
+    pub quick: bool,
+    /// The paper's experiment: at least this many triangles.
+    pub paper_triangles: usize,
+    /// The paper's experiment: image size.
+    pub paper_size: (u32, u32),
+    /// Timed frames per shading mode in the paper's experiment.
+    pub paper_frames: usize,
+    /// Untimed frames per shading mode before timing (pipeline compilation, caches).
+    pub warmup: usize,
+    /// Image size of the scaling tables.
+    pub scaling_size: (u32, u32),
+    /// Timed frames per shading mode in each scaling row.
+    pub scaling_frames: usize,
+    /// Light counts of the lights table.
+    pub lights: Vec<usize>,
+    /// Triangle counts (at least) of the triangles table.
+    pub triangles: Vec<usize>,
+    /// Sides of the LDT texture array in the LDT-size table.
+    pub ldt_sizes: Vec<u32>,
+    /// Triangles and LDT side used while another quantity varies.
+    pub fixed_triangles: usize,
+    /// LDT side used while another quantity varies.
+    pub fixed_ldt_size: u32,
+    /// Lights used while another quantity varies.
+    pub fixed_lights: usize,
+}
+
+impl Config {
+    /// The full run (under 10 minutes on lavapipe with 2 cores).
+    pub fn full() -> Config {
+        Config {
+            quick: false,
+            paper_triangles: 100_000,
+            paper_size: (1280, 720),
+            paper_frames: 20,
+            warmup: 3,
+            scaling_size: (640, 360),
+            scaling_frames: 10,
+            lights: vec![1, 8, 32, 128, 256],
+            triangles: vec![10_000, 100_000, 1_000_000],
+            ldt_sizes: vec![128, 512, 2048],
+            fixed_triangles: 100_000,
+            fixed_ldt_size: 512,
+            fixed_lights: 8,
+        }
+    }
+
+    /// The smoke run: every code path, tiny sizes.
+    pub fn quick() -> Config {
+        Config {
+            quick: true,
+            paper_triangles: 0,
+            paper_size: (64, 36),
+            paper_frames: 2,
+            warmup: 1,
+            scaling_size: (32, 18),
+            scaling_frames: 1,
+            lights: vec![1, 3],
+            triangles: vec![0, 10_000],
+            ldt_sizes: vec![16, 64],
+            fixed_triangles: 0,
+            fixed_ldt_size: 32,
+            fixed_lights: 2,
+        }
+    }
+}
+
+/// One measurement: a scene rendered with both shading modes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Triangles drawn.
+    pub triangles: usize,
+    /// Lights (all enabled).
+    pub lights: usize,
+    /// Side of the LDT texture array.
+    pub ldt_size: u32,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Timed frames per shading mode.
+    pub frames: usize,
+    /// Median frame time with `point` shading (LDT ignored), ms.
+    pub point_ms: f64,
+    /// Median frame time with `physical` goniometric shading, ms.
+    pub goniometric_ms: f64,
+    /// `goniometric_ms / point_ms`.
+    pub ratio: f64,
+    /// Median wall time around submit + wait, `point`, ms (the same as `point_ms` without
+    /// timestamp queries).
+    pub point_wall_ms: f64,
+    /// Median wall time around submit + wait, `physical`, ms.
+    pub goniometric_wall_ms: f64,
+}
+
+/// Everything one run measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// The adapter, as the renderer describes it.
+    pub adapter: String,
+    /// The wgpu backend.
+    pub backend: String,
+    /// `"gpu-timestamps"` (scene-pass timestamp queries) or `"wall-clock"` (submit + wait).
+    pub timing: String,
+    /// Whether this was a `--quick` smoke run (figures not meaningful).
+    pub quick: bool,
+    /// The paper's experiment.
+    pub paper: Row,
+    /// Cost against the number of lights.
+    pub lights: Vec<Row>,
+    /// Cost against the number of triangles.
+    pub triangles: Vec<Row>,
+    /// Cost against the side of the LDT texture array.
+    pub ldt_size: Vec<Row>,
+    /// Seconds the whole run took.
+    pub elapsed_s: f64,
+}
+
+/// `cargo xtask bench [--quick] [--criterion] [--out DIR]`.
+pub fn run(root: &Path, args: &[String]) -> Result<()> {
+    let mut config = Config::full();
+    let mut criterion = false;
+    let mut out = root.join("target/bench");
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" => config = Config::quick(),
+            "--criterion" => criterion = true,
+            "--out" => {
+                out = PathBuf::from(it.next().context("--out needs a folder")?);
+            }
+            "-h" | "--help" => {
+                print!("{USAGE}");
+                return Ok(());
+            }
+            other => bail!("unknown option `{other}` for `cargo xtask bench`\n\n{USAGE}"),
+        }
+    }
+    let report = measure(root, &config, &mut |line| eprintln!("bench: {line}"))?;
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let json = serde_json::to_string_pretty(&report)? + "\n";
+    write_atomic(&out.join("report.json"), json.as_bytes())?;
+    write_atomic(&out.join("report.md"), markdown(&report).as_bytes())?;
+    println!("{}", markdown(&report));
+    println!(
+        "wrote {} and {}",
+        out.join("report.md").display(),
+        out.join("report.json").display()
+    );
+    if criterion {
+        run_criterion(root)?;
+    }
+    Ok(())
+}
+
+const USAGE: &str = "\
+usage: cargo xtask bench [--quick] [--criterion] [--out DIR]
+
+  --quick       smoke run on tiny sizes (seconds; the figures mean nothing)
+  --criterion   also run the criterion benches (IES parse MB/s, bake time per texel, scene load)
+  --out DIR     where report.md and report.json go (default target/bench)
+";
+
+fn run_criterion(root: &Path) -> Result<()> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    for (package, bench) in [
+        ("gonio-photometry", "parse"),
+        ("gonio-ldt", "bake"),
+        ("gonio-render", "scene_load"),
+    ] {
+        eprintln!("bench: criterion {package} --bench {bench}");
+        let status = std::process::Command::new(&cargo)
+            .current_dir(root)
+            .args(["bench", "-p", package, "--bench", bench])
+            .status()
+            .with_context(|| format!("cannot run {cargo} bench"))?;
+        if !status.success() {
+            bail!("cargo bench -p {package} --bench {bench} failed ({status})");
+        }
+    }
+    Ok(())
+}
+
+/// Runs every measurement of `config`; `progress` gets one line per step.
+pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> Result<Report> {
+    let started = Instant::now();
+    let base = load_base_scene(root)?;
+    let gpu = Gpu::new()?;
+    let adapter = gpu.renderer.adapter_summary();
+    progress(&format!(
+        "adapter {adapter}; timing by {}",
+        gpu.timing_name()
+    ));
+
+    let paper_scene = with_triangles(&base, config.paper_triangles);
+    let (w, h) = config.paper_size;
+    progress(&format!(
+        "paper: {} triangles, {} lights, {w}×{h}, {} frames per mode",
+        paper_scene.mesh.triangle_count(),
+        paper_scene.lights.len(),
+        config.paper_frames
+    ));
+    let paper = {
+        let uploaded = gpu.renderer.upload(&paper_scene, config.fixed_ldt_size)?;
+        gpu.measure(
+            &paper_scene,
+            &uploaded,
+            (w, h),
+            config.warmup,
+            config.paper_frames,
+        )?
+    };
+    progress(&row_line("paper", &paper));
+
+    let size = config.scaling_size;
+    let frames = config.scaling_frames;
+    let fixed = with_triangles(&base, config.fixed_triangles);
+    let mut uploaded = gpu.renderer.upload(&fixed, config.fixed_ldt_size)?;
+
+    let mut lights = Vec::new();
+    for &n in &config.lights {
+        let mut scene = fixed.clone();
+        scene.lights = light_grid(&fixed, n);
+        uploaded.set_lights(&gpu.renderer, &scene.lights)?;
+        let row = gpu.measure(&scene, &uploaded, size, config.warmup, frames)?;
+        progress(&row_line("lights", &row));
+        lights.push(row);
+    }
+
+    let mut scene = fixed.clone();
+    scene.lights = light_grid(&fixed, config.fixed_lights);
+    uploaded.set_lights(&gpu.renderer, &scene.lights)?;
+    let mut ldt_size = Vec::new();
+    for &n in &config.ldt_sizes {
+        uploaded.set_ldts(&gpu.renderer, &scene.ldts, n)?;
+        let row = gpu.measure(&scene, &uploaded, size, config.warmup, frames)?;
+        progress(&row_line("ldt size", &row));
+        ldt_size.push(row);
+    }
+    drop(uploaded);
+
+    let mut triangles = Vec::new();
+    for &n in &config.triangles {
+        let mut scene = with_triangles(&base, n);
+        scene.lights = light_grid(&scene, config.fixed_lights);
+        let uploaded = gpu.renderer.upload(&scene, config.fixed_ldt_size)?;
+        let row = gpu.measure(&scene, &uploaded, size, config.warmup, frames)?;
+        progress(&row_line("triangles", &row));
+        triangles.push(row);
+    }
+
+    let info = gpu.renderer.adapter_info();
+    Ok(Report {
+        adapter,
+        backend: format!("{:?}", info.backend),
+        timing: gpu.timing_name().into(),
+        quick: config.quick,
+        paper,
+        lights,
+        triangles,
+        ldt_size,
+        elapsed_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn row_line(what: &str, r: &Row) -> String {
+    format!(
+        "{what}: {} triangles, {} lights, LDT {}, {}×{}: point {:.2} ms, goniometric {:.2} ms, ratio {:.3}",
+        r.triangles, r.lights, r.ldt_size, r.width, r.height, r.point_ms, r.goniometric_ms, r.ratio
+    )
+}
+
+fn load_base_scene(root: &Path) -> Result<Scene> {
+    let path = root.join(BASE_SCENE);
+    let dir = path.parent().context("scene path has no folder")?.to_path_buf();
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let assets = move |p: &Path| std::fs::read(dir.join(p)).map_err(|e| e.to_string());
+    Scene::load(&text, &path.display().to_string(), &assets)
+        .with_context(|| format!("cannot load {}", path.display()))
+}
+
+/// The scene with every triangle split into n² (the smallest n reaching `target`), so the picture
+/// (and the number of shaded fragments) stays the same while the geometry load grows.
+pub fn with_triangles(base: &Scene, target: usize) -> Scene {
+    let have = base.mesh.triangle_count().max(1);
+    let n = (target as f64 / have as f64).sqrt().ceil().max(1.0) as u32;
+    let mut scene = base.clone();
+    scene.mesh = tessellate(&base.mesh, n);
+    scene
+}
+
+/// Splits every triangle of `mesh` into n² triangles (each edge into n parts), interpolating the
+/// normals and keeping the winding and the material.
+pub fn tessellate(mesh: &Mesh, n: u32) -> Mesh {
+    if n <= 1 {
+        return mesh.clone();
+    }
+    let mut out = Mesh {
+        vertices: Vec::with_capacity(mesh.indices.len() / 3 * ((n + 1) * (n + 2) / 2) as usize),
+        indices: Vec::with_capacity(mesh.indices.len() * (n * n) as usize),
+        materials: mesh.materials.clone(),
+    };
+    let nf = n as f32;
+    for tri in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| mesh.vertices[tri[k] as usize]);
+        let first = out.vertices.len() as u32;
+        // Vertex (i, j) = a + (b − a)·i/n + (c − a)·j/n for i + j ≤ n, stored row by row in j.
+        let index = |i: u32, j: u32| first + j * (n + 1) - j * (j.saturating_sub(1)) / 2 + i;
+        for j in 0..=n {
+            for i in 0..=(n - j) {
+                let (u, v) = (i as f32 / nf, j as f32 / nf);
+                let lerp = |pa: [f32; 3], pb: [f32; 3], pc: [f32; 3]| {
+                    [0, 1, 2].map(|k| pa[k] + (pb[k] - pa[k]) * u + (pc[k] - pa[k]) * v)
+                };
+                let normal = glam::Vec3::from(lerp(a.normal, b.normal, c.normal))
+                    .normalize_or(glam::Vec3::from(a.normal));
+                out.vertices.push(Vertex {
+                    position: lerp(a.position, b.position, c.position),
+                    normal: normal.into(),
+                    material: a.material,
+                });
+            }
+        }
+        for j in 0..n {
+            for i in 0..(n - j) {
+                out.indices
+                    .extend([index(i, j), index(i + 1, j), index(i, j + 1)]);
+                if i + j + 1 < n {
+                    out.indices
+                        .extend([index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)]);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// `count` copies of the scene's first light on a regular grid just below the ceiling, covering
+/// the room's floor plan (inset from the walls), all aimed down.
+pub fn light_grid(scene: &Scene, count: usize) -> Vec<Light> {
+    let template = scene.lights[0].clone();
+    let (lo, hi) = scene.mesh.bounds().unwrap_or(([-1.0; 3], [1.0; 3]));
+    let inset = 0.3f32;
+    let (x0, x1) = (lo[0] + inset, hi[0] - inset);
+    let (z0, z1) = (lo[2] + inset, hi[2] - inset);
+    let (wx, wz) = ((x1 - x0).max(0.1), (z1 - z0).max(0.1));
+    let cols = ((count as f32 * wx / wz).sqrt().ceil() as usize).clamp(1, count.max(1));
+    let rows = count.div_ceil(cols);
+    (0..count)
+        .map(|k| {
+            let (c, r) = (k % cols, k / cols);
+            let x = x0 + wx * (c as f32 + 0.5) / cols as f32;
+            let z = z0 + wz * (r as f32 + 0.5) / rows as f32;
+            Light {
+                name: format!("grid-{k}"),
+                position: [x as f64, template.position[1], z as f64],
+                aim: [0.0, -1.0, 0.0],
+                orient: [1.0, 0.0, 0.0],
+                enabled: true,
+                ..template.clone()
+            }
+        })
+        .collect()
+}
+
+/// The renderer on a device opened with timestamp queries where the adapter has them.
+struct Gpu {
+    renderer: Renderer,
+    timer: Option<Timer>,
+}
+
+struct Timer {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    period_ns: f64,
+}
+
+impl Gpu {
+    fn new() -> Result<Gpu> {
+        // WGPU_BACKEND if set; otherwise the native APIs (Vulkan, Metal, DX12), never GL, so the
+        // figures come from the same driver CI uses.
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
+        let instance = gonio_render::gpu::create_instance(backends);
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        }))
+        .context("no wgpu adapter (on Debian: apt-get install mesa-vulkan-drivers)")?;
+        let timestamps = adapter
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY);
+        let features = if timestamps {
+            wgpu::Features::TIMESTAMP_QUERY
+        } else {
+            wgpu::Features::empty()
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("gonio bench"),
+            required_features: features,
+            required_limits: adapter.limits(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .context("cannot open the adapter")?;
+        let timer = timestamps.then(|| Timer {
+            set: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("scene pass"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            }),
+            resolve: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamps"),
+                size: 16,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            read: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamps read-back"),
+                size: 16,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            }),
+            period_ns: f64::from(queue.get_timestamp_period()),
+        });
+        let renderer = Renderer::from_parts(instance, adapter, device, queue);
+        Ok(Gpu { renderer, timer })
+    }
+
+    fn timing_name(&self) -> &'static str {
+        if self.timer.is_some() {
+            "gpu-timestamps"
+        } else {
+            "wall-clock"
+        }
+    }
+
+    /// Renders one frame and waits for it: (timestamp ms if available, wall ms).
+    fn frame(
+        &self,
+        scene: &GpuScene,
+        frame: &FrameSettings,
+        target: &gonio_render::RenderTarget,
+    ) -> Result<(Option<f64>, f64)> {
+        let device = self.renderer.device();
+        let t0 = Instant::now();
+        let Some(timer) = &self.timer else {
+            self.renderer.render(scene, frame, target);
+            device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .context("waiting for the GPU")?;
+            return Ok((None, t0.elapsed().as_secs_f64() * 1e3));
+        };
+        self.renderer.render_timed(
+            scene,
+            frame,
+            target,
+            Some(wgpu::RenderPassTimestampWrites {
+                query_set: &timer.set,
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1),
+            }),
+        );
+        let mut encoder = device.create_command_encoder(&Default::default());
+        encoder.resolve_query_set(&timer.set, 0..2, &timer.resolve, 0);
+        encoder.copy_buffer_to_buffer(&timer.resolve, 0, &timer.read, 0, 16);
+        self.renderer.queue().submit([encoder.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        timer
+            .read
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .context("waiting for the GPU")?;
+        let wall = t0.elapsed().as_secs_f64() * 1e3;
+        rx.recv()
+            .context("timestamp read-back cancelled")?
+            .context("mapping the timestamps")?;
+        let ticks = {
+            let data = timer
+                .read
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| anyhow::anyhow!("reading the timestamps: {e}"))?;
+            let t: &[u64] = bytemuck::cast_slice(&data);
+            t[1].saturating_sub(t[0])
+        };
+        timer.read.unmap();
+        Ok((Some(ticks as f64 * timer.period_ns / 1e6), wall))
+    }
+
+    /// Times `scene` with point and physical shading alternately.
+    fn measure(
+        &self,
+        scene: &Scene,
+        uploaded: &GpuScene,
+        (width, height): (u32, u32),
+        warmup: usize,
+        frames: usize,
+    ) -> Result<Row> {
+        let target = self.renderer.create_target(width, height)?;
+        let settings = |shading| FrameSettings {
+            camera: scene.desc.camera,
+            shading,
+            ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+        };
+        let modes = [settings(Shading::Point), settings(Shading::Physical)];
+        let mut gpu_ms = [Vec::new(), Vec::new()];
+        let mut wall_ms = [Vec::new(), Vec::new()];
+        for k in 0..warmup + frames.max(1) {
+            // ABBA order, so that neither mode always follows the other.
+            let order = if k % 2 == 0 { [0, 1] } else { [1, 0] };
+            for m in order {
+                let (gpu, wall) = self.frame(uploaded, &modes[m], &target)?;
+                if k >= warmup {
+                    gpu_ms[m].push(gpu.unwrap_or(wall));
+                    wall_ms[m].push(wall);
+                }
+            }
+        }
+        let point_ms = median(&mut gpu_ms[0]);
+        let goniometric_ms = median(&mut gpu_ms[1]);
+        Ok(Row {
+            triangles: uploaded.triangle_count(),
+            lights: uploaded.light_count(),
+            ldt_size: uploaded.ldt_size(),
+            width,
+            height,
+            frames: frames.max(1),
+            point_ms,
+            goniometric_ms,
+            ratio: goniometric_ms / point_ms,
+            point_wall_ms: median(&mut wall_ms[0]),
+            goniometric_wall_ms: median(&mut wall_ms[1]),
+        })
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The report as Markdown: the paper's experiment, then one table per scaling quantity.
+pub fn markdown(r: &Report) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# gonio benchmark report\n");
+    if r.quick {
+        let _ = writeln!(
+            s,
+            "**Smoke run (`--quick`): tiny sizes, the figures mean nothing.**\n"
+        );
+    }
+    let _ = writeln!(s, "- Adapter: {} (backend {})", r.adapter, r.backend);
+    let _ = writeln!(
+        s,
+        "- Timing: {}",
+        if r.timing == "gpu-timestamps" {
+            "GPU timestamp queries around the scene pass (wall time around submit + wait also recorded in report.json)"
+        } else {
+            "wall clock around submit + device wait (the adapter has no timestamp queries)"
+        }
+    );
+    let _ = writeln!(
+        s,
+        "- Scene: the living room (`{BASE_SCENE}`) with each triangle split into n²; \
+         light rows use a grid of copies of its downlight under the ceiling"
+    );
+    let _ = writeln!(
+        s,
+        "- Each row: `point` and `physical` shading rendered alternately, medians of the timed frames; \
+         ratio = goniometric ÷ point"
+    );
+    let _ = writeln!(s, "- Run took {:.0} s\n", r.elapsed_s);
+    let p = &r.paper;
+    let _ = writeln!(s, "## The paper's experiment\n");
+    let _ = writeln!(
+        s,
+        "| | triangles | lights | size | point | goniometric | ratio |\n|---|---:|---:|---|---:|---:|---:|"
+    );
+    let _ = writeln!(
+        s,
+        "| paper (ATI Mobility Radeon HD 4670) | 103,379 | 8 | ? | 17.86 ms (56 fps) | 20.00 ms (50 fps) | 1.12 |"
+    );
+    let _ = writeln!(
+        s,
+        "| gonio ({}) | {} | {} | {}×{} | {} | {} | {:.3} |\n",
+        r.adapter,
+        p.triangles,
+        p.lights,
+        p.width,
+        p.height,
+        ms_fps(p.point_ms),
+        ms_fps(p.goniometric_ms),
+        p.ratio
+    );
+    let _ = writeln!(
+        s,
+        "{} timed frames per mode after warm-up; LDT {}×{}.\n",
+        p.frames, p.ldt_size, p.ldt_size
+    );
+    for (title, rows) in [
+        ("Lights", &r.lights),
+        ("Triangles", &r.triangles),
+        ("LDT size", &r.ldt_size),
+    ] {
+        let _ = writeln!(s, "## {title}\n");
+        if let Some(f) = rows.first() {
+            let _ = writeln!(
+                s,
+                "{}×{}, {} timed frames per mode.\n",
+                f.width, f.height, f.frames
+            );
+        }
+        let _ = writeln!(
+            s,
+            "| lights | triangles | LDT | point ms | goniometric ms | ratio |\n|---:|---:|---:|---:|---:|---:|"
+        );
+        for row in rows {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.2} | {:.2} | {:.3} |",
+                row.lights, row.triangles, row.ldt_size, row.point_ms, row.goniometric_ms, row.ratio
+            );
+        }
+        let _ = writeln!(s);
+    }
+    s
+}
+
+fn ms_fps(ms: f64) -> String {
+    format!("{ms:.2} ms ({:.1} fps)", 1e3 / ms)
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().context("output path has no folder")?;
+    let name = path
+        .file_name()
+        .context("output path has no file name")?
+        .to_string_lossy();
+    let tmp = dir.join(format!(".{name}.tmp"));
+    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flat_triangle() -> Mesh {
+        let mut m = Mesh::new();
+        for p in [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]] {
+            m.vertices.push(Vertex {
+                position: p,
+                normal: [0.0, 1.0, 0.0],
+                material: 0,
+            });
+        }
+        m.indices.extend([0, 1, 2]);
+        m
+    }
+
+    fn area_and_winding(m: &Mesh) -> (f32, bool) {
+        let mut area = 0.0;
+        let mut up = true;
+        for t in m.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| glam::Vec3::from(m.vertices[t[k] as usize].position));
+            let n = (b - a).cross(c - a);
+            area += 0.5 * n.length();
+            up &= n.y > 0.0;
+        }
+        (area, up)
+    }
+
+    #[test]
+    fn tessellation_makes_n_squared_triangles_covering_the_same_area() {
+        let base = flat_triangle();
+        for n in [1u32, 2, 3, 7] {
+            let m = tessellate(&base, n);
+            assert_eq!(m.triangle_count(), (n * n) as usize, "n = {n}");
+            assert_eq!(m.vertices.len(), ((n + 1) * (n + 2) / 2) as usize);
+            let (area, up) = area_and_winding(&m);
+            // The right triangle with unit legs has area 1/2; every piece keeps the winding.
+            assert!((area - 0.5).abs() < 1e-5, "n = {n}: area {area}");
+            assert!(up, "n = {n}: a piece flipped");
+            assert!(m.indices.iter().all(|&i| (i as usize) < m.vertices.len()));
+        }
+    }
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 2.5);
+    }
+
+    fn root() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap()
+            .to_path_buf()
+    }
+
+    #[test]
+    fn light_grid_places_every_light_inside_the_room() {
+        let scene = load_base_scene(&root()).unwrap();
+        let (lo, hi) = scene.mesh.bounds().unwrap();
+        for n in [1usize, 8, 33] {
+            let lights = light_grid(&scene, n);
+            assert_eq!(lights.len(), n);
+            for l in &lights {
+                assert!(l.enabled);
+                for k in [0, 2] {
+                    let p = l.position[k] as f32;
+                    assert!(p > lo[k] && p < hi[k], "{n}: {:?}", l.position);
+                }
+            }
+            // Distinct positions: no two lights stacked.
+            for (i, a) in lights.iter().enumerate() {
+                for b in &lights[i + 1..] {
+                    assert_ne!(a.position, b.position);
+                }
+            }
+        }
+    }
+
+    /// The smoke run the issue asks CI to do: the whole bench on tiny sizes, checking the report's
+    /// structure and that every time is positive and finite (never their values).
+    #[test]
+    fn quick_bench_writes_a_report_of_the_documented_shape() {
+        let config = Config::quick();
+        let report = measure(&root(), &config, &mut |_| {}).expect("quick bench");
+        let json: serde_json::Value = serde_json::to_value(&report).unwrap();
+        for key in ["adapter", "backend", "timing"] {
+            assert!(
+                json[key].as_str().is_some_and(|s| !s.is_empty()),
+                "{key} in {json}"
+            );
+        }
+        let fields = [
+            "triangles",
+            "lights",
+            "width",
+            "height",
+            "frames",
+            "point_ms",
+            "goniometric_ms",
+            "ratio",
+        ];
+        let check = |row: &serde_json::Value| {
+            for f in fields {
+                assert!(row[f].is_number(), "{f} missing in {row}");
+            }
+            for f in ["point_ms", "goniometric_ms", "ratio"] {
+                let v = row[f].as_f64().unwrap();
+                assert!(v.is_finite() && v > 0.0, "{f} = {v} in {row}");
+            }
+        };
+        check(&json["paper"]);
+        assert_eq!(json["paper"]["width"], 64);
+        assert_eq!(json["paper"]["lights"], 8);
+        for (key, want) in [
+            ("lights", config.lights.len()),
+            ("triangles", config.triangles.len()),
+            ("ldt_size", config.ldt_sizes.len()),
+        ] {
+            let rows = json[key].as_array().unwrap_or_else(|| panic!("{key}"));
+            assert_eq!(rows.len(), want, "{key}");
+            rows.iter().for_each(check);
+        }
+        let lights: Vec<u64> = json["lights"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["lights"].as_u64().unwrap())
+            .collect();
+        assert_eq!(lights, [1, 3]);
+        let sizes: Vec<u64> = json["ldt_size"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["ldt_size"].as_u64().unwrap())
+            .collect();
+        assert_eq!(sizes, [16, 64]);
+        // The 10k row really has at least 10,000 triangles; the 0 row is the untouched room.
+        let tris = &json["triangles"].as_array().unwrap();
+        assert!(tris[1]["triangles"].as_u64().unwrap() >= 10_000);
+        assert!(tris[0]["triangles"].as_u64().unwrap() < 10_000);
+        let md = markdown(&report);
+        assert!(md.contains("## Lights") && md.contains("## Triangles") && md.contains("## LDT size"));
+        // The JSON round-trips into the same report.
+        let back: Report = serde_json::from_value(json).unwrap();
+        assert_eq!(back, report);
+    }
+}
