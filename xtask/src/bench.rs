@@ -306,7 +306,10 @@ fn row_line(what: &str, r: &Row) -> String {
 
 fn load_base_scene(root: &Path) -> Result<Scene> {
     let path = root.join(BASE_SCENE);
-    let dir = path.parent().context("scene path has no folder")?.to_path_buf();
+    let dir = path
+        .parent()
+        .context("scene path has no folder")?
+        .to_path_buf();
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}", path.display()))?;
     let assets = move |p: &Path| std::fs::read(dir.join(p)).map_err(|e| e.to_string());
@@ -424,9 +427,7 @@ impl Gpu {
             apply_limit_buckets: false,
         }))
         .context("no wgpu adapter (on Debian: apt-get install mesa-vulkan-drivers)")?;
-        let timestamps = adapter
-            .features()
-            .contains(wgpu::Features::TIMESTAMP_QUERY);
+        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
         let features = if timestamps {
             wgpu::Features::TIMESTAMP_QUERY
         } else {
@@ -668,7 +669,12 @@ pub fn markdown(r: &Report) -> String {
             let _ = writeln!(
                 s,
                 "| {} | {} | {} | {:.2} | {:.2} | {:.3} |",
-                row.lights, row.triangles, row.ldt_size, row.point_ms, row.goniometric_ms, row.ratio
+                row.lights,
+                row.triangles,
+                row.ldt_size,
+                row.point_ms,
+                row.goniometric_ms,
+                row.ratio
             );
         }
         let _ = writeln!(s);
@@ -835,7 +841,9 @@ mod tests {
         assert!(tris[1]["triangles"].as_u64().unwrap() >= 10_000);
         assert!(tris[0]["triangles"].as_u64().unwrap() < 10_000);
         let md = markdown(&report);
-        assert!(md.contains("## Lights") && md.contains("## Triangles") && md.contains("## LDT size"));
+        assert!(
+            md.contains("## Lights") && md.contains("## Triangles") && md.contains("## LDT size")
+        );
         // The JSON round-trips into the same report.
         let back: Report = serde_json::from_value(json).unwrap();
         assert_eq!(back, report);
