@@ -36,7 +36,8 @@ struct Light {
     aim: vec3<f32>,
     enabled: u32,
     orient: vec3<f32>,
-    _pad0: f32,
+    // cos θ beyond which every LDT texel the lookup could read is zero (−2: reaches everywhere).
+    cos_reach: f32,
     side: vec3<f32>,
     _pad1: f32,
     // candela_scale · intensity · white(cct): candela per channel for an LDT value of 1.
@@ -85,16 +86,16 @@ struct FsOut {
     @location(1) illuminance: vec4<f32>,
 }
 
-// Texture coordinates of the direction `dir` (unit, from the light outwards) in the LDT layout
-// polar-equidistant-v1: s = 0.5 + 0.5(θ/π)cos φ, t = 0.5 − 0.5(θ/π)sin φ. cos φ and sin φ are the
-// normalised projection of `dir` onto the plane ⟂ S, on O and O × S, so no atan2 is needed:
-// (θ/π)·cos φ = (θ/π)·x/r with r = |projection| = sin θ.
-fn ldt_st(dir: vec3<f32>, l: Light) -> vec2<f32> {
-    let c = clamp(dot(dir, l.aim), -1.0, 1.0);
+// Texture coordinates of the direction `dir` (unit, from the light outwards; `c` = cos θ =
+// dir · S) in the LDT layout polar-equidistant-v1: s = 0.5 + 0.5(θ/π)cos φ,
+// t = 0.5 − 0.5(θ/π)sin φ. cos φ and sin φ are the normalised projection of `dir` onto the plane
+// ⟂ S, on O and O × S, so no atan2 is needed: (θ/π)·cos φ = (θ/π)·x/r with r = |projection| =
+// sin θ. The radius needs θ itself: one acos is the only transcendental of the lookup.
+fn ldt_st(dir: vec3<f32>, c: f32, l: Light) -> vec2<f32> {
     let x = dot(dir, l.orient);
     let y = dot(dir, l.side);
     let r = sqrt(x * x + y * y);
-    let theta = acos(c);
+    let theta = acos(clamp(c, -1.0, 1.0));
     // On the axis itself φ is undefined and the point is the centre whatever φ is.
     var k = 0.0;
     if r > 1e-7 {
@@ -129,7 +130,13 @@ fn fs_main(in: VsOut) -> FsOut {
         }
         var intensity = l.colour;
         if SHADING != 2u && l.layer >= 0 {
-            let st = ldt_st(-dl, l);
+            let c = -dot(dl, l.aim);
+            // Outside the distribution's reach the lookup returns exactly zero (the CPU measured
+            // the last non-zero texel): the light cannot reach this point, skip it.
+            if c < l.cos_reach {
+                continue;
+            }
+            let st = ldt_st(-dl, c, l);
             intensity *= textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0).rgb;
         }
         // E = I · cos ε / d², lux.

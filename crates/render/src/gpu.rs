@@ -44,8 +44,10 @@ pub struct GpuLight {
     pub enabled: u32,
     /// O, unit, ⟂ S.
     pub orient: [f32; 3],
-    /// Padding.
-    pub _pad0: f32,
+    /// cos θ of the light's reach: where cos θ is below this, every texel the LDT lookup could
+    /// read is zero, so the shader skips the light exactly. −2 = reaches everywhere (the value
+    /// [`GpuLight::from_light`] gives; the GPU scene fills it in from its LDT layer).
+    pub cos_reach: f32,
     /// O × S.
     pub side: [f32; 3],
     /// Padding.
@@ -67,7 +69,7 @@ impl GpuLight {
             aim: f(s),
             enabled: u32::from(l.enabled && l.intensity > 0.0),
             orient: f(o),
-            _pad0: 0.0,
+            cos_reach: -2.0,
             side: f(p),
             _pad1: 0.0,
             colour: l.colour(),
@@ -216,6 +218,10 @@ pub struct GpuScene {
     ldt_texture: wgpu::Texture,
     ldt_size: u32,
     ldt_layers: u32,
+    /// [`GpuLight::cos_reach`] of each LDT layer.
+    ldt_reach: Vec<f32>,
+    /// What the light buffer holds, kept to refill `cos_reach` when an LDT changes.
+    packed_lights: Vec<GpuLight>,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     triangles: usize,
@@ -250,7 +256,7 @@ impl GpuScene {
                 ),
             });
         }
-        let data = pack_lights(lights);
+        let data = pack_lights(lights, &self.ldt_reach);
         if lights.len() > self.light_capacity {
             self.lights = renderer
                 .device
@@ -267,7 +273,18 @@ impl GpuScene {
                 .write_buffer(&self.lights, 0, bytemuck::cast_slice(&data));
         }
         self.light_count = lights.len() as u32;
+        self.packed_lights = data;
         Ok(())
+    }
+
+    /// Refills the lights' `cos_reach` from `ldt_reach` after an LDT changed.
+    fn refresh_reach(&mut self, renderer: &Renderer) {
+        for l in &mut self.packed_lights {
+            l.cos_reach = layer_reach(&self.ldt_reach, l.layer);
+        }
+        renderer
+            .queue
+            .write_buffer(&self.lights, 0, bytemuck::cast_slice(&self.packed_lights));
     }
 
     /// Replaces the distribution in texture-array layer `layer` (e.g. the viewer picked another
@@ -282,22 +299,24 @@ impl GpuScene {
                 ),
             });
         }
-        write_ldt_layer(
+        self.ldt_reach[layer] = write_ldt_layer(
             &renderer.queue,
             &self.ldt_texture,
             self.ldt_size,
             layer as u32,
             ldt,
         );
+        self.refresh_reach(renderer);
         Ok(())
     }
 
     /// Replaces all distributions (the texture array is rebuilt at `size`).
     pub fn set_ldts(&mut self, renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<(), Error> {
-        self.ldt_texture = create_ldt_array(renderer, ldts, size)?;
+        (self.ldt_texture, self.ldt_reach) = create_ldt_array(renderer, ldts, size)?;
         self.ldt_size = size;
         self.ldt_layers = ldts.len().max(1) as u32;
         self.rebind(renderer);
+        self.refresh_reach(renderer);
         Ok(())
     }
 
@@ -311,8 +330,15 @@ impl GpuScene {
     }
 }
 
-fn pack_lights(lights: &[Light]) -> Vec<GpuLight> {
-    let mut data: Vec<GpuLight> = lights.iter().map(GpuLight::from_light).collect();
+fn pack_lights(lights: &[Light], reach: &[f32]) -> Vec<GpuLight> {
+    let mut data: Vec<GpuLight> = lights
+        .iter()
+        .map(|l| {
+            let mut g = GpuLight::from_light(l);
+            g.cos_reach = layer_reach(reach, g.layer);
+            g
+        })
+        .collect();
     if data.is_empty() {
         // A storage binding must not be empty; the shader reads light_count = 0 entries of it.
         data.push(GpuLight::zeroed());
@@ -320,12 +346,65 @@ fn pack_lights(lights: &[Light]) -> Vec<GpuLight> {
     data
 }
 
-fn write_ldt_layer(queue: &wgpu::Queue, texture: &wgpu::Texture, size: u32, layer: u32, ldt: &Ldt) {
-    let texels = resample(ldt, size);
+/// The reach of layer `layer` (−2, everywhere, for a light without an LDT).
+fn layer_reach(reach: &[f32], layer: i32) -> f32 {
+    usize::try_from(layer)
+        .ok()
+        .and_then(|k| reach.get(k).copied())
+        .unwrap_or(-2.0)
+}
+
+/// cos θ of the largest polar angle at which a bilinear lookup of this `size × size` layer (as
+/// uploaded, in half floats) can return anything but zero: −2 if that is everywhere, 2 if the
+/// layer is black.
+///
+/// A lookup at radius ρ = ½θ/π from the centre reads the four texels whose centres are within one
+/// texel of it in s and t, so within √2 texels; if no non-zero texel lies that close, the result is
+/// exactly zero. One more texel of margin covers the f32 rounding of the shader's θ. Texels beyond
+/// ρ = ½ + √2 texels (the corners, θ > π) are never read and do not count.
+pub fn cos_reach(texels_f16: &[[half::f16; 3]], size: u32) -> f32 {
+    let n = f64::from(size);
+    let margin = (std::f64::consts::SQRT_2 + 1.0) / n;
+    let mut rho_max = f64::NEG_INFINITY;
+    for (k, t) in texels_f16.iter().enumerate() {
+        if t.iter().all(|v| v.to_f32() == 0.0) {
+            continue;
+        }
+        let (i, j) = ((k as u32 % size) as f64, (k as u32 / size) as f64);
+        let rho = ((i + 0.5) / n - 0.5).hypot((j + 0.5) / n - 0.5);
+        if rho <= 0.5 + margin {
+            rho_max = rho_max.max(rho);
+        }
+    }
+    if rho_max == f64::NEG_INFINITY {
+        return 2.0;
+    }
+    let theta = 2.0 * std::f64::consts::PI * (rho_max + margin);
+    if theta >= std::f64::consts::PI {
+        -2.0
+    } else {
+        theta.cos() as f32
+    }
+}
+
+/// Uploads one layer; returns its [`cos_reach`].
+fn write_ldt_layer(
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    size: u32,
+    layer: u32,
+    ldt: &Ldt,
+) -> f32 {
+    let texels: Vec<[half::f16; 3]> = resample(ldt, size)
+        .iter()
+        .map(|c| c.map(half::f16::from_f32))
+        .collect();
+    let reach = cos_reach(&texels, size);
+    let one = half::f16::ONE;
     let data: Vec<u16> = texels
         .iter()
-        .flat_map(|c| [c[0], c[1], c[2], 1.0])
-        .map(|v| half::f16::from_f32(v).to_bits())
+        .flat_map(|c| [c[0], c[1], c[2], one])
+        .map(half::f16::to_bits)
         .collect();
     queue.write_texture(
         wgpu::TexelCopyTextureInfo {
@@ -350,9 +429,14 @@ fn write_ldt_layer(queue: &wgpu::Queue, texture: &wgpu::Texture, size: u32, laye
             depth_or_array_layers: 1,
         },
     );
+    reach
 }
 
-fn create_ldt_array(renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<wgpu::Texture, Error> {
+fn create_ldt_array(
+    renderer: &Renderer,
+    ldts: &[Ldt],
+    size: u32,
+) -> Result<(wgpu::Texture, Vec<f32>), Error> {
     let max = renderer.device.limits().max_texture_dimension_2d;
     if size < 2 || size > max {
         return Err(Error::Invalid {
@@ -384,10 +468,12 @@ fn create_ldt_array(renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<wgpu
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    for (k, ldt) in ldts.iter().enumerate() {
-        write_ldt_layer(&renderer.queue, &texture, size, k as u32, ldt);
-    }
-    Ok(texture)
+    let reach = ldts
+        .iter()
+        .enumerate()
+        .map(|(k, ldt)| write_ldt_layer(&renderer.queue, &texture, size, k as u32, ldt))
+        .collect();
+    Ok((texture, reach))
 }
 
 /// Linear HDR pixels read back from a [`RenderTarget`], row-major from the top-left.
@@ -765,7 +851,8 @@ impl Renderer {
             bytemuck::cast_slice(&mesh.materials),
             wgpu::BufferUsages::STORAGE,
         );
-        let light_data = pack_lights(&scene.lights);
+        let (ldt_texture, ldt_reach) = create_ldt_array(self, &scene.ldts, ldt_size)?;
+        let light_data = pack_lights(&scene.lights, &ldt_reach);
         let lights = init(
             "lights",
             bytemuck::cast_slice(&light_data),
@@ -777,7 +864,6 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let ldt_texture = create_ldt_array(self, &scene.ldts, ldt_size)?;
         let bind_group = self.scene_bind_group(&globals, &lights, &materials, &ldt_texture);
         Ok(GpuScene {
             vertices,
@@ -790,6 +876,8 @@ impl Renderer {
             ldt_texture,
             ldt_size,
             ldt_layers: scene.ldts.len().max(1) as u32,
+            ldt_reach,
+            packed_lights: light_data,
             globals,
             bind_group,
             triangles: mesh.triangle_count(),
@@ -1239,6 +1327,78 @@ mod tests {
         assert!((100.0 * exposure_scale(ev) - 0.18).abs() < 1e-12);
         // Sunny-16: EV 15 is about 4096 cd/m².
         assert!((exposure_scale(15.0) * 4096.0 - 0.18).abs() < 1e-12);
+    }
+
+    fn f16s(texels: &[[f32; 3]]) -> Vec<[half::f16; 3]> {
+        texels.iter().map(|c| c.map(half::f16::from_f32)).collect()
+    }
+
+    #[test]
+    fn reach_of_a_centre_spot_black_and_full_layers() {
+        let n = 8u32;
+        let centre = |k: usize| {
+            let (i, j) = (k % 8, k / 8);
+            if (3..=4).contains(&i) && (3..=4).contains(&j) {
+                [1.0; 3]
+            } else {
+                [0.0; 3]
+            }
+        };
+        let spot: Vec<[f32; 3]> = (0..64).map(centre).collect();
+        // The four centre texels sit half a texel from the centre in s and t: ρ = √2/16. With
+        // √2 + 1 texels of margin, θ = 2π(√2/16 + (√2 + 1)/8).
+        let rho = 2f64.sqrt() / 16.0 + (2f64.sqrt() + 1.0) / 8.0;
+        let want = (2.0 * std::f64::consts::PI * rho).cos() as f32;
+        assert!((cos_reach(&f16s(&spot), n) - want).abs() < 1e-6);
+        assert_eq!(cos_reach(&f16s(&[[0.0; 3]; 64]), n), 2.0);
+        assert_eq!(cos_reach(&f16s(&[[0.5; 3]; 64]), n), -2.0);
+        // Values too small for a half float upload as zero, so they do not extend the reach.
+        let mut tiny = spot.clone();
+        tiny[0] = [1e-9; 3];
+        assert_eq!(cos_reach(&f16s(&tiny), n), cos_reach(&f16s(&spot), n));
+    }
+
+    #[test]
+    fn lookups_beyond_the_reach_are_exactly_zero() {
+        // A 40° beam baked at 64²: the CPU sampler (wgpu's bilinear filter) must return exactly
+        // zero for every direction whose cos θ is below the reach, whatever φ.
+        let opts = crate::ldt::BakeOptions {
+            size: 64,
+            samples: 2,
+            source: None,
+        };
+        let beam = Ldt::bake_fn(
+            |theta, _| {
+                if theta < 40f64.to_radians() {
+                    500.0
+                } else {
+                    0.0
+                }
+            },
+            &opts,
+        );
+        let texels: Vec<[f32; 3]> = beam
+            .texels()
+            .iter()
+            .map(|c| c.map(|v| half::f16::from_f32(v).to_f32()))
+            .collect();
+        let reach = cos_reach(&f16s(&texels), 64);
+        assert!(reach > -1.0 && reach < 40f32.to_radians().cos(), "{reach}");
+        let rounded = Ldt::new(64, texels, Default::default()).unwrap();
+        let mut checked = 0;
+        for a in 0..200 {
+            for b in 0..36 {
+                let theta = std::f64::consts::PI * a as f64 / 199.0;
+                let phi = std::f64::consts::TAU * b as f64 / 36.0;
+                let (s, t) = crate::ldt::st_from_angles(theta, phi);
+                let v = rounded.sample_st(s as f32, t as f32);
+                if (theta.cos() as f32) < reach {
+                    assert_eq!(v, [0.0; 3], "θ = {theta}, φ = {phi}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000);
     }
 
     #[test]
