@@ -23,7 +23,8 @@ struct Globals {
     light_count: u32,
     // Ambient luminance in cd/m² of a white (ρ = 1) surface.
     ambient: f32,
-    _pad0: f32,
+    // 1 when the LDT array is single-channel (R16Float, every LDT monochrome): use red for all.
+    mono: u32,
     _pad1: f32,
     _pad2: f32,
 }
@@ -137,7 +138,8 @@ fn fs_main(in: VsOut) -> FsOut {
                 continue;
             }
             let st = ldt_st(-dl, c, l);
-            intensity *= textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0).rgb;
+            let v = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);
+            intensity *= select(v.rgb, v.rrr, globals.mono != 0u);
         }
         // E = I · cos ε / d², lux.
         let e = intensity * (ndl / d2);

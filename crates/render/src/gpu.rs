@@ -24,8 +24,35 @@ pub const TONEMAP_WGSL: &str = include_str!("../../../shaders/tonemap.wgsl");
 
 /// Format of the HDR luminance and illuminance attachments (renderable and filterable everywhere).
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// Format of the LDT texture array.
+/// Format of the LDT texture array when any LDT has colour.
 pub const LDT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Format of the LDT texture array when every LDT is monochrome (r = g = b in every texel): one
+/// half float per texel, the same precision per channel as [`LDT_FORMAT`] at a quarter of the
+/// memory and of the filtering work.
+pub const LDT_FORMAT_MONO: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+
+/// How the LDT texture array stores its texels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LdtStorage {
+    /// [`LDT_FORMAT_MONO`] when every LDT is monochrome, else [`LDT_FORMAT`].
+    #[default]
+    Auto,
+    /// Always [`LDT_FORMAT`] (for comparisons).
+    Rgba,
+}
+
+impl LdtStorage {
+    fn format(self, ldts: &[Ldt]) -> wgpu::TextureFormat {
+        let mono = ldts
+            .iter()
+            .all(|l| l.texels().iter().all(|c| c[0] == c[1] && c[1] == c[2]));
+        if self == LdtStorage::Auto && mono {
+            LDT_FORMAT_MONO
+        } else {
+            LDT_FORMAT
+        }
+    }
+}
 /// Format of the offscreen display image (8-bit sRGB).
 pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -85,7 +112,9 @@ struct Globals {
     camera_pos: [f32; 3],
     light_count: u32,
     ambient: f32,
-    _pad: [f32; 3],
+    /// 1 when the LDT array is single-channel ([`LDT_FORMAT_MONO`]).
+    mono: u32,
+    _pad: [f32; 2],
 }
 
 const MAX_BANDS: usize = 16;
@@ -220,6 +249,9 @@ pub struct GpuScene {
     ldt_layers: u32,
     /// [`GpuLight::cos_reach`] of each LDT layer.
     ldt_reach: Vec<f32>,
+    /// The distributions as given, kept to rebuild the array when one changes its storage.
+    ldts: Vec<Ldt>,
+    ldt_storage: LdtStorage,
     /// What the light buffer holds, kept to refill `cos_reach` when an LDT changes.
     packed_lights: Vec<GpuLight>,
     globals: wgpu::Buffer,
@@ -299,6 +331,13 @@ impl GpuScene {
                 ),
             });
         }
+        let mut ldts = std::mem::take(&mut self.ldts);
+        ldts[layer] = ldt.clone();
+        if self.ldt_storage.format(&ldts) != self.ldt_texture.format() {
+            // A colour LDT into a single-channel array (or the last colour one replaced).
+            let size = self.ldt_size;
+            return self.set_ldts(renderer, &ldts, size);
+        }
         self.ldt_reach[layer] = write_ldt_layer(
             &renderer.queue,
             &self.ldt_texture,
@@ -306,13 +345,16 @@ impl GpuScene {
             layer as u32,
             ldt,
         );
+        self.ldts = ldts;
         self.refresh_reach(renderer);
         Ok(())
     }
 
     /// Replaces all distributions (the texture array is rebuilt at `size`).
     pub fn set_ldts(&mut self, renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<(), Error> {
-        (self.ldt_texture, self.ldt_reach) = create_ldt_array(renderer, ldts, size)?;
+        (self.ldt_texture, self.ldt_reach) =
+            create_ldt_array(renderer, ldts, size, self.ldt_storage)?;
+        self.ldts = ldts.to_vec();
         self.ldt_size = size;
         self.ldt_layers = ldts.len().max(1) as u32;
         self.rebind(renderer);
@@ -401,11 +443,16 @@ fn write_ldt_layer(
         .collect();
     let reach = cos_reach(&texels, size);
     let one = half::f16::ONE;
-    let data: Vec<u16> = texels
-        .iter()
-        .flat_map(|c| [c[0], c[1], c[2], one])
-        .map(half::f16::to_bits)
-        .collect();
+    let mono = texture.format() == LDT_FORMAT_MONO;
+    let data: Vec<u16> = if mono {
+        texels.iter().map(|c| c[0].to_bits()).collect()
+    } else {
+        texels
+            .iter()
+            .flat_map(|c| [c[0], c[1], c[2], one])
+            .map(half::f16::to_bits)
+            .collect()
+    };
     queue.write_texture(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -420,7 +467,7 @@ fn write_ldt_layer(
         bytemuck::cast_slice(&data),
         wgpu::TexelCopyBufferLayout {
             offset: 0,
-            bytes_per_row: Some(size * 8),
+            bytes_per_row: Some(size * if mono { 2 } else { 8 }),
             rows_per_image: Some(size),
         },
         wgpu::Extent3d {
@@ -436,6 +483,7 @@ fn create_ldt_array(
     renderer: &Renderer,
     ldts: &[Ldt],
     size: u32,
+    storage: LdtStorage,
 ) -> Result<(wgpu::Texture, Vec<f32>), Error> {
     let max = renderer.device.limits().max_texture_dimension_2d;
     if size < 2 || size > max {
@@ -464,7 +512,7 @@ fn create_ldt_array(
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: LDT_FORMAT,
+        format: storage.format(ldts),
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
@@ -824,6 +872,16 @@ impl Renderer {
 
     /// Uploads a scene: geometry, materials, lights and every LDT resampled to `ldt_size`.
     pub fn upload(&self, scene: &Scene, ldt_size: u32) -> Result<GpuScene, Error> {
+        self.upload_with(scene, ldt_size, LdtStorage::Auto)
+    }
+
+    /// [`Renderer::upload`] with a choice of LDT storage.
+    pub fn upload_with(
+        &self,
+        scene: &Scene,
+        ldt_size: u32,
+        ldt_storage: LdtStorage,
+    ) -> Result<GpuScene, Error> {
         let mesh = &scene.mesh;
         // Empty buffers are not allowed; a scene without geometry draws nothing.
         let vertices: &[u8] = if mesh.vertices.is_empty() {
@@ -851,7 +909,7 @@ impl Renderer {
             bytemuck::cast_slice(&mesh.materials),
             wgpu::BufferUsages::STORAGE,
         );
-        let (ldt_texture, ldt_reach) = create_ldt_array(self, &scene.ldts, ldt_size)?;
+        let (ldt_texture, ldt_reach) = create_ldt_array(self, &scene.ldts, ldt_size, ldt_storage)?;
         let light_data = pack_lights(&scene.lights, &ldt_reach);
         let lights = init(
             "lights",
@@ -877,6 +935,8 @@ impl Renderer {
             ldt_size,
             ldt_layers: scene.ldts.len().max(1) as u32,
             ldt_reach,
+            ldts: scene.ldts.clone(),
+            ldt_storage,
             packed_lights: light_data,
             globals,
             bind_group,
@@ -952,7 +1012,8 @@ impl Renderer {
             camera_pos: frame.camera.position.map(|c| c as f32),
             light_count: scene.light_count,
             ambient: frame.ambient_cd_m2 as f32,
-            _pad: [0.0; 3],
+            mono: u32::from(scene.ldt_texture.format() == LDT_FORMAT_MONO),
+            _pad: [0.0; 2],
         };
         self.queue
             .write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));

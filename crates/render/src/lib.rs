@@ -45,8 +45,8 @@ pub use colour::white;
 pub use error::{Error, Location};
 pub use false_colour::FalseColour;
 pub use gpu::{
-    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, OutputSettings, RenderTarget,
-    RenderedImage, Renderer, auto_ev100, exposure_scale,
+    Display, FrameSettings, GpuLight, GpuOptions, GpuScene, HdrImage, LdtStorage, OutputSettings,
+    RenderTarget, RenderedImage, Renderer, auto_ev100, exposure_scale,
 };
 pub use load::{Light, Scene};
 pub use mesh::{Material, Mesh, Vertex};
