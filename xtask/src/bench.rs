@@ -22,7 +22,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use gonio_render::mesh::{Mesh, Vertex};
-use gonio_render::{FrameSettings, GpuScene, Light, Renderer, Scene, Shading};
+use gonio_render::{FrameSettings, GpuScene, LdtStorage, Light, Renderer, Scene, Shading};
 use serde::{Deserialize, Serialize};
 
 /// The committed scene every measurement starts from.
@@ -57,6 +57,8 @@ pub struct Config {
     pub fixed_ldt_size: u32,
     /// Lights used while another quantity varies.
     pub fixed_lights: usize,
+    /// Time the lookup variants (the optimisation log).
+    pub variants: bool,
 }
 
 impl Config {
@@ -67,8 +69,10 @@ impl Config {
             paper_triangles: 100_000,
             paper_size: (1280, 720),
             paper_frames: 20,
-            warmup: 3,
-            scaling_size: (640, 360),
+            warmup: 2,
+            // Reduced from the paper's 1280×720 so that the 256-light and 1M-triangle rows fit the
+            // 10-minute budget on lavapipe; the report states the size of every table.
+            scaling_size: (480, 270),
             scaling_frames: 10,
             lights: vec![1, 8, 32, 128, 256],
             triangles: vec![10_000, 100_000, 1_000_000],
@@ -76,6 +80,7 @@ impl Config {
             fixed_triangles: 100_000,
             fixed_ldt_size: 512,
             fixed_lights: 8,
+            variants: true,
         }
     }
 
@@ -95,6 +100,7 @@ impl Config {
             fixed_triangles: 0,
             fixed_ldt_size: 32,
             fixed_lights: 2,
+            variants: true,
         }
     }
 }
@@ -127,6 +133,34 @@ pub struct Row {
     pub goniometric_wall_ms: f64,
 }
 
+/// One lookup variant timed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariantRow {
+    /// Short name.
+    pub variant: String,
+    /// What changed from the row before (or what the alternative is).
+    pub change: String,
+    /// Whether this variant is what the renderer ships.
+    pub shipped: bool,
+    /// The measurement.
+    #[serde(flatten)]
+    pub row: Row,
+}
+
+/// One texture format's accuracy on the scene's LDT.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FormatRow {
+    /// wgpu format name.
+    pub format: String,
+    /// Bytes per texel.
+    pub bytes_per_texel: u32,
+    /// Largest relative error of a texel of at least 5 % of the maximum (the accuracy the
+    /// renderer's tests hold the GPU to: 0.5 % where E ≥ 5 % of its maximum).
+    pub max_rel_error: f64,
+    /// Whether it keeps 0.5 %.
+    pub keeps_half_percent: bool,
+}
+
 /// Everything one run measured.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
@@ -146,6 +180,11 @@ pub struct Report {
     pub triangles: Vec<Row>,
     /// Cost against the side of the LDT texture array.
     pub ldt_size: Vec<Row>,
+    /// The optimisation log: the lookup from naive to shipped, one change per row, each timed
+    /// on the paper's scene at the scaling tables' size.
+    pub lookup: Vec<VariantRow>,
+    /// How exactly each candidate LDT texture format stores the scene's distribution.
+    pub formats: Vec<FormatRow>,
     /// Seconds the whole run took.
     pub elapsed_s: f64,
 }
@@ -283,6 +322,19 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         triangles.push(row);
     }
 
+    let lookup = if config.variants {
+        lookup_variants(&paper_scene, config, progress)?
+    } else {
+        Vec::new()
+    };
+    let formats = format_accuracy(
+        &paper_scene.ldts[0]
+            .texels()
+            .iter()
+            .map(|c| c[1])
+            .collect::<Vec<_>>(),
+    );
+
     let info = gpu.renderer.adapter_info();
     Ok(Report {
         adapter,
@@ -293,6 +345,8 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         lights,
         triangles,
         ldt_size,
+        lookup,
+        formats,
         elapsed_s: started.elapsed().as_secs_f64(),
     })
 }
@@ -416,6 +470,11 @@ struct Timer {
 
 impl Gpu {
     fn new() -> Result<Gpu> {
+        Gpu::with_shader(gonio_render::gpu::SCENE_WGSL)
+    }
+
+    /// A renderer whose scene pass runs `scene_wgsl` (a variant of the shipped shader).
+    fn with_shader(scene_wgsl: &str) -> Result<Gpu> {
         // WGPU_BACKEND if set; otherwise the native APIs (Vulkan, Metal, DX12), never GL, so the
         // figures come from the same driver CI uses.
         let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
@@ -462,7 +521,8 @@ impl Gpu {
             }),
             period_ns: f64::from(queue.get_timestamp_period()),
         });
-        let renderer = Renderer::from_parts(instance, adapter, device, queue);
+        let renderer =
+            Renderer::from_parts_with_scene_shader(instance, adapter, device, queue, scene_wgsl);
         Ok(Gpu { renderer, timer })
     }
 
@@ -578,6 +638,206 @@ impl Gpu {
     }
 }
 
+/// One edit of the shipped shader's text.
+struct Edit {
+    find: &'static str,
+    replace: &'static str,
+}
+
+/// The shipped lookup, by projection: `acos` once for θ, cos φ and sin φ as x/r and y/r.
+const SHIPPED_THETA: &str = "let theta = acos(clamp(c, -1.0, 1.0));";
+
+/// The naive lookup: θ by `acos`, φ by `atan2`, then `cos φ` and `sin φ` again.
+const NAIVE_LDT_ST: &str = "fn ldt_st(dir: vec3<f32>, c: f32, l: Light) -> vec2<f32> {
+    let theta = acos(clamp(c, -1.0, 1.0));
+    let phi = atan2(dot(dir, l.side), dot(dir, l.orient));
+    let k = 0.5 * theta * INV_PI;
+    return vec2<f32>(0.5 + k * cos(phi), 0.5 - k * sin(phi));
+}";
+
+const NO_REACH_SKIP: Edit = Edit {
+    find: "if c < l.cos_reach {",
+    replace: "if false {",
+};
+const NO_FACING_SKIP: [Edit; 2] = [
+    Edit {
+        find: "let ndl = dot(n, dl);",
+        replace: "let ndl = max(dot(n, dl), 0.0);",
+    },
+    Edit {
+        find: "if ndl <= 0.0 {",
+        replace: "if false {",
+    },
+];
+
+/// The shipped shader with `edits` applied; an edit that no longer matches is an error, so the
+/// variants cannot silently drift from the shader they claim to vary.
+fn shader_variant(edits: &[&Edit], naive_lookup: bool) -> Result<String> {
+    let mut wgsl = gonio_render::gpu::SCENE_WGSL.to_string();
+    for e in edits {
+        if wgsl.matches(e.find).count() != 1 {
+            bail!(
+                "shaders/scene.wgsl changed: `{}` is no longer found once; update the lookup variants in xtask/src/bench.rs",
+                e.find
+            );
+        }
+        wgsl = wgsl.replace(e.find, e.replace);
+    }
+    if naive_lookup {
+        let start = wgsl
+            .find("fn ldt_st(")
+            .context("shaders/scene.wgsl changed: no `fn ldt_st(`; update xtask/src/bench.rs")?;
+        let end = start
+            + wgsl[start..]
+                .find("\n}\n")
+                .context("shaders/scene.wgsl: end of ldt_st not found")?
+            + 2;
+        wgsl.replace_range(start..end, NAIVE_LDT_ST);
+    }
+    // The variant must still be valid WGSL (naga says where if not).
+    naga::front::wgsl::parse_str(&wgsl).map_err(|e| {
+        anyhow::anyhow!("lookup variant does not parse: {}", e.emit_to_string(&wgsl))
+    })?;
+    Ok(wgsl)
+}
+
+/// Times the lookup from naive to shipped, one change per row, on the paper's scene.
+fn lookup_variants(
+    scene: &Scene,
+    config: &Config,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<VariantRow>> {
+    let atan2_theta = Edit {
+        find: SHIPPED_THETA,
+        replace: "let theta = atan2(r, c);",
+    };
+    let [f0, f1] = &NO_FACING_SKIP;
+    #[allow(clippy::type_complexity)]
+    let variants: [(&str, &str, Vec<&Edit>, bool, LdtStorage, bool); 6] = [
+        (
+            "naive",
+            "θ = acos(S·d), φ = atan2(·), then cos φ, sin φ; every light sampled; RGBA16F array",
+            vec![&NO_REACH_SKIP, f0, f1],
+            true,
+            LdtStorage::Rgba,
+            false,
+        ),
+        (
+            "projection",
+            "cos φ, sin φ as the normalised projection on (O, O×S): no atan2, cos, sin",
+            vec![&NO_REACH_SKIP, f0, f1],
+            false,
+            LdtStorage::Rgba,
+            false,
+        ),
+        (
+            "+ facing skip",
+            "lights with N·D ≤ 0 skipped before any lookup (both modes)",
+            vec![&NO_REACH_SKIP],
+            false,
+            LdtStorage::Rgba,
+            false,
+        ),
+        (
+            "+ reach skip",
+            "lights skipped where cos θ is below the LDT's last non-zero texel (exact)",
+            vec![],
+            false,
+            LdtStorage::Rgba,
+            false,
+        ),
+        (
+            "+ R16Float",
+            "monochrome LDTs in a single-channel half-float array (shipped)",
+            vec![],
+            false,
+            LdtStorage::Auto,
+            true,
+        ),
+        (
+            "alt: θ = atan2(r, S·d)",
+            "the shipped lookup with atan2(|d×S|, d·S) for θ instead of acos",
+            vec![&atan2_theta],
+            false,
+            LdtStorage::Auto,
+            false,
+        ),
+    ];
+    let mut rows = Vec::new();
+    for (name, change, edits, naive, storage, shipped) in variants {
+        let wgsl = shader_variant(&edits, naive)?;
+        let gpu = Gpu::with_shader(&wgsl)?;
+        let uploaded = gpu
+            .renderer
+            .upload_with(scene, config.fixed_ldt_size, storage)?;
+        let row = gpu.measure(
+            scene,
+            &uploaded,
+            config.scaling_size,
+            config.warmup,
+            config.scaling_frames,
+        )?;
+        progress(&row_line(&format!("lookup {name}"), &row));
+        rows.push(VariantRow {
+            variant: name.into(),
+            change: change.into(),
+            shipped,
+            row,
+        });
+    }
+    Ok(rows)
+}
+
+/// How exactly candidate formats store `texels` (one channel of the LDT; the others are equal
+/// for a monochrome LDT): largest relative error over texels of at least 5 % of the maximum.
+pub fn format_accuracy(texels: &[f32]) -> Vec<FormatRow> {
+    let max = texels.iter().copied().fold(0.0f32, f32::max);
+    let f16 = |v: f32| half::f16::from_f32(v).to_f32();
+    let unorm8 = |v: f32| (v / max * 255.0).round() / 255.0 * max;
+    let candidates: [(&str, u32, &dyn Fn(f32) -> f32); 5] = [
+        ("Rgba32Float", 16, &|v| v),
+        ("Rgba16Float", 8, &f16),
+        ("Rgb9e5Ufloat", 4, &rgb9e5),
+        ("R16Float", 2, &f16),
+        ("R8Unorm (scaled to the maximum)", 1, &unorm8),
+    ];
+    candidates
+        .iter()
+        .map(|&(format, bytes, q)| {
+            let err = texels
+                .iter()
+                .filter(|&&v| v >= 0.05 * max && max > 0.0)
+                .map(|&v| ((q(v) - v) / v).abs() as f64)
+                .fold(0.0, f64::max);
+            FormatRow {
+                format: format.into(),
+                bytes_per_texel: bytes,
+                max_rel_error: err,
+                keeps_half_percent: err <= 0.005,
+            }
+        })
+        .collect()
+}
+
+/// A grey value through the shared-exponent RGB9E5 format (9-bit mantissas, 5-bit exponent,
+/// bias 15), as the Vulkan/D3D specification encodes it.
+fn rgb9e5(v: f32) -> f32 {
+    const N: i32 = 9;
+    const B: i32 = 15;
+    let max_value = ((1 << N) - 1) as f32 / (1 << N) as f32 * 2f32.powi(31 - B);
+    let v = v.clamp(0.0, max_value);
+    if v == 0.0 {
+        return 0.0;
+    }
+    let mut exp = (v.log2().floor() as i32).max(-B - 1) + 1 + B;
+    let mut denom = 2f32.powi(exp - B - N);
+    if (v / denom + 0.5).floor() as i32 == 1 << N {
+        exp += 1;
+        denom = 2f32.powi(exp - B - N);
+    }
+    (v / denom + 0.5).floor() * denom
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -679,6 +939,75 @@ pub fn markdown(r: &Report) -> String {
         }
         let _ = writeln!(s);
     }
+    if !r.lookup.is_empty() {
+        let _ = writeln!(
+            s,
+            "## The lookup, one change at a time
+"
+        );
+        let f = &r.lookup[0].row;
+        let _ = writeln!(
+            s,
+            "The paper's scene ({} triangles, {} lights, LDT {}) at {}×{}, {} timed frames per mode; \
+             each row is the shipped shader with the later changes undone (`alt` rows are alternatives \
+             to the shipped lookup, not steps).\n",
+            f.triangles, f.lights, f.ldt_size, f.width, f.height, f.frames
+        );
+        let _ = writeln!(
+            s,
+            "| variant | change | point ms | goniometric ms | ratio | goniometric vs previous |\n|---|---|---:|---:|---:|---:|"
+        );
+        let mut prev: Option<f64> = None;
+        for v in &r.lookup {
+            let delta = match prev {
+                Some(p) if !v.variant.starts_with("alt") => {
+                    format!("{:+.1} %", 100.0 * (v.row.goniometric_ms / p - 1.0))
+                }
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                s,
+                "| {}{} | {} | {:.2} | {:.2} | {:.3} | {delta} |",
+                v.variant,
+                if v.shipped { " (shipped)" } else { "" },
+                v.change,
+                v.row.point_ms,
+                v.row.goniometric_ms,
+                v.row.ratio
+            );
+            if !v.variant.starts_with("alt") {
+                prev = Some(v.row.goniometric_ms);
+            }
+        }
+        let _ = writeln!(s);
+    }
+    if !r.formats.is_empty() {
+        let _ = writeln!(
+            s,
+            "## LDT texture formats
+"
+        );
+        let _ = writeln!(
+            s,
+            "Largest relative error of the scene's LDT texels of at least 5 % of the maximum (the renderer's \
+             tests require 0.5 % there).\n"
+        );
+        let _ = writeln!(
+            s,
+            "| format | bytes/texel | max error | keeps 0.5 % |\n|---|---:|---:|---|"
+        );
+        for f in &r.formats {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.3} % | {} |",
+                f.format,
+                f.bytes_per_texel,
+                100.0 * f.max_rel_error,
+                if f.keeps_half_percent { "yes" } else { "no" }
+            );
+        }
+        let _ = writeln!(s);
+    }
     s
 }
 
@@ -740,6 +1069,30 @@ mod tests {
             assert!(up, "n = {n}: a piece flipped");
             assert!(m.indices.iter().all(|&i| (i as usize) < m.vertices.len()));
         }
+    }
+
+    #[test]
+    fn rgb9e5_keeps_nine_bits_and_format_accuracy_ranks_the_candidates() {
+        // Powers of two and 9-bit mantissas are exact; 1 + 2^-10 rounds to 1 (9 bits below the
+        // leading one: a step of 2^-8 at 1.0, since the mantissa includes the leading bit).
+        assert_eq!(rgb9e5(1.0), 1.0);
+        assert_eq!(rgb9e5(0.75), 0.75);
+        assert_eq!(rgb9e5(1.0 + 2f32.powi(-10)), 1.0);
+        assert_eq!(rgb9e5(1.0 + 2f32.powi(-8)), 1.0 + 2f32.powi(-8));
+        assert_eq!(rgb9e5(0.0), 0.0);
+        // A ramp from 0 to 1000: 8-bit steps of 1000/255 are 7.8 % of the 5 % level (50).
+        let ramp: Vec<f32> = (0..=1000).map(|k| k as f32).collect();
+        let rows = format_accuracy(&ramp);
+        let get = |name: &str| rows.iter().find(|r| r.format.starts_with(name)).unwrap();
+        assert_eq!(get("Rgba32Float").max_rel_error, 0.0);
+        assert!(get("R16Float").max_rel_error <= 2f64.powi(-11) + 1e-9);
+        assert!(get("R16Float").keeps_half_percent);
+        let r8 = get("R8Unorm").max_rel_error;
+        assert!(
+            r8 > 0.005 && r8 < 0.5 * 1000.0 / 255.0 / 50.0 + 1e-6,
+            "{r8}"
+        );
+        assert!(!get("R8Unorm").keeps_half_percent);
     }
 
     #[test]
@@ -840,6 +1193,15 @@ mod tests {
         let tris = &json["triangles"].as_array().unwrap();
         assert!(tris[1]["triangles"].as_u64().unwrap() >= 10_000);
         assert!(tris[0]["triangles"].as_u64().unwrap() < 10_000);
+        let lookup = json["lookup"].as_array().unwrap();
+        assert!(lookup.len() >= 5);
+        assert_eq!(lookup.iter().filter(|v| v["shipped"] == true).count(), 1);
+        for v in lookup {
+            assert!(v["variant"].as_str().is_some_and(|s| !s.is_empty()));
+            check(v);
+        }
+        let formats = json["formats"].as_array().unwrap();
+        assert!(formats.iter().any(|f| f["format"] == "R16Float"));
         let md = markdown(&report);
         assert!(
             md.contains("## Lights") && md.contains("## Triangles") && md.contains("## LDT size")
