@@ -59,6 +59,9 @@ pub struct Config {
     pub fixed_lights: usize,
     /// Time the lookup variants (the optimisation log).
     pub variants: bool,
+    /// Only the lookup variants: skip the paper's experiment and the scaling tables (for shader
+    /// work; the report's tables stay empty).
+    pub only_lookup: bool,
 }
 
 impl Config {
@@ -81,6 +84,7 @@ impl Config {
             fixed_ldt_size: 512,
             fixed_lights: 8,
             variants: true,
+            only_lookup: false,
         }
     }
 
@@ -101,6 +105,7 @@ impl Config {
             fixed_ldt_size: 32,
             fixed_lights: 2,
             variants: true,
+            only_lookup: false,
         }
     }
 }
@@ -199,6 +204,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         match a.as_str() {
             "--quick" => config = Config::quick(),
             "--criterion" => criterion = true,
+            "--only-lookup" => config.only_lookup = true,
             "--out" => {
                 out = PathBuf::from(it.next().context("--out needs a folder")?);
             }
@@ -230,6 +236,7 @@ const USAGE: &str = "\
 usage: cargo xtask bench [--quick] [--criterion] [--out DIR]
 
   --quick       smoke run on tiny sizes (seconds; the figures mean nothing)
+  --only-lookup time only the lookup variants (for shader work)
   --criterion   also run the criterion benches (IES parse MB/s, bake time per texel, scene load)
   --out DIR     where report.md and report.json go (default target/bench)
 ";
@@ -266,6 +273,36 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     ));
 
     let paper_scene = with_triangles(&base, config.paper_triangles);
+    if config.only_lookup {
+        let lookup = lookup_variants(&paper_scene, config, progress)?;
+        let info = gpu.renderer.adapter_info();
+        let empty = |n| Row {
+            triangles: n,
+            lights: 0,
+            ldt_size: 0,
+            width: 0,
+            height: 0,
+            frames: 0,
+            point_ms: f64::NAN,
+            goniometric_ms: f64::NAN,
+            ratio: f64::NAN,
+            point_wall_ms: f64::NAN,
+            goniometric_wall_ms: f64::NAN,
+        };
+        return Ok(Report {
+            adapter,
+            backend: format!("{:?}", info.backend),
+            timing: gpu.timing_name().into(),
+            quick: config.quick,
+            paper: empty(paper_scene.mesh.triangle_count()),
+            lights: vec![],
+            triangles: vec![],
+            ldt_size: vec![],
+            lookup,
+            formats: vec![],
+            elapsed_s: started.elapsed().as_secs_f64(),
+        });
+    }
     let (w, h) = config.paper_size;
     progress(&format!(
         "paper: {} triangles, {} lights, {w}×{h}, {} frames per mode",
@@ -655,6 +692,23 @@ const NAIVE_LDT_ST: &str = "fn ldt_st(dir: vec3<f32>, c: f32, l: Light) -> vec2<
     return vec2<f32>(0.5 + k * cos(phi), 0.5 - k * sin(phi));
 }";
 
+/// The filter by hand: four `textureLoad`s and two lerps, clamp-to-edge, as the CPU sampler
+/// (`Ldt::sample_st`) does it.
+const MANUAL_BILINEAR: Edit = Edit {
+    find: "let v = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);",
+    replace: "let size = vec2<i32>(textureDimensions(ldts));
+            let p = st * vec2<f32>(size) - 0.5;
+            let p0 = floor(p);
+            let w = p - p0;
+            let lo = clamp(vec2<i32>(p0), vec2<i32>(0), size - 1);
+            let hi = clamp(vec2<i32>(p0) + 1, vec2<i32>(0), size - 1);
+            let v = mix(
+                mix(textureLoad(ldts, lo, l.layer, 0), textureLoad(ldts, vec2<i32>(hi.x, lo.y), l.layer, 0), w.x),
+                mix(textureLoad(ldts, vec2<i32>(lo.x, hi.y), l.layer, 0), textureLoad(ldts, hi, l.layer, 0), w.x),
+                w.y,
+            );",
+};
+
 const NO_REACH_SKIP: Edit = Edit {
     find: "if c < l.cos_reach {",
     replace: "if false {",
@@ -713,7 +767,7 @@ fn lookup_variants(
     };
     let [f0, f1] = &NO_FACING_SKIP;
     #[allow(clippy::type_complexity)]
-    let variants: [(&str, &str, Vec<&Edit>, bool, LdtStorage, bool); 6] = [
+    let variants: [(&str, &str, Vec<&Edit>, bool, LdtStorage, bool); 7] = [
         (
             "naive",
             "θ = acos(S·d), φ = atan2(·), then cos φ, sin φ; every light sampled; RGBA16F array",
@@ -762,6 +816,14 @@ fn lookup_variants(
             LdtStorage::Auto,
             false,
         ),
+        (
+            "alt: manual bilinear",
+            "the shipped lookup filtering by hand: 4 textureLoad + 3 mix instead of the sampler",
+            vec![&MANUAL_BILINEAR],
+            false,
+            LdtStorage::Auto,
+            false,
+        ),
     ];
     let mut rows = Vec::new();
     for (name, change, edits, naive, storage, shipped) in variants {
@@ -794,7 +856,8 @@ pub fn format_accuracy(texels: &[f32]) -> Vec<FormatRow> {
     let max = texels.iter().copied().fold(0.0f32, f32::max);
     let f16 = |v: f32| half::f16::from_f32(v).to_f32();
     let unorm8 = |v: f32| (v / max * 255.0).round() / 255.0 * max;
-    let candidates: [(&str, u32, &dyn Fn(f32) -> f32); 5] = [
+    type Quantise<'a> = &'a dyn Fn(f32) -> f32;
+    let candidates: [(&str, u32, Quantise); 5] = [
         ("Rgba32Float", 16, &|v| v),
         ("Rgba16Float", 8, &f16),
         ("Rgb9e5Ufloat", 4, &rgb9e5),
