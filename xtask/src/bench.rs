@@ -587,7 +587,9 @@ impl Gpu {
                 .context("waiting for the GPU")?;
             return Ok((None, t0.elapsed().as_secs_f64() * 1e3));
         };
-        self.renderer.render_timed(
+        let mut encoder = device.create_command_encoder(&Default::default());
+        self.renderer.record_render(
+            &mut encoder,
             scene,
             frame,
             target,
@@ -597,7 +599,6 @@ impl Gpu {
                 end_of_pass_write_index: Some(1),
             }),
         );
-        let mut encoder = device.create_command_encoder(&Default::default());
         encoder.resolve_query_set(&timer.set, 0..2, &timer.resolve, 0);
         encoder.copy_buffer_to_buffer(&timer.resolve, 0, &timer.read, 0, 16);
         self.renderer.queue().submit([encoder.finish()]);
