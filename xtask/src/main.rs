@@ -4,6 +4,7 @@
 //! whatever directory cargo was started in, so relative paths in them mean the same thing always.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod bench;
 mod canvas;
 mod demo;
 mod gallery;
@@ -20,6 +21,7 @@ usage: cargo xtask <task> [options]
 tasks:
   render [--only NAME] the demo figures into target/demo/ (see `cargo xtask render --help`)
   scenes              regenerate the demo scenes under fixtures/scenes/
+  bench               time point vs goniometric shading; target/bench/report.{md,json} (--quick, --criterion)
   ldt-fixtures        repaint the LDTs under fixtures/ldt/painted/ and fixtures/ldt/invalid/
 ";
 
@@ -40,6 +42,7 @@ fn run() -> Result<()> {
     match task.as_deref() {
         Some("render") => demo::run(&root, &rest),
         Some("scenes") => scenes::run(&root, &rest),
+        Some("bench") => bench::run(&root, &rest),
         Some("ldt-fixtures") => ldt_fixtures::run(&root, &rest),
         Some("-h" | "--help" | "help") | None => {
             print!("{USAGE}");

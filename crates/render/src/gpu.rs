@@ -24,8 +24,35 @@ pub const TONEMAP_WGSL: &str = include_str!("../../../shaders/tonemap.wgsl");
 
 /// Format of the HDR luminance and illuminance attachments (renderable and filterable everywhere).
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// Format of the LDT texture array.
+/// Format of the LDT texture array when any LDT has colour.
 pub const LDT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Format of the LDT texture array when every LDT is monochrome (r = g = b in every texel): one
+/// half float per texel, the same precision per channel as [`LDT_FORMAT`] at a quarter of the
+/// memory and of the filtering work.
+pub const LDT_FORMAT_MONO: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+
+/// How the LDT texture array stores its texels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LdtStorage {
+    /// [`LDT_FORMAT_MONO`] when every LDT is monochrome, else [`LDT_FORMAT`].
+    #[default]
+    Auto,
+    /// Always [`LDT_FORMAT`] (for comparisons).
+    Rgba,
+}
+
+impl LdtStorage {
+    fn format(self, ldts: &[Ldt]) -> wgpu::TextureFormat {
+        let mono = ldts
+            .iter()
+            .all(|l| l.texels().iter().all(|c| c[0] == c[1] && c[1] == c[2]));
+        if self == LdtStorage::Auto && mono {
+            LDT_FORMAT_MONO
+        } else {
+            LDT_FORMAT
+        }
+    }
+}
 /// Format of the offscreen display image (8-bit sRGB).
 pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -44,8 +71,10 @@ pub struct GpuLight {
     pub enabled: u32,
     /// O, unit, ⟂ S.
     pub orient: [f32; 3],
-    /// Padding.
-    pub _pad0: f32,
+    /// cos θ of the light's reach: where cos θ is below this, every texel the LDT lookup could
+    /// read is zero, so the shader skips the light exactly. −2 = reaches everywhere (the value
+    /// [`GpuLight::from_light`] gives; the GPU scene fills it in from its LDT layer).
+    pub cos_reach: f32,
     /// O × S.
     pub side: [f32; 3],
     /// Padding.
@@ -67,7 +96,7 @@ impl GpuLight {
             aim: f(s),
             enabled: u32::from(l.enabled && l.intensity > 0.0),
             orient: f(o),
-            _pad0: 0.0,
+            cos_reach: -2.0,
             side: f(p),
             _pad1: 0.0,
             colour: l.colour(),
@@ -83,7 +112,9 @@ struct Globals {
     camera_pos: [f32; 3],
     light_count: u32,
     ambient: f32,
-    _pad: [f32; 3],
+    /// 1 when the LDT array is single-channel ([`LDT_FORMAT_MONO`]).
+    mono: u32,
+    _pad: [f32; 2],
 }
 
 const MAX_BANDS: usize = 16;
@@ -216,6 +247,13 @@ pub struct GpuScene {
     ldt_texture: wgpu::Texture,
     ldt_size: u32,
     ldt_layers: u32,
+    /// [`GpuLight::cos_reach`] of each LDT layer.
+    ldt_reach: Vec<f32>,
+    /// The distributions as given, kept to rebuild the array when one changes its storage.
+    ldts: Vec<Ldt>,
+    ldt_storage: LdtStorage,
+    /// What the light buffer holds, kept to refill `cos_reach` when an LDT changes.
+    packed_lights: Vec<GpuLight>,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     triangles: usize,
@@ -250,7 +288,7 @@ impl GpuScene {
                 ),
             });
         }
-        let data = pack_lights(lights);
+        let data = pack_lights(lights, &self.ldt_reach);
         if lights.len() > self.light_capacity {
             self.lights = renderer
                 .device
@@ -267,7 +305,18 @@ impl GpuScene {
                 .write_buffer(&self.lights, 0, bytemuck::cast_slice(&data));
         }
         self.light_count = lights.len() as u32;
+        self.packed_lights = data;
         Ok(())
+    }
+
+    /// Refills the lights' `cos_reach` from `ldt_reach` after an LDT changed.
+    fn refresh_reach(&mut self, renderer: &Renderer) {
+        for l in &mut self.packed_lights {
+            l.cos_reach = layer_reach(&self.ldt_reach, l.layer);
+        }
+        renderer
+            .queue
+            .write_buffer(&self.lights, 0, bytemuck::cast_slice(&self.packed_lights));
     }
 
     /// Replaces the distribution in texture-array layer `layer` (e.g. the viewer picked another
@@ -282,22 +331,34 @@ impl GpuScene {
                 ),
             });
         }
-        write_ldt_layer(
+        let mut ldts = std::mem::take(&mut self.ldts);
+        ldts[layer] = ldt.clone();
+        if self.ldt_storage.format(&ldts) != self.ldt_texture.format() {
+            // A colour LDT into a single-channel array (or the last colour one replaced).
+            let size = self.ldt_size;
+            return self.set_ldts(renderer, &ldts, size);
+        }
+        self.ldt_reach[layer] = write_ldt_layer(
             &renderer.queue,
             &self.ldt_texture,
             self.ldt_size,
             layer as u32,
             ldt,
         );
+        self.ldts = ldts;
+        self.refresh_reach(renderer);
         Ok(())
     }
 
     /// Replaces all distributions (the texture array is rebuilt at `size`).
     pub fn set_ldts(&mut self, renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<(), Error> {
-        self.ldt_texture = create_ldt_array(renderer, ldts, size)?;
+        (self.ldt_texture, self.ldt_reach) =
+            create_ldt_array(renderer, ldts, size, self.ldt_storage)?;
+        self.ldts = ldts.to_vec();
         self.ldt_size = size;
         self.ldt_layers = ldts.len().max(1) as u32;
         self.rebind(renderer);
+        self.refresh_reach(renderer);
         Ok(())
     }
 
@@ -311,8 +372,15 @@ impl GpuScene {
     }
 }
 
-fn pack_lights(lights: &[Light]) -> Vec<GpuLight> {
-    let mut data: Vec<GpuLight> = lights.iter().map(GpuLight::from_light).collect();
+fn pack_lights(lights: &[Light], reach: &[f32]) -> Vec<GpuLight> {
+    let mut data: Vec<GpuLight> = lights
+        .iter()
+        .map(|l| {
+            let mut g = GpuLight::from_light(l);
+            g.cos_reach = layer_reach(reach, g.layer);
+            g
+        })
+        .collect();
     if data.is_empty() {
         // A storage binding must not be empty; the shader reads light_count = 0 entries of it.
         data.push(GpuLight::zeroed());
@@ -320,13 +388,71 @@ fn pack_lights(lights: &[Light]) -> Vec<GpuLight> {
     data
 }
 
-fn write_ldt_layer(queue: &wgpu::Queue, texture: &wgpu::Texture, size: u32, layer: u32, ldt: &Ldt) {
-    let texels = resample(ldt, size);
-    let data: Vec<u16> = texels
+/// The reach of layer `layer` (−2, everywhere, for a light without an LDT).
+fn layer_reach(reach: &[f32], layer: i32) -> f32 {
+    usize::try_from(layer)
+        .ok()
+        .and_then(|k| reach.get(k).copied())
+        .unwrap_or(-2.0)
+}
+
+/// cos θ of the largest polar angle at which a bilinear lookup of this `size × size` layer (as
+/// uploaded, in half floats) can return anything but zero: −2 if that is everywhere, 2 if the
+/// layer is black.
+///
+/// A lookup at radius ρ = ½θ/π from the centre reads the four texels whose centres are within one
+/// texel of it in s and t, so within √2 texels; if no non-zero texel lies that close, the result is
+/// exactly zero. One more texel of margin covers the f32 rounding of the shader's θ. Texels beyond
+/// ρ = ½ + √2 texels (the corners, θ > π) are never read and do not count.
+pub fn cos_reach(texels_f16: &[[half::f16; 3]], size: u32) -> f32 {
+    let n = f64::from(size);
+    let margin = (std::f64::consts::SQRT_2 + 1.0) / n;
+    let mut rho_max = f64::NEG_INFINITY;
+    for (k, t) in texels_f16.iter().enumerate() {
+        if t.iter().all(|v| v.to_f32() == 0.0) {
+            continue;
+        }
+        let (i, j) = ((k as u32 % size) as f64, (k as u32 / size) as f64);
+        let rho = ((i + 0.5) / n - 0.5).hypot((j + 0.5) / n - 0.5);
+        if rho <= 0.5 + margin {
+            rho_max = rho_max.max(rho);
+        }
+    }
+    if rho_max == f64::NEG_INFINITY {
+        return 2.0;
+    }
+    let theta = 2.0 * std::f64::consts::PI * (rho_max + margin);
+    if theta >= std::f64::consts::PI {
+        -2.0
+    } else {
+        theta.cos() as f32
+    }
+}
+
+/// Uploads one layer; returns its [`cos_reach`].
+fn write_ldt_layer(
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    size: u32,
+    layer: u32,
+    ldt: &Ldt,
+) -> f32 {
+    let texels: Vec<[half::f16; 3]> = resample(ldt, size)
         .iter()
-        .flat_map(|c| [c[0], c[1], c[2], 1.0])
-        .map(|v| half::f16::from_f32(v).to_bits())
+        .map(|c| c.map(half::f16::from_f32))
         .collect();
+    let reach = cos_reach(&texels, size);
+    let one = half::f16::ONE;
+    let mono = texture.format() == LDT_FORMAT_MONO;
+    let data: Vec<u16> = if mono {
+        texels.iter().map(|c| c[0].to_bits()).collect()
+    } else {
+        texels
+            .iter()
+            .flat_map(|c| [c[0], c[1], c[2], one])
+            .map(half::f16::to_bits)
+            .collect()
+    };
     queue.write_texture(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -341,7 +467,7 @@ fn write_ldt_layer(queue: &wgpu::Queue, texture: &wgpu::Texture, size: u32, laye
         bytemuck::cast_slice(&data),
         wgpu::TexelCopyBufferLayout {
             offset: 0,
-            bytes_per_row: Some(size * 8),
+            bytes_per_row: Some(size * if mono { 2 } else { 8 }),
             rows_per_image: Some(size),
         },
         wgpu::Extent3d {
@@ -350,9 +476,15 @@ fn write_ldt_layer(queue: &wgpu::Queue, texture: &wgpu::Texture, size: u32, laye
             depth_or_array_layers: 1,
         },
     );
+    reach
 }
 
-fn create_ldt_array(renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<wgpu::Texture, Error> {
+fn create_ldt_array(
+    renderer: &Renderer,
+    ldts: &[Ldt],
+    size: u32,
+    storage: LdtStorage,
+) -> Result<(wgpu::Texture, Vec<f32>), Error> {
     let max = renderer.device.limits().max_texture_dimension_2d;
     if size < 2 || size > max {
         return Err(Error::Invalid {
@@ -380,14 +512,16 @@ fn create_ldt_array(renderer: &Renderer, ldts: &[Ldt], size: u32) -> Result<wgpu
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: LDT_FORMAT,
+        format: storage.format(ldts),
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    for (k, ldt) in ldts.iter().enumerate() {
-        write_ldt_layer(&renderer.queue, &texture, size, k as u32, ldt);
-    }
-    Ok(texture)
+    let reach = ldts
+        .iter()
+        .enumerate()
+        .map(|(k, ldt)| write_ldt_layer(&renderer.queue, &texture, size, k as u32, ldt))
+        .collect();
+    Ok((texture, reach))
 }
 
 /// Linear HDR pixels read back from a [`RenderTarget`], row-major from the top-left.
@@ -494,12 +628,26 @@ impl Renderer {
         Ok(Renderer::from_parts(instance, adapter, device, queue))
     }
 
-    /// Builds the pipelines on an existing device.
+    /// Builds the pipelines on an existing device (e.g. one opened with extra features, such as
+    /// `TIMESTAMP_QUERY` for the timestamps of [`Renderer::record_render`]).
     pub fn from_parts(
         instance: wgpu::Instance,
         adapter: wgpu::Adapter,
         device: wgpu::Device,
         queue: wgpu::Queue,
+    ) -> Renderer {
+        Renderer::from_parts_with_scene_shader(instance, adapter, device, queue, SCENE_WGSL)
+    }
+
+    /// Like [`Renderer::from_parts`], with `scene_wgsl` in place of `shaders/scene.wgsl`. It must
+    /// keep that shader's bindings, entry points and `SHADING` constant; this exists so that the
+    /// benchmarks can time variants of the lookup against the real pipelines.
+    pub fn from_parts_with_scene_shader(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        scene_wgsl: &str,
     ) -> Renderer {
         let entry = |binding, visibility, ty| wgpu::BindGroupLayoutEntry {
             binding,
@@ -567,7 +715,7 @@ impl Renderer {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(scene_wgsl.into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
@@ -716,6 +864,16 @@ impl Renderer {
 
     /// Uploads a scene: geometry, materials, lights and every LDT resampled to `ldt_size`.
     pub fn upload(&self, scene: &Scene, ldt_size: u32) -> Result<GpuScene, Error> {
+        self.upload_with(scene, ldt_size, LdtStorage::Auto)
+    }
+
+    /// [`Renderer::upload`] with a choice of LDT storage.
+    pub fn upload_with(
+        &self,
+        scene: &Scene,
+        ldt_size: u32,
+        ldt_storage: LdtStorage,
+    ) -> Result<GpuScene, Error> {
         let mesh = &scene.mesh;
         // Empty buffers are not allowed; a scene without geometry draws nothing.
         let vertices: &[u8] = if mesh.vertices.is_empty() {
@@ -743,7 +901,8 @@ impl Renderer {
             bytemuck::cast_slice(&mesh.materials),
             wgpu::BufferUsages::STORAGE,
         );
-        let light_data = pack_lights(&scene.lights);
+        let (ldt_texture, ldt_reach) = create_ldt_array(self, &scene.ldts, ldt_size, ldt_storage)?;
+        let light_data = pack_lights(&scene.lights, &ldt_reach);
         let lights = init(
             "lights",
             bytemuck::cast_slice(&light_data),
@@ -755,7 +914,6 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let ldt_texture = create_ldt_array(self, &scene.ldts, ldt_size)?;
         let bind_group = self.scene_bind_group(&globals, &lights, &materials, &ldt_texture);
         Ok(GpuScene {
             vertices,
@@ -768,6 +926,10 @@ impl Renderer {
             ldt_texture,
             ldt_size,
             ldt_layers: scene.ldts.len().max(1) as u32,
+            ldt_reach,
+            ldts: scene.ldts.clone(),
+            ldt_storage,
+            packed_lights: light_data,
             globals,
             bind_group,
             triangles: mesh.triangle_count(),
@@ -852,7 +1014,8 @@ impl Renderer {
             camera_pos: frame.camera.position.map(|c| c as f32),
             light_count: scene.light_count,
             ambient: frame.ambient_cd_m2 as f32,
-            _pad: [0.0; 3],
+            mono: u32::from(scene.ldt_texture.format() == LDT_FORMAT_MONO),
+            _pad: [0.0; 2],
         };
         self.queue
             .write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
@@ -1248,6 +1411,78 @@ mod tests {
         assert!((100.0 * exposure_scale(ev) - 0.18).abs() < 1e-12);
         // Sunny-16: EV 15 is about 4096 cd/m².
         assert!((exposure_scale(15.0) * 4096.0 - 0.18).abs() < 1e-12);
+    }
+
+    fn f16s(texels: &[[f32; 3]]) -> Vec<[half::f16; 3]> {
+        texels.iter().map(|c| c.map(half::f16::from_f32)).collect()
+    }
+
+    #[test]
+    fn reach_of_a_centre_spot_black_and_full_layers() {
+        let n = 8u32;
+        let centre = |k: usize| {
+            let (i, j) = (k % 8, k / 8);
+            if (3..=4).contains(&i) && (3..=4).contains(&j) {
+                [1.0; 3]
+            } else {
+                [0.0; 3]
+            }
+        };
+        let spot: Vec<[f32; 3]> = (0..64).map(centre).collect();
+        // The four centre texels sit half a texel from the centre in s and t: ρ = √2/16. With
+        // √2 + 1 texels of margin, θ = 2π(√2/16 + (√2 + 1)/8).
+        let rho = 2f64.sqrt() / 16.0 + (2f64.sqrt() + 1.0) / 8.0;
+        let want = (2.0 * std::f64::consts::PI * rho).cos() as f32;
+        assert!((cos_reach(&f16s(&spot), n) - want).abs() < 1e-6);
+        assert_eq!(cos_reach(&f16s(&[[0.0; 3]; 64]), n), 2.0);
+        assert_eq!(cos_reach(&f16s(&[[0.5; 3]; 64]), n), -2.0);
+        // Values too small for a half float upload as zero, so they do not extend the reach.
+        let mut tiny = spot.clone();
+        tiny[0] = [1e-9; 3];
+        assert_eq!(cos_reach(&f16s(&tiny), n), cos_reach(&f16s(&spot), n));
+    }
+
+    #[test]
+    fn lookups_beyond_the_reach_are_exactly_zero() {
+        // A 40° beam baked at 64²: the CPU sampler (wgpu's bilinear filter) must return exactly
+        // zero for every direction whose cos θ is below the reach, whatever φ.
+        let opts = crate::ldt::BakeOptions {
+            size: 64,
+            samples: 2,
+            source: None,
+        };
+        let beam = Ldt::bake_fn(
+            |theta, _| {
+                if theta < 40f64.to_radians() {
+                    500.0
+                } else {
+                    0.0
+                }
+            },
+            &opts,
+        );
+        let texels: Vec<[f32; 3]> = beam
+            .texels()
+            .iter()
+            .map(|c| c.map(|v| half::f16::from_f32(v).to_f32()))
+            .collect();
+        let reach = cos_reach(&f16s(&texels), 64);
+        assert!(reach > -1.0 && reach < 40f32.to_radians().cos(), "{reach}");
+        let rounded = Ldt::new(64, texels, Default::default()).unwrap();
+        let mut checked = 0;
+        for a in 0..200 {
+            for b in 0..36 {
+                let theta = std::f64::consts::PI * a as f64 / 199.0;
+                let phi = std::f64::consts::TAU * b as f64 / 36.0;
+                let (s, t) = crate::ldt::st_from_angles(theta, phi);
+                let v = rounded.sample_st(s as f32, t as f32);
+                if (theta.cos() as f32) < reach {
+                    assert_eq!(v, [0.0; 3], "θ = {theta}, φ = {phi}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000);
     }
 
     #[test]
