@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+use gonio_ldt::diagram::Diagram;
 use gonio_ldt::{BakeOptions, Format, Ldt};
 use gonio_photometry::Distribution;
 use gonio_render::{
@@ -17,7 +18,7 @@ use gonio_render::{
 };
 use image::{Rgb, RgbImage};
 
-use crate::canvas::{self, grid, inset_bottom_right, labelled};
+use crate::canvas::{grid, inset_bottom_right, labelled};
 use crate::gallery::{self, Entry};
 
 /// The figures, in gallery order, with the name `--only` selects them by.
@@ -323,11 +324,13 @@ impl Demo {
         let ldt = self.ldt(&path, 512)?;
         let side = self.panel_width.clamp(128, 512);
         let image_panel = ldt_picture(&ldt, side);
-        let diagram = polar_diagram(&dist, side);
+        let diagram = Diagram::polar(|t, p| dist.intensity(t, p), side, "downlight.ies");
+        let diagram = RgbImage::from_raw(side, side, diagram.to_pixels())
+            .context("the diagram has the wrong size")?;
         let image = grid(
             &[
                 labelled(&image_panel, "LDT (polar, θ=180° at the rim)"),
-                labelled(&diagram, "candela: C0-C180 red, C90-C270 blue"),
+                labelled(&diagram, "polar candela diagram"),
             ],
             2,
             8,
@@ -718,101 +721,6 @@ fn ldt_picture(ldt: &Ldt, side: u32) -> RgbImage {
     img
 }
 
-/// A polar candela diagram of the C0–C180 (red) and C90–C270 (blue) planes, nadir down, with
-/// labelled rings, like the right half of the paper's Fig. 1.
-fn polar_diagram(dist: &Distribution, side: u32) -> RgbImage {
-    let mut img = RgbImage::from_pixel(side, side, Rgb([250, 250, 250]));
-    let c = side as f64 / 2.0;
-    let radius = c * 0.9;
-    let max = nice_ceil(dist.max_candela());
-    let grey = Rgb([190, 190, 190]);
-    for k in 1..=4 {
-        let r = radius * k as f64 / 4.0;
-        circle(&mut img, c, c, r, grey);
-        let label = format!("{:.0}", max * k as f64 / 4.0);
-        canvas::draw_text(
-            &mut img,
-            (c + 3.0) as i64,
-            (c - r + 2.0) as i64,
-            &label,
-            1,
-            Rgb([90, 90, 90]),
-        );
-    }
-    for deg in (0..360).step_by(30) {
-        let a = f64::from(deg).to_radians();
-        line(
-            &mut img,
-            c,
-            c,
-            c + radius * a.sin(),
-            c + radius * a.cos(),
-            grey,
-        );
-    }
-    canvas::draw_text(&mut img, 4, 4, "cd", 1, Rgb([90, 90, 90]));
-    let planes = [(0.0, Rgb([200, 30, 30])), (90.0f64, Rgb([30, 60, 200]))];
-    for (phi0, colour) in planes {
-        // The curve runs from nadir up one half-plane (φ0) and down the other (φ0 + 180°); the
-        // first is drawn on the right, the second on the left, so nadir is at the bottom.
-        let mut prev: Option<(f64, f64)> = None;
-        for i in 0..=720 {
-            let u = f64::from(i) / 720.0 * 2.0 * std::f64::consts::PI - std::f64::consts::PI;
-            let (theta, phi, side_sign) = if u < 0.0 {
-                (-u, (phi0 + 180.0f64).to_radians(), -1.0)
-            } else {
-                (u, phi0.to_radians(), 1.0)
-            };
-            let r = radius * dist.intensity(theta, phi) / max;
-            let p = (c + side_sign * r * theta.sin(), c + r * theta.cos());
-            if let Some(q) = prev {
-                line(&mut img, q.0, q.1, p.0, p.1, colour);
-            }
-            prev = Some(p);
-        }
-    }
-    img
-}
-
-fn nice_ceil(x: f64) -> f64 {
-    if !(x.is_finite() && x > 0.0) {
-        return 1.0;
-    }
-    let p = 10f64.powf(x.log10().floor());
-    [1.0, 2.0, 2.5, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * p)
-        .find(|v| *v >= x)
-        .unwrap_or(10.0 * p)
-}
-
-fn line(img: &mut RgbImage, x0: f64, y0: f64, x1: f64, y1: f64, colour: Rgb<u8>) {
-    let steps = ((x1 - x0).abs().max((y1 - y0).abs()).ceil() as usize).max(1);
-    for i in 0..=steps {
-        let t = i as f64 / steps as f64;
-        let (x, y) = (x0 + (x1 - x0) * t, y0 + (y1 - y0) * t);
-        if x >= 0.0 && y >= 0.0 && (x as u32) < img.width() && (y as u32) < img.height() {
-            img.put_pixel(x as u32, y as u32, colour);
-        }
-    }
-}
-
-fn circle(img: &mut RgbImage, cx: f64, cy: f64, r: f64, colour: Rgb<u8>) {
-    let n = (r * 8.0).ceil().max(16.0) as usize;
-    for i in 0..n {
-        let a0 = i as f64 / n as f64 * std::f64::consts::TAU;
-        let a1 = (i + 1) as f64 / n as f64 * std::f64::consts::TAU;
-        line(
-            img,
-            cx + r * a0.cos(),
-            cy + r * a0.sin(),
-            cx + r * a1.cos(),
-            cy + r * a1.sin(),
-            colour,
-        );
-    }
-}
-
 fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
     let mut bytes = Vec::new();
     img.write_to(
@@ -916,13 +824,6 @@ mod tests {
                 dir.display()
             );
         }
-    }
-
-    #[test]
-    fn nice_ceil_rounds_up_to_readable_values() {
-        assert_eq!(nice_ceil(2160.3), 2500.0);
-        assert_eq!(nice_ceil(39295.9), 50000.0);
-        assert_eq!(nice_ceil(100.0), 100.0);
     }
 
     #[test]

@@ -19,7 +19,7 @@ use gonio_ldt::{BakeOptions, Format, Ldt};
 use gonio_photometry::Distribution;
 use rayon::prelude::*;
 
-use crate::diagram::Diagram;
+use gonio_ldt::diagram::Diagram;
 
 /// The LDT file formats `ies2ldt` writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]

@@ -3,7 +3,6 @@
 //! Each subcommand lives in its own module; the binaries only parse arguments and print.
 
 pub mod convert;
-pub mod diagram;
 pub mod info;
 pub mod ldt_info;
 pub mod render;

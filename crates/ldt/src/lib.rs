@@ -11,6 +11,7 @@
 //! It takes and returns bytes; the file system belongs to the callers.
 
 mod bake;
+pub mod diagram;
 mod error;
 mod formats;
 pub mod layout;

@@ -344,15 +344,17 @@ impl Diagram {
     }
 
     /// The diagram as a PNG file.
-    pub fn to_png(&self) -> Result<Vec<u8>, image::ImageError> {
+    pub fn to_png(&self) -> Result<Vec<u8>, crate::Error> {
         use image::ImageEncoder;
         let mut out = Vec::new();
-        image::codecs::png::PngEncoder::new(&mut out).write_image(
-            &self.to_pixels(),
-            self.size,
-            self.size,
-            image::ExtendedColorType::Rgb8,
-        )?;
+        image::codecs::png::PngEncoder::new(&mut out)
+            .write_image(
+                &self.to_pixels(),
+                self.size,
+                self.size,
+                image::ExtendedColorType::Rgb8,
+            )
+            .map_err(|e| crate::Error::Png(e.to_string()))?;
         Ok(out)
     }
 }
