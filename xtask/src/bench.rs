@@ -710,6 +710,14 @@ const MANUAL_BILINEAR: Edit = Edit {
             );",
 };
 
+/// Diagnostic, not a lookup: the shipped lookup's arithmetic with the texture fetch replaced by a
+/// constant that depends on the coordinates (so the arithmetic is not optimised away), to show
+/// how much of the lookup's cost is the filtered fetch.
+const NO_FETCH: Edit = Edit {
+    find: "let v = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);",
+    replace: "let v = vec4<f32>(st.x + st.y);",
+};
+
 const NO_REACH_SKIP: Edit = Edit {
     find: "if c < l.cos_reach {",
     replace: "if false {",
@@ -768,7 +776,7 @@ fn lookup_variants(
     };
     let [f0, f1] = &NO_FACING_SKIP;
     #[allow(clippy::type_complexity)]
-    let variants: [(&str, &str, Vec<&Edit>, bool, LdtStorage, bool); 7] = [
+    let variants: [(&str, &str, Vec<&Edit>, bool, LdtStorage, bool); 8] = [
         (
             "naive",
             "θ = acos(S·d), φ = atan2(·), then cos φ, sin φ; every light sampled; RGBA16F array",
@@ -821,6 +829,15 @@ fn lookup_variants(
             "alt: manual bilinear",
             "the shipped lookup filtering by hand: 4 textureLoad + 3 mix instead of the sampler",
             vec![&MANUAL_BILINEAR],
+            false,
+            LdtStorage::Auto,
+            false,
+        ),
+        (
+            "alt: diagnostic, no fetch",
+            "not a lookup: the shipped arithmetic with the texture fetch replaced by a constant (wrong \
+             picture), to split the cost between the coordinates and the fetch",
+            vec![&NO_FETCH],
             false,
             LdtStorage::Auto,
             false,
