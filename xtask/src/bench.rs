@@ -953,9 +953,20 @@ pub fn markdown(r: &Report) -> String {
     );
     let _ = writeln!(
         s,
-        "- Scene: the living room (`{BASE_SCENE}`) with each triangle split into n²; \
-         light rows use a grid of copies of its downlight under the ceiling"
+        "- Scene: the living room (`{BASE_SCENE}`) with each triangle split into n²; the paper's \
+         experiment uses its own 8 downlights, the scaling tables a grid of copies of that downlight \
+         under the ceiling"
     );
+    if let Some(f) = r.lights.first()
+        && (f.width, f.height) != (r.paper.width, r.paper.height)
+    {
+        let _ = writeln!(
+            s,
+            "- The scaling tables and the lookup log run at {}×{} with {} timed frames per mode, reduced \
+             from the paper's {}×{} so that the whole run fits in 10 minutes on a software renderer",
+            f.width, f.height, f.frames, r.paper.width, r.paper.height
+        );
+    }
     let _ = writeln!(
         s,
         "- Each row: `point` and `physical` shading rendered alternately, medians of the timed frames; \
