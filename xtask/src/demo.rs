@@ -324,12 +324,17 @@ impl Demo {
         let ldt = self.ldt(&path, 512)?;
         let side = self.panel_width.clamp(128, 512);
         let image_panel = ldt_picture(&ldt, side);
-        let diagram = Diagram::polar(|t, p| dist.intensity(t, p), side, "downlight.ies");
-        let diagram = RgbImage::from_raw(side, side, diagram.to_pixels())
+        // The diagram is laid out for print size (its labels are fixed-size text), so draw it at
+        // 800 px and scale it to the panel.
+        const DIAGRAM_SIZE: u32 = 800;
+        let diagram = Diagram::polar(|t, p| dist.intensity(t, p), DIAGRAM_SIZE, "downlight.ies");
+        let diagram = RgbImage::from_raw(DIAGRAM_SIZE, DIAGRAM_SIZE, diagram.to_pixels())
             .context("the diagram has the wrong size")?;
+        let diagram =
+            image::imageops::resize(&diagram, side, side, image::imageops::FilterType::Triangle);
         let image = grid(
             &[
-                labelled(&image_panel, "LDT (polar, θ=180° at the rim)"),
+                labelled(&image_panel, "LDT: axis at the centre, 180° at the rim"),
                 labelled(&diagram, "polar candela diagram"),
             ],
             2,

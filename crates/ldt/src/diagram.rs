@@ -474,19 +474,19 @@ impl Canvas {
     /// Text in the built-in 5×7 font at twice its size; characters it lacks are drawn as gaps.
     fn text(&mut self, at: (f64, f64), text: &str, anchor: i8, colour: Rgb) {
         const SCALE: i64 = 2;
-        let advance = 6 * SCALE;
+        let advance = 8 * SCALE;
         let width = text.chars().count() as i64 * advance;
         let x0 = match anchor {
             -1 => at.0 as i64,
             0 => at.0 as i64 - width / 2,
             _ => at.0 as i64 - width,
         };
-        let y0 = at.1 as i64 - 7 * SCALE;
+        let y0 = at.1 as i64 - 8 * SCALE;
         for (k, ch) in text.chars().enumerate() {
             let Some(rows) = glyph(ch) else { continue };
             for (ry, bits) in rows.iter().enumerate() {
-                for rx in 0..5 {
-                    if bits >> (4 - rx) & 1 == 1 {
+                for rx in 0..8 {
+                    if bits >> rx & 1 == 1 {
                         for sy in 0..SCALE {
                             for sx in 0..SCALE {
                                 self.blend(
@@ -511,39 +511,19 @@ impl Canvas {
     }
 }
 
-/// 5×7 glyphs, one row per byte (bit 4 = leftmost column): digits, and the letters and signs the
-/// diagram's labels use. Lower-case letters the title may need but this font lacks are skipped.
-fn glyph(c: char) -> Option<[u8; 7]> {
-    Some(match c {
-        '0' => [0x0e, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0e],
-        '1' => [0x04, 0x0c, 0x04, 0x04, 0x04, 0x04, 0x0e],
-        '2' => [0x0e, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1f],
-        '3' => [0x1f, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0e],
-        '4' => [0x02, 0x06, 0x0a, 0x12, 0x1f, 0x02, 0x02],
-        '5' => [0x1f, 0x10, 0x1e, 0x01, 0x01, 0x11, 0x0e],
-        '6' => [0x06, 0x08, 0x10, 0x1e, 0x11, 0x11, 0x0e],
-        '7' => [0x1f, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08],
-        '8' => [0x0e, 0x11, 0x11, 0x0e, 0x11, 0x11, 0x0e],
-        '9' => [0x0e, 0x11, 0x11, 0x0f, 0x01, 0x02, 0x0c],
-        '.' => [0x00, 0x00, 0x00, 0x00, 0x00, 0x0c, 0x0c],
-        '-' | '–' => [0x00, 0x00, 0x00, 0x1f, 0x00, 0x00, 0x00],
-        '_' => [0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x1f],
-        '/' => [0x01, 0x02, 0x02, 0x04, 0x08, 0x08, 0x10],
-        '°' => [0x0c, 0x12, 0x12, 0x0c, 0x00, 0x00, 0x00],
-        'C' => [0x0e, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0e],
-        'a' => [0x00, 0x00, 0x0e, 0x01, 0x0f, 0x11, 0x0f],
-        'c' => [0x00, 0x00, 0x0e, 0x10, 0x10, 0x11, 0x0e],
-        'd' => [0x01, 0x01, 0x0d, 0x13, 0x11, 0x11, 0x0f],
-        'e' => [0x00, 0x00, 0x0e, 0x11, 0x1f, 0x10, 0x0e],
-        'i' => [0x04, 0x00, 0x0c, 0x04, 0x04, 0x04, 0x0e],
-        'k' => [0x10, 0x10, 0x12, 0x14, 0x18, 0x14, 0x12],
-        'l' => [0x0c, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0e],
-        'm' => [0x00, 0x00, 0x1a, 0x15, 0x15, 0x11, 0x11],
-        's' => [0x00, 0x00, 0x0e, 0x10, 0x0e, 0x01, 0x1e],
-        'x' => [0x00, 0x00, 0x11, 0x0a, 0x04, 0x0a, 0x11],
-        ' ' => [0; 7],
-        _ => return None,
-    })
+/// The glyph of a character from the public-domain 8×8 font of the `font8x8` crate: one row per
+/// byte, bit 0 the leftmost column. ASCII, Latin-1 (`°`) and Greek (`θ`, `φ`) are covered, so any
+/// file name can be a title; other characters are skipped.
+fn glyph(c: char) -> Option<[u8; 8]> {
+    use font8x8::legacy::{BASIC_LEGACY, GREEK_LEGACY, LATIN_LEGACY};
+    let code = c as usize;
+    match c {
+        '–' => Some(BASIC_LEGACY[b'-' as usize]),
+        '\u{20}'..='\u{7e}' => Some(BASIC_LEGACY[code]),
+        '\u{a0}'..='\u{ff}' => Some(LATIN_LEGACY[code - 0xa0]),
+        '\u{390}'..='\u{3c9}' => Some(GREEK_LEGACY[code - 0x390]),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
