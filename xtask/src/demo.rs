@@ -19,6 +19,7 @@ use gonio_render::{
 use image::{Rgb, RgbImage};
 
 use crate::canvas::{grid, inset_bottom_right, labelled};
+use crate::files::write_atomic;
 use crate::gallery::{self, Entry};
 
 /// The figures, in gallery order, with the name `--only` selects them by.
@@ -734,15 +735,6 @@ fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
     )
     .context("PNG encoding failed")?;
     write_atomic(path, &bytes)
-}
-
-/// Writes through a temporary file in the same folder, then renames, so a reader never sees a
-/// half-written figure.
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().context("output path has no folder")?;
-    let tmp = dir.join(format!(".{}.tmp", file_name(path)));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot rename onto {}", path.display()))
 }
 
 #[cfg(test)]

@@ -7,10 +7,10 @@
 //! this task makes them again byte for byte.
 
 use std::f64::consts::PI;
-use std::fs;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use crate::files::write_if_changed as write;
+use anyhow::{Result, bail};
 use gonio_ldt::{Format, Ldt, Metadata, angles_from_st};
 
 /// Paints an N×N image: `f(θ°, φ°)` per texel centre, 0 outside the disc.
@@ -239,22 +239,6 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// Writes atomically (temporary file in the same folder, then rename), and only on change.
-fn write(path: &Path, bytes: &[u8]) -> Result<()> {
-    if fs::read(path).ok().as_deref() == Some(bytes) {
-        return Ok(());
-    }
-    let dir = path.parent().context("output path has no folder")?;
-    fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp",
-        path.file_name().and_then(|n| n.to_str()).unwrap_or("out")
-    ));
-    fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    fs::rename(&tmp, path).with_context(|| format!("cannot rename onto {}", path.display()))?;
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -264,7 +248,7 @@ mod tests {
     fn committed_fixtures_are_reproducible() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         for (rel, bytes) in all().unwrap() {
-            let on_disk = fs::read(root.join(&rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+            let on_disk = std::fs::read(root.join(&rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
             assert!(
                 on_disk == bytes,
                 "{rel} differs from what `cargo xtask ldt-fixtures` paints"

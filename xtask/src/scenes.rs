@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::fs;
 use std::path::Path;
 
+use crate::files::write_if_changed as write;
 use anyhow::{Context, Result, bail};
 
 /// A material as written to the MTL file: `Kd` diffuse reflectance, `Ks`/`Ns` Blinn–Phong specular.
@@ -686,22 +687,6 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         "showroom: {} triangles + the Kenney sedan, 4 lights",
         mesh.triangle_count()
     );
-    Ok(())
-}
-
-/// Writes atomically (temporary file in the same folder, then rename), and only on change.
-fn write(path: &Path, bytes: &[u8]) -> Result<()> {
-    if fs::read(path).ok().as_deref() == Some(bytes) {
-        return Ok(());
-    }
-    let dir = path.parent().context("output path has no folder")?;
-    fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp",
-        path.file_name().and_then(|n| n.to_str()).unwrap_or("out")
-    ));
-    fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    fs::rename(&tmp, path).with_context(|| format!("cannot rename onto {}", path.display()))?;
     Ok(())
 }
 

@@ -77,31 +77,7 @@ pub struct Args {
     pub diagram: Option<PathBuf>,
 }
 
-/// Why `ies2ldt` failed, with its exit code.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Failure {
-    /// Bad input or arguments: exit code 2.
-    BadInput(String),
-    /// Anything else (an output exists, a write failed): exit code 1.
-    Failed(String),
-}
-
-impl Failure {
-    /// The process exit code.
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            Failure::BadInput(_) => 2,
-            Failure::Failed(_) => 1,
-        }
-    }
-
-    /// The message for stderr.
-    pub fn message(&self) -> &str {
-        match self {
-            Failure::BadInput(m) | Failure::Failed(m) => m,
-        }
-    }
-}
+pub use crate::Failure;
 
 /// What a run did.
 #[derive(Debug, Default, Clone, PartialEq)]

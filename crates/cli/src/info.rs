@@ -19,31 +19,7 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Why `gonio info` failed, with the exit code that goes with it.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Failure {
-    /// The input is bad (unreadable as IES, missing): exit code 2.
-    BadInput(String),
-    /// Something else went wrong (an I/O error on an existing file): exit code 1.
-    Failed(String),
-}
-
-impl Failure {
-    /// The process exit code: 2 for bad input, 1 for other failures.
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            Failure::BadInput(_) => 2,
-            Failure::Failed(_) => 1,
-        }
-    }
-
-    /// The message for stderr.
-    pub fn message(&self) -> &str {
-        match self {
-            Failure::BadInput(m) | Failure::Failed(m) => m,
-        }
-    }
-}
+pub use crate::Failure;
 
 /// Everything `info` reports about one file.
 pub struct Report {

@@ -3,7 +3,10 @@
 //! Each subcommand lives in its own module; the binaries only parse arguments and print.
 
 pub mod convert;
+mod failure;
 pub mod info;
 pub mod ldt_info;
 pub mod render;
 pub mod view;
+
+pub use failure::Failure;

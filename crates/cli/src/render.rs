@@ -60,30 +60,7 @@ pub struct Args {
     pub verbose: bool,
 }
 
-/// Why `gonio render` failed, with the exit code that goes with it.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Failure {
-    /// The input is bad (scene, assets, arguments): exit code 2.
-    BadInput(String),
-    /// Something else went wrong (no adapter, GPU, writing): exit code 1.
-    Failed(String),
-}
-
-impl Failure {
-    /// The process exit code: 2 for bad input, 1 for other failures.
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            Failure::BadInput(_) => 2,
-            Failure::Failed(_) => 1,
-        }
-    }
-    /// The message for stderr.
-    pub fn message(&self) -> &str {
-        match self {
-            Failure::BadInput(m) | Failure::Failed(m) => m,
-        }
-    }
-}
+pub use crate::Failure;
 
 impl From<gonio_render::Error> for Failure {
     fn from(e: gonio_render::Error) -> Failure {
