@@ -31,21 +31,19 @@ struct Globals {
     _pad2: f32,
 }
 
-// One luminaire. The frame (aim = S, orient = O, side = O × S) is orthonormal, made so on the CPU.
+// One luminaire (48 bytes). It is kept small on purpose: on lavapipe, every component a fragment
+// reads from this buffer costs a loop over the SIMD lanes, so the frame is one quaternion rather
+// than three axes, and "off" is a negative layer rather than a flag of its own.
 struct Light {
     position: vec3<f32>,
-    // Layer of the LDT texture array, or −1 for a light without an LDT (isotropic).
+    // Layer of the LDT texture array: 0 holds ones (a light without an LDT), −1 = off.
     layer: i32,
-    aim: vec3<f32>,
-    enabled: u32,
-    orient: vec3<f32>,
-    // cos θ beyond which every LDT texel the lookup could read is zero (−2: reaches everywhere).
-    cos_reach: f32,
-    side: vec3<f32>,
-    _pad1: f32,
+    // Unit quaternion (x, y, z, w) turning the local axes (O, S × O, S) into world axes.
+    frame: vec4<f32>,
     // candela_scale · intensity · white(cct): candela per channel for an LDT value of 1.
     colour: vec3<f32>,
-    _pad2: f32,
+    // cos θ beyond which every LDT texel the lookup could read is zero (−2: reaches everywhere).
+    cos_reach: f32,
 }
 
 struct Material {
@@ -89,22 +87,79 @@ struct FsOut {
     @location(1) illuminance: vec4<f32>,
 }
 
-// Texture coordinates of the direction `dir` (unit, from the light outwards; `c` = cos θ =
-// dir · S) in the LDT layout polar-equidistant-v1: s = 0.5 + 0.5(θ/π)cos φ,
-// t = 0.5 − 0.5(θ/π)sin φ. cos φ and sin φ are the normalised projection of `dir` onto the plane
-// ⟂ S, on O and O × S, so no atan2 is needed: (θ/π)·cos φ = (θ/π)·x/r with r = |projection| =
-// sin θ. The radius needs θ itself: one acos is the only transcendental of the lookup.
-fn ldt_st(dir: vec3<f32>, c: f32, l: Light) -> vec2<f32> {
-    let x = dot(dir, l.orient);
-    let y = dot(dir, l.side);
-    let r = sqrt(x * x + y * y);
-    let theta = acos(clamp(c, -1.0, 1.0));
+// The direction `d` (world) in the light's local axes (O, S × O, S): `d` rotated by the conjugate
+// of the frame quaternion q = (u, w), d + w·t + (−u) × t with t = 2(−u) × d.
+fn to_local(d: vec3<f32>, q: vec4<f32>) -> vec3<f32> {
+    let u = -q.xyz;
+    let t = 2.0 * cross(u, d);
+    return d + q.w * t + cross(u, t);
+}
+
+// Texture coordinates of the unit direction whose local coordinates are `p` (p.z = cos θ) in the
+// LDT layout polar-equidistant-v1: s = 0.5 + 0.5(θ/π)cos φ, t = 0.5 − 0.5(θ/π)sin φ, with φ
+// measured from O towards O × S. cos φ and sin φ are the normalised projection of the direction
+// onto the plane ⟂ S, so no atan2 is needed: (θ/π)·cos φ = (θ/π)·p.x/r with r = |p.xy| = sin θ,
+// and −sin φ = p.y/r because p.y is measured on S × O = −(O × S). The radius needs θ itself:
+// one acos is the only transcendental of the lookup.
+fn ldt_st(p: vec3<f32>) -> vec2<f32> {
+    let r = sqrt(p.x * p.x + p.y * p.y);
+    let theta = acos(clamp(p.z, -1.0, 1.0));
     // On the axis itself φ is undefined and the point is the centre whatever φ is.
     var k = 0.0;
     if r > 1e-7 {
         k = 0.5 * theta * INV_PI / r;
     }
-    return vec2<f32>(0.5 + k * x, 0.5 - k * y);
+    return vec2<f32>(0.5) + k * p.xy;
+}
+
+// What one light adds at a fragment: luminance towards the camera (cd/m²) and illuminance (lx).
+struct Lit {
+    lum: vec3<f32>,
+    ill: vec3<f32>,
+}
+
+// The light `l` at surface point `world` with unit normal `n` (facing the camera), unit view
+// vector `v` and material `m`.
+fn shade(l: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
+    var out = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
+    if l.layer < 0 {
+        return out;
+    }
+    let to_light = l.position - world;
+    let d2 = dot(to_light, to_light);
+    let dl = to_light * inverseSqrt(d2);
+    let ndl = dot(n, dl);
+    // A surface facing away from the light receives nothing: skip the texture fetch.
+    if ndl <= 0.0 {
+        return out;
+    }
+    var intensity = l.colour;
+    if SHADING != 2u {
+        let p = to_local(-dl, l.frame);
+        // Outside the distribution's reach the lookup returns exactly zero (the CPU measured
+        // the last non-zero texel): the light cannot reach this point, skip it.
+        if p.z < l.cos_reach {
+            return out;
+        }
+        let st = ldt_st(p);
+        let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);
+        intensity *= select(t.rgb, t.rrr, globals.mono != 0u);
+    }
+    // E = I · cos ε / d², lux.
+    let e = intensity * (ndl / d2);
+    out.ill = e;
+    if SHADING == 1u {
+        // The paper's Eq. (1): Phong terms times the LDT sample over d².
+        let r = reflect(-dl, n);
+        let spec = pow(max(dot(r, v), 0.0), m.ns);
+        out.lum = intensity / d2 * (m.kd * ndl + m.ks * spec);
+    } else {
+        // Lambert (ρ/π) plus energy-normalised Blinn–Phong ((n + 8)/(8π)), times E.
+        let h = normalize(dl + v);
+        let spec = (m.ns + 8.0) / (8.0 * PI) * pow(max(dot(n, h), 0.0), m.ns);
+        out.lum = (m.kd * INV_PI + m.ks * spec) * e;
+    }
+    return out;
 }
 
 @fragment
@@ -119,44 +174,9 @@ fn fs_main(in: VsOut) -> FsOut {
     var lum = vec3<f32>(0.0);
     var ill = vec3<f32>(0.0);
     for (var i = 0u; i < globals.light_count; i++) {
-        let l = lights[i];
-        if l.enabled == 0u {
-            continue;
-        }
-        let to_light = l.position - in.world;
-        let d2 = dot(to_light, to_light);
-        let dl = to_light * inverseSqrt(d2);
-        let ndl = dot(n, dl);
-        // A surface facing away from the light receives nothing: skip the texture fetch.
-        if ndl <= 0.0 {
-            continue;
-        }
-        var intensity = l.colour;
-        if SHADING != 2u && l.layer >= 0 {
-            let c = -dot(dl, l.aim);
-            // Outside the distribution's reach the lookup returns exactly zero (the CPU measured
-            // the last non-zero texel): the light cannot reach this point, skip it.
-            if c < l.cos_reach {
-                continue;
-            }
-            let st = ldt_st(-dl, c, l);
-            let v = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);
-            intensity *= select(v.rgb, v.rrr, globals.mono != 0u);
-        }
-        // E = I · cos ε / d², lux.
-        let e = intensity * (ndl / d2);
-        ill += e;
-        if SHADING == 1u {
-            // The paper's Eq. (1): Phong terms times the LDT sample over d².
-            let r = reflect(-dl, n);
-            let spec = pow(max(dot(r, v), 0.0), m.ns);
-            lum += intensity / d2 * (m.kd * ndl + m.ks * spec);
-        } else {
-            // Lambert (ρ/π) plus energy-normalised Blinn–Phong ((n + 8)/(8π)), times E.
-            let h = normalize(dl + v);
-            let spec = (m.ns + 8.0) / (8.0 * PI) * pow(max(dot(n, h), 0.0), m.ns);
-            lum += (m.kd * INV_PI + m.ks * spec) * e;
-        }
+        let lit = shade(lights[i], in.world, n, v, m);
+        lum += lit.lum;
+        ill += lit.ill;
     }
     lum += m.kd * globals.ambient;
     var out: FsOut;

@@ -62,6 +62,8 @@ pub struct Config {
     /// Only the lookup variants: skip the paper's experiment and the scaling tables (for shader
     /// work; the report's tables stay empty).
     pub only_lookup: bool,
+    /// Only the paper's experiment (a quick check of the headline ratio).
+    pub only_paper: bool,
 }
 
 impl Config {
@@ -85,6 +87,7 @@ impl Config {
             fixed_lights: 8,
             variants: true,
             only_lookup: false,
+            only_paper: false,
         }
     }
 
@@ -106,6 +109,7 @@ impl Config {
             fixed_lights: 2,
             variants: true,
             only_lookup: false,
+            only_paper: false,
         }
     }
 }
@@ -131,6 +135,10 @@ pub struct Row {
     pub goniometric_ms: f64,
     /// `goniometric_ms / point_ms`.
     pub ratio: f64,
+    /// Median over the frames of goniometric ÷ point within each back-to-back pair: less
+    /// sensitive than `ratio` to the machine's load drifting during the run.
+    #[serde(default)]
+    pub pair_ratio: f64,
     /// Median wall time around submit + wait, `point`, ms (the same as `point_ms` without
     /// timestamp queries).
     pub point_wall_ms: f64,
@@ -205,6 +213,16 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
             "--quick" => config = Config::quick(),
             "--criterion" => criterion = true,
             "--only-lookup" => config.only_lookup = true,
+            "--only-paper" => config.only_paper = true,
+            "--frames" => {
+                let n: usize = it
+                    .next()
+                    .context("--frames needs a number")?
+                    .parse()
+                    .context("--frames needs a whole number")?;
+                config.paper_frames = n.max(1);
+                config.scaling_frames = n.max(1);
+            }
             "--out" => {
                 out = PathBuf::from(it.next().context("--out needs a folder")?);
             }
@@ -237,6 +255,8 @@ usage: cargo xtask bench [--quick] [--criterion] [--out DIR]
 
   --quick       smoke run on tiny sizes (seconds; the figures mean nothing)
   --only-lookup time only the lookup variants (for shader work)
+  --only-paper  time only the paper's experiment (the headline ratio)
+  --frames N    timed frames per mode in every measurement
   --criterion   also run the criterion benches (IES parse MB/s, bake time per texel, scene load)
   --out DIR     where report.md and report.json go (default target/bench)
 ";
@@ -286,6 +306,7 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
             point_ms: f64::NAN,
             goniometric_ms: f64::NAN,
             ratio: f64::NAN,
+            pair_ratio: f64::NAN,
             point_wall_ms: f64::NAN,
             goniometric_wall_ms: f64::NAN,
         };
@@ -321,6 +342,22 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         )?
     };
     progress(&row_line("paper", &paper));
+    if config.only_paper {
+        let info = gpu.renderer.adapter_info();
+        return Ok(Report {
+            adapter,
+            backend: format!("{:?}", info.backend),
+            timing: gpu.timing_name().into(),
+            quick: config.quick,
+            paper,
+            lights: vec![],
+            triangles: vec![],
+            ldt_size: vec![],
+            lookup: vec![],
+            formats: vec![],
+            elapsed_s: started.elapsed().as_secs_f64(),
+        });
+    }
 
     let size = config.scaling_size;
     let frames = config.scaling_frames;
@@ -390,8 +427,16 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
 
 fn row_line(what: &str, r: &Row) -> String {
     format!(
-        "{what}: {} triangles, {} lights, LDT {}, {}×{}: point {:.2} ms, goniometric {:.2} ms, ratio {:.3}",
-        r.triangles, r.lights, r.ldt_size, r.width, r.height, r.point_ms, r.goniometric_ms, r.ratio
+        "{what}: {} triangles, {} lights, LDT {}, {}×{}: point {:.2} ms, goniometric {:.2} ms, ratio {:.3} (paired {:.3})",
+        r.triangles,
+        r.lights,
+        r.ldt_size,
+        r.width,
+        r.height,
+        r.point_ms,
+        r.goniometric_ms,
+        r.ratio,
+        r.pair_ratio
     )
 }
 
@@ -658,6 +703,11 @@ impl Gpu {
                 }
             }
         }
+        let mut pair: Vec<f64> = gpu_ms[1]
+            .iter()
+            .zip(&gpu_ms[0])
+            .map(|(g, p)| g / p)
+            .collect();
         let point_ms = median(&mut gpu_ms[0]);
         let goniometric_ms = median(&mut gpu_ms[1]);
         Ok(Row {
@@ -670,6 +720,7 @@ impl Gpu {
             point_ms,
             goniometric_ms,
             ratio: goniometric_ms / point_ms,
+            pair_ratio: median(&mut pair),
             point_wall_ms: median(&mut wall_ms[0]),
             goniometric_wall_ms: median(&mut wall_ms[1]),
         })
@@ -683,12 +734,12 @@ struct Edit {
 }
 
 /// The shipped lookup, by projection: `acos` once for θ, cos φ and sin φ as x/r and y/r.
-const SHIPPED_THETA: &str = "let theta = acos(clamp(c, -1.0, 1.0));";
+const SHIPPED_THETA: &str = "let theta = acos(clamp(p.z, -1.0, 1.0));";
 
 /// The naive lookup: θ by `acos`, φ by `atan2`, then `cos φ` and `sin φ` again.
-const NAIVE_LDT_ST: &str = "fn ldt_st(dir: vec3<f32>, c: f32, l: Light) -> vec2<f32> {
-    let theta = acos(clamp(c, -1.0, 1.0));
-    let phi = atan2(dot(dir, l.side), dot(dir, l.orient));
+const NAIVE_LDT_ST: &str = "fn ldt_st(p: vec3<f32>) -> vec2<f32> {
+    let theta = acos(clamp(p.z, -1.0, 1.0));
+    let phi = atan2(-p.y, p.x);
     let k = 0.5 * theta * INV_PI;
     return vec2<f32>(0.5 + k * cos(phi), 0.5 - k * sin(phi));
 }";
@@ -696,14 +747,14 @@ const NAIVE_LDT_ST: &str = "fn ldt_st(dir: vec3<f32>, c: f32, l: Light) -> vec2<
 /// The filter by hand: four `textureLoad`s and two lerps, clamp-to-edge, as the CPU sampler
 /// (`Ldt::sample_st`) does it.
 const MANUAL_BILINEAR: Edit = Edit {
-    find: "let v = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);",
+    find: "let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);",
     replace: "let size = vec2<i32>(textureDimensions(ldts));
-            let p = st * vec2<f32>(size) - 0.5;
-            let p0 = floor(p);
-            let w = p - p0;
+            let pt = st * vec2<f32>(size) - 0.5;
+            let p0 = floor(pt);
+            let w = pt - p0;
             let lo = clamp(vec2<i32>(p0), vec2<i32>(0), size - 1);
             let hi = clamp(vec2<i32>(p0) + 1, vec2<i32>(0), size - 1);
-            let v = mix(
+            let t = mix(
                 mix(textureLoad(ldts, lo, l.layer, 0), textureLoad(ldts, vec2<i32>(hi.x, lo.y), l.layer, 0), w.x),
                 mix(textureLoad(ldts, vec2<i32>(lo.x, hi.y), l.layer, 0), textureLoad(ldts, hi, l.layer, 0), w.x),
                 w.y,
@@ -714,12 +765,12 @@ const MANUAL_BILINEAR: Edit = Edit {
 /// constant that depends on the coordinates (so the arithmetic is not optimised away), to show
 /// how much of the lookup's cost is the filtered fetch.
 const NO_FETCH: Edit = Edit {
-    find: "let v = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);",
-    replace: "let v = vec4<f32>(st.x + st.y);",
+    find: "let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);",
+    replace: "let t = vec4<f32>(st.x + st.y);",
 };
 
 const NO_REACH_SKIP: Edit = Edit {
-    find: "if c < l.cos_reach {",
+    find: "if p.z < l.cos_reach {",
     replace: "if false {",
 };
 const NO_FACING_SKIP: [Edit; 2] = [
@@ -772,11 +823,11 @@ fn lookup_variants(
 ) -> Result<Vec<VariantRow>> {
     let atan2_theta = Edit {
         find: SHIPPED_THETA,
-        replace: "let theta = atan2(r, c);",
+        replace: "let theta = atan2(r, p.z);",
     };
     let [f0, f1] = &NO_FACING_SKIP;
     #[allow(clippy::type_complexity)]
-    let variants: [(&str, &str, Vec<&Edit>, bool, LdtStorage, bool); 8] = [
+    let variants: Vec<(&str, &str, Vec<&Edit>, bool, LdtStorage, bool)> = vec![
         (
             "naive",
             "θ = acos(S·d), φ = atan2(·), then cos φ, sin φ; every light sampled; RGBA16F array",

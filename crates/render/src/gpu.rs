@@ -105,6 +105,45 @@ impl GpuLight {
     }
 }
 
+/// The light as the shader reads it (48 bytes; the shader's `Light`), made from a [`GpuLight`].
+///
+/// It is smaller than [`GpuLight`] on purpose: on lavapipe every component a fragment reads from
+/// the light buffer costs a loop over the SIMD lanes, and those reads were a third of the LDT
+/// lookup's cost. The frame travels as one quaternion (4 components instead of S, O and O × S,
+/// 9), and "off" is a negative layer, so the goniometric path reads 5 components more than a
+/// point light instead of 11.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+struct ShaderLight {
+    position: [f32; 3],
+    /// Texture-array layer: 0 is the isotropic layer (all ones), LDT k is layer k + 1; −1 = off.
+    layer: i32,
+    /// Unit quaternion (x, y, z, w) turning the local axes (O, S × O, S) into world axes.
+    frame: [f32; 4],
+    colour: [f32; 3],
+    cos_reach: f32,
+}
+
+impl ShaderLight {
+    fn from_gpu(g: &GpuLight) -> ShaderLight {
+        let v = |a: [f32; 3]| glam::DVec3::from(a.map(f64::from));
+        let (o, s) = (v(g.orient), v(g.aim));
+        // (O, S × O, S) is right-handed (O × (S × O) = S for unit O ⟂ S), so it is a rotation.
+        let q = glam::DQuat::from_mat3(&glam::DMat3::from_cols(o, s.cross(o), s)).normalize();
+        ShaderLight {
+            position: g.position,
+            layer: if g.enabled == 0 { -1 } else { g.layer + 1 },
+            frame: [q.x as f32, q.y as f32, q.z as f32, q.w as f32],
+            colour: g.colour,
+            cos_reach: g.cos_reach,
+        }
+    }
+}
+
+fn shader_lights(lights: &[GpuLight]) -> Vec<ShaderLight> {
+    lights.iter().map(ShaderLight::from_gpu).collect()
+}
+
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 struct Globals {
@@ -294,15 +333,17 @@ impl GpuScene {
                 .device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("lights"),
-                    contents: bytemuck::cast_slice(&data),
+                    contents: bytemuck::cast_slice(&shader_lights(&data)),
                     usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
                 });
             self.light_capacity = lights.len();
             self.rebind(renderer);
         } else {
-            renderer
-                .queue
-                .write_buffer(&self.lights, 0, bytemuck::cast_slice(&data));
+            renderer.queue.write_buffer(
+                &self.lights,
+                0,
+                bytemuck::cast_slice(&shader_lights(&data)),
+            );
         }
         self.light_count = lights.len() as u32;
         self.packed_lights = data;
@@ -314,9 +355,11 @@ impl GpuScene {
         for l in &mut self.packed_lights {
             l.cos_reach = layer_reach(&self.ldt_reach, l.layer);
         }
-        renderer
-            .queue
-            .write_buffer(&self.lights, 0, bytemuck::cast_slice(&self.packed_lights));
+        renderer.queue.write_buffer(
+            &self.lights,
+            0,
+            bytemuck::cast_slice(&shader_lights(&self.packed_lights)),
+        );
     }
 
     /// Replaces the distribution in texture-array layer `layer` (e.g. the viewer picked another
@@ -342,8 +385,8 @@ impl GpuScene {
             &renderer.queue,
             &self.ldt_texture,
             self.ldt_size,
-            layer as u32,
-            ldt,
+            layer as u32 + 1,
+            &resample(ldt, self.ldt_size),
         );
         self.ldts = ldts;
         self.refresh_reach(renderer);
@@ -356,7 +399,7 @@ impl GpuScene {
             create_ldt_array(renderer, ldts, size, self.ldt_storage)?;
         self.ldts = ldts.to_vec();
         self.ldt_size = size;
-        self.ldt_layers = ldts.len().max(1) as u32;
+        self.ldt_layers = ldts.len() as u32;
         self.rebind(renderer);
         self.refresh_reach(renderer);
         Ok(())
@@ -429,18 +472,15 @@ pub fn cos_reach(texels_f16: &[[half::f16; 3]], size: u32) -> f32 {
     }
 }
 
-/// Uploads one layer; returns its [`cos_reach`].
+/// Uploads one layer of `size × size` linear texels; returns its [`cos_reach`].
 fn write_ldt_layer(
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
     size: u32,
     layer: u32,
-    ldt: &Ldt,
+    linear: &[[f32; 3]],
 ) -> f32 {
-    let texels: Vec<[half::f16; 3]> = resample(ldt, size)
-        .iter()
-        .map(|c| c.map(half::f16::from_f32))
-        .collect();
+    let texels: Vec<[half::f16; 3]> = linear.iter().map(|c| c.map(half::f16::from_f32)).collect();
     let reach = cos_reach(&texels, size);
     let one = half::f16::ONE;
     let mono = texture.format() == LDT_FORMAT_MONO;
@@ -492,13 +532,17 @@ fn create_ldt_array(
             message: format!("{size}; expected 2..={max}"),
         });
     }
-    let layers = ldts.len().max(1) as u32;
+    // Layer 0 holds ones: a light without an LDT looks it up like any other (one code path, no
+    // branch per light), and gets exactly 1 (every bilinear weight of ones sums to 1).
+    let layers = ldts.len() as u32 + 1;
     let max_layers = renderer.device.limits().max_texture_array_layers;
     if layers > max_layers {
         return Err(Error::Invalid {
             what: "number of LDTs".into(),
             message: format!(
-                "{layers}; this adapter holds at most {max_layers} in one texture array"
+                "{}; this adapter holds at most {} in one texture array",
+                layers - 1,
+                max_layers - 1
             ),
         });
     }
@@ -516,10 +560,20 @@ fn create_ldt_array(
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
+    let ones = vec![[1.0f32; 3]; (size * size) as usize];
+    write_ldt_layer(&renderer.queue, &texture, size, 0, &ones);
     let reach = ldts
         .iter()
         .enumerate()
-        .map(|(k, ldt)| write_ldt_layer(&renderer.queue, &texture, size, k as u32, ldt))
+        .map(|(k, ldt)| {
+            write_ldt_layer(
+                &renderer.queue,
+                &texture,
+                size,
+                k as u32 + 1,
+                &resample(ldt, size),
+            )
+        })
         .collect();
     Ok((texture, reach))
 }
@@ -905,7 +959,7 @@ impl Renderer {
         let light_data = pack_lights(&scene.lights, &ldt_reach);
         let lights = init(
             "lights",
-            bytemuck::cast_slice(&light_data),
+            bytemuck::cast_slice(&shader_lights(&light_data)),
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let globals = self.device.create_buffer(&wgpu::BufferDescriptor {
@@ -925,7 +979,7 @@ impl Renderer {
             light_count: scene.lights.len() as u32,
             ldt_texture,
             ldt_size,
-            ldt_layers: scene.ldts.len().max(1) as u32,
+            ldt_layers: scene.ldts.len() as u32,
             ldt_reach,
             ldts: scene.ldts.clone(),
             ldt_storage,

@@ -17,12 +17,13 @@ fn render(r: &Renderer, s: &Scene, shading: Shading) -> RenderedImage {
 }
 
 /// A relative distribution with structure in both θ and φ (a forward-throwing wall-washer-like
-/// lobe, continuous at the pole where φ is undefined), 1 on the axis, zero beyond 85°.
+/// lobe, continuous at the pole where φ is undefined), 1 on the axis, zero beyond 85°. The sin φ
+/// term makes it differ from its mirror image φ → −φ, so a reflected lookup fails the tests.
 fn lobe(theta: f64, phi: f64) -> f64 {
     if theta > 85f64.to_radians() {
         return 0.0;
     }
-    theta.cos().powf(1.5) * (1.0 + 0.6 * theta.sin() * phi.cos())
+    theta.cos().powf(1.5) * (1.0 + theta.sin() * (0.6 * phi.cos() + 0.3 * phi.sin()))
 }
 
 #[test]
