@@ -1021,22 +1021,23 @@ pub fn markdown(r: &Report) -> String {
     let _ = writeln!(
         s,
         "- Each row: `point` and `physical` shading rendered alternately, medians of the timed frames; \
-         ratio = goniometric ÷ point"
+         ratio = goniometric ÷ point of the medians; paired ratio = median of goniometric ÷ point \
+         over back-to-back frame pairs (steadier when the machine's load drifts)"
     );
     let _ = writeln!(s, "- Run took {:.0} s\n", r.elapsed_s);
     let p = &r.paper;
     let _ = writeln!(s, "## The paper's experiment\n");
     let _ = writeln!(
         s,
-        "| | triangles | lights | size | point | goniometric | ratio |\n|---|---:|---:|---|---:|---:|---:|"
+        "| | triangles | lights | size | point | goniometric | ratio | paired ratio |\n|---|---:|---:|---|---:|---:|---:|---:|"
     );
     let _ = writeln!(
         s,
-        "| paper (ATI Mobility Radeon HD 4670) | 103,379 | 8 | ? | 17.86 ms (56 fps) | 20.00 ms (50 fps) | 1.12 |"
+        "| paper (ATI Mobility Radeon HD 4670) | 103,379 | 8 | ? | 17.86 ms (56 fps) | 20.00 ms (50 fps) | 1.12 | |"
     );
     let _ = writeln!(
         s,
-        "| gonio ({}) | {} | {} | {}×{} | {} | {} | {:.3} |\n",
+        "| gonio ({}) | {} | {} | {}×{} | {} | {} | {:.3} | {:.3} |\n",
         r.adapter,
         p.triangles,
         p.lights,
@@ -1044,7 +1045,8 @@ pub fn markdown(r: &Report) -> String {
         p.height,
         ms_fps(p.point_ms),
         ms_fps(p.goniometric_ms),
-        p.ratio
+        p.ratio,
+        p.pair_ratio
     );
     let _ = writeln!(
         s,
@@ -1066,18 +1068,19 @@ pub fn markdown(r: &Report) -> String {
         }
         let _ = writeln!(
             s,
-            "| lights | triangles | LDT | point ms | goniometric ms | ratio |\n|---:|---:|---:|---:|---:|---:|"
+            "| lights | triangles | LDT | point ms | goniometric ms | ratio | paired ratio |\n|---:|---:|---:|---:|---:|---:|---:|"
         );
         for row in rows {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.2} | {:.2} | {:.3} |",
+                "| {} | {} | {} | {:.2} | {:.2} | {:.3} | {:.3} |",
                 row.lights,
                 row.triangles,
                 row.ldt_size,
                 row.point_ms,
                 row.goniometric_ms,
-                row.ratio
+                row.ratio,
+                row.pair_ratio
             );
         }
         let _ = writeln!(s);
@@ -1098,7 +1101,7 @@ pub fn markdown(r: &Report) -> String {
         );
         let _ = writeln!(
             s,
-            "| variant | change | point ms | goniometric ms | ratio | goniometric vs previous |\n|---|---|---:|---:|---:|---:|"
+            "| variant | change | point ms | goniometric ms | ratio | paired ratio | goniometric vs previous |\n|---|---|---:|---:|---:|---:|---:|"
         );
         let mut prev: Option<f64> = None;
         for v in &r.lookup {
@@ -1110,13 +1113,14 @@ pub fn markdown(r: &Report) -> String {
             };
             let _ = writeln!(
                 s,
-                "| {}{} | {} | {:.2} | {:.2} | {:.3} | {delta} |",
+                "| {}{} | {} | {:.2} | {:.2} | {:.3} | {:.3} | {delta} |",
                 v.variant,
                 if v.shipped { " (shipped)" } else { "" },
                 v.change,
                 v.row.point_ms,
                 v.row.goniometric_ms,
-                v.row.ratio
+                v.row.ratio,
+                v.row.pair_ratio
             );
             if !v.variant.starts_with("alt") {
                 prev = Some(v.row.goniometric_ms);
@@ -1296,12 +1300,13 @@ mod tests {
             "point_ms",
             "goniometric_ms",
             "ratio",
+            "pair_ratio",
         ];
         let check = |row: &serde_json::Value| {
             for f in fields {
                 assert!(row[f].is_number(), "{f} missing in {row}");
             }
-            for f in ["point_ms", "goniometric_ms", "ratio"] {
+            for f in ["point_ms", "goniometric_ms", "ratio", "pair_ratio"] {
                 let v = row[f].as_f64().unwrap();
                 assert!(v.is_finite() && v > 0.0, "{f} = {v} in {row}");
             }
