@@ -571,11 +571,8 @@ impl Gpu {
         }))
         .context("no wgpu adapter (on Debian: apt-get install mesa-vulkan-drivers)")?;
         let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let features = if timestamps {
-            wgpu::Features::TIMESTAMP_QUERY
-        } else {
-            wgpu::Features::empty()
-        };
+        let features = adapter.features()
+            & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::FLOAT32_FILTERABLE);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("gonio bench"),
             required_features: features,
@@ -763,6 +760,19 @@ const MANUAL_BILINEAR: Edit = Edit {
             );",
 };
 
+/// The filter by hand from one `textureLoad` of an `LdtStorage::Corners` texel, which holds the
+/// four texels the bilinear filter blends.
+const CORNERS_BILINEAR: Edit = Edit {
+    find: "let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);",
+    replace: "let dims = vec2<i32>(textureDimensions(ldts));
+            let pt = st * vec2<f32>(dims - 1) - 0.5;
+            let p0 = floor(pt);
+            let w = pt - p0;
+            let q = clamp(vec2<i32>(p0) + 1, vec2<i32>(0), dims - 1);
+            let c4 = textureLoad(ldts, q, l.layer, 0);
+            let t = vec4<f32>(mix(mix(c4.x, c4.y, w.x), mix(c4.z, c4.w, w.x), w.y));",
+};
+
 /// Diagnostic, not a lookup: the shipped lookup's arithmetic with the texture fetch replaced by a
 /// constant that depends on the coordinates (so the arithmetic is not optimised away), to show
 /// how much of the lookup's cost is the filtered fetch.
@@ -817,19 +827,26 @@ fn shader_variant(edits: &[&Edit], naive_lookup: bool) -> Result<String> {
     Ok(wgsl)
 }
 
-/// Times the lookup from naive to shipped, one change per row, on the paper's scene.
-fn lookup_variants(
-    scene: &Scene,
-    config: &Config,
-    progress: &mut dyn FnMut(&str),
-) -> Result<Vec<VariantRow>> {
-    let atan2_theta = Edit {
-        find: SHIPPED_THETA,
-        replace: "let theta = atan2(r, p.z);",
-    };
+/// θ by `atan2(r, cos θ)` instead of `acos`.
+const ATAN2_THETA: Edit = Edit {
+    find: SHIPPED_THETA,
+    replace: "let theta = atan2(r, p.z);",
+};
+
+/// One row of the lookup log: (name, change, edits, naive lookup, storage, shipped).
+type Variant = (
+    &'static str,
+    &'static str,
+    Vec<&'static Edit>,
+    bool,
+    LdtStorage,
+    bool,
+);
+
+/// The lookup from naive to shipped, one change per row, then alternatives (`alt`).
+fn variants() -> Vec<Variant> {
     let [f0, f1] = &NO_FACING_SKIP;
-    #[allow(clippy::type_complexity)]
-    let variants: Vec<(&str, &str, Vec<&Edit>, bool, LdtStorage, bool)> = vec![
+    vec![
         (
             "naive",
             "θ = acos(S·d), φ = atan2(·), then cos φ, sin φ; every light sampled; RGBA16F array",
@@ -864,16 +881,32 @@ fn lookup_variants(
         ),
         (
             "+ R16Float",
-            "monochrome LDTs in a single-channel half-float array (shipped)",
+            "monochrome LDTs in a single-channel half-float array (shipped on GPUs)",
+            vec![],
+            false,
+            LdtStorage::MonoF16,
+            false,
+        ),
+        (
+            "+ R32Float on software adapters",
+            "the single channel as 32-bit floats where the adapter is a CPU: no half-float conversion per filtered texel (shipped)",
             vec![],
             false,
             LdtStorage::Auto,
             true,
         ),
         (
+            "alt: corners",
+            "one textureLoad of an RGBA32F texel holding the 2×2 footprint, filtered by hand (8× the memory of R16Float)",
+            vec![&CORNERS_BILINEAR],
+            false,
+            LdtStorage::Corners,
+            false,
+        ),
+        (
             "alt: θ = atan2(r, S·d)",
             "the shipped lookup with atan2(|d×S|, d·S) for θ instead of acos",
-            vec![&atan2_theta],
+            vec![&ATAN2_THETA],
             false,
             LdtStorage::Auto,
             false,
@@ -895,9 +928,17 @@ fn lookup_variants(
             LdtStorage::Auto,
             false,
         ),
-    ];
+    ]
+}
+
+/// Times the lookup from naive to shipped, one change per row, on the paper's scene.
+fn lookup_variants(
+    scene: &Scene,
+    config: &Config,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<VariantRow>> {
     let mut rows = Vec::new();
-    for (name, change, edits, naive, storage, shipped) in variants {
+    for (name, change, edits, naive, storage, shipped) in variants() {
         let wgsl = shader_variant(&edits, naive)?;
         let gpu = Gpu::with_shader(&wgsl)?;
         let uploaded = gpu
@@ -1276,6 +1317,56 @@ mod tests {
                 for b in &lights[i + 1..] {
                     assert_ne!(a.position, b.position);
                 }
+            }
+        }
+    }
+
+    /// Every variant that claims to be a lookup must draw the shipped picture (only how fast
+    /// may differ), or the log would compare a wrong lookup; the diagnostic must not.
+    #[test]
+    fn every_lookup_variant_draws_the_shipped_picture() {
+        let scene = load_base_scene(&root()).unwrap();
+        let frame = FrameSettings {
+            camera: scene.desc.camera,
+            shading: Shading::Physical,
+            ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+        };
+        let output = gonio_render::OutputSettings {
+            width: 96,
+            height: 54,
+            exposure: gonio_render::Exposure::Ev100(0.0),
+            tone_curve: gonio_render::ToneCurve::Aces,
+            false_colour: None,
+        };
+        let draw = |wgsl: &str, storage| {
+            let gpu = Gpu::with_shader(wgsl).unwrap();
+            let uploaded = gpu.renderer.upload_with(&scene, 64, storage).unwrap();
+            let image = gpu
+                .renderer
+                .render_image(&uploaded, &frame, &output)
+                .unwrap();
+            image.illuminance.pixels
+        };
+        let shipped = draw(gonio_render::gpu::SCENE_WGSL, LdtStorage::Auto);
+        let max = shipped.iter().map(|p| p[1]).fold(0.0f32, f32::max);
+        assert!(max > 1.0, "the room is lit: {max}");
+        for (name, _, edits, naive, storage, _) in variants() {
+            let wgsl = shader_variant(&edits, naive).unwrap();
+            let pixels = draw(&wgsl, storage);
+            let worst = pixels
+                .iter()
+                .zip(&shipped)
+                .map(|(p, q)| (p[1] - q[1]).abs() / max)
+                .fold(0.0f32, f32::max);
+            if name.contains("diagnostic") {
+                assert!(worst > 0.05, "{name} should not be a picture: {worst}");
+            } else {
+                // Half-float texels and attachments, and a different filter arithmetic: a
+                // few parts in a thousand of the brightest pixel.
+                assert!(
+                    worst < 5e-3,
+                    "{name}: worst difference {worst} of the maximum"
+                );
             }
         }
     }

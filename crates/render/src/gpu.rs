@@ -34,24 +34,54 @@ pub const LDT_FORMAT_MONO: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 /// How the LDT texture array stores its texels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LdtStorage {
-    /// [`LDT_FORMAT_MONO`] when every LDT is monochrome, else [`LDT_FORMAT`].
+    /// One channel when every LDT is monochrome, else [`LDT_FORMAT`]. The single channel is
+    /// [`LDT_FORMAT_MONO`] on GPUs, where half floats filter at full rate, and `R32Float` on
+    /// software adapters that can filter it (lavapipe): there the conversion from half floats is
+    /// part of every texel the filter reads, and 32-bit texels are both cheaper and exact.
     #[default]
     Auto,
     /// Always [`LDT_FORMAT`] (for comparisons).
     Rgba,
+    /// [`LDT_FORMAT_MONO`] when every LDT is monochrome, else [`LDT_FORMAT`] (for comparisons).
+    MonoF16,
+    /// `R32Float` when every LDT is monochrome and the device can filter 32-bit floats, else
+    /// as [`LdtStorage::MonoF16`] (for comparisons).
+    MonoF32,
+    /// For comparisons: a monochrome array of `(size + 1)²` `Rgba32Float` texels each holding
+    /// the four texels a bilinear lookup blends (clamp-to-edge), for a shader that filters by
+    /// hand from one `textureLoad`. Needs `FLOAT32_FILTERABLE` to bind; else as
+    /// [`LdtStorage::MonoF16`]. The shipped shader cannot read it.
+    Corners,
 }
 
 impl LdtStorage {
-    fn format(self, ldts: &[Ldt]) -> wgpu::TextureFormat {
+    fn format(self, ldts: &[Ldt], renderer: &Renderer) -> wgpu::TextureFormat {
         let mono = ldts
             .iter()
             .all(|l| l.texels().iter().all(|c| c[0] == c[1] && c[1] == c[2]));
-        if self == LdtStorage::Auto && mono {
-            LDT_FORMAT_MONO
-        } else {
-            LDT_FORMAT
+        let f32_filterable = renderer
+            .device
+            .features()
+            .contains(wgpu::Features::FLOAT32_FILTERABLE);
+        let software = renderer.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        if !mono || self == LdtStorage::Rgba {
+            return LDT_FORMAT;
+        }
+        match self {
+            LdtStorage::Auto if software && f32_filterable => wgpu::TextureFormat::R32Float,
+            LdtStorage::MonoF32 if f32_filterable => wgpu::TextureFormat::R32Float,
+            LdtStorage::Corners if f32_filterable => wgpu::TextureFormat::Rgba32Float,
+            _ => LDT_FORMAT_MONO,
         }
     }
+}
+
+/// Whether the LDT array `format` holds one channel (the shader then reads red for all three).
+fn single_channel(format: wgpu::TextureFormat) -> bool {
+    matches!(
+        format,
+        wgpu::TextureFormat::R16Float | wgpu::TextureFormat::R32Float
+    )
 }
 /// Format of the offscreen display image (8-bit sRGB).
 pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -376,7 +406,7 @@ impl GpuScene {
         }
         let mut ldts = std::mem::take(&mut self.ldts);
         ldts[layer] = ldt.clone();
-        if self.ldt_storage.format(&ldts) != self.ldt_texture.format() {
+        if self.ldt_storage.format(&ldts, renderer) != self.ldt_texture.format() {
             // A colour LDT into a single-channel array (or the last colour one replaced).
             let size = self.ldt_size;
             return self.set_ldts(renderer, &ldts, size);
@@ -481,17 +511,55 @@ fn write_ldt_layer(
     linear: &[[f32; 3]],
 ) -> f32 {
     let texels: Vec<[half::f16; 3]> = linear.iter().map(|c| c.map(half::f16::from_f32)).collect();
-    let reach = cos_reach(&texels, size);
     let one = half::f16::ONE;
-    let mono = texture.format() == LDT_FORMAT_MONO;
-    let data: Vec<u16> = if mono {
-        texels.iter().map(|c| c[0].to_bits()).collect()
-    } else {
-        texels
-            .iter()
-            .flat_map(|c| [c[0], c[1], c[2], one])
-            .map(half::f16::to_bits)
-            .collect()
+    let format = texture.format();
+    let mut side = size;
+    let (data, bytes_per_texel, reach): (Vec<u8>, u32, f32) = match format {
+        wgpu::TextureFormat::Rgba32Float => {
+            side = size + 1;
+            let n = size as i64;
+            let at = |i: i64, j: i64| {
+                let (i, j) = (i.clamp(0, n - 1), j.clamp(0, n - 1));
+                linear[(j * n + i) as usize][0]
+            };
+            let mut data = Vec::with_capacity((side * side * 16) as usize);
+            for j in 0..=n {
+                for i in 0..=n {
+                    for v in [at(i - 1, j - 1), at(i, j - 1), at(i - 1, j), at(i, j)] {
+                        data.extend(v.to_le_bytes());
+                    }
+                }
+            }
+            (data, 16, cos_reach(&texels, size))
+        }
+        wgpu::TextureFormat::R32Float => {
+            // The reach must see every texel that is non-zero in f32, also those that would
+            // round to zero in half precision.
+            let tiny = half::f16::from_bits(1);
+            let nonzero: Vec<[half::f16; 3]> = linear
+                .iter()
+                .map(|c| {
+                    c.map(|v| match (v == 0.0, half::f16::from_f32(v)) {
+                        (false, h) if h.to_f32() == 0.0 => tiny,
+                        (_, h) => h,
+                    })
+                })
+                .collect();
+            let data = linear.iter().flat_map(|c| c[0].to_le_bytes()).collect();
+            (data, 4, cos_reach(&nonzero, size))
+        }
+        f if f == LDT_FORMAT_MONO => {
+            let data = texels.iter().flat_map(|c| c[0].to_le_bytes()).collect();
+            (data, 2, cos_reach(&texels, size))
+        }
+        _ => {
+            let data = texels
+                .iter()
+                .flat_map(|c| [c[0], c[1], c[2], one])
+                .flat_map(half::f16::to_le_bytes)
+                .collect();
+            (data, 8, cos_reach(&texels, size))
+        }
     };
     queue.write_texture(
         wgpu::TexelCopyTextureInfo {
@@ -504,15 +572,15 @@ fn write_ldt_layer(
             },
             aspect: wgpu::TextureAspect::All,
         },
-        bytemuck::cast_slice(&data),
+        &data,
         wgpu::TexelCopyBufferLayout {
             offset: 0,
-            bytes_per_row: Some(size * if mono { 2 } else { 8 }),
-            rows_per_image: Some(size),
+            bytes_per_row: Some(side * bytes_per_texel),
+            rows_per_image: Some(side),
         },
         wgpu::Extent3d {
-            width: size,
-            height: size,
+            width: side,
+            height: side,
             depth_or_array_layers: 1,
         },
     );
@@ -546,17 +614,19 @@ fn create_ldt_array(
             ),
         });
     }
+    let format = storage.format(ldts, renderer);
+    let side = size + u32::from(format == wgpu::TextureFormat::Rgba32Float);
     let texture = renderer.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("ldt array"),
         size: wgpu::Extent3d {
-            width: size,
-            height: size,
+            width: side,
+            height: side,
             depth_or_array_layers: layers,
         },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: storage.format(ldts),
+        format,
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
@@ -671,7 +741,8 @@ impl Renderer {
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("gonio"),
-                required_features: wgpu::Features::empty(),
+                // Only used where present (an `R32Float` LDT array, for comparisons).
+                required_features: adapter.features() & wgpu::Features::FLOAT32_FILTERABLE,
                 required_limits: adapter.limits(),
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
                 memory_hints: wgpu::MemoryHints::Performance,
@@ -1068,7 +1139,7 @@ impl Renderer {
             camera_pos: frame.camera.position.map(|c| c as f32),
             light_count: scene.light_count,
             ambient: frame.ambient_cd_m2 as f32,
-            mono: u32::from(scene.ldt_texture.format() == LDT_FORMAT_MONO),
+            mono: u32::from(single_channel(scene.ldt_texture.format())),
             _pad: [0.0; 2],
         };
         self.queue

@@ -46,24 +46,34 @@ fn illuminance(r: &Renderer, g: &GpuScene, s: &Scene) -> Vec<[f32; 4]> {
 fn a_single_channel_array_renders_exactly_like_rgba() {
     let r = renderer();
     let s = test_scene(bake(64, 1500.0, beam));
-    let mono = r.upload_with(&s, 64, LdtStorage::Auto).unwrap();
     let rgba = r.upload_with(&s, 64, LdtStorage::Rgba).unwrap();
-    let (a, b) = (illuminance(&r, &mono, &s), illuminance(&r, &rgba, &s));
-    // The same half-float values are filtered either way; the sums differ at most by rounding.
+    let b = illuminance(&r, &rgba, &s);
     let max = b.iter().map(|p| p[1]).fold(0.0f32, f32::max);
     assert!(max > 100.0, "the floor is lit: {max}");
-    let lit = a.iter().filter(|p| p[1] > 0.0).count();
-    assert!(lit > 100 && lit < a.len(), "a beam, not a flood: {lit}");
-    for (p, q) in a.iter().zip(&b) {
-        for k in 0..3 {
-            assert!(
-                (p[k] - q[k]).abs() <= 1e-5 * max,
-                "mono {p:?} vs rgba {q:?}"
-            );
+    // R16Float filters the same half-float values as RGBA16F: the sums differ at most by
+    // rounding. R32Float (what `Auto` picks on lavapipe) keeps the texels unrounded: they differ
+    // from half floats by at most 2⁻¹¹ relative, and the half-float attachment can then round
+    // the other way, one step of 2⁻¹⁰ relative: at most 1.5·2⁻¹⁰ of the maximum in all.
+    for (storage, tolerance) in [
+        (LdtStorage::MonoF16, 1e-5),
+        (LdtStorage::MonoF32, 1.5e-3),
+        (LdtStorage::Auto, 1.5e-3),
+    ] {
+        let mono = r.upload_with(&s, 64, storage).unwrap();
+        let a = illuminance(&r, &mono, &s);
+        let lit = a.iter().filter(|p| p[1] > 0.0).count();
+        assert!(lit > 100 && lit < a.len(), "a beam, not a flood: {lit}");
+        for (p, q) in a.iter().zip(&b) {
+            for k in 0..3 {
+                assert!(
+                    (p[k] - q[k]).abs() <= tolerance * max,
+                    "{storage:?} {p:?} vs rgba {q:?}"
+                );
+            }
+            // Monochrome light stays grey.
+            assert_eq!(p[0], p[1]);
+            assert_eq!(p[1], p[2]);
         }
-        // Monochrome light stays grey.
-        assert_eq!(p[0], p[1]);
-        assert_eq!(p[1], p[2]);
     }
 }
 
