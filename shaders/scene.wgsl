@@ -104,12 +104,12 @@ fn to_local(d: vec3<f32>, q: vec4<f32>) -> vec3<f32> {
 fn ldt_st(p: vec3<f32>) -> vec2<f32> {
     let r = sqrt(p.x * p.x + p.y * p.y);
     let theta = acos(clamp(p.z, -1.0, 1.0));
-    // On the axis itself φ is undefined and the point is the centre whatever φ is.
-    var k = 0.0;
-    if r > 1e-7 {
-        k = 0.5 * theta * INV_PI / r;
+    // On the axis itself φ is undefined: the centre whatever φ is along S, and along −S the
+    // rim at φ = 0, as the CPU sampler reads it (atan2(0, 0) = 0).
+    if r <= 1e-7 {
+        return select(vec2<f32>(0.5), vec2<f32>(1.0, 0.5), p.z < 0.0);
     }
-    return vec2<f32>(0.5) + k * p.xy;
+    return vec2<f32>(0.5) + (0.5 * theta * INV_PI / r) * p.xy;
 }
 
 // What one light adds at a fragment: luminance towards the camera (cd/m²) and illuminance (lx).

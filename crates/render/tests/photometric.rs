@@ -356,3 +356,45 @@ fn values_beyond_half_precision_saturate_instead_of_overflowing() {
         "tone-mapped, not NaN-black"
     );
 }
+
+#[test]
+fn the_direction_opposite_the_aim_reads_the_rim_not_the_centre() {
+    // An uplight 2 m above the floor: the floor point straight below is at θ = 180°, where the
+    // LDT's centre (θ = 0, the brightest value here) must not be read. The rim holds 0.3.
+    let r = renderer();
+    let f = |theta: f64, _phi: f64| {
+        if theta < PI / 2.0 {
+            1.0
+        } else {
+            0.2 + 0.1 * (theta - PI / 2.0) / (PI / 2.0)
+        }
+    };
+    let ldt = bake(128, 1000.0, f);
+    let mut light = downlight("up", [0.0, 2.0, 0.0], 1000.0);
+    light.aim = [0.0, 1.0, 0.0];
+    let s = scene(
+        floor(),
+        vec![ldt.clone()],
+        vec![light],
+        top_camera(3.0, 40.0),
+        N,
+    );
+    let img = render(&r, &s, Shading::Physical);
+    let e = |i, j| img.illuminance.get(i, j)[1] as f64;
+    // Independent expectation at the nadir: E = I(180°)/h² = 1000 · 0.3 / 4.
+    let want = 1000.0 * 0.3 / 4.0;
+    assert!(
+        rel(e(C, C), want) < 0.02,
+        "nadir {} lx, want {want}",
+        e(C, C)
+    );
+    // And no spike: the pixels around it agree within the slope of the distribution there.
+    for (i, j) in [(C - 1, C), (C + 1, C), (C, C - 1), (C, C + 1)] {
+        assert!(
+            rel(e(i, j), e(C, C)) < 0.02,
+            "({i}, {j}): {} vs {}",
+            e(i, j),
+            e(C, C)
+        );
+    }
+}
