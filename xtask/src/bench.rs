@@ -74,8 +74,8 @@ impl Config {
             paper_triangles: 100_000,
             paper_size: (1280, 720),
             // The paper's experiment is short, so it gets more frames: the shared 2-core machine's
-            // frame times scatter by ±15 %. The whole run takes about 2 minutes there when idle.
-            paper_frames: 30,
+            // frame times scatter by ±15 %. The whole run takes about 2.5 minutes there when idle.
+            paper_frames: 60,
             warmup: 2,
             // Reduced from the paper's 1280×720 so that the 256-light and 1M-triangle rows fit the
             // 10-minute budget on lavapipe; the report states the size of every table.
