@@ -1341,7 +1341,9 @@ impl Renderer {
             .map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))
     }
 
-    fn read_texture(
+    /// Reads a whole 2D texture back (waiting for the GPU): rows from the top, tightly packed,
+    /// `bytes_per_pixel` per texel. The texture needs `COPY_SRC`.
+    pub fn read_texture(
         &self,
         texture: &wgpu::Texture,
         bytes_per_pixel: u32,

@@ -539,7 +539,7 @@ impl App {
         let (Some(target), Some((tex, _))) = (&g.target, &g.view) else {
             return Err(Error::Gpu("nothing has been rendered yet".into()));
         };
-        let mut rgba = read_rgba8(&g.renderer, tex)?;
+        let mut rgba = g.renderer.read_texture(tex, 4)?;
         if let (true, Some(scale)) = (self.model.look.false_colour, &self.model.scale) {
             gonio_render::false_colour::draw_legend(&mut rgba, tex.width(), tex.height(), scale);
         }
@@ -927,61 +927,4 @@ fn ldt_image(ctx: &egui::Context, ldt: &Ldt) -> egui::TextureHandle {
     }
     let image = egui::ColorImage::new([m, m], pixels);
     ctx.load_texture("ldt", image, egui::TextureOptions::LINEAR)
-}
-
-/// Reads an 8-bit RGBA texture back, rows from the top.
-fn read_rgba8(renderer: &Renderer, texture: &wgpu::Texture) -> Result<Vec<u8>, Error> {
-    let (w, h) = (texture.width(), texture.height());
-    let row = w * 4;
-    let padded =
-        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let device = renderer.device();
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("screenshot"),
-        size: (padded * h) as u64,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("screenshot"),
-    });
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(h),
-            },
-        },
-        wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-    );
-    renderer.queue().submit([encoder.finish()]);
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
-    rx.recv()
-        .map_err(|_| Error::Gpu("read-back was cancelled".into()))?
-        .map_err(|e| Error::Gpu(format!("mapping the read-back buffer: {e}")))?;
-    let data = slice
-        .get_mapped_range()
-        .map_err(|e| Error::Gpu(format!("reading the read-back buffer: {e}")))?;
-    let mut out = Vec::with_capacity((row * h) as usize);
-    for y in 0..h {
-        let start = (y * padded) as usize;
-        out.extend_from_slice(&data[start..start + row as usize]);
-    }
-    drop(data);
-    buffer.unmap();
-    Ok(out)
 }
