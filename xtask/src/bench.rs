@@ -74,13 +74,13 @@ impl Config {
             paper_triangles: 100_000,
             paper_size: (1280, 720),
             // The paper's experiment is short, so it gets more frames: the shared 2-core machine's
-            // frame times scatter by ±15 %. The whole run takes about 2.5 minutes there when idle.
+            // frame times scatter by ±15 %. The whole run takes about 3.5 minutes there when idle.
             paper_frames: 60,
             warmup: 2,
             // Reduced from the paper's 1280×720 so that the 256-light and 1M-triangle rows fit the
             // 10-minute budget on lavapipe; the report states the size of every table.
             scaling_size: (480, 270),
-            scaling_frames: 20,
+            scaling_frames: 30,
             lights: vec![1, 8, 32, 128, 256],
             triangles: vec![10_000, 100_000, 1_000_000],
             ldt_sizes: vec![128, 512, 2048],
