@@ -26,9 +26,10 @@ pub const TONEMAP_WGSL: &str = include_str!("../../../shaders/tonemap.wgsl");
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Format of the LDT texture array when any LDT has colour.
 pub const LDT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// Format of the LDT texture array when every LDT is monochrome (r = g = b in every texel): one
-/// half float per texel, the same precision per channel as [`LDT_FORMAT`] at a quarter of the
-/// memory and of the filtering work.
+/// Format of the LDT texture array on GPUs when every LDT is monochrome (r = g = b in every
+/// texel): one half float per texel, the same precision per channel as [`LDT_FORMAT`] at a
+/// quarter of the memory and of the filtering work. Software adapters get `R32Float` instead
+/// (see [`LdtStorage::Auto`]).
 pub const LDT_FORMAT_MONO: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 
 /// How the LDT texture array stores its texels.
@@ -87,7 +88,8 @@ fn single_channel(format: wgpu::TextureFormat) -> bool {
 pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// The light record in the storage buffer (80 bytes; the shader's `Light`).
+/// A light as the GPU sees it (80 bytes): the frame as three axes, for tests and tools. What the
+/// storage buffer holds is the smaller record made from it (48 bytes, the shader's `Light`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuLight {
@@ -181,7 +183,7 @@ struct Globals {
     camera_pos: [f32; 3],
     light_count: u32,
     ambient: f32,
-    /// 1 when the LDT array is single-channel ([`LDT_FORMAT_MONO`]).
+    /// 1 when the LDT array is single-channel ([`LDT_FORMAT_MONO`] or `R32Float`).
     mono: u32,
     _pad: [f32; 2],
 }
