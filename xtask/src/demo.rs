@@ -122,11 +122,12 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         let path = options.out.join(&entry.gallery.file);
         write_png(&path, &entry.image)?;
         println!(
-            "{name:>12}: {} ({}×{}, {} panels) in {:.1} s",
+            "{name:>12}: {} ({}×{}, {} panel{}) in {:.1} s",
             path.display(),
             entry.image.width(),
             entry.image.height(),
             entry.panels.len(),
+            if entry.panels.len() == 1 { "" } else { "s" },
             t.elapsed().as_secs_f64()
         );
         entries.push(entry.gallery);
