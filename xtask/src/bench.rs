@@ -295,11 +295,24 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     ));
 
     let paper_scene = with_triangles(&base, config.paper_triangles);
+    // A report of the paper's row and the lookup log only (`--only-paper`, `--only-lookup`).
+    let partial = |paper: Row, lookup: Vec<VariantRow>| Report {
+        adapter: adapter.clone(),
+        backend: format!("{:?}", gpu.renderer.adapter_info().backend),
+        timing: gpu.timing_name().into(),
+        quick: config.quick,
+        paper,
+        lights: vec![],
+        triangles: vec![],
+        ldt_size: vec![],
+        lookup,
+        formats: vec![],
+        elapsed_s: started.elapsed().as_secs_f64(),
+    };
     if config.only_lookup {
         let lookup = lookup_variants(&paper_scene, config, progress)?;
-        let info = gpu.renderer.adapter_info();
-        let empty = |n| Row {
-            triangles: n,
+        let not_measured = Row {
+            triangles: paper_scene.mesh.triangle_count(),
             lights: 0,
             ldt_size: 0,
             width: 0,
@@ -312,19 +325,7 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
             point_wall_ms: f64::NAN,
             goniometric_wall_ms: f64::NAN,
         };
-        return Ok(Report {
-            adapter,
-            backend: format!("{:?}", info.backend),
-            timing: gpu.timing_name().into(),
-            quick: config.quick,
-            paper: empty(paper_scene.mesh.triangle_count()),
-            lights: vec![],
-            triangles: vec![],
-            ldt_size: vec![],
-            lookup,
-            formats: vec![],
-            elapsed_s: started.elapsed().as_secs_f64(),
-        });
+        return Ok(partial(not_measured, lookup));
     }
     let (w, h) = config.paper_size;
     progress(&format!(
@@ -345,20 +346,7 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     };
     progress(&row_line("paper", &paper));
     if config.only_paper {
-        let info = gpu.renderer.adapter_info();
-        return Ok(Report {
-            adapter,
-            backend: format!("{:?}", info.backend),
-            timing: gpu.timing_name().into(),
-            quick: config.quick,
-            paper,
-            lights: vec![],
-            triangles: vec![],
-            ldt_size: vec![],
-            lookup: vec![],
-            formats: vec![],
-            elapsed_s: started.elapsed().as_secs_f64(),
-        });
+        return Ok(partial(paper, vec![]));
     }
 
     let size = config.scaling_size;

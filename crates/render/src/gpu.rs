@@ -743,7 +743,7 @@ impl Renderer {
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("gonio"),
-                // Only used where present (an `R32Float` LDT array, for comparisons).
+                // Where present: monochrome LDTs then filter as `R32Float` on software adapters.
                 required_features: adapter.features() & wgpu::Features::FLOAT32_FILTERABLE,
                 required_limits: adapter.limits(),
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
@@ -1612,6 +1612,55 @@ mod tests {
             }
         }
         assert!(checked > 1000);
+    }
+
+    #[test]
+    fn the_shader_record_turns_the_local_axes_into_o_s_cross_o_and_s() {
+        // Frames with every kind of rotation, including half turns (w = 0), where building a
+        // quaternion from a matrix is most fragile.
+        let frames = [
+            ([0.0, -1.0, 0.0], [1.0, 0.0, 0.0]),
+            ([0.0, 0.0, 1.0], [1.0, 0.0, 0.0]),
+            ([0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]),
+            ([0.6, 0.0, 0.8], [0.0, 1.0, 0.0]),
+            ([0.48, 0.6, 0.64], [0.8, 0.0, -0.6]),
+        ];
+        for (k, (aim, orient)) in frames.into_iter().enumerate() {
+            let g = GpuLight {
+                position: [1.0, 2.0, 3.0],
+                layer: k as i32 - 1,
+                aim,
+                enabled: 1,
+                orient,
+                cos_reach: 0.25,
+                side: [0.0; 3],
+                _pad1: 0.0,
+                colour: [5.0, 6.0, 7.0],
+                _pad2: 0.0,
+            };
+            let l = ShaderLight::from_gpu(&g);
+            let q = glam::DQuat::from_array(l.frame.map(f64::from));
+            let v = |a: [f32; 3]| glam::DVec3::from(a.map(f64::from));
+            let (s, o) = (v(aim), v(orient));
+            // Against the axes themselves (not the matrix the quaternion was made from).
+            for (local, want) in [
+                (glam::DVec3::X, o),
+                (glam::DVec3::Y, s.cross(o)),
+                (glam::DVec3::Z, s),
+            ] {
+                let got = q * local;
+                assert!((got - want).length() < 1e-6, "frame {k}: {got} vs {want}");
+            }
+            // No LDT (layer −1) reads the layer of ones, 0; LDT k reads layer k + 1.
+            assert_eq!(l.layer, k as i32);
+            assert_eq!(
+                (l.position, l.colour, l.cos_reach),
+                (g.position, g.colour, 0.25)
+            );
+            let off = ShaderLight::from_gpu(&GpuLight { enabled: 0, ..g });
+            assert_eq!(off.layer, -1);
+        }
+        assert_eq!(std::mem::size_of::<ShaderLight>(), 48);
     }
 
     #[test]

@@ -398,3 +398,36 @@ fn the_direction_opposite_the_aim_reads_the_rim_not_the_centre() {
         );
     }
 }
+
+#[test]
+fn a_light_without_an_ldt_is_isotropic_next_to_one_with_an_ldt() {
+    // Light "bare" has no LDT (it reads the array's layer of ones), light "beam" sits far away
+    // with the lobe in LDT 0; the floor under "bare" must follow E = I · h / d³ exactly.
+    let r = renderer();
+    let candela = 800.0;
+    let h = 2.0;
+    let mut bare = downlight("bare", [0.0, h, 0.0], candela);
+    bare.ldt = None;
+    let beam = downlight("beam", [40.0, h, 0.0], 1000.0);
+    let cam = top_camera(3.0, 90.0);
+    let s = scene(
+        floor(),
+        vec![bake(128, 1000.0, lobe)],
+        vec![bare, beam],
+        cam,
+        N,
+    );
+    let img = render(&r, &s, Shading::Physical);
+    let mut checked = 0;
+    for j in (0..N).step_by(7) {
+        for i in (0..N).step_by(7) {
+            let p = DVec3::from(floor_point(&cam, i, j, N, N));
+            let d = (p - DVec3::new(0.0, h, 0.0)).length();
+            let want = candela * h / d.powi(3);
+            let gpu = img.illuminance.get(i, j)[1] as f64;
+            assert!(rel(gpu, want) < 0.01, "({i}, {j}): {gpu} lx, want {want}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 64, "{checked}");
+}
