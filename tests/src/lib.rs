@@ -1,1 +1,10 @@
-//! End-to-end tests for gonio live in `tests/`; this library only holds shared helpers.
+//! gonio's end-to-end tests: the whole chain on the libraries' public APIs, from a real
+//! luminaire's IES bytes to the illuminance the renderer reads back, checked against the
+//! photometry itself. Each crate tests its own part; these check that the parts agree with each
+//! other (frames, units, orientation, the LDT's candela scale) when joined as a user joins them.
+//!
+//! The tests sit in this library (there is nothing else in it), so the crate builds one test
+//! binary.
+
+#[cfg(test)]
+mod ies_to_floor;

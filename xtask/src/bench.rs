@@ -238,8 +238,8 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let report = measure(root, &config, &mut |line| eprintln!("bench: {line}"))?;
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let json = serde_json::to_string_pretty(&report)? + "\n";
-    write_atomic(&out.join("report.json"), json.as_bytes())?;
-    write_atomic(&out.join("report.md"), markdown(&report).as_bytes())?;
+    gonio_files::write_atomic(&out.join("report.json"), json.as_bytes())?;
+    gonio_files::write_atomic(&out.join("report.md"), markdown(&report).as_bytes())?;
     println!("{}", markdown(&report));
     println!(
         "wrote {} and {}",
@@ -1191,18 +1191,6 @@ pub fn markdown(r: &Report) -> String {
 
 fn ms_fps(ms: f64) -> String {
     format!("{ms:.2} ms ({:.1} fps)", 1e3 / ms)
-}
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().context("output path has no folder")?;
-    let name = path
-        .file_name()
-        .context("output path has no file name")?
-        .to_string_lossy();
-    let tmp = dir.join(format!(".{name}.tmp"));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
 }
 
 #[cfg(test)]

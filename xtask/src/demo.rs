@@ -19,7 +19,6 @@ use gonio_render::{
 use image::{Rgb, RgbImage};
 
 use crate::canvas::{grid, inset_bottom_right, labelled};
-use crate::files::write_atomic;
 use crate::gallery::{self, Entry};
 
 /// The figures, in gallery order, with the name `--only` selects them by.
@@ -145,7 +144,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     ];
     let html = gallery::page(&entries, &facts);
     let index = options.out.join("index.html");
-    write_atomic(&index, html.as_bytes())?;
+    gonio_files::write_atomic(&index, html.as_bytes())?;
     println!("gallery: {}", index.display());
     Ok(())
 }
@@ -221,8 +220,7 @@ impl Demo {
         let path = self.scenes.join(rel);
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("cannot read the scene {}", path.display()))?;
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let assets = move |p: &Path| std::fs::read(dir.join(p)).map_err(|e| e.to_string());
+        let assets = gonio_files::FsAssets::beside(&path);
         Scene::load(&text, &path.display().to_string(), &assets)
             .with_context(|| format!("cannot load the scene {}", path.display()))
     }
@@ -735,7 +733,7 @@ fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
         image::ImageFormat::Png,
     )
     .context("PNG encoding failed")?;
-    write_atomic(path, &bytes)
+    Ok(gonio_files::write_atomic(path, &bytes)?)
 }
 
 #[cfg(test)]
@@ -761,8 +759,9 @@ mod tests {
     }
 
     /// Renders Fig. 7 small on the CI adapter (lavapipe unless `WGPU_BACKEND` says otherwise) and
-    /// compares it with its committed reference using FLIP. A missing reference is written; on a
-    /// mismatch `reference-actual.png` and `reference-difference.png` are left beside it.
+    /// compares it with its committed reference by FLIP (gonio-golden): a missing reference fails
+    /// unless `UPDATE_GOLDEN=1`; on a mismatch `reference-actual.png` and
+    /// `reference-difference.png` are left beside it.
     #[test]
     fn fig7_renders_and_matches_its_golden_image() {
         let root = crate::workspace_root().unwrap();
@@ -793,34 +792,13 @@ mod tests {
         assert!(m[1] < m[0] && m[2] < m[0] && m[3] < m[0], "{m:?}");
         assert!(m[1] < m[3], "{m:?}");
 
-        let dir = root.join("fixtures/golden/demo-fig7");
-        std::fs::create_dir_all(&dir).unwrap();
-        let reference = dir.join("reference.png");
-        if !reference.exists() {
-            img.save(&reference).unwrap();
-            eprintln!("no reference image; wrote {}", reference.display());
-            return;
-        }
-        let want = image::open(&reference).unwrap().into_rgb8();
-        assert_eq!(want.dimensions(), img.dimensions(), "reference size");
-        let (w, h) = img.dimensions();
-        let error = nv_flip::flip(
-            nv_flip::FlipImageRgb8::with_data(w, h, want.as_raw()),
-            nv_flip::FlipImageRgb8::with_data(w, h, img.as_raw()),
-            nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-        );
-        let mean_error = nv_flip::FlipPool::from_image(&error).mean();
-        if mean_error >= 0.02 {
-            img.save(dir.join("reference-actual.png")).unwrap();
-            let diff = error.apply_color_lut(&nv_flip::magma_lut());
-            RgbImage::from_raw(w, h, diff.to_vec())
-                .unwrap()
-                .save(dir.join("reference-difference.png"))
-                .unwrap();
-            panic!(
-                "mean FLIP error {mean_error:.4} ≥ 0.02; see {}",
-                dir.display()
-            );
+        let reference = root.join("fixtures/golden/demo-fig7/reference.png");
+        match gonio_golden::Golden::new(&reference).check(img) {
+            Ok(gonio_golden::Outcome::Matched { .. }) => {}
+            Ok(gonio_golden::Outcome::Written { reference }) => {
+                eprintln!("UPDATE_GOLDEN: wrote {}", reference.display())
+            }
+            Err(e) => panic!("{e}"),
         }
     }
 

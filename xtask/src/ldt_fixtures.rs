@@ -9,8 +9,8 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use crate::files::write_if_changed as write;
 use anyhow::{Result, bail};
+use gonio_files::write_if_changed as write;
 use gonio_ldt::{Format, Ldt, Metadata, angles_from_st};
 
 /// Paints an N×N image: `f(θ°, φ°)` per texel centre, 0 outside the disc.

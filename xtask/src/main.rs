@@ -7,7 +7,6 @@
 mod bench;
 mod canvas;
 mod demo;
-mod files;
 mod gallery;
 mod ldt_fixtures;
 mod scenes;

@@ -8,10 +8,9 @@
 //! ```
 //!
 //! Everything here returns values; the binary prints them. Outputs are written atomically
-//! (a temporary file in the destination folder, then a rename), an existing output is kept
-//! unless `--force`, and an input is never overwritten, `--force` or not.
+//! (gonio-files: a temporary file in the destination folder, then a rename), an existing output
+//! is kept unless `--force`, and an input is never overwritten, `--force` or not.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -20,6 +19,8 @@ use gonio_photometry::Distribution;
 use rayon::prelude::*;
 
 use gonio_ldt::diagram::Diagram;
+
+use crate::options::{refuse_existing, refuse_overwriting_inputs, write_output};
 
 /// The LDT file formats `ies2ldt` writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -135,80 +136,6 @@ fn load(input: &Path) -> Result<(Distribution, String, Vec<String>), Failure> {
     Ok((dist, name, warnings))
 }
 
-/// Whether `a` and `b` name the same existing file.
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
-    }
-}
-
-/// Writes `bytes` to `path` atomically; an existing `path` is replaced only with `force`, and
-/// never when it is one of `inputs`.
-pub fn write_output(
-    path: &Path,
-    bytes: &[u8],
-    force: bool,
-    inputs: &[PathBuf],
-) -> Result<(), Failure> {
-    if let Some(input) = inputs.iter().find(|i| same_file(i, path)) {
-        return Err(Failure::BadInput(format!(
-            "{}: refusing to overwrite an input ({})",
-            path.display(),
-            input.display()
-        )));
-    }
-    if !force && path.exists() {
-        return Err(Failure::Failed(format!(
-            "{}: already exists; pass --force to replace it",
-            path.display()
-        )));
-    }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let fail = |what: &str, e: &dyn std::fmt::Display| {
-        Failure::Failed(format!("{}: {what}: {e}", path.display()))
-    };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".ies2ldt-")
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(|e| fail("cannot create a temporary file beside it", &e))?;
-    tmp.write_all(bytes)
-        .and_then(|()| tmp.as_file().sync_all())
-        .map_err(|e| fail("cannot write", &e))?;
-    // Temporary files are private (0600); an output should get what a plain write would give
-    // it: the replaced file's permissions, or rw-r--r--.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let perms = std::fs::metadata(path)
-            .map(|m| m.permissions())
-            .unwrap_or_else(|_| std::fs::Permissions::from_mode(0o644));
-        std::fs::set_permissions(tmp.path(), perms)
-            .map_err(|e| fail("cannot set the permissions of the temporary file", &e))?;
-    }
-    if force {
-        tmp.persist(path)
-            .map_err(|e| fail("cannot rename into place", &e.error))?;
-    } else {
-        // No-clobber rename: if another process made the file meanwhile, it is kept.
-        tmp.persist_noclobber(path).map_err(|e| {
-            if e.error.kind() == std::io::ErrorKind::AlreadyExists {
-                Failure::Failed(format!(
-                    "{}: already exists; pass --force to replace it",
-                    path.display()
-                ))
-            } else {
-                fail("cannot rename into place", &e.error)
-            }
-        })?;
-    }
-    Ok(())
-}
-
 fn bake_options(args: &Args, source: String) -> BakeOptions {
     BakeOptions {
         size: args.size,
@@ -294,18 +221,8 @@ pub fn run(args: &Args, progress: bool) -> Result<Outcome, Failure> {
         .map(|o| &o.0)
         .chain(diagram.iter().map(|d| &d.0))
     {
-        if same_file(input, path) {
-            return Err(Failure::BadInput(format!(
-                "{}: refusing to overwrite the input",
-                path.display()
-            )));
-        }
-        if !args.force && path.exists() {
-            return Err(Failure::Failed(format!(
-                "{}: already exists; pass --force to replace it",
-                path.display()
-            )));
-        }
+        refuse_overwriting_inputs(path, std::slice::from_ref(input))?;
+        refuse_existing(path, args.force)?;
     }
     let (dist, name, warnings) = load(input)?;
     let mut outcome = Outcome {
@@ -465,12 +382,7 @@ fn convert_one(
     format: Format,
     inputs: &[PathBuf],
 ) -> Result<PathBuf, Failure> {
-    if !args.force && job.output.exists() {
-        return Err(Failure::Failed(format!(
-            "{}: already exists; pass --force to replace it",
-            job.output.display()
-        )));
-    }
+    refuse_existing(&job.output, args.force)?;
     let (dist, name, _) = load(&job.input)?;
     let ldt = Ldt::bake(&dist, &bake_options(args, name));
     let bytes = ldt

@@ -5,7 +5,7 @@
 pub mod convert;
 mod failure;
 pub mod info;
-pub mod ldt_info;
+pub mod options;
 pub mod render;
 pub mod view;
 

@@ -5,14 +5,13 @@
 //! linear luminance (cd/m²) and illuminance (lux) as OpenEXR. Every file is written atomically
 //! (a temporary file in the same folder, then a rename) and an input is never overwritten.
 
-use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use gonio_render::{
-    AssetReader, Exposure, FalseColour, FrameSettings, GpuOptions, OutputSettings, Renderer, Scene,
-    Shading, ToneCurve,
-};
+use gonio_files::FsAssets;
+use gonio_render::{FalseColour, FrameSettings, GpuOptions, OutputSettings, Renderer, Scene};
+
+use crate::options::{LookArgs, check_extension, refuse_overwriting_inputs};
 
 /// Arguments of `gonio render`.
 #[derive(Debug, Clone, clap::Args)]
@@ -28,33 +27,15 @@ pub struct Args {
     /// Also write the direct illuminance at the visible surfaces in lux (.exr).
     #[arg(long, value_name = "LUX.exr")]
     pub illuminance: Option<PathBuf>,
-    /// Image width in pixels (default: the scene's; alone, the height keeps the aspect ratio).
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Image height in pixels (default: the scene's; alone, the width keeps the aspect ratio).
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// Exposure: an EV100 number or `auto` (default: the scene's).
-    #[arg(long, value_name = "EV|auto", allow_hyphen_values = true)]
-    pub exposure: Option<String>,
-    /// Shading model (default: the scene's).
-    #[arg(long, value_parser = ["physical", "paper", "point"])]
-    pub shading: Option<String>,
-    /// Tone curve (default: the scene's, else ACES).
-    #[arg(long, value_parser = ["aces", "agx"])]
-    pub tone: Option<String>,
-    /// Write illuminance as labelled false-colour bands (lux) instead of the picture.
-    #[arg(long, alias = "false-color")]
-    pub false_colour: bool,
+    /// How the scene is shown (shared with `gonio view`).
+    #[command(flatten)]
+    pub look: LookArgs,
     /// Top of the false-colour scale in lux (default: the brightest pixel, rounded up).
     #[arg(long, value_name = "LUX")]
     pub max_lux: Option<f64>,
     /// Switch a light on or off by name; repeatable.
     #[arg(long = "light", value_name = "NAME=on|off")]
     pub lights: Vec<String>,
-    /// Side of the LDT texture array (default: the scene's, else 512).
-    #[arg(long, value_name = "N")]
-    pub ldt_size: Option<u32>,
     /// Print the adapter, timings and exposure.
     #[arg(short, long)]
     pub verbose: bool,
@@ -69,79 +50,6 @@ impl From<gonio_render::Error> for Failure {
         } else {
             Failure::Failed(e.to_string())
         }
-    }
-}
-
-/// Reads scene assets from the folder of the scene file, remembering what it read so that no
-/// output can overwrite an input.
-pub struct FsAssets {
-    root: PathBuf,
-    read: RefCell<Vec<PathBuf>>,
-}
-
-impl FsAssets {
-    /// Assets relative to `root` (the scene file's folder).
-    pub fn new(root: impl Into<PathBuf>) -> FsAssets {
-        FsAssets {
-            root: root.into(),
-            read: RefCell::new(Vec::new()),
-        }
-    }
-    /// The files read so far, as resolved paths.
-    pub fn files_read(&self) -> Vec<PathBuf> {
-        self.read.borrow().clone()
-    }
-}
-
-impl AssetReader for FsAssets {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
-        let full = self.root.join(path);
-        let bytes = std::fs::read(&full).map_err(|e| e.to_string())?;
-        self.read.borrow_mut().push(full);
-        Ok(bytes)
-    }
-    fn display(&self, path: &Path) -> String {
-        self.root.join(path).display().to_string()
-    }
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
-    }
-}
-
-fn check_extension(path: &Path, ext: &str, flag: &str) -> Result<(), Failure> {
-    let ok = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case(ext));
-    if ok {
-        Ok(())
-    } else {
-        Err(Failure::BadInput(format!(
-            "{flag} {}: expected a .{ext} file name",
-            path.display()
-        )))
     }
 }
 
@@ -163,6 +71,15 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     if let Some(p) = &args.illuminance {
         check_extension(p, "exr", "--illuminance")?;
     }
+    let look = &args.look;
+    let (exposure, ldt_size) = (look.exposure()?, look.ldt_size()?);
+    if let Some(m) = args.max_lux
+        && !(m.is_finite() && m > 0.0)
+    {
+        return Err(Failure::BadInput(format!(
+            "--max-lux {m}: expected lux > 0"
+        )));
+    }
     let started = Instant::now();
     let text = std::fs::read_to_string(&args.scene).map_err(|e| {
         Failure::BadInput(format!(
@@ -170,44 +87,17 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
             args.scene.display()
         ))
     })?;
-    let root = args
-        .scene
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_default();
-    let assets = FsAssets::new(root);
+    let assets = FsAssets::beside(&args.scene);
     let file_name = args.scene.display().to_string();
     let mut desc = gonio_render::parse_scene(&text, &file_name)?;
-    if let Some(n) = args.ldt_size {
-        if !(2..=8192).contains(&n) {
-            return Err(Failure::BadInput(format!(
-                "--ldt-size {n}: expected 2..=8192"
-            )));
-        }
+    if let Some(n) = ldt_size {
         desc.render.ldt_size = n;
     }
     let mut scene = Scene::from_desc(desc, &file_name, &assets)?;
     for w in &scene.warnings {
         log(format!("warning: {w}"));
     }
-    let (scene_w, scene_h) = (scene.desc.render.width, scene.desc.render.height);
-    let (width, height) = match (args.width, args.height) {
-        (Some(w), Some(h)) => (w, h),
-        (Some(w), None) => (
-            w,
-            ((w as u64 * scene_h as u64 + scene_w as u64 / 2) / scene_w as u64).max(1) as u32,
-        ),
-        (None, Some(h)) => (
-            ((h as u64 * scene_w as u64 + scene_h as u64 / 2) / scene_h as u64).max(1) as u32,
-            h,
-        ),
-        (None, None) => (scene_w, scene_h),
-    };
-    if width == 0 || height == 0 || width > 8192 || height > 8192 {
-        return Err(Failure::BadInput(format!(
-            "image size {width}×{height}: expected 1..=8192 per side"
-        )));
-    }
+    let (width, height) = scene.desc.render.size_for(look.width, look.height)?;
     for spec in &args.lights {
         let (name, state) = spec.split_once('=').ok_or_else(|| {
             Failure::BadInput(format!("--light {spec}: expected NAME=on or NAME=off"))
@@ -231,36 +121,19 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         scene.lights[k].enabled = on;
     }
     let mut frame = FrameSettings::from_desc(&scene.desc);
-    if let Some(s) = &args.shading {
-        frame.shading = Shading::from_name(s).unwrap_or_default();
+    if let Some(s) = look.shading() {
+        frame.shading = s;
     }
     let mut output = OutputSettings::from_render(&scene.desc.render);
     output.width = width;
     output.height = height;
-    if let Some(e) = &args.exposure {
-        output.exposure = match e.as_str() {
-            "auto" => Exposure::Auto,
-            v => match v.parse::<f64>() {
-                Ok(x) if x.is_finite() => Exposure::Ev100(x),
-                _ => {
-                    return Err(Failure::BadInput(format!(
-                        "--exposure {v}: expected a number (EV100) or auto"
-                    )));
-                }
-            },
-        };
+    if let Some(e) = exposure {
+        output.exposure = e;
     }
-    if let Some(t) = &args.tone {
-        output.tone_curve = ToneCurve::from_name(t).unwrap_or_default();
+    if let Some(t) = look.tone() {
+        output.tone_curve = t;
     }
-    if let Some(m) = args.max_lux
-        && !(m.is_finite() && m > 0.0)
-    {
-        return Err(Failure::BadInput(format!(
-            "--max-lux {m}: expected lux > 0"
-        )));
-    }
-    if args.false_colour {
+    if look.false_colour {
         output.false_colour = Some(FalseColour {
             max_lux: args.max_lux,
             ..Default::default()
@@ -271,15 +144,10 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         .chain(&args.hdr)
         .chain(&args.illuminance)
         .collect();
-    for out in &outputs {
-        for input in std::iter::once(args.scene.clone()).chain(assets.files_read()) {
-            if same_file(out, &input) {
-                return Err(Failure::BadInput(format!(
-                    "{}: refusing to overwrite an input file",
-                    out.display()
-                )));
-            }
-        }
+    let mut inputs = assets.files_read();
+    inputs.push(args.scene.clone());
+    for out in outputs {
+        refuse_overwriting_inputs(out, &inputs)?;
     }
     let loaded = started.elapsed();
 
@@ -310,9 +178,7 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     let mut written = Vec::new();
     let mut write =
         |path: &Path, bytes: Result<Vec<u8>, gonio_render::Error>| -> Result<(), Failure> {
-            let bytes = bytes?;
-            write_atomic(path, &bytes)
-                .map_err(|e| Failure::Failed(format!("{}: cannot write: {e}", path.display())))?;
+            gonio_files::write_atomic(path, &bytes?).map_err(|e| Failure::Failed(e.to_string()))?;
             written.push(path.to_path_buf());
             Ok(())
         };
@@ -335,30 +201,4 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         written,
         ev100: image.ev100,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn atomic_writes_replace_the_file_and_leave_no_temporary() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("a.png");
-        std::fs::write(&p, b"old").unwrap();
-        write_atomic(&p, b"new").unwrap();
-        assert_eq!(std::fs::read(&p).unwrap(), b"new");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
-    }
-
-    #[test]
-    fn extensions_are_checked() {
-        assert!(check_extension(Path::new("x.PNG"), "png", "-o").is_ok());
-        assert_eq!(
-            check_extension(Path::new("x.jpg"), "png", "-o")
-                .unwrap_err()
-                .exit_code(),
-            2
-        );
-    }
 }

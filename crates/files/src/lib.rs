@@ -1,8 +1,8 @@
 //! How gonio's front ends (the CLI, the viewer, xtask) touch files, so that each rule is written
 //! once: every write is atomic (a temporary file in the destination's folder, flushed, then renamed
 //! onto it, so a reader or a crash never sees half a file), a no-clobber variant refuses to replace
-//! an existing file, and `FsAssets` (feature `assets`, next) will be the renderer's `AssetReader`
-//! over the scene file's folder.
+//! an existing file, and [`FsAssets`] (feature `assets`) is the renderer's
+//! [`AssetReader`](gonio_render::AssetReader) over the scene file's folder.
 //!
 //! The libraries below the front ends never touch the file system; this crate sits between the
 //! renderer and the viewer in the dependency order (`render → files → view → cli`). Its write
@@ -10,8 +10,14 @@
 //! gonio-golden writes its references through [`write_atomic`] and the renderer's own tests use
 //! gonio-golden.
 
+#[cfg(feature = "assets")]
+mod assets;
 mod error;
 mod write;
 
+#[cfg(feature = "assets")]
+pub use assets::FsAssets;
 pub use error::Error;
-pub use write::{Overwrite, folder_of, write_atomic, write_if_changed, write_new, write_with};
+pub use write::{
+    Overwrite, folder_of, same_file, write_atomic, write_if_changed, write_new, write_with,
+};

@@ -28,6 +28,15 @@ pub fn folder_of(path: &Path) -> &Path {
     }
 }
 
+/// Whether `a` and `b` name the same existing file (by any path: links, `..`, relative), so a
+/// front end can refuse to write over one of its inputs.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (fs::canonicalize(a), fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
+
 /// Writes `bytes` to `path` atomically, replacing what is there.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     write_with(path, Overwrite::Replace, |w| w.write_all(bytes))
@@ -209,6 +218,21 @@ mod tests {
         assert_eq!(fs::metadata(&p).unwrap().modified().unwrap(), before);
         assert!(write_if_changed(&p, b"two").unwrap());
         assert_eq!(fs::read(&p).unwrap(), b"two");
+    }
+
+    #[test]
+    fn the_same_file_is_recognised_by_another_path_and_a_missing_one_is_not() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.toml");
+        fs::write(&a, "x").unwrap();
+        fs::create_dir(dir.path().join("sub")).unwrap();
+        assert!(same_file(&a, &dir.path().join("sub/../a.toml")));
+        assert!(!same_file(&a, &dir.path().join("b.toml")));
+        fs::write(dir.path().join("b.toml"), "x").unwrap();
+        assert!(
+            !same_file(&a, &dir.path().join("b.toml")),
+            "same bytes, other file"
+        );
     }
 
     #[test]

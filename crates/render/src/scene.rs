@@ -154,6 +154,30 @@ impl Default for RenderSettings {
     }
 }
 
+impl RenderSettings {
+    /// The picture size for optional `width`/`height` overrides (the CLI's `--width`/`--height`):
+    /// both given, or one with the other following this scene's aspect ratio (rounded, at least
+    /// 1), or the scene's own size; [`Error::Invalid`] outside 1..=[`MAX_IMAGE_SIDE`] per side.
+    pub fn size_for(&self, width: Option<u32>, height: Option<u32>) -> Result<(u32, u32), Error> {
+        let (sw, sh) = (u64::from(self.width), u64::from(self.height));
+        let follow = |a: u32, num: u64, den: u64| ((u64::from(a) * num + den / 2) / den).max(1);
+        let (w, h) = match (width, height) {
+            (Some(w), Some(h)) => (u64::from(w), u64::from(h)),
+            (Some(w), None) => (u64::from(w), follow(w, sh, sw)),
+            (None, Some(h)) => (follow(h, sw, sh), u64::from(h)),
+            (None, None) => (sw, sh),
+        };
+        let side = 1..=u64::from(MAX_IMAGE_SIDE);
+        if !side.contains(&w) || !side.contains(&h) {
+            return Err(Error::Invalid {
+                what: "picture size".into(),
+                message: format!("{w}×{h}: expected 1..={MAX_IMAGE_SIDE} per side"),
+            });
+        }
+        Ok((w as u32, h as u32))
+    }
+}
+
 /// A model's placement: scale, then rotation about +Y, then translation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transform {
@@ -684,6 +708,24 @@ pub fn default_orient(aim: [f64; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn size_overrides_keep_the_aspect_ratio_and_stay_in_range() {
+        let r = RenderSettings {
+            width: 1280,
+            height: 720,
+            ..Default::default()
+        };
+        assert_eq!(r.size_for(None, None).unwrap(), (1280, 720));
+        assert_eq!(r.size_for(Some(320), None).unwrap(), (320, 180));
+        // 100 · 16/9 = 177.8 → 178.
+        assert_eq!(r.size_for(None, Some(100)).unwrap(), (178, 100));
+        assert_eq!(r.size_for(Some(3), Some(5)).unwrap(), (3, 5));
+        assert_eq!(r.size_for(Some(1), None).unwrap(), (1, 1));
+        let e = r.size_for(Some(0), Some(3)).unwrap_err();
+        assert!(e.is_bad_input() && e.to_string().contains("0×3"), "{e}");
+        assert!(r.size_for(Some(8193), None).is_err());
+    }
 
     const GOOD: &str = r#"
 [camera]

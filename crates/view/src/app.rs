@@ -26,10 +26,11 @@ use winit::window::{Window, WindowId};
 use crate::camera::{CameraController, Pose};
 use crate::error::Error;
 use crate::polar::polar_curves;
-use crate::session::{self, decode_distribution, folder_of, write_atomic};
+use crate::session;
 use crate::state::{LayerPlan, SourceRef, ViewState};
 use crate::ui::{self, Action, Look, Model, PreviewPanel};
 use crate::watch::{Outcome, WatchedFile};
+use gonio_files::{folder_of, write_atomic};
 
 /// The 8-bit format of the viewport texture egui shows (egui expects gamma-encoded `Unorm`).
 const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -150,11 +151,11 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             let size = options
                 .ldt_size
                 .unwrap_or(gonio_render::scene::DEFAULT_LDT_SIZE);
-            let p = path.clone();
+            let p = path.display().to_string();
             let wake = waker.clone();
             let watched = WatchedFile::open(
                 path,
-                move |b| decode_distribution(b, &p, size),
+                move |b| Ok(gonio_render::distribution_from_bytes(b, &p, size)?),
                 move || {
                     if let Some(proxy) = wake.get() {
                         let _ = proxy.send_event(UserEvent::FileChanged);
@@ -172,10 +173,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
     };
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
-        .map_err(|e| {
-            Error::Window(format!(
-                "cannot open a window: {e} (is DISPLAY or WAYLAND_DISPLAY set?)"
-            ))
+        .map_err(|e| Error::Window {
+            what: "cannot open a window (is DISPLAY or WAYLAND_DISPLAY set?)",
+            source: e.into(),
         })?;
     let proxy = event_loop.create_proxy();
     let _ = waker.set(proxy.clone());
@@ -190,7 +190,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         state.mark_saved();
     }
     let r = &scene.desc.render;
-    let size = session::output_size((r.width, r.height), options.width, options.height)?;
+    let size = r.size_for(options.width, options.height)?;
     let c = scene.desc.camera;
     let camera = CameraController::new(Pose {
         position: c.position,
@@ -199,7 +199,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         fov_y: c.fov_y,
     });
     let files = match &launch {
-        Launch::Scene(p) => session::distribution_files(&folder_of(p)),
+        Launch::Scene(p) => session::distribution_files(folder_of(p)),
         Launch::Preview(_) => Vec::new(),
     };
     let model = Model {
@@ -260,9 +260,10 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         backup_written: false,
         animating: false,
     };
-    event_loop
-        .run_app(&mut app)
-        .map_err(|e| Error::Window(e.to_string()))?;
+    event_loop.run_app(&mut app).map_err(|e| Error::Window {
+        what: "the event loop failed",
+        source: e.into(),
+    })?;
     let _ = &app.proxy;
     if let Some(e) = app.error.take() {
         return Err(e);
@@ -302,11 +303,10 @@ impl App {
         let attrs = Window::default_attributes()
             .with_title(format!("gonio — {}", self.model.title))
             .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
-        let window = Arc::new(
-            event_loop
-                .create_window(attrs)
-                .map_err(|e| Error::Window(e.to_string()))?,
-        );
+        let window = Arc::new(event_loop.create_window(attrs).map_err(|e| Error::Window {
+            what: "cannot create the window",
+            source: e.into(),
+        })?);
         let backends = gonio_render::gpu::backends_from_env();
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
             event_loop.owned_display_handle(),
@@ -315,15 +315,18 @@ impl App {
         let instance = wgpu::Instance::new(desc);
         let surface = instance
             .create_surface(window.clone())
-            .map_err(|e| Error::Window(format!("cannot create a surface: {e}")))?;
+            .map_err(|e| Error::Window {
+                what: "cannot create a surface",
+                source: e.into(),
+            })?;
         let renderer = pollster::block_on(Renderer::with_instance(
             instance,
             Some(&surface),
             wgpu::PowerPreference::HighPerformance,
         ))?;
         let caps = surface.get_capabilities(renderer.adapter());
-        let format = pick_format(&caps)
-            .ok_or_else(|| Error::Window("the surface supports no format".into()))?;
+        let format =
+            pick_format(&caps).ok_or(Error::NotReady("window: the surface supports no format"))?;
         let inner = window.inner_size();
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -344,7 +347,7 @@ impl App {
         let scene = self
             .scene
             .take()
-            .ok_or_else(|| Error::Gpu("the scene was already uploaded".into()))?;
+            .ok_or(Error::NotReady("the scene was already uploaded"))?;
         let mut gpu = renderer.upload(&scene, self.ldt_size)?;
         gpu.set_lights(&renderer, &self.model.state.render_lights())?;
         self.model.state.take_dirty();
@@ -472,19 +475,13 @@ impl App {
         let layer = match plan {
             LayerPlan::Reuse(k) => k,
             LayerPlan::Replace(k) | LayerPlan::Append(k) => {
-                let ldt = std::fs::read(&full)
-                    .map_err(|e| format!("{}: {e}", full.display()))
-                    .and_then(|b| {
-                        decode_distribution(&b, &full, self.ldt_size)
-                            .map_err(|e| format!("{}: {e}", full.display()))
-                    });
-                match ldt {
+                match session::read_distribution(&full, self.ldt_size) {
                     Ok(ldt) => {
                         self.install_ldt(k, ldt);
                         k
                     }
                     Err(e) => {
-                        self.status(e, true);
+                        self.status(e.to_string(), true);
                         return;
                     }
                 }
@@ -532,12 +529,9 @@ impl App {
     /// Writes the viewport as a PNG (legend included in false colour) and, if `hdr` is given, the
     /// luminance as an EXR.
     fn screenshot(&mut self, png: &Path, hdr: Option<&Path>) -> Result<(), Error> {
-        let g = self
-            .gfx
-            .as_ref()
-            .ok_or_else(|| Error::Gpu("no window".into()))?;
+        let g = self.gfx.as_ref().ok_or(Error::NotReady("no window"))?;
         let (Some(target), Some((tex, _))) = (&g.target, &g.view) else {
-            return Err(Error::Gpu("nothing has been rendered yet".into()));
+            return Err(Error::NotReady("nothing has been rendered yet"));
         };
         let mut rgba = g.renderer.read_texture(tex, 4)?;
         if let (true, Some(scale)) = (self.model.look.false_colour, &self.model.scale) {
@@ -609,10 +603,7 @@ impl App {
             }
         }
 
-        let g = self
-            .gfx
-            .as_mut()
-            .ok_or_else(|| Error::Gpu("no window".into()))?;
+        let g = self.gfx.as_mut().ok_or(Error::NotReady("no window"))?;
         let rect = out.viewport.unwrap_or(egui::Rect::from_min_size(
             egui::Pos2::ZERO,
             egui::vec2(1.0, 1.0),
@@ -710,10 +701,7 @@ impl App {
                 self.screenshot(&p, None)?;
             }
         }
-        let g = self
-            .gfx
-            .as_mut()
-            .ok_or_else(|| Error::Gpu("no window".into()))?;
+        let g = self.gfx.as_mut().ok_or(Error::NotReady("no window"))?;
 
         // egui on top, into the surface. Texture updates go first: they must not be lost even
         // when the surface is not ready this time (egui sends the font atlas only once).

@@ -1,10 +1,12 @@
-//! Loading what a viewer session shows: a scene file from disk, or the built-in test room lit by
-//! one distribution file for `gonio preview`; and the small file-system helpers they share.
+//! Loading what a viewer session shows: a scene file from disk (its assets through
+//! gonio-files' `FsAssets`), or the built-in test room lit by one distribution file for
+//! `gonio preview`; and saving the edited lights back (atomically, through gonio-files).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use gonio_render::ldt::{Format, Ldt, bake_ies};
-use gonio_render::{AssetReader, MemoryAssets, Scene};
+use gonio_files::{FsAssets, write_atomic};
+use gonio_render::ldt::Ldt;
+use gonio_render::{MemoryAssets, Scene};
 
 use crate::error::Error;
 
@@ -13,53 +15,6 @@ pub const TEST_ROOM_TOML: &str = include_str!("../../../fixtures/scenes/test-roo
 const TEST_ROOM_OBJ: &[u8] = include_bytes!("../../../fixtures/scenes/test-room/test-room.obj");
 const TEST_ROOM_MTL: &[u8] = include_bytes!("../../../fixtures/scenes/test-room/test-room.mtl");
 const TEST_ROOM_IES: &[u8] = include_bytes!("../../../fixtures/scenes/test-room/downlight.ies");
-
-/// Reads scene assets from the scene's folder.
-pub struct FsAssets {
-    root: PathBuf,
-}
-
-impl FsAssets {
-    /// Assets relative to `root`.
-    pub fn new(root: impl Into<PathBuf>) -> FsAssets {
-        FsAssets { root: root.into() }
-    }
-}
-
-impl AssetReader for FsAssets {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
-        std::fs::read(self.root.join(path)).map_err(|e| e.to_string())
-    }
-    fn display(&self, path: &Path) -> String {
-        self.root.join(path).display().to_string()
-    }
-}
-
-/// The folder of a file path (`.` for a bare file name).
-pub fn folder_of(path: &Path) -> PathBuf {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename, so a
-/// reader (or a crash) never sees half a file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = folder_of(path).join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(|e| Error::Io {
-        path: path.display().to_string(),
-        message: format!("cannot write: {e}"),
-    })
-}
 
 /// Ctrl+S: writes the lights that changed from `saved` to `current` into the scene file at `path`
 /// (re-read now, so edits made meanwhile in an editor are kept). Before the first write of a
@@ -72,10 +27,7 @@ pub fn save_scene(
     backup: bool,
 ) -> Result<bool, Error> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: file.clone(),
-        message: format!("cannot read the scene file: {e}"),
-    })?;
+    let text = read_scene_text(path)?;
     let new = crate::writeback::write_lights(&text, &file, saved, current)?;
     if new == text {
         return Ok(false);
@@ -89,40 +41,39 @@ pub fn save_scene(
     Ok(true)
 }
 
-/// Decodes a distribution file by its extension: an LDT image (`.hdr`, `.exr`, `.png`) or an IES
-/// file, baked at `ldt_size` (the texture array's size).
-pub fn decode_distribution(bytes: &[u8], path: &Path, ldt_size: u32) -> Result<Ldt, String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if ext == "ies" {
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        return bake_ies(bytes, &name, ldt_size);
-    }
-    let format = Format::from_extension(&ext).ok_or_else(|| {
-        format!("unknown extension \".{ext}\"; expected .hdr, .exr, .png (an LDT) or .ies")
-    })?;
-    Ldt::decode(bytes, format).map_err(|e| e.to_string())
+fn read_scene_text(path: &Path) -> Result<String, Error> {
+    std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        what: "the scene file",
+        source,
+    })
 }
 
 /// Reads and loads a scene file; returns the scene and its text.
 pub fn load_scene(path: &Path, ldt_size: Option<u32>) -> Result<(Scene, String), Error> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Read {
-        path: file.clone(),
-        message: format!("cannot read the scene file: {e}"),
-    })?;
+    let text = read_scene_text(path)?;
     let mut desc = gonio_render::parse_scene(&text, &file)?;
     if let Some(n) = ldt_size {
         desc.render.ldt_size = n;
     }
-    let scene = Scene::from_desc(desc, &file, &FsAssets::new(folder_of(path)))?;
+    let scene = Scene::from_desc(desc, &file, &FsAssets::beside(path))?;
     Ok((scene, text))
+}
+
+/// Reads and decodes a distribution file (an LDT image or an IES file, baked at `ldt_size`), for
+/// swapping a light's LDT.
+pub fn read_distribution(path: &Path, ldt_size: u32) -> Result<Ldt, Error> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        what: "the distribution file",
+        source,
+    })?;
+    Ok(gonio_render::distribution_from_bytes(
+        &bytes,
+        &path.display().to_string(),
+        ldt_size,
+    )?)
 }
 
 /// The built-in test room with its one luminaire lit by `ldt` (candela from the LDT's metadata).
@@ -160,28 +111,6 @@ pub fn distribution_files(folder: &Path) -> Vec<String> {
     v
 }
 
-/// The output size for optional `--width`/`--height` overrides: both given, or one keeping the
-/// scene's aspect ratio (the same rule as `gonio render`).
-pub fn output_size(
-    scene: (u32, u32),
-    width: Option<u32>,
-    height: Option<u32>,
-) -> Result<(u32, u32), Error> {
-    let (sw, sh) = (scene.0 as u64, scene.1 as u64);
-    let (w, h) = match (width, height) {
-        (Some(w), Some(h)) => (w, h),
-        (Some(w), None) => (w, ((w as u64 * sh + sw / 2) / sw).max(1) as u32),
-        (None, Some(h)) => (((h as u64 * sw + sh / 2) / sh).max(1) as u32, h),
-        (None, None) => scene,
-    };
-    if w == 0 || h == 0 || w > 8192 || h > 8192 {
-        return Err(Error::Edit(format!(
-            "window size {w}×{h}: expected 1..=8192 per side"
-        )));
-    }
-    Ok((w, h))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,29 +131,6 @@ mod tests {
         assert_eq!(scene.lights[0].candela_scale, 40.0);
         assert_eq!(scene.ldts[0].size(), 16);
         assert!(scene.mesh.triangle_count() > 0);
-    }
-
-    #[test]
-    fn sizes_follow_the_render_rule() {
-        assert_eq!(output_size((1280, 720), None, None).unwrap(), (1280, 720));
-        assert_eq!(
-            output_size((1280, 720), Some(320), None).unwrap(),
-            (320, 180)
-        );
-        assert_eq!(
-            output_size((960, 720), None, Some(120)).unwrap(),
-            (160, 120)
-        );
-        assert!(output_size((1280, 720), Some(0), Some(3)).is_err());
-    }
-
-    #[test]
-    fn distributions_decode_by_extension_and_errors_say_what_was_expected() {
-        let e = decode_distribution(b"x", Path::new("a.txt"), 64).unwrap_err();
-        assert!(e.contains(".hdr") && e.contains(".ies"), "{e}");
-        let ldt = decode_distribution(TEST_ROOM_IES, Path::new("d.IES"), 64).unwrap();
-        assert_eq!(ldt.size(), 64);
-        assert!(decode_distribution(b"garbage", Path::new("a.exr"), 64).is_err());
     }
 
     #[test]
@@ -268,13 +174,31 @@ mod tests {
     }
 
     #[test]
-    fn atomic_writes_leave_no_temporary_behind() {
+    fn a_missing_scene_or_distribution_is_bad_input_naming_the_file() {
         let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("s.toml");
-        std::fs::write(&p, "old").unwrap();
-        write_atomic(&p, b"new").unwrap();
-        assert_eq!(std::fs::read_to_string(&p).unwrap(), "new");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
-        assert_eq!(distribution_files(dir.path()), Vec::<String>::new());
+        let e = load_scene(&dir.path().join("gone.toml"), None).unwrap_err();
+        assert!(e.is_bad_input(), "{e}");
+        assert!(
+            e.to_string()
+                .contains("gone.toml: cannot read the scene file"),
+            "{e}"
+        );
+        let e = read_distribution(&dir.path().join("gone.exr"), 64).unwrap_err();
+        assert!(
+            e.is_bad_input() && e.to_string().contains("gone.exr"),
+            "{e}"
+        );
+        std::fs::write(dir.path().join("bad.exr"), b"garbage").unwrap();
+        let e = read_distribution(&dir.path().join("bad.exr"), 64).unwrap_err();
+        assert!(e.is_bad_input() && e.to_string().contains("bad.exr"), "{e}");
+    }
+
+    #[test]
+    fn only_distribution_files_are_offered() {
+        let dir = tempfile::tempdir().unwrap();
+        for f in ["b.ies", "a.EXR", "scene.toml", ".hidden.hdr", "c.png"] {
+            std::fs::write(dir.path().join(f), "x").unwrap();
+        }
+        assert_eq!(distribution_files(dir.path()), ["a.EXR", "b.ies", "c.png"]);
     }
 }

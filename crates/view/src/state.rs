@@ -9,13 +9,11 @@
 //! says so. All of this is plain data and is unit-tested without a window or a GPU.
 
 use glam::DVec3;
+use gonio_render::colour::{CCT_MAX_K, CCT_MIN_K};
+use gonio_render::scene::{default_orient, orthogonalise};
 
 use crate::error::Error;
 
-/// Lowest colour temperature the scene format accepts, kelvin.
-pub const CCT_MIN_K: f64 = 1000.0;
-/// Highest colour temperature the scene format accepts, kelvin.
-pub const CCT_MAX_K: f64 = 25000.0;
 /// The colour-temperature range offered by the slider, kelvin (the range of real lamps).
 pub const CCT_SLIDER_K: std::ops::RangeInclusive<f64> = 1800.0..=12000.0;
 
@@ -152,23 +150,6 @@ fn check_direction(v: [f64; 3], what: &str) -> Result<DVec3, Error> {
         )));
     }
     Ok(d.normalize())
-}
-
-/// `o` made orthogonal to the unit vector `s` and normalised; `None` when (nearly) parallel.
-pub fn orthogonalise(s: DVec3, o: DVec3) -> Option<DVec3> {
-    let p = o - s * o.dot(s);
-    (p.length() > 1e-6 * o.length().max(1e-300)).then(|| p.normalize())
-}
-
-/// The orientation used when none fits: +X made orthogonal to the aim, or +Z for a light aimed
-/// along X (the scene format's default).
-pub fn default_orient(s: DVec3) -> DVec3 {
-    if s.x.abs() < 0.999
-        && let Some(o) = orthogonalise(s, DVec3::X)
-    {
-        return o;
-    }
-    orthogonalise(s, DVec3::Z).unwrap_or(DVec3::Z)
 }
 
 impl ViewState {
@@ -409,17 +390,15 @@ fn apply_light_edit(l: &mut LightState, e: LightEdit) -> Result<(), Error> {
         LightEdit::Aim(a) => {
             let s = check_direction(a, "aim")?;
             // Keep O as close to what it was as the new S allows.
-            let o = orthogonalise(s, DVec3::from(l.orient)).unwrap_or_else(|| default_orient(s));
-            l.aim = s.into();
-            l.orient = o.into();
+            let s: [f64; 3] = s.into();
+            l.orient = orthogonalise(s, l.orient).unwrap_or_else(|| default_orient(s));
+            l.aim = s;
         }
         LightEdit::Orient(o) => {
-            let s = DVec3::from(l.aim);
             let o = check_direction(o, "orient")?;
-            let o = orthogonalise(s, o).ok_or_else(|| {
+            l.orient = orthogonalise(l.aim, o.into()).ok_or_else(|| {
                 Error::Edit("orient is parallel to aim; φ = 0 would be undefined".into())
             })?;
-            l.orient = o.into();
         }
         LightEdit::Candela(c) => {
             if let Some(x) = c

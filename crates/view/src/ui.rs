@@ -150,7 +150,7 @@ pub fn aim_from_angles(tilt: f64, pan: f64) -> [f64; 3] {
 /// The roll of O about S, degrees, measured from the default orientation for that aim.
 pub fn roll_angle(aim: [f64; 3], orient: [f64; 3]) -> f64 {
     let s = glam::DVec3::from(aim);
-    let base = crate::state::default_orient(s);
+    let base = glam::DVec3::from(gonio_render::scene::default_orient(aim));
     let o = glam::DVec3::from(orient);
     // Counter-clockwise seen looking along S, like φ: towards O × S.
     let y = base.cross(s).dot(o);
@@ -161,7 +161,7 @@ pub fn roll_angle(aim: [f64; 3], orient: [f64; 3]) -> f64 {
 /// O for a roll about S from the default orientation, degrees (inverse of [`roll_angle`]).
 pub fn orient_from_roll(aim: [f64; 3], roll: f64) -> [f64; 3] {
     let s = glam::DVec3::from(aim).normalize();
-    let base = crate::state::default_orient(s);
+    let base = glam::DVec3::from(gonio_render::scene::default_orient(s.into()));
     // Counter-clockwise seen looking along S is clockwise about S by the right-hand rule.
     glam::DQuat::from_axis_angle(s, -roll.to_radians())
         .mul_vec3(base)

@@ -147,7 +147,7 @@ impl<T> Reloader<T> {
     }
 }
 
-type Decoder<T> = Box<dyn Fn(&[u8]) -> Result<T, String> + Send>;
+type Decoder<T> = Box<dyn Fn(&[u8]) -> Result<T, Error> + Send>;
 
 /// A file decoded into a `T`, reloaded when it changes on disk.
 pub struct WatchedFile<T> {
@@ -161,27 +161,26 @@ pub struct WatchedFile<T> {
     polling: bool,
 }
 
-fn read(path: &Path) -> Result<Vec<u8>, String> {
-    std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
+fn read(path: &Path) -> Result<Vec<u8>, Error> {
+    std::fs::read(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        what: "the watched file",
+        source,
+    })
 }
 
 impl<T> WatchedFile<T> {
     /// Reads and decodes `path` (an error if that fails: there is no good value yet) and starts
     /// watching it. `wake` is called from the watcher's thread on every change, e.g. to wake an
-    /// event loop, which should then call [`WatchedFile::poll`].
+    /// event loop, which should then call [`WatchedFile::poll`]. `decode`'s errors should name
+    /// the file (they are shown as they are).
     pub fn open(
         path: &Path,
-        decode: impl Fn(&[u8]) -> Result<T, String> + Send + 'static,
+        decode: impl Fn(&[u8]) -> Result<T, Error> + Send + 'static,
         wake: impl Fn() + Send + Sync + 'static,
     ) -> Result<WatchedFile<T>, Error> {
-        let bytes = read(path).map_err(|message| Error::Read {
-            path: path.display().to_string(),
-            message,
-        })?;
-        let value = decode(&bytes).map_err(|message| Error::Distribution {
-            file: path.display().to_string(),
-            message,
-        })?;
+        let bytes = read(path)?;
+        let value = decode(&bytes)?;
         let (tx, events) = channel();
         let name = path.file_name().map(|n| n.to_os_string());
         let handler = move |res: notify::Result<notify::Event>| {
@@ -199,10 +198,7 @@ impl<T> WatchedFile<T> {
             }
         };
         // Watch the folder: an atomic save renames a new file over the old one.
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let dir = gonio_files::folder_of(path).to_path_buf();
         let handler = std::sync::Arc::new(std::sync::Mutex::new(handler));
         let h1 = handler.clone();
         let native =
@@ -222,14 +218,14 @@ impl<T> WatchedFile<T> {
                     move |r| (handler.lock().unwrap_or_else(|p| p.into_inner()))(r),
                     config,
                 )
-                .map_err(|e| Error::Watch {
-                    path: path.display().to_string(),
-                    message: e.to_string(),
+                .map_err(|source| Error::Watch {
+                    path: path.to_path_buf(),
+                    source,
                 })?;
                 w.watch(&dir, notify::RecursiveMode::NonRecursive)
-                    .map_err(|e| Error::Watch {
-                        path: path.display().to_string(),
-                        message: e.to_string(),
+                    .map_err(|source| Error::Watch {
+                        path: path.to_path_buf(),
+                        source,
                     })?;
                 (Box::new(w), true)
             }
@@ -254,10 +250,12 @@ impl<T> WatchedFile<T> {
         if !self.debounce.fire(now) {
             return Outcome::Unchanged;
         }
-        let (decode, path) = (&self.decode, &self.path);
-        self.reloader.offer(read(path), |b| {
-            decode(b).map_err(|e| format!("{}: {e}", path.display()))
-        })
+        // The reloader keeps messages for the panel; the errors already name the file.
+        let decode = &self.decode;
+        self.reloader
+            .offer(read(&self.path).map_err(|e| e.to_string()), |b| {
+                decode(b).map_err(|e| e.to_string())
+            })
     }
 
     /// When [`WatchedFile::poll`] should next be called, if a change is pending.
@@ -296,6 +294,11 @@ mod tests {
             .trim()
             .parse::<i64>()
             .map_err(|e| format!("not a number: {e}"))
+    }
+
+    /// [`number`] as a watched file's decoder.
+    fn watched_number(b: &[u8]) -> Result<i64, Error> {
+        number(b).map_err(Error::Edit)
     }
 
     #[test]
@@ -362,7 +365,7 @@ mod tests {
         // Another file in the folder must not count as a change of ours.
         let woken = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
         let w2 = woken.clone();
-        let mut w = WatchedFile::open(&path, number, move || {
+        let mut w = WatchedFile::open(&path, watched_number, move || {
             w2.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
         })
         .unwrap();
@@ -403,13 +406,15 @@ mod tests {
     fn opening_a_bad_or_missing_file_is_an_error_naming_it() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.txt");
-        let e = WatchedFile::open(&path, number, || {})
+        let e = WatchedFile::open(&path, watched_number, || {})
             .err()
-            .unwrap()
-            .to_string();
-        assert!(e.contains("bad.txt"), "{e}");
+            .unwrap();
+        assert!(matches!(&e, Error::Read { .. }), "{e}");
+        assert!(e.to_string().contains("bad.txt"), "{e}");
         std::fs::write(&path, "x").unwrap();
-        let e = WatchedFile::open(&path, number, || {}).err().unwrap();
-        assert!(matches!(e, Error::Distribution { .. }), "{e}");
+        let e = WatchedFile::open(&path, watched_number, || {})
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("not a number"), "{e}");
     }
 }

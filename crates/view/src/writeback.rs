@@ -59,12 +59,14 @@ pub fn write_lights(
         .map_err(|e: toml_edit::TomlError| Error::Save {
             file: file.to_string(),
             message: format!("the scene file is no longer valid TOML: {}", e.message()),
+            source: Some(Box::new(e)),
         })?;
     let changed = |m: &str| Error::Save {
         file: file.to_string(),
         message: format!(
             "{m}; save refused so no edit is lost (reload the scene, or undo the change in the editor)"
         ),
+        source: None,
     };
     if saved.len() != current.len() {
         return Err(changed("the number of lights changed"));

@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::{info, render, view};
+use gonio_cli::{Failure, info, render, view};
 
 #[derive(Parser)]
 #[command(
@@ -36,37 +36,29 @@ fn main() -> ExitCode {
                 print!("{text}");
                 ExitCode::SUCCESS
             }
-            Err(f) => {
-                eprintln!("gonio info: {}", f.message());
-                ExitCode::from(f.exit_code())
-            }
+            Err(f) => fail("info", &f),
         },
         Command::Render(args) => {
             match render::run(&args, &mut |line| eprintln!("gonio render: {line}")) {
                 Ok(_) => ExitCode::SUCCESS,
-                Err(f) => {
-                    eprintln!("gonio render: {}", f.message());
-                    ExitCode::from(f.exit_code())
-                }
+                Err(f) => fail("render", &f),
             }
         }
-        Command::View(args) => view_exit(
-            "view",
-            view::view(&args, &mut |l| eprintln!("gonio view: {l}")),
-        ),
-        Command::Preview(args) => view_exit(
-            "preview",
-            view::preview(&args, &mut |l| eprintln!("gonio preview: {l}")),
-        ),
+        Command::View(args) => match view::view(&args, &mut |l| eprintln!("gonio view: {l}")) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(f) => fail("view", &f),
+        },
+        Command::Preview(args) => {
+            match view::preview(&args, &mut |l| eprintln!("gonio preview: {l}")) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(f) => fail("preview", &f),
+            }
+        }
     }
 }
 
-fn view_exit(name: &str, r: Result<(), view::Failure>) -> ExitCode {
-    match r {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            eprintln!("gonio {name}: {}", f.message);
-            ExitCode::from(f.code)
-        }
-    }
+/// Reports a failed subcommand on stderr and gives its exit code.
+fn fail(command: &str, f: &Failure) -> ExitCode {
+    eprintln!("gonio {command}: {}", f.message());
+    ExitCode::from(f.exit_code())
 }

@@ -1,25 +1,13 @@
-//! `gonio info FILE [--json]`: what a lighting designer checks in an IES file.
-//!
-//! Reads the file (and a `TILT=<file>` next to it), parses it with `gonio-photometry` and
-//! renders the [`Summary`] as a table or one JSON object. Rendering is separate from printing so
-//! the binary stays a thin shell and the output can be tested without a terminal.
+//! `gonio info` for IES LM-63 files: parses the file (and a `TILT=<file>` next to it) with
+//! `gonio-photometry` and renders the [`Summary`] as a table or one JSON object.
 
 use std::path::{Path, PathBuf};
 
 use gonio_photometry::{Distribution, IesFile, Summary, Tilt, TiltData};
 use serde_json::{Map, Value, json};
 
-/// Arguments of `gonio info`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct Args {
-    /// The IES LM-63 file, or LDT image (.hdr, .exr, .png), to read.
-    pub file: PathBuf,
-    /// Print one JSON object instead of a table.
-    #[arg(long)]
-    pub json: bool,
-}
-
-pub use crate::Failure;
+use super::output::{Table, read};
+use crate::Failure;
 
 /// Everything `info` reports about one file.
 pub struct Report {
@@ -33,24 +21,15 @@ pub struct Report {
     pub summary: Summary,
 }
 
-fn read(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
-    std::fs::read(path).map_err(|e| {
-        let msg = format!("{}: cannot read {what}: {e}", path.display());
-        if matches!(
-            e.kind(),
-            std::io::ErrorKind::NotFound | std::io::ErrorKind::IsADirectory
-        ) {
-            Failure::BadInput(msg)
-        } else {
-            Failure::Failed(msg)
-        }
-    })
-}
-
 /// Read, parse and summarise `path`.
 pub fn report(path: &Path) -> Result<Report, Failure> {
-    let bytes = read(path, "the IES file")?;
-    let file = gonio_photometry::parse(&bytes)
+    report_bytes(path, &read(path, "the IES file")?)
+}
+
+/// Parse and summarise `bytes`, read from `path` (which names the file in messages and locates
+/// a `TILT=<file>`).
+pub fn report_bytes(path: &Path, bytes: &[u8]) -> Result<Report, Failure> {
+    let file = gonio_photometry::parse(bytes)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
     let tilt_file =
         match &file.tilt {
@@ -75,23 +54,6 @@ pub fn report(path: &Path) -> Result<Report, Failure> {
         file,
         tilt_file,
         summary,
-    })
-}
-
-/// Run `gonio info`: the text to print on stdout, or the failure.
-pub fn run(args: &Args) -> Result<String, Failure> {
-    // An LDT image (.hdr/.exr/.png) gets its own report.
-    if let Some(ldt) = crate::ldt_info::run(&args.file, args.json) {
-        return ldt;
-    }
-    let r = report(&args.file)?;
-    Ok(if args.json {
-        let mut s = serde_json::to_string_pretty(&to_json(&r))
-            .map_err(|e| Failure::Failed(e.to_string()))?;
-        s.push('\n');
-        s
-    } else {
-        to_table(&r)
     })
 }
 
@@ -159,13 +121,10 @@ fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
 
 /// The readable table printed without `--json`.
 pub fn to_table(r: &Report) -> String {
-    use std::fmt::Write;
     let f = &r.file;
     let s = &r.summary;
-    let mut out = String::new();
-    let mut row = |k: &str, v: String| {
-        let _ = writeln!(out, "{k:<22}{v}");
-    };
+    let mut out = Table::new(22);
+    let mut row = |k: &str, v: String| out.row(k, v);
     let range = |a: &[f64]| match (a.first(), a.last()) {
         (Some(x), Some(y)) => format!("{x}°–{y}°"),
         _ => String::new(),
@@ -263,22 +222,19 @@ pub fn to_table(r: &Report) -> String {
         ),
     );
     if !f.keywords.is_empty() {
-        out.push_str("keywords\n");
+        out.push("keywords\n");
+        // `  [KEY]` padded to the value column; a multi-line value continues in that column.
+        let indent = format!("\n{}", " ".repeat(out.width()));
         for k in &f.keywords {
-            let value = k.value.replace('\n', "\n                      ");
-            let _ = writeln!(
-                out,
-                "  [{}]{}{value}",
-                k.key,
-                " ".repeat(18usize.saturating_sub(k.key.len() + 2))
-            );
+            let key = format!("  [{}]", k.key);
+            out.row(&key, k.value.replace('\n', &indent));
         }
     }
     if !f.warnings.is_empty() {
-        out.push_str("warnings\n");
+        out.push("warnings\n");
         for w in &f.warnings {
-            let _ = writeln!(out, "  {w}");
+            out.push(&format!("  {w}\n"));
         }
     }
-    out
+    out.into_string()
 }

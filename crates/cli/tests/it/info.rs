@@ -1,26 +1,14 @@
-//! End-to-end: the real `gonio` binary on the fixtures, checking stdout, stderr and exit codes.
-//!
-//! These live in the `gonio-cli` package because cargo only tells a package's own tests where
-//! its binaries are (`CARGO_BIN_EXE_gonio`), which keeps `cargo test --workspace` on a clean
-//! clone working without guessing target directories.
+//! `gonio info` on IES files: stdout, stderr and exit codes.
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/ies")
-        .join(rel)
-}
+use crate::gonio;
 
-fn gonio(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gonio"))
-        .args(args)
-        .output()
-        .expect("run gonio")
+fn fixture(rel: &str) -> PathBuf {
+    crate::repo().join("fixtures/ies").join(rel)
 }
 
 fn info_json(rel: &str) -> Value {

@@ -1,22 +1,14 @@
-//! End-to-end: `gonio info` on LDT images (the painted fixtures and a fresh bake).
+//! `gonio info` on LDT images (the painted fixtures and a fresh bake).
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn painted(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/ldt/painted")
-        .join(name)
-}
+use crate::gonio;
 
-fn gonio(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gonio"))
-        .args(args)
-        .output()
-        .expect("run gonio")
+fn painted(name: &str) -> PathBuf {
+    crate::repo().join("fixtures/ldt/painted").join(name)
 }
 
 fn json(path: &std::path::Path) -> Value {

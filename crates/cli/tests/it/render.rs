@@ -1,27 +1,21 @@
 //! `gonio render` end to end: the real binary on the scene-file fixtures.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
+use crate::stderr;
+
 fn fixtures() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scene-files")
+    crate::repo().join("fixtures/scene-files")
 }
 
-/// Runs `gonio render ARGS…` on the CI adapter (lavapipe unless WGPU_BACKEND says otherwise).
+/// Runs `gonio render ARGS…`.
 fn gonio(args: &[&str]) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gonio"));
-    cmd.arg("render").args(args);
-    if std::env::var_os("WGPU_BACKEND").is_none() {
-        cmd.env("WGPU_BACKEND", "vulkan");
-    }
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        cmd.env("XDG_RUNTIME_DIR", "/tmp");
-    }
-    cmd.output().unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    crate::gonio_command()
+        .arg("render")
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 #[test]

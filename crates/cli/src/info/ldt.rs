@@ -1,31 +1,16 @@
 //! `gonio info` for Light Distribution Texture images (`.hdr`, `.exr`, `.png`): size, layout,
 //! candela scale, source, peak, and the flux integrated from the texture itself.
 //!
-//! `info` hands a file here when it is not an `.ies` and starts with an image signature, so an
-//! LDT is recognised whatever it is called.
+//! `info` hands a file here when it is not an `.ies` and starts with an image signature (or has
+//! an image extension), so an LDT is recognised whatever it is called.
 
 use std::path::Path;
 
 use gonio_ldt::{Format, LAYOUT, Ldt, Metadata, luminance};
 use serde_json::{Value, json};
 
-use crate::info::Failure;
-
-/// If `path` is an LDT image, its report (text or JSON); `None` when it is not one, so the
-/// caller treats it as IES (or reports why it cannot read it).
-pub fn run(path: &Path, json: bool) -> Option<Result<String, Failure>> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if ext.as_deref() == Some("ies") {
-        return None;
-    }
-    let bytes = std::fs::read(path).ok()?;
-    let format =
-        Format::sniff(&bytes).or_else(|| ext.as_deref().and_then(Format::from_extension))?;
-    Some(describe(path, &bytes, format, json))
-}
+use super::output::{Table, json_text};
+use crate::Failure;
 
 fn format_name(f: Format) -> &'static str {
     match f {
@@ -75,7 +60,8 @@ fn facts(ldt: &Ldt) -> Facts {
     }
 }
 
-fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result<String, Failure> {
+/// The report on the LDT `bytes` (read from `path`, decoded as `format`): text or JSON.
+pub fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result<String, Failure> {
     let ldt = Ldt::decode(bytes, format)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
     let f = facts(&ldt);
@@ -96,9 +82,7 @@ fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result<Str
             "max_candela_direction_deg": { "theta": f.peak_theta_deg, "phi": f.peak_phi_deg },
             "monochrome": f.monochrome,
         });
-        let mut s = serde_json::to_string_pretty(&v).map_err(|e| Failure::Failed(e.to_string()))?;
-        s.push('\n');
-        return Ok(s);
+        return json_text(&v);
     }
     let mut rows: Vec<(&str, String)> = vec![
         ("file", path.display().to_string()),
@@ -151,11 +135,11 @@ fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result<Str
         }
         .into(),
     ));
-    let mut out = String::new();
+    let mut out = Table::new(16);
     for (k, v) in rows {
-        out.push_str(&format!("{k:<15} {v}\n"));
+        out.row(k, v);
     }
-    Ok(out)
+    Ok(out.into_string())
 }
 
 /// A number with sensible precision for candela and lumens.

@@ -1,17 +1,15 @@
 //! End-to-end tests of the `ies2ldt` binary on the IES fixtures: what it writes, what it refuses,
 //! its exit codes and messages.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 use gonio_ldt::{Format, Ldt};
 
+use crate::{repo as root, stderr};
+
 const DOWNLIGHT: &str =
     "fixtures/ies/valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies";
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 fn ies2ldt(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ies2ldt"))
@@ -19,10 +17,6 @@ fn ies2ldt(dir: &Path, args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("ies2ldt runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// A scratch folder holding a copy of the downlight as `dl.ies`.

@@ -5,10 +5,12 @@
 //! under `xvfb-run` and in CI where no display exists. Windows are kept small: lavapipe is slow.
 
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::mpsc::{Receiver, channel};
 use std::time::{Duration, Instant};
+
+use crate::repo;
 
 /// An X display for the test: `$DISPLAY`, or a private Xvfb stopped on drop.
 struct XDisplay {
@@ -64,20 +66,11 @@ impl Drop for XDisplay {
     }
 }
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
+/// `gonio` on the test's display.
 fn gonio(display: &XDisplay) -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gonio"));
+    let mut cmd = crate::gonio_command();
     cmd.env("DISPLAY", &display.name)
         .env_remove("WAYLAND_DISPLAY");
-    if std::env::var_os("WGPU_BACKEND").is_none() {
-        cmd.env("WGPU_BACKEND", "vulkan");
-    }
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        cmd.env("XDG_RUNTIME_DIR", "/tmp");
-    }
     cmd
 }
 
@@ -99,46 +92,21 @@ fn rgb(path: &Path) -> image::RgbImage {
 }
 
 /// Mean FLIP error between two images of the same size.
-fn flip(a: &image::RgbImage, b: &image::RgbImage) -> (f32, nv_flip::FlipImageFloat) {
-    assert_eq!(a.dimensions(), b.dimensions());
-    let (w, h) = a.dimensions();
-    let e = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, a.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(w, h, b.as_raw()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    (nv_flip::FlipPool::from_image(&e).mean(), e)
+fn flip(a: &image::RgbImage, b: &image::RgbImage) -> f32 {
+    gonio_golden::flip_mean(a, b).expect("images of the same size")
 }
 
-/// Fails with `*-actual.png` and `*-difference.png` written beside the test's files.
+/// Fails unless the mean FLIP error is below `tolerance`, leaving `NAME-actual.png`,
+/// `NAME-expected.png` and `NAME-difference.png` in `target/view-test-failures/`.
 fn assert_matches(
     actual: &image::RgbImage,
-    reference: &image::RgbImage,
-    dir: &Path,
+    expected: &image::RgbImage,
     name: &str,
     tolerance: f32,
 ) {
-    let (mean, e) = flip(actual, reference);
-    if mean >= tolerance {
-        let keep = repo().join("target").join("view-test-failures");
-        let _ = std::fs::create_dir_all(&keep);
-        actual
-            .save(keep.join(format!("{name}-actual.png")))
-            .unwrap();
-        reference
-            .save(keep.join(format!("{name}-reference.png")))
-            .unwrap();
-        let (w, h) = actual.dimensions();
-        let diff =
-            image::RgbImage::from_raw(w, h, e.apply_color_lut(&nv_flip::magma_lut()).to_vec())
-                .unwrap();
-        diff.save(keep.join(format!("{name}-difference.png")))
-            .unwrap();
-        panic!(
-            "{name}: mean FLIP {mean:.4} ≥ {tolerance} (in {}); see {}",
-            dir.display(),
-            keep.display()
-        );
+    let keep = repo().join("target").join("view-test-failures");
+    if let Err(e) = gonio_golden::compare_images(name, actual, expected, tolerance, &keep) {
+        panic!("{e}");
     }
 }
 
@@ -177,7 +145,7 @@ fn view_renders_the_living_room_like_gonio_render() {
         "the window is the scene's size (aspect kept)"
     );
     assert!(brightest(&b) > 150, "the reference is lit");
-    assert_matches(&a, &b, dir.path(), "living-room-view", 0.05);
+    assert_matches(&a, &b, "living-room-view", 0.05);
 }
 
 #[test]
@@ -258,7 +226,7 @@ fn wait_for_match(child: &mut Child, shot: &Path, want: &image::RgbImage, what: 
         if let Ok(img) = image::open(shot) {
             let img = img.into_rgb8();
             if img.dimensions() == want.dimensions() {
-                last = flip(&img, want).0;
+                last = flip(&img, want);
                 if last < 0.05 {
                     return;
                 }
@@ -327,7 +295,7 @@ fn preview_reloads_on_save_and_keeps_the_last_good_ldt_on_garbage() {
     std::fs::write(&washer_exr, ldt.encode(gonio_ldt::Format::Exr).unwrap()).unwrap();
     let want_spot = render_test_room(&x, dir.path(), &spot, &dir.path().join("ref-spot.png"));
     let want_washer = render_test_room(&x, dir.path(), &washer, &dir.path().join("ref-washer.png"));
-    let (apart, _) = flip(&want_spot, &want_washer);
+    let apart = flip(&want_spot, &want_washer);
     assert!(
         apart > 0.1,
         "the two distributions must look different for this test to mean anything ({apart})"
@@ -415,7 +383,7 @@ fn the_panel_leaves_the_viewport_at_the_scene_size_and_aspect() {
     let (a, b) = (rgb(&with), rgb(&without));
     assert_eq!(a.dimensions(), (160, 120));
     assert!(brightest(&b) > 100, "lit");
-    assert_matches(&a, &b, dir.path(), "test-room-panel", 0.05);
+    assert_matches(&a, &b, "test-room-panel", 0.05);
     // The preview shows its panel (LDT image, polar diagram) the same way.
     let shot = dir.path().join("preview.png");
     let ies = repo().join("fixtures/scenes/test-room/downlight.ies");
@@ -556,6 +524,6 @@ fn false_colour_and_fixed_look_match_gonio_render_too() {
             .arg(&reference));
         let (a, b) = (rgb(&shot), rgb(&reference));
         assert!(brightest(&b) > 100, "{name}: the reference shows something");
-        assert_matches(&a, &b, dir.path(), &format!("test-room-{name}"), 0.05);
+        assert_matches(&a, &b, &format!("test-room-{name}"), 0.05);
     }
 }

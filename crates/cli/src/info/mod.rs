@@ -1,0 +1,87 @@
+//! `gonio info FILE [--json]`: what a lighting designer checks in a photometric file.
+//!
+//! This module reads the file once, tells its kind from its bytes (an image signature means a
+//! Light Distribution Texture, whatever the name; else an IES file) and hands the bytes to the
+//! kind's report: [`ies`] (LM-63) or [`ldt`] (`.hdr`, `.exr`, `.png`). Each report renders a
+//! table or one JSON object with the shared helpers in [`output`]. Dependencies go one way:
+//! this dispatcher → the reports → `output`. A new kind is a new report module and one arm in
+//! [`run`]. Rendering is separate from printing so the binary stays a thin shell and the output
+//! can be tested without a terminal.
+
+use std::path::PathBuf;
+
+use gonio_ldt::Format;
+
+pub mod ies;
+pub mod ldt;
+pub mod output;
+
+pub use crate::Failure;
+pub use ies::{Report, report, to_json, to_table};
+
+/// Arguments of `gonio info`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// The IES LM-63 file, or LDT image (.hdr, .exr, .png), to read.
+    pub file: PathBuf,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What a file holds, as far as `info` is concerned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Ies,
+    Ldt(Format),
+}
+
+/// The kind of `bytes` read from `path`: an `.ies` name is IES whatever its bytes; otherwise an
+/// image signature (or failing that an image extension) means an LDT, and anything else is read
+/// as IES, whose parser then says what is wrong.
+fn kind(path: &std::path::Path, bytes: &[u8]) -> Kind {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if ext.as_deref() == Some("ies") {
+        return Kind::Ies;
+    }
+    Format::sniff(bytes)
+        .or_else(|| ext.as_deref().and_then(Format::from_extension))
+        .map_or(Kind::Ies, Kind::Ldt)
+}
+
+/// Run `gonio info`: the text to print on stdout, or the failure.
+pub fn run(args: &Args) -> Result<String, Failure> {
+    let bytes = output::read(&args.file, "the file")?;
+    match kind(&args.file, &bytes) {
+        Kind::Ldt(format) => ldt::describe(&args.file, &bytes, format, args.json),
+        Kind::Ies => {
+            let r = ies::report_bytes(&args.file, &bytes)?;
+            if args.json {
+                output::json_text(&to_json(&r))
+            } else {
+                Ok(to_table(&r))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn the_kind_comes_from_the_signature_then_the_name() {
+        let exr = [0x76, 0x2f, 0x31, 0x01, 0, 0];
+        assert_eq!(kind(Path::new("light.dat"), &exr), Kind::Ldt(Format::Exr));
+        assert_eq!(kind(Path::new("light.ies"), &exr), Kind::Ies);
+        assert_eq!(
+            kind(Path::new("light.png"), b"IESNA:LM-63-2002"),
+            Kind::Ldt(Format::Png)
+        );
+        assert_eq!(kind(Path::new("light.txt"), b"IESNA:LM-63-2002"), Kind::Ies);
+    }
+}

@@ -1,0 +1,43 @@
+//! gonio-cli's integration tests, one test binary with a module per command (each separate
+//! binary would link wgpu again): the real `gonio` and `ies2ldt` binaries on the fixtures,
+//! checking what they write, print and exit with.
+//!
+//! They live in the `gonio-cli` package because cargo only tells a package's own tests where
+//! its binaries are (`CARGO_BIN_EXE_gonio`), which keeps `cargo test --workspace` on a clean
+//! clone working without guessing target directories.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+mod ies2ldt;
+mod info;
+mod ldt_info;
+mod render;
+mod view;
+
+/// The repository root.
+pub fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The `gonio` binary, on the CI adapter (lavapipe unless `WGPU_BACKEND` says otherwise).
+pub fn gonio_command() -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gonio"));
+    if std::env::var_os("WGPU_BACKEND").is_none() {
+        cmd.env("WGPU_BACKEND", "vulkan");
+    }
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        cmd.env("XDG_RUNTIME_DIR", "/tmp");
+    }
+    cmd
+}
+
+/// Runs `gonio ARGS…` to the end.
+pub fn gonio(args: &[&str]) -> Output {
+    gonio_command().args(args).output().expect("run gonio")
+}
+
+/// What a finished command wrote on stderr.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}

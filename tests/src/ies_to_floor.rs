@@ -1,0 +1,148 @@
+//! A real, asymmetric luminaire from the corpus, tilted over a floor: IES bytes →
+//! `gonio_photometry::parse` → `Distribution` → `Ldt::bake` → an OpenEXR LDT → a scene built in
+//! memory (a floor and the one light) → rendered on the CI adapter → the illuminance attachment
+//! read back, pixel by pixel, against E = I(θ, φ) · cos ε / d² from the `Distribution`.
+//!
+//! Each pixel's floor point comes from the documented camera model (`Camera::pixel_ray` through
+//! the pixel centre, met with the plane y = 0); θ and φ are measured in the light's frame
+//! (S = aim, O = orient made orthogonal to S, φ counter-clockwise seen along S, i.e. towards
+//! O × S) and ε is the angle of incidence at the floor. None of it uses the renderer's or the
+//! LDT's own lookup.
+//!
+//! Tolerance: 2 % wherever E is at least 5 % of its maximum. What separates the GPU from the
+//! photometry there: the bake averages 4×4 samples per texel of 360°/512 = 0.7° (the IES grid is
+//! 5°, so the averaging and the GPU's bilinear filter move a value by well under 1 % except at
+//! the grid's kinks); the LDT is stored as half floats in the EXR and the illuminance attachment
+//! is `Rgba16Float` (each 2⁻¹¹ ≈ 0.05 %); the shader works in f32. The renderer's own tests hold
+//! the GPU to 0.5 % of the CPU LDT sampler; the remaining budget is the bake's (on lavapipe the
+//! worst of the ~4,200 pixels compared is 1.5 %). Below 5 % of the maximum, near the beam's
+//! cut-off, a relative error of a tiny value says nothing.
+
+use glam::DVec3;
+use gonio_ldt::{BakeOptions, Format, Ldt};
+use gonio_render::{FrameSettings, GpuOptions, MemoryAssets, OutputSettings, Renderer, Scene};
+
+/// Type C, 37 × 37 angles, symmetric about the C90–C270 plane only: more light to one side
+/// (C90) than the other, so a mirrored φ or a wrong O cannot pass.
+const IES: &str = "fixtures/ies/valid/corpus/mrdoob+three.js/02a7562c650498ebb301153dbbf59207.ies";
+/// Image side in pixels (a square picture).
+const N: u32 = 80;
+
+/// The light hangs 2.4 m up, tilted 20° from straight down towards +X, with O along +Z.
+const SCENE: &str = r#"
+[camera]
+position = [0.0, 4.0, 0.0]
+look_at = [0.0, 0.0, 0.0]
+up = [0.0, 0.0, -1.0]
+fov_y_deg = 110.0
+
+[render]
+width = 80
+height = 80
+exposure_ev = 0
+ldt_size = 512
+
+[[model]]
+path = "floor.obj"
+
+[[light]]
+name = "tilted"
+ldt = "light.exr"
+position = [-0.4, 2.4, 0.3]
+aim = [0.3420201433256687, -0.9396926207859084, 0.0]
+orient = [0.0, 0.0, 1.0]
+"#;
+
+/// A 40 m square floor at y = 0, facing up.
+const FLOOR: &str =
+    "v -20 0 20\nv 20 0 20\nv 20 0 -20\nv -20 0 -20\nvn 0 1 0\nf 1//1 2//1 3//1 4//1\n";
+
+#[test]
+fn illuminance_on_the_floor_is_the_ies_distribution_over_distance_squared() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let bytes = std::fs::read(root.join(IES)).unwrap();
+    let dist = gonio_photometry::Distribution::from_ies(&gonio_photometry::parse(&bytes).unwrap());
+    let ldt = Ldt::bake(
+        &dist,
+        &BakeOptions {
+            size: 512,
+            samples: 4,
+            source: Some("02a7562c.ies".into()),
+        },
+    );
+    let mut assets = MemoryAssets::new();
+    assets
+        .insert("floor.obj", FLOOR)
+        .insert("light.exr", ldt.encode(Format::Exr).unwrap());
+    let scene = Scene::load(SCENE, "e2e.toml", &assets).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let renderer = Renderer::new(&GpuOptions::default())
+        .expect("a wgpu adapter (install mesa-vulkan-drivers, set WGPU_BACKEND=vulkan)");
+    let gpu = renderer.upload(&scene, 512).unwrap();
+    let img = renderer
+        .render_image(
+            &gpu,
+            &FrameSettings::from_desc(&scene.desc),
+            &OutputSettings::from_render(&scene.desc.render),
+        )
+        .unwrap();
+
+    // The light's frame, from the scene as written (not from the loaded light).
+    let s = DVec3::new(20f64.to_radians().sin(), -20f64.to_radians().cos(), 0.0);
+    let o = DVec3::Z; // already orthogonal to S
+    let sin_axis = o.cross(s);
+    let position = DVec3::new(-0.4, 2.4, 0.3);
+    let camera = scene.desc.camera;
+    let eye = DVec3::from(camera.position);
+
+    let mut rows = Vec::new();
+    for j in 0..N {
+        for i in 0..N {
+            let ray = DVec3::from(camera.pixel_ray(i, j, N, N));
+            let p = eye - ray * (eye.y / ray.y); // where the ray meets y = 0
+            let to_p = p - position;
+            let (d2, dir) = (to_p.length_squared(), to_p.normalize());
+            let theta = dir.dot(s).clamp(-1.0, 1.0).acos();
+            let phi = dir.dot(sin_axis).atan2(dir.dot(o));
+            let cos_eps = -dir.y; // the floor's normal is +Y
+            let want = dist.intensity(theta, phi) * cos_eps / d2;
+            rows.push((i, j, f64::from(img.illuminance.get(i, j)[1]), want, phi));
+        }
+    }
+    let max = rows.iter().map(|r| r.3).fold(0.0, f64::max);
+    assert!(max > 1.0, "the floor is lit (max {max} lx)");
+    let mut checked = 0;
+    for &(i, j, got, want, _) in &rows {
+        if want >= 0.05 * max {
+            checked += 1;
+            assert!(
+                (got - want).abs() <= 0.02 * want,
+                "pixel ({i}, {j}): GPU {got:.3} lx, photometry {want:.3} lx"
+            );
+        } else {
+            // Dark stays dark: nothing lights what the photometry leaves (nearly) unlit.
+            assert!(
+                got <= 0.05 * max + 0.02 * max,
+                "pixel ({i}, {j}): GPU {got:.3} lx where the photometry gives {want:.3} lx"
+            );
+        }
+    }
+    assert!(
+        checked >= 400,
+        "only {checked} pixels lit enough to compare"
+    );
+
+    // The test means something only if the luminaire is asymmetric in φ here: the side towards
+    // C90 (φ ≈ +90°) is lit differently from the side towards C270.
+    let side = |sign: f64| -> f64 {
+        rows.iter()
+            .filter(|r| (r.4 - sign * std::f64::consts::FRAC_PI_2).abs() < 0.3)
+            .map(|r| r.3)
+            .sum()
+    };
+    let (c90, c270) = (side(1.0), side(-1.0));
+    assert!(
+        (c90 - c270).abs() > 0.2 * c90.max(c270),
+        "C90 side {c90:.1}, C270 side {c270:.1}: not asymmetric enough to test φ"
+    );
+}
