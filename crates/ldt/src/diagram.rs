@@ -2,14 +2,22 @@
 //! with labelled rings, as manufacturers print them (nadir down, C0 and C90 on the right).
 //!
 //! The drawing is built once as a list of shapes in pixel coordinates, then written either as
-//! SVG (a few lines of text per shape) or rasterised into a PNG by a small anti-aliased painter
-//! with a built-in 5×7 pixel font, so no font files or plotting crates are needed.
+//! SVG (a few lines of text per shape, the viewer's own sans-serif font) or rasterised into a PNG
+//! with `gonio-canvas` (antialiased strokes, TrueType text in its bundled Ubuntu Light face), so
+//! no font files or plotting crates are needed.
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
+use gonio_canvas::{Align, Canvas, Format, TextStyle, VAlign};
+
 /// A colour, 8-bit sRGB.
 pub type Rgb = [u8; 3];
+
+/// Em size of the PNG's labels, pixels: the layout's label offsets (a few pixels from their
+/// ring or spoke) are made for text of about the SVG's 13 px; Ubuntu Light reads best a little
+/// larger.
+const PNG_TEXT_SIZE: f32 = 15.0;
 
 const GRID: Rgb = [200, 200, 200];
 const LABEL: Rgb = [90, 90, 90];
@@ -314,7 +322,7 @@ impl Diagram {
 
     /// The diagram rasterised as 8-bit RGB pixels (row-major, top row first).
     pub fn to_pixels(&self) -> Vec<u8> {
-        let mut canvas = Canvas::new(self.size);
+        let mut canvas = Canvas::new(self.size, self.size, Format::Rgb8, [255, 255, 255]);
         for shape in &self.shapes {
             match shape {
                 Shape::Circle { c, r, colour } => {
@@ -324,23 +332,33 @@ impl Diagram {
                             (c.0 + r * a.cos(), c.1 + r * a.sin())
                         })
                         .collect();
-                    canvas.path(&pts, 1.0, 0.0, *colour);
+                    canvas.polyline(&pts, 1.0, *colour);
                 }
+                // The same dash pattern as the SVG's: on `dash`, off 0.6 · `dash`.
                 Shape::Path {
                     points,
                     colour,
                     width,
                     dash,
-                } => canvas.path(points, *width, *dash, *colour),
+                } => canvas.dashed_polyline(points, *width, [*dash, dash * 0.6], *colour),
                 Shape::Text {
                     at,
                     text,
                     anchor,
                     colour,
-                } => canvas.text(*at, text, *anchor, *colour),
+                } => {
+                    let align = match anchor {
+                        -1 => Align::Left,
+                        0 => Align::Centre,
+                        _ => Align::Right,
+                    };
+                    let style =
+                        TextStyle::new(PNG_TEXT_SIZE, *colour).anchored(align, VAlign::Baseline);
+                    canvas.text((at.0 as f32, at.1 as f32), text, &style);
+                }
             }
         }
-        canvas.into_bytes()
+        canvas.into_inner()
     }
 
     /// The diagram as a PNG file.
@@ -370,160 +388,6 @@ fn xml_escape(s: &str) -> String {
             c => c.to_string(),
         })
         .collect()
-}
-
-/// A white RGB canvas with anti-aliased strokes. A stroke's coverage is gathered in `mask`
-/// (the maximum over its segments, so joints are not drawn twice) and composited once.
-struct Canvas {
-    n: u32,
-    px: Vec<[f32; 3]>,
-    mask: Vec<f32>,
-}
-
-impl Canvas {
-    fn new(n: u32) -> Canvas {
-        Canvas {
-            n,
-            px: vec![[1.0; 3]; n as usize * n as usize],
-            mask: vec![0.0; n as usize * n as usize],
-        }
-    }
-
-    fn inside(&self, x: i64, y: i64) -> Option<usize> {
-        (x >= 0 && y >= 0 && x < i64::from(self.n) && y < i64::from(self.n))
-            .then(|| y as usize * self.n as usize + x as usize)
-    }
-
-    fn blend(&mut self, x: i64, y: i64, colour: Rgb, alpha: f32) {
-        let Some(i) = self.inside(x, y) else { return };
-        let a = alpha.clamp(0.0, 1.0);
-        let p = &mut self.px[i];
-        for k in 0..3 {
-            p[k] = p[k] * (1.0 - a) + f32::from(colour[k]) / 255.0 * a;
-        }
-    }
-
-    /// Adds a segment of width `w` to the mask: coverage from the distance of each pixel centre
-    /// to the segment.
-    fn segment(&mut self, a: (f64, f64), b: (f64, f64), w: f64) {
-        let half = w / 2.0;
-        let (x0, x1) = (a.0.min(b.0) - half - 1.0, a.0.max(b.0) + half + 1.0);
-        let (y0, y1) = (a.1.min(b.1) - half - 1.0, a.1.max(b.1) + half + 1.0);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let len2 = dx * dx + dy * dy;
-        for y in y0.floor() as i64..=y1.ceil() as i64 {
-            for x in x0.floor() as i64..=x1.ceil() as i64 {
-                let Some(i) = self.inside(x, y) else { continue };
-                let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
-                let t = if len2 > 0.0 {
-                    (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let (qx, qy) = (a.0 + t * dx - px, a.1 + t * dy - py);
-                let cover = (half + 0.5 - (qx * qx + qy * qy).sqrt()).clamp(0.0, 1.0) as f32;
-                self.mask[i] = self.mask[i].max(cover);
-            }
-        }
-    }
-
-    /// Paints the mask in `colour` and clears it.
-    fn composite(&mut self, colour: Rgb) {
-        let target = colour.map(|c| f32::from(c) / 255.0);
-        for (p, m) in self.px.iter_mut().zip(self.mask.iter_mut()) {
-            if *m > 0.0 {
-                for k in 0..3 {
-                    p[k] = p[k] * (1.0 - *m) + target[k] * *m;
-                }
-                *m = 0.0;
-            }
-        }
-    }
-
-    fn path(&mut self, pts: &[(f64, f64)], w: f64, dash: f64, colour: Rgb) {
-        let mut travelled = 0.0;
-        for pair in pts.windows(2) {
-            let (a, b) = (pair[0], pair[1]);
-            let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-            if dash <= 0.0 {
-                self.segment(a, b, w);
-            } else {
-                // Draw the parts of this segment that fall in the "on" phases of the dash.
-                let period = dash * 1.6;
-                let mut s = 0.0;
-                while s < len {
-                    let phase = (travelled + s) % period;
-                    let (on, left) = if phase < dash {
-                        (true, dash - phase)
-                    } else {
-                        (false, period - phase)
-                    };
-                    let e = (s + left).min(len);
-                    if on && len > 0.0 {
-                        let p = |u: f64| (a.0 + (b.0 - a.0) * u / len, a.1 + (b.1 - a.1) * u / len);
-                        self.segment(p(s), p(e), w);
-                    }
-                    s = e + 1e-9;
-                }
-            }
-            travelled += len;
-        }
-        self.composite(colour);
-    }
-
-    /// Text in the built-in 5×7 font at twice its size; characters it lacks are drawn as gaps.
-    fn text(&mut self, at: (f64, f64), text: &str, anchor: i8, colour: Rgb) {
-        const SCALE: i64 = 2;
-        let advance = 8 * SCALE;
-        let width = text.chars().count() as i64 * advance;
-        let x0 = match anchor {
-            -1 => at.0 as i64,
-            0 => at.0 as i64 - width / 2,
-            _ => at.0 as i64 - width,
-        };
-        let y0 = at.1 as i64 - 8 * SCALE;
-        for (k, ch) in text.chars().enumerate() {
-            let Some(rows) = glyph(ch) else { continue };
-            for (ry, bits) in rows.iter().enumerate() {
-                for rx in 0..8 {
-                    if bits >> rx & 1 == 1 {
-                        for sy in 0..SCALE {
-                            for sx in 0..SCALE {
-                                self.blend(
-                                    x0 + k as i64 * advance + rx * SCALE + sx,
-                                    y0 + ry as i64 * SCALE + sy,
-                                    colour,
-                                    1.0,
-                                );
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-
-    fn into_bytes(self) -> Vec<u8> {
-        self.px
-            .iter()
-            .flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))
-            .collect()
-    }
-}
-
-/// The glyph of a character from the public-domain 8×8 font of the `font8x8` crate: one row per
-/// byte, bit 0 the leftmost column. ASCII, Latin-1 (`°`) and Greek (`θ`, `φ`) are covered, so any
-/// file name can be a title; other characters are skipped.
-fn glyph(c: char) -> Option<[u8; 8]> {
-    use font8x8::legacy::{BASIC_LEGACY, GREEK_LEGACY, LATIN_LEGACY};
-    let code = c as usize;
-    match c {
-        '–' => Some(BASIC_LEGACY[b'-' as usize]),
-        '\u{20}'..='\u{7e}' => Some(BASIC_LEGACY[code]),
-        '\u{a0}'..='\u{ff}' => Some(LATIN_LEGACY[code - 0xa0]),
-        '\u{390}'..='\u{3c9}' => Some(GREEK_LEGACY[code - 0x390]),
-        _ => None,
-    }
 }
 
 #[cfg(test)]
@@ -602,5 +466,48 @@ mod tests {
         assert_eq!(at((3.0, 3.0)), [255, 255, 255]);
         let png = d.to_png().unwrap();
         assert!(png.starts_with(b"\x89PNG"));
+    }
+
+    #[test]
+    fn png_draws_every_label_beside_its_anchor() {
+        let d = Diagram::polar(lobe, 400, "lobe");
+        let px = d.to_pixels();
+        // Label ink is grey (90) or black, darker in every channel than the grid (200) and the
+        // curves (one channel at 200): look for it just above each label's baseline, on the side
+        // its anchor says the text runs.
+        let dark = |x: i64, y: i64| {
+            let i = (y as usize * 400 + x as usize) * 3;
+            px[i..i + 3].iter().all(|&c| c < 150)
+        };
+        let mut labels = 0;
+        for shape in &d.shapes {
+            let Shape::Text {
+                at, anchor, text, ..
+            } = shape
+            else {
+                continue;
+            };
+            let (x, y) = (at.0.round() as i64, at.1.round() as i64);
+            let xs = match anchor {
+                -1 => x..x + 12,
+                0 => x - 6..x + 6,
+                _ => x - 12..x,
+            };
+            let found = (y - 10..y).any(|y| xs.clone().any(|x| dark(x, y)));
+            assert!(found, "no ink for {text:?} at {at:?}");
+            // Nothing on the other side of a left- or right-anchored label's anchor.
+            let beyond = match anchor {
+                -1 => x - 8..x - 1,
+                1 => x + 2..x + 8,
+                _ => 0..0,
+            };
+            assert!(
+                !(y - 10..y).any(|y| beyond.clone().any(|x| dark(x, y))),
+                "ink before the anchor of {text:?}"
+            );
+            labels += 1;
+        }
+        // 12 angle labels, 5 ring labels, 2 legend entries, the maximum and the title.
+        assert_eq!(labels, 12 + 5 + 2 + 1 + 1);
     }
 }
