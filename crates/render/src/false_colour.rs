@@ -3,7 +3,10 @@
 //! Bands are logarithmic (by default each band spans a factor of 2, ten bands cover 1024:1),
 //! because the eye and lighting criteria both work in ratios. The top edge is the frame's highest
 //! illuminance rounded up to 1, 2 or 5 × 10ⁿ unless the user fixes it, so legends of different
-//! renders are comparable when `max_lux` is given.
+//! renders are comparable when `max_lux` is given. The legend is drawn with `gonio-canvas`
+//! (TrueType text sized to the image).
+
+use gonio_canvas::{Align, Canvas, Format, TextStyle, VAlign};
 
 use crate::gpu::HdrImage;
 
@@ -167,105 +170,49 @@ pub fn format_lux(v: f64) -> String {
     }
 }
 
-/// 5×7 glyphs, one row per byte, bit 4 the leftmost pixel.
-fn glyph(c: char) -> [u8; 7] {
-    match c {
-        '0' => [0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E],
-        '1' => [0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E],
-        '2' => [0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F],
-        '3' => [0x1E, 0x01, 0x01, 0x0E, 0x01, 0x01, 0x1E],
-        '4' => [0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02],
-        '5' => [0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E],
-        '6' => [0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E],
-        '7' => [0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08],
-        '8' => [0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E],
-        '9' => [0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C],
-        '.' => [0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C],
-        'l' => [0x0C, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E],
-        'u' => [0x00, 0x00, 0x11, 0x11, 0x11, 0x13, 0x0D],
-        'x' => [0x00, 0x00, 0x11, 0x0A, 0x04, 0x0A, 0x11],
-        'k' => [0x10, 0x10, 0x12, 0x14, 0x18, 0x14, 0x12],
-        '<' => [0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02],
-        _ => [0; 7],
-    }
-}
-
-/// An RGBA8 image being drawn on.
-pub struct Canvas<'a> {
-    /// Pixels, row-major from the top-left, 4 bytes each.
-    pub rgba: &'a mut [u8],
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
-}
-
-impl Canvas<'_> {
-    /// Blends `rgb` with opacity `alpha` over the rectangle [x0, x1) × [y0, y1), clipped.
-    pub fn fill(&mut self, (x0, y0): (i64, i64), (x1, y1): (i64, i64), rgb: [u8; 3], alpha: f32) {
-        let (w, h) = (self.width as i64, self.height as i64);
-        for y in y0.max(0)..y1.min(h) {
-            for x in x0.max(0)..x1.min(w) {
-                let i = ((y * w + x) * 4) as usize;
-                for (dst, &src) in self.rgba[i..i + 3].iter_mut().zip(&rgb) {
-                    *dst = (*dst as f32 * (1.0 - alpha) + src as f32 * alpha).round() as u8;
-                }
-                self.rgba[i + 3] = 255;
-            }
-        }
-    }
-
-    /// Draws `text` with its top-left corner at `(x, y)`, each font pixel `px` image pixels.
-    pub fn text(&mut self, (x, y): (i64, i64), px: i64, text: &str, rgb: [u8; 3]) {
-        for (n, c) in text.chars().enumerate() {
-            let g = glyph(c);
-            let gx = x + n as i64 * 6 * px;
-            for (row, bits) in g.iter().enumerate() {
-                for col in 0..5 {
-                    if bits & (0x10 >> col) != 0 {
-                        let (cx, cy) = (gx + col * px, y + row as i64 * px);
-                        self.fill((cx, cy), (cx + px, cy + px), rgb, 1.0);
-                    }
-                }
-            }
-        }
-    }
-}
-
 /// Draws the legend (band swatches labelled with their lower edge in lux, highest at the top,
 /// "<" the scale's minimum at the bottom) in a panel at the top right of an RGBA8 image.
+/// A buffer too short for `width × height` pixels is left alone.
 pub fn draw_legend(rgba: &mut [u8], width: u32, height: u32, scale: &Scale) {
-    if rgba.len() < (width as usize) * (height as usize) * 4 {
+    let n = (width as usize) * (height as usize) * 4;
+    if rgba.len() < n {
         return;
     }
-    let mut canvas = Canvas {
-        rgba,
-        width,
-        height,
+    let Ok(mut canvas) = Canvas::from_buffer(&mut rgba[..n], width, height, Format::Rgba8) else {
+        return;
     };
-    let px = (height as i64 / 240).clamp(1, 4);
-    let margin = 4 * px;
+    const WHITE: [u8; 3] = [255, 255, 255];
+    // Text grows with the image so the legend reads the same on a thumbnail and a 4K frame.
+    let size = (height as f32 / 36.0).clamp(11.0, 32.0);
+    let style = TextStyle::new(size, WHITE).anchored(Align::Left, VAlign::Middle);
+    let line = gonio_canvas::measure("0", size).height();
+    let margin = (size * 0.4).round() as i64;
     let rows = scale.bands as i64 + 2; // title, bands, "below"
-    let row_h = ((height as i64 - 2 * margin) / rows).clamp(7 * px + 2, 12 * px);
+    // Rows a little taller than a line when the image has room, never shorter than a line.
+    let (lo, hi) = (line.ceil() as i64, (line * 1.4) as i64);
+    let row_h = ((height as i64 - 2 * margin) / rows).clamp(lo, hi.max(lo));
     let edges = scale.edges();
     let labels: Vec<String> = (0..scale.bands as usize)
         .rev()
         .map(|k| format_lux(edges[k]))
         .chain(std::iter::once(format!("<{}", format_lux(edges[0]))))
         .collect();
-    let chars = labels
+    let text_w = labels
         .iter()
-        .map(|l| l.chars().count())
-        .max()
-        .unwrap_or(3)
-        .max(3) as i64;
-    let swatch = 8 * px;
-    let panel_w = margin + swatch + 2 * px + chars * 6 * px + margin;
+        .map(String::as_str)
+        .chain(["lux"])
+        .map(|l| gonio_canvas::measure(l, size).width)
+        .fold(0.0, f32::max)
+        .ceil() as i64;
+    let swatch = (size * 0.8).round() as i64;
+    let gap = (size * 0.3).round() as i64;
+    let panel_w = margin + swatch + gap + text_w + margin;
     let panel_h = 2 * margin + rows * row_h;
     let x0 = width as i64 - panel_w;
-    canvas.fill((x0, 0), (x0 + panel_w, panel_h), [0, 0, 0], 0.7);
-    let text_x = x0 + margin + swatch + 2 * px;
-    canvas.text((text_x, margin), px, "lux", [255, 255, 255]);
+    canvas.fill_rect(x0, 0, x0 + panel_w, panel_h, [0, 0, 0], 0.7);
+    let text_x = (x0 + margin + swatch + gap) as f32;
+    let mid = |y: i64| (y as f32) + (row_h - 1) as f32 / 2.0;
+    canvas.text((text_x, mid(margin)), "lux", &style);
     for (r, label) in labels.iter().enumerate() {
         let y = margin + (r as i64 + 1) * row_h;
         let slot = if r as u32 == scale.bands {
@@ -273,18 +220,15 @@ pub fn draw_legend(rgba: &mut [u8], width: u32, height: u32, scale: &Scale) {
         } else {
             scale.bands as usize - r
         };
-        canvas.fill(
-            (x0 + margin, y),
-            (x0 + margin + swatch, y + row_h - px),
+        canvas.fill_rect(
+            x0 + margin,
+            y,
+            x0 + margin + swatch,
+            y + row_h - 1,
             scale.colour_srgb8(slot),
             1.0,
         );
-        canvas.text(
-            (text_x, y + (row_h - 7 * px) / 2),
-            px,
-            label,
-            [255, 255, 255],
-        );
+        canvas.text((text_x, mid(y)), label, &style);
     }
 }
 
@@ -328,20 +272,52 @@ mod tests {
     #[test]
     fn legend_paints_every_band_colour_and_white_text() {
         let (w, h) = (200u32, 240u32);
-        let mut img = vec![128u8; (w * h * 4) as usize];
+        let mut img = [128u8, 128, 128, 255].repeat((w * h) as usize);
         let s = Scale {
             min_lux: 1.0,
             log2_step: 1.0,
             bands: 10,
         };
         draw_legend(&mut img, w, h, &s);
-        let has = |rgb: [u8; 3]| img.chunks_exact(4).any(|p| p[..3] == rgb);
+        let px = |x: u32, y: u32| {
+            let i = ((y * w + x) * 4) as usize;
+            [img[i], img[i + 1], img[i + 2], img[i + 3]]
+        };
+        // The panel is 70 % black over the grey: 128 · 0.3 = 38.4.
+        let panel = [38, 38, 38, 255];
+        assert_eq!(px(w - 1, 1), panel);
+        let mut swatch_rows = Vec::new();
         for k in 0..=10 {
-            assert!(has(s.colour_srgb8(k)), "slot {k}");
+            let colour = s.colour_srgb8(k);
+            // Every slot has a swatch …
+            let rows: Vec<u32> = (0..h)
+                .filter(|&y| (0..w).any(|x| px(x, y)[..3] == colour))
+                .collect();
+            assert!(!rows.is_empty(), "slot {k} has no swatch");
+            let right = (0..w)
+                .rev()
+                .find(|&x| px(x, rows[0])[..3] == colour)
+                .unwrap();
+            // … and a label beside it: near-white ink right of the swatch, in the same rows.
+            let ink = rows
+                .iter()
+                .flat_map(|&y| (right + 1..w).map(move |x| (x, y)))
+                .filter(|&(x, y)| px(x, y)[0] > 200)
+                .count();
+            assert!(ink >= 5, "slot {k}: no label ({ink} bright pixels)");
+            swatch_rows.push(rows[0]);
         }
-        assert!(has([255, 255, 255]));
+        // Highest band at the top, "below the scale" at the bottom.
+        swatch_rows.remove(0);
+        assert!(
+            swatch_rows.windows(2).all(|p| p[1] < p[0]),
+            "{swatch_rows:?}"
+        );
+        // The title row above the first swatch has ink too (the word "lux").
+        let top = *swatch_rows.last().unwrap();
+        assert!((0..top).any(|y| (w / 2..w).any(|x| px(x, y)[0] > 200)));
         // The left of the image is untouched.
-        assert_eq!(&img[..4], &[128, 128, 128, 128]);
+        assert_eq!(&img[..4], &[128, 128, 128, 255]);
     }
 
     #[test]
