@@ -1,8 +1,10 @@
 //! Composing figures: panels side by side or in a grid, with labels drawn into the image.
 //!
-//! Text uses the public-domain 8×8 bitmap font of the `font8x8` crate, scaled by whole pixels, so
-//! figures are deterministic on every machine and need no font file or text shaping.
+//! Drawing is `gonio-canvas` working in place on the `image` crate's buffers: antialiased
+//! TrueType text in its bundled Ubuntu Light face, measured so that labels fit their panel and
+//! titles wrap at the figure's width. Output is deterministic on every machine (no system fonts).
 
+use gonio_canvas::{Canvas, Format, TextStyle};
 use image::{Rgb, RgbImage};
 
 /// Background of figure margins and label bars.
@@ -10,89 +12,66 @@ pub const BACKGROUND: Rgb<u8> = Rgb([24, 24, 28]);
 /// Colour of label text.
 pub const INK: Rgb<u8> = Rgb([235, 235, 235]);
 
-/// The glyph for a character: ASCII, Latin-1 (for `°`) and the Greek letters θ and φ.
-fn glyph(c: char) -> [u8; 8] {
-    use font8x8::legacy::{BASIC_LEGACY, GREEK_LEGACY, LATIN_LEGACY};
-    let code = c as usize;
-    match c {
-        '\u{0}'..='\u{7f}' => BASIC_LEGACY[code],
-        '\u{a0}'..='\u{ff}' => LATIN_LEGACY[code - 0xa0],
-        // GREEK_LEGACY starts at U+0390.
-        '\u{390}'..='\u{3c9}' => GREEK_LEGACY[code - 0x390],
-        _ => BASIC_LEGACY[b'?' as usize],
-    }
+/// Text sizes (em, pixels) for labels and titles, largest first: the largest that fits is used,
+/// so the panels of one figure get the same size whenever they fit.
+const SIZES: [f32; 3] = [16.0, 13.0, 11.0];
+/// Padding around text in label and title bars, pixels.
+const PAD: u32 = 6;
+
+/// `img` as a canvas, drawn on in place.
+fn canvas(img: &mut RgbImage) -> Canvas<&mut [u8]> {
+    let (w, h) = img.dimensions();
+    Canvas::from_buffer(&mut **img, w, h, Format::Rgb8)
+        .expect("an RgbImage holds width × height × 3 bytes")
 }
 
-/// Width in pixels of `text` drawn at `scale`.
-pub fn text_width(text: &str, scale: u32) -> u32 {
-    text.chars().count() as u32 * 8 * scale
+/// Width in pixels of `text` at em size `size`, rounded up.
+pub fn text_width(text: &str, size: f32) -> u32 {
+    gonio_canvas::measure(text, size).width.ceil() as u32
 }
 
-/// Draws `text` with its top-left corner at (x, y); pixels outside the image are skipped.
-pub fn draw_text(img: &mut RgbImage, x: i64, y: i64, text: &str, scale: u32, colour: Rgb<u8>) {
-    let scale = i64::from(scale.max(1));
-    for (i, c) in text.chars().enumerate() {
-        let rows = glyph(c);
-        let gx = x + i as i64 * 8 * scale;
-        for (row, bits) in rows.iter().enumerate() {
-            for col in 0..8 {
-                if bits & (1 << col) == 0 {
-                    continue;
-                }
-                for dy in 0..scale {
-                    for dx in 0..scale {
-                        let px = gx + col * scale + dx;
-                        let py = y + row as i64 * scale + dy;
-                        if px >= 0
-                            && py >= 0
-                            && (px as u32) < img.width()
-                            && (py as u32) < img.height()
-                        {
-                            img.put_pixel(px as u32, py as u32, colour);
-                        }
-                    }
-                }
-            }
-        }
-    }
+/// Height in pixels of a line of text at em size `size`, rounded up.
+fn line_height(size: f32) -> u32 {
+    gonio_canvas::measure("", size).height().ceil() as u32
+}
+
+/// Draws `text` with the top-left of its line box at (x, y); what falls outside is clipped.
+pub fn draw_text(img: &mut RgbImage, x: i64, y: i64, text: &str, size: f32, colour: Rgb<u8>) {
+    canvas(img).text((x as f32, y as f32), text, &TextStyle::new(size, colour.0));
 }
 
 /// Fills a rectangle, clipped to the image.
 pub fn fill_rect(img: &mut RgbImage, x: u32, y: u32, w: u32, h: u32, colour: Rgb<u8>) {
-    for py in y..(y + h).min(img.height()) {
-        for px in x..(x + w).min(img.width()) {
-            img.put_pixel(px, py, colour);
-        }
-    }
+    let (x, y) = (i64::from(x), i64::from(y));
+    canvas(img).fill_rect(x, y, x + i64::from(w), y + i64::from(h), colour.0, 1.0);
 }
 
 /// Copies `src` into `dst` with its top-left corner at (x, y), clipped.
 pub fn blit(dst: &mut RgbImage, src: &RgbImage, x: u32, y: u32) {
-    for (sx, sy, p) in src.enumerate_pixels() {
-        let (dx, dy) = (x + sx, y + sy);
-        if dx < dst.width() && dy < dst.height() {
-            dst.put_pixel(dx, dy, *p);
-        }
-    }
+    let (w, h) = src.dimensions();
+    let Ok(src) = Canvas::from_buffer(&**src, w, h, Format::Rgb8) else {
+        return;
+    };
+    canvas(dst).blit(&src, i64::from(x), i64::from(y));
 }
 
 /// A panel with a label bar above it.
 pub fn labelled(panel: &RgbImage, label: &str) -> RgbImage {
-    let scale = label_scale(panel.width(), label);
-    let bar = 8 * scale + 12;
+    let size = text_size(panel.width(), label);
+    let bar = line_height(size) + 2 * PAD;
     let mut out = RgbImage::from_pixel(panel.width(), panel.height() + bar, BACKGROUND);
-    draw_text(&mut out, 6, 6, label, scale, INK);
+    draw_text(&mut out, PAD.into(), PAD.into(), label, size, INK);
     blit(&mut out, panel, 0, bar);
     out
 }
 
-/// The largest text scale (1 or 2) at which `label` fits the panel's width, so that the panels of
-/// one figure get the same size of label whenever they fit.
-fn label_scale(width: u32, label: &str) -> u32 {
-    (1..=2u32)
-        .rev()
-        .find(|&s| text_width(label, s) + 12 <= width)
-        .unwrap_or(1)
+/// The largest of [`SIZES`] at which `text` fits `width` with its padding (the smallest if none
+/// does; a title then wraps, a label is clipped).
+fn text_size(width: u32, text: &str) -> f32 {
+    SIZES
+        .into_iter()
+        .find(|&s| text_width(text, s) + 2 * PAD <= width)
+        .unwrap_or(SIZES[SIZES.len() - 1])
 }
 
 /// Panels in a grid of `columns`, separated by `gap` pixels, with a title bar on top.
@@ -103,26 +82,19 @@ pub fn grid(panels: &[RgbImage], columns: usize, gap: u32, title: &str) -> RgbIm
     let cell_w = panels.iter().map(|p| p.width()).max().unwrap_or(1);
     let cell_h = panels.iter().map(|p| p.height()).max().unwrap_or(1);
     let width = columns as u32 * cell_w + (columns as u32 + 1) * gap;
-    let title_scale = label_scale(width, title);
-    let title_columns = (width.saturating_sub(2 * gap) / (8 * title_scale)).max(8) as usize;
-    let lines = wrap(title, title_columns);
+    let size = text_size(width, title);
+    let lines = wrap(title, width.saturating_sub(2 * gap), size);
+    let line_h = line_height(size) + 4;
     let title_h = if lines.is_empty() {
         0
     } else {
-        lines.len() as u32 * (8 * title_scale + 4) + 2 * gap
+        lines.len() as u32 * line_h + 2 * gap
     };
     let height = title_h + rows as u32 * cell_h + (rows as u32 + 1) * gap;
     let mut out = RgbImage::from_pixel(width, height, BACKGROUND);
     for (i, line) in lines.iter().enumerate() {
-        let y = gap + i as u32 * (8 * title_scale + 4);
-        draw_text(
-            &mut out,
-            i64::from(gap),
-            i64::from(y),
-            line,
-            title_scale,
-            INK,
-        );
+        let y = gap + i as u32 * line_h;
+        draw_text(&mut out, i64::from(gap), i64::from(y), line, size, INK);
     }
     for (i, panel) in panels.iter().enumerate() {
         let (col, row) = ((i % columns) as u32, (i / columns) as u32);
@@ -133,13 +105,13 @@ pub fn grid(panels: &[RgbImage], columns: usize, gap: u32, title: &str) -> RgbIm
     out
 }
 
-/// Splits `text` into lines of at most `columns` characters at spaces (a longer word gets a line
-/// of its own).
-fn wrap(text: &str, columns: usize) -> Vec<String> {
+/// Splits `text` into lines at most `width` pixels wide at em size `size`, breaking at spaces (a
+/// longer word gets a line of its own).
+fn wrap(text: &str, width: u32, size: f32) -> Vec<String> {
     let mut lines: Vec<String> = Vec::new();
     for word in text.split_whitespace() {
         match lines.last_mut() {
-            Some(line) if line.chars().count() + 1 + word.chars().count() <= columns => {
+            Some(line) if text_width(&format!("{line} {word}"), size) <= width => {
                 line.push(' ');
                 line.push_str(word);
             }
@@ -170,35 +142,57 @@ mod tests {
 
     #[test]
     fn text_is_drawn_where_asked_and_nowhere_else() {
-        let mut img = RgbImage::from_pixel(40, 20, BACKGROUND);
-        draw_text(&mut img, 2, 3, "I", 1, INK);
+        let mut img = RgbImage::from_pixel(60, 30, BACKGROUND);
+        draw_text(&mut img, 2, 3, "Iφ°", 16.0, INK);
         let inked: Vec<(u32, u32)> = img
             .enumerate_pixels()
-            .filter(|(_, _, p)| **p == INK)
+            .filter(|(_, _, p)| **p != BACKGROUND)
             .map(|(x, y, _)| (x, y))
             .collect();
-        assert!(!inked.is_empty());
-        // The glyph lives in the 8×8 cell starting at (2, 3).
+        assert!(inked.len() > 20, "{} pixels inked", inked.len());
+        // The ink lies in the line box: from (2, 3), as wide as measured, one line high.
+        let (w, h) = (text_width("Iφ°", 16.0), line_height(16.0));
         assert!(
             inked
                 .iter()
-                .all(|&(x, y)| (2..10).contains(&x) && (3..11).contains(&y))
+                .all(|&(x, y)| (2..2 + w + 1).contains(&x) && (3..3 + h).contains(&y)),
+            "{inked:?} outside {w}×{h}"
         );
     }
 
     #[test]
-    fn degree_sign_and_greek_have_glyphs() {
-        assert_ne!(glyph('°'), glyph('?'));
-        assert_ne!(glyph('θ'), glyph('?'));
-        assert_ne!(glyph('φ'), glyph('?'));
-        assert_ne!(glyph('θ'), glyph('φ'));
+    fn labels_shrink_to_fit_and_titles_wrap_within_the_width() {
+        let label = "LDT: axis at the centre, 180° at the rim";
+        assert_eq!(text_size(1000, label), 16.0);
+        let small = text_size(text_width(label, 13.0) + 2 * PAD, label);
+        assert_eq!(small, 13.0);
+        let lines = wrap("Fig. 7: switching luminaires, same exposure", 150, 16.0);
+        assert!(lines.len() >= 2, "{lines:?}");
+        assert!(
+            lines.iter().all(|l| text_width(l, 16.0) <= 150),
+            "{lines:?}"
+        );
+        assert_eq!(
+            lines.join(" "),
+            "Fig. 7: switching luminaires, same exposure"
+        );
+        // A word wider than the line gets a line of its own.
+        assert_eq!(
+            wrap("a verylongword b", 30, 16.0),
+            vec!["a", "verylongword", "b"]
+        );
+        assert!(wrap("", 100, 16.0).is_empty());
     }
 
     #[test]
-    fn wrap_breaks_at_spaces_within_the_width() {
-        assert_eq!(wrap("one two three", 7), vec!["one two", "three"]);
-        assert_eq!(wrap("a verylongword b", 4), vec!["a", "verylongword", "b"]);
-        assert!(wrap("", 10).is_empty());
+    fn a_label_bar_holds_its_text() {
+        let panel = RgbImage::from_pixel(300, 40, Rgb([255, 0, 0]));
+        let out = labelled(&panel, "8 goniometric lights");
+        let bar = out.height() - 40;
+        assert_eq!(bar, line_height(16.0) + 2 * PAD);
+        // The text is in the bar; the panel is below it, unchanged.
+        assert!((0..bar).any(|y| (0..300).any(|x| *out.get_pixel(x, y) != BACKGROUND)));
+        assert!((bar..out.height()).all(|y| *out.get_pixel(150, y) == Rgb([255, 0, 0])));
     }
 
     #[test]

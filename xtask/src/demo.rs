@@ -326,14 +326,18 @@ impl Demo {
         let ldt = self.ldt(&path, 512)?;
         let side = self.panel_width.clamp(128, 512);
         let image_panel = ldt_picture(&ldt, side);
-        // The diagram is laid out for print size (its labels are fixed-size text), so draw it at
-        // 800 px and scale it to the panel.
-        const DIAGRAM_SIZE: u32 = 800;
-        let diagram = Diagram::polar(|t, p| dist.intensity(t, p), DIAGRAM_SIZE, "downlight.ies");
-        let diagram = RgbImage::from_raw(DIAGRAM_SIZE, DIAGRAM_SIZE, diagram.to_pixels())
+        // The diagram's labels are fixed-size text laid out for at least 400 px: draw it at the
+        // panel's size when that is larger, else at 400 px scaled down, so the labels stay
+        // readable (and do not collide) in small panels.
+        let diagram_size = side.max(400);
+        let diagram = Diagram::polar(|t, p| dist.intensity(t, p), diagram_size, "downlight.ies");
+        let diagram = RgbImage::from_raw(diagram_size, diagram_size, diagram.to_pixels())
             .context("the diagram has the wrong size")?;
-        let diagram =
-            image::imageops::resize(&diagram, side, side, image::imageops::FilterType::Triangle);
+        let diagram = if diagram_size == side {
+            diagram
+        } else {
+            image::imageops::resize(&diagram, side, side, image::imageops::FilterType::Triangle)
+        };
         let image = grid(
             &[
                 labelled(&image_panel, "LDT: axis at the centre, 180° at the rim"),
