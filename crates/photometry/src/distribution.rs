@@ -58,6 +58,8 @@
 //! `intensity` interpolates bilinearly in the angle grid, is exact at grid points and
 //! continuous across φ = 0 because the expanded grid closes the circle.
 
+use crate::Error;
+use crate::eulumdat::{EulumdatFile, Symmetry};
 use crate::ies::{IesFile, PhotometricType, Sweep, classify_sweep};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -73,6 +75,10 @@ pub struct Distribution {
     values: Vec<f64>,
     /// Whether `h` closes the circle (type C with a known sweep).
     periodic: bool,
+    /// `h` in degrees, as read or mirrored (kept so writers reproduce the angles exactly).
+    h_deg: Vec<f64>,
+    /// `v` in degrees.
+    v_deg: Vec<f64>,
 }
 
 /// Tolerance (radians) within which an angle at the end of the measured range counts as inside,
@@ -88,53 +94,160 @@ impl Distribution {
     pub fn from_ies(file: &IesFile) -> Distribution {
         let factor = file.intensity_factor();
         let nv = file.vertical_angles.len();
-        let row =
-            |k: usize| -> Vec<f64> { (0..nv).map(|j| file.candela_at(k, j) * factor).collect() };
-        let hs = &file.horizontal_angles;
-        let sweep = classify_sweep(file.photometric_type, hs).ok();
+        let (planes, periodic) = ies_planes(file);
+        let values: Vec<f64> = planes
+            .iter()
+            .flat_map(|&(_, r)| (0..nv).map(move |j| file.candela_at(r, j) * factor))
+            .collect();
+        Distribution::from_grid(
+            file.photometric_type,
+            planes.iter().map(|p| p.0).collect(),
+            file.vertical_angles.clone(),
+            values,
+            periodic,
+        )
+    }
 
-        // (angle in degrees, source row) pairs along the expanded sweep.
-        let mut planes: Vec<(f64, usize)> = hs.iter().copied().zip(0..).collect();
-        let mirror = |planes: &mut Vec<(f64, usize)>, about: f64| {
-            let n = planes.len();
-            for k in (0..n.saturating_sub(1)).rev() {
-                let (a, r) = planes[k];
-                planes.push((2.0 * about - a, r));
+    /// Expand an EULUMDAT file to the full sphere with lamp set `lamp_set` (0-based; 0 is the
+    /// file's first and default set): candela = value (cd/klm) × the set's total flux / 1000
+    /// × the conversion factor.
+    ///
+    /// The stored planes are mirrored by the symmetry indicator: Isym 1 one plane all round,
+    /// Isym 2 C0–C180 about C180, Isym 3 C270–C0–C90 about C90, Isym 4 C0–C90 about C90 then
+    /// C180; Isym 0 files are closed with the first plane again at +360° (unless the last
+    /// plane already is C360). Never panics, even on a hand-made [`EulumdatFile`]: missing
+    /// values count as 0. Fails only for a lamp set the file does not have.
+    pub fn from_eulumdat(file: &EulumdatFile, lamp_set: usize) -> Result<Distribution, Error> {
+        let set = file
+            .lamp_sets
+            .get(lamp_set)
+            .ok_or(Error::LampSetOutOfRange {
+                requested: lamp_set + 1,
+                available: file.lamp_sets.len(),
+            })?;
+        let factor = set.flux_lm / 1000.0 * file.conversion_factor;
+        let stored = file.stored_plane_angles();
+        let mut planes: Vec<(f64, usize)> = stored.iter().copied().zip(0..).collect();
+        match file.symmetry {
+            Symmetry::Rotational => {
+                planes = vec![(0.0, 0), (360.0, 0)];
             }
-        };
-        let mut periodic = file.photometric_type == PhotometricType::C && sweep.is_some();
-        match sweep {
-            Some(Sweep::Symmetric) => planes = vec![(hs[0], 0), (hs[0] + 360.0, 0)],
-            Some(Sweep::Quadrant) => {
+            Symmetry::None => {
+                if let (Some(&(first, _)), Some(&(last, _))) = (planes.first(), planes.last())
+                    && last < first + 360.0 - 1e-9
+                {
+                    planes.push((first + 360.0, 0));
+                }
+            }
+            Symmetry::C0C180 => mirror(&mut planes, 180.0),
+            Symmetry::C90C270 => {
+                // Stored C270 … C345, C0 … C90: unwrap to −90° … 90°, then mirror about C90.
+                let wrap = 3 * file.mc / 4;
+                for (k, p) in planes.iter_mut().enumerate() {
+                    if file.mc > 0 && (wrap + k) % file.mc >= wrap && p.0 >= 180.0 {
+                        p.0 -= 360.0;
+                    }
+                }
+                mirror(&mut planes, 90.0);
+            }
+            Symmetry::Both => {
                 mirror(&mut planes, 90.0);
                 mirror(&mut planes, 180.0);
             }
-            Some(Sweep::BilateralC0) => mirror(&mut planes, 180.0),
-            Some(Sweep::BilateralC90) => mirror(&mut planes, 270.0),
-            Some(Sweep::Full) => {}
-            Some(Sweep::FullOpen) => planes.push((hs[0] + 360.0, 0)),
-            Some(Sweep::LateralSymmetric) => {
-                let mut left: Vec<(f64, usize)> =
-                    planes.iter().skip(1).rev().map(|&(a, r)| (-a, r)).collect();
-                left.extend_from_slice(&planes);
-                planes = left;
-            }
-            Some(Sweep::LateralFull) | None => periodic = false,
         }
-        let h: Vec<f64> = planes.iter().map(|p| p.0.to_radians()).collect();
-        let v: Vec<f64> = file
-            .vertical_angles
+        let ng = file.gamma_angles.len();
+        let values: Vec<f64> = planes
             .iter()
-            .map(|a| a.to_radians())
+            .flat_map(|&(_, r)| (0..ng).map(move |g| file.intensity_at(r, g) * factor))
             .collect();
-        let values: Vec<f64> = planes.iter().flat_map(|&(_, r)| row(r)).collect();
+        let ascending = planes.windows(2).all(|w| w[0].0 < w[1].0);
+        Ok(Distribution::from_grid(
+            PhotometricType::C,
+            planes.iter().map(|p| p.0).collect(),
+            file.gamma_angles.clone(),
+            values,
+            ascending && planes.len() >= 2,
+        ))
+    }
+
+    /// A distribution from an expanded grid in degrees: `h_deg` ascending (for a periodic
+    /// type C grid, closing the circle: last = first + 360°), `v_deg` ascending, and
+    /// `h_deg.len() × v_deg.len()` candela values, one row per horizontal angle.
+    ///
+    /// A periodic type C grid that does not start at 0° but holds a plane at 0° (mod 360°) is
+    /// rotated to start there (a 90–270° IES sweep mirrored to 90–450°, an EULUMDAT Isym 3
+    /// file stored from C270), so every type C grid reads C0 first, as the writers need.
+    pub(crate) fn from_grid(
+        kind: PhotometricType,
+        mut h_deg: Vec<f64>,
+        v_deg: Vec<f64>,
+        mut values: Vec<f64>,
+        periodic: bool,
+    ) -> Distribution {
+        let nv = v_deg.len();
+        if periodic && h_deg.len() > 2 && values.len() == h_deg.len() * nv {
+            let first = h_deg[0];
+            if first.rem_euclid(360.0) != 0.0
+                && let Some(k) = h_deg.iter().position(|a| a.rem_euclid(360.0) == 0.0)
+            {
+                // Drop the closing plane (a copy of the first), rotate, close again.
+                let n = h_deg.len() - 1;
+                let shift = h_deg[k];
+                let mut h: Vec<f64> = (0..n)
+                    .map(|i| {
+                        let a = h_deg[(k + i) % n] - shift;
+                        if a < 0.0 { a + 360.0 } else { a }
+                    })
+                    .collect();
+                h.push(360.0);
+                values = (0..=n)
+                    .flat_map(|i| values[((k + i) % n) * nv..][..nv].iter().copied())
+                    .collect();
+                h_deg = h;
+            }
+        }
         Distribution {
-            kind: file.photometric_type,
-            h,
-            v,
+            kind,
+            h: h_deg.iter().map(|a| a.to_radians()).collect(),
+            v: v_deg.iter().map(|a| a.to_radians()).collect(),
+            h_deg,
+            v_deg,
             values,
             periodic,
         }
+    }
+
+    /// A distribution that is dark everywhere (no grid).
+    pub(crate) fn empty_type_c() -> Distribution {
+        Distribution::from_grid(
+            PhotometricType::C,
+            Vec::new(),
+            Vec::new(),
+            Vec::new(),
+            false,
+        )
+    }
+
+    /// Horizontal angles of the expanded grid in degrees, ascending (type C: C-plane angles
+    /// from 0° closing at 360°; types A/B: lateral angles).
+    pub fn horizontal_angles_deg(&self) -> &[f64] {
+        &self.h_deg
+    }
+
+    /// Vertical angles of the grid in degrees, ascending (type C: γ from the main axis S).
+    pub fn vertical_angles_deg(&self) -> &[f64] {
+        &self.v_deg
+    }
+
+    /// Candela at grid point (horizontal index `i`, vertical index `k`), 0 outside the grid.
+    pub fn grid_candela(&self, i: usize, k: usize) -> f64 {
+        if k >= self.v.len() {
+            return 0.0;
+        }
+        self.values
+            .get(i * self.v.len() + k)
+            .copied()
+            .unwrap_or(0.0)
     }
 
     /// The photometric type the data was measured in.
@@ -284,6 +397,44 @@ impl Distribution {
             total += ring * share;
         }
         total
+    }
+}
+
+/// The expanded sweep of an IES file: (horizontal angle in degrees, source row) pairs, and
+/// whether they close the circle.
+fn ies_planes(file: &IesFile) -> (Vec<(f64, usize)>, bool) {
+    let hs = &file.horizontal_angles;
+    let sweep = classify_sweep(file.photometric_type, hs).ok();
+    let mut planes: Vec<(f64, usize)> = hs.iter().copied().zip(0..).collect();
+    let mut periodic = file.photometric_type == PhotometricType::C && sweep.is_some();
+    match sweep {
+        Some(Sweep::Symmetric) => planes = vec![(hs[0], 0), (hs[0] + 360.0, 0)],
+        Some(Sweep::Quadrant) => {
+            mirror(&mut planes, 90.0);
+            mirror(&mut planes, 180.0);
+        }
+        Some(Sweep::BilateralC0) => mirror(&mut planes, 180.0),
+        Some(Sweep::BilateralC90) => mirror(&mut planes, 270.0),
+        Some(Sweep::Full) => {}
+        Some(Sweep::FullOpen) => planes.push((hs[0] + 360.0, 0)),
+        Some(Sweep::LateralSymmetric) => {
+            let mut left: Vec<(f64, usize)> =
+                planes.iter().skip(1).rev().map(|&(a, r)| (-a, r)).collect();
+            left.extend_from_slice(&planes);
+            planes = left;
+        }
+        Some(Sweep::LateralFull) | None => periodic = false,
+    }
+    (planes, periodic)
+}
+
+/// Append the mirror images about `about` (degrees) of all planes but the last, in reverse:
+/// a sweep ending on a plane of symmetry continues past it.
+pub(crate) fn mirror(planes: &mut Vec<(f64, usize)>, about: f64) {
+    let n = planes.len();
+    for k in (0..n.saturating_sub(1)).rev() {
+        let (a, r) = planes[k];
+        planes.push((2.0 * about - a, r));
     }
 }
 

@@ -1,4 +1,5 @@
-//! The one error type of the crate: every way an IES file can be unreadable.
+//! The one error type of the crate: every way an IES or EULUMDAT file can be unreadable, and
+//! every way a conversion between them can be impossible.
 //!
 //! Each variant carries the 1-based line and column of the offending token (where there is one)
 //! and the data needed for a sentence a lighting person understands; `Display` writes that
@@ -6,12 +7,12 @@
 
 use thiserror::Error;
 
-/// Why an IES file could not be read.
+/// Why an IES or EULUMDAT file could not be read or written.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum Error {
     /// The file is empty or holds only white space.
-    #[error("the file is empty: expected an IES LM-63 header or a TILT= line")]
+    #[error("the file is empty: expected an IES LM-63 or EULUMDAT file")]
     Empty,
 
     /// No line starting with `TILT=` was found, so the photometric data cannot be located.
@@ -264,5 +265,149 @@ pub enum Error {
         column: usize,
         /// The value as read.
         value: f64,
+    },
+
+    /// Bytes that are a known non-photometric format (an image, e.g. a Light Distribution
+    /// Texture), recognised by their first bytes.
+    #[error("this is {what}, not an IES LM-63 or EULUMDAT photometric file")]
+    NotPhotometry {
+        /// What the bytes are, e.g. "a PNG image".
+        what: String,
+    },
+
+    /// Text that is neither IES (no LM-63 header, no TILT= line) nor EULUMDAT.
+    #[error(
+        "line {line}, column {column}: neither an IES LM-63 file (no IESNA/IES:LM-63 first line and no TILT= line) nor an EULUMDAT file (line 2 should be the type indicator 0–3, line 3 the symmetry indicator 0–4){detail}"
+    )]
+    UnknownFormat {
+        /// 1-based line that decided it.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// More about what was found (may be empty).
+        detail: String,
+    },
+
+    /// An EULUMDAT indicator (Ityp, Isym) outside its defined values.
+    #[error("line {line}, column {column}: unknown {what} {value}: expected {expected}")]
+    UnknownIndicator {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// "type indicator Ityp" or "symmetry indicator Isym".
+        what: String,
+        /// The value as read.
+        value: i64,
+        /// The values allowed, in words.
+        expected: String,
+    },
+
+    /// A count above the largest the format allows (EULUMDAT: Mc ≤ 721, Ng ≤ 361).
+    #[error("line {line}, column {column}: {what} is {value}; the format allows at most {max}")]
+    LimitExceeded {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the count counts.
+        what: String,
+        /// The value as read.
+        value: i64,
+        /// The largest allowed.
+        max: usize,
+    },
+
+    /// EULUMDAT counts or angles that do not fit the symmetry indicator.
+    #[error("line {line}, column {column}: the counts do not match the symmetry: {detail}")]
+    SymmetryMismatch {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What does not fit, in words.
+        detail: String,
+    },
+
+    /// More EULUMDAT lamp sets than the file has lines for.
+    #[error(
+        "line {line}, column {column}: the file announces {sets} lamp sets (6 lines each, then 10 direct ratios) but only {lines_left} lines follow"
+    )]
+    LampSetsExceedLines {
+        /// 1-based line of the count.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Lamp sets announced.
+        sets: i64,
+        /// Lines left after the count.
+        lines_left: usize,
+    },
+
+    /// A negative EULUMDAT intensity.
+    #[error(
+        "line {line}, column {column}: intensity {value} cd/klm in plane C{c}° at γ {gamma}° is negative; intensities must be 0 or more"
+    )]
+    NegativeIntensity {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The value as read.
+        value: f64,
+        /// Its C-plane angle in degrees.
+        c: f64,
+        /// Its γ angle in degrees.
+        gamma: f64,
+    },
+
+    /// The EULUMDAT table (angles and intensities) ends early.
+    #[error(
+        "line {line}, column {column}: the file ends after {found} of the {expected} angles and intensities its header announces, in {detail}; it looks truncated"
+    )]
+    TableTruncated {
+        /// Line of the end of the file.
+        line: usize,
+        /// Column of the end of the file.
+        column: usize,
+        /// Numbers the header announces (C angles + γ angles + intensities).
+        expected: u64,
+        /// Numbers read.
+        found: u64,
+        /// What was being read.
+        detail: String,
+    },
+
+    /// Numbers after the last EULUMDAT intensity: Mc, Ng or Isym do not describe the table.
+    #[error(
+        "line {line}, column {column}: {extra} more values follow the intensities, but {detail}: Mc, Ng or Isym do not match the table"
+    )]
+    ExtraValues {
+        /// 1-based line of the first extra value.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// How many extra tokens follow.
+        extra: usize,
+        /// What the header describes, in words.
+        detail: String,
+    },
+
+    /// A lamp set asked for that the file does not have.
+    #[error("lamp set {requested} was asked for, but the file has {available} (numbered from 1)")]
+    LampSetOutOfRange {
+        /// The 1-based set asked for.
+        requested: usize,
+        /// How many sets there are.
+        available: usize,
+    },
+
+    /// A distribution the target format cannot hold.
+    #[error("cannot write {format}: {reason}")]
+    NotRepresentable {
+        /// "EULUMDAT" or "IES LM-63-2019".
+        format: String,
+        /// Why, in words.
+        reason: String,
     },
 }

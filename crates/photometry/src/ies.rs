@@ -262,7 +262,7 @@ pub fn parse(bytes: &[u8]) -> Result<IesFile, Error> {
 
 /// Text saved as UTF-16 (some Windows editors' "Unicode"), recognised by its byte order mark,
 /// as UTF-8. Unpaired surrogates become U+FFFD rather than failing the file.
-fn utf16(bytes: &[u8]) -> Option<String> {
+pub(crate) fn utf16(bytes: &[u8]) -> Option<String> {
     let little = match bytes {
         [0xFF, 0xFE, ..] => true,
         [0xFE, 0xFF, ..] => false,
@@ -294,10 +294,10 @@ pub fn parse_tilt(bytes: &[u8]) -> Result<TiltData, Error> {
 // Lexical rules (nom)
 // ---------------------------------------------------------------------------------------------
 
-type In<'a> = &'a [u8];
+pub(crate) type In<'a> = &'a [u8];
 
 /// `bom = EF BB BF`
-fn bom(i: In) -> IResult<In, In> {
+pub(crate) fn bom(i: In) -> IResult<In, In> {
     tag(&b"\xEF\xBB\xBF"[..]).parse(i)
 }
 
@@ -311,7 +311,7 @@ fn separators(i: In) -> IResult<In, In> {
 }
 
 /// `number = [+-] (digits ["." digits] | "." digits) [("e"|"E") [+-] digits]`
-fn number(i: In) -> IResult<In, In> {
+pub(crate) fn number(i: In) -> IResult<In, In> {
     recognize((
         opt(one_of("+-")),
         alt((
@@ -329,14 +329,14 @@ fn token(i: In) -> IResult<In, In> {
 }
 
 /// `line = (not CR/LF)* [CRLF | LF | CR]`: one line, without its ending.
-fn line(i: In) -> IResult<In, In> {
+pub(crate) fn line(i: In) -> IResult<In, In> {
     let (rest, content) = take_till(|b| b == b'\n' || b == b'\r').parse(i)?;
     let (rest, _) = opt(alt((line_ending, tag(&b"\r"[..])))).parse(rest)?;
     Ok((rest, content))
 }
 
 /// `header_line`: the edition named by a first line, tolerant of spaces and case.
-fn header_version(line: &str) -> Option<Version> {
+pub(crate) fn header_version(line: &str) -> Option<Version> {
     let squeezed: String = line
         .chars()
         .filter(|c| !c.is_whitespace())
@@ -365,7 +365,7 @@ fn keyword(line: &str) -> Option<(&str, &str)> {
 
 /// `tilt_line = "TILT" [ws] "=" value`: the value after `=`, trimmed, if the line is one.
 /// Only the start of a line counts, so keyword text that mentions TILT= is not mistaken for it.
-fn tilt_line(line: &str) -> Option<&str> {
+pub(crate) fn tilt_line(line: &str) -> Option<&str> {
     let t = line.trim_start();
     let head = t.get(..4)?;
     if !head.eq_ignore_ascii_case("TILT") {
@@ -377,7 +377,7 @@ fn tilt_line(line: &str) -> Option<&str> {
 
 /// Header text as a string: UTF-8 when it is, otherwise Latin-1 (every byte is a character),
 /// because manufacturers' files are often Latin-1 and that must not fail the file.
-fn text(bytes: &[u8]) -> String {
+pub(crate) fn text(bytes: &[u8]) -> String {
     match std::str::from_utf8(bytes) {
         Ok(s) => s.to_owned(),
         Err(_) => bytes.iter().map(|&b| char::from(b)).collect(),
@@ -385,7 +385,7 @@ fn text(bytes: &[u8]) -> String {
 }
 
 /// 1-based line and column of byte `offset` in `src` (CRLF, LF and CR each end one line).
-fn line_col(src: &[u8], offset: usize) -> (usize, usize) {
+pub(crate) fn line_col(src: &[u8], offset: usize) -> (usize, usize) {
     let offset = offset.min(src.len());
     let mut line = 1;
     let mut line_start = 0;
@@ -407,7 +407,7 @@ fn line_col(src: &[u8], offset: usize) -> (usize, usize) {
     (line, offset - line_start + 1)
 }
 
-fn shorten(bytes: &[u8]) -> String {
+pub(crate) fn shorten(bytes: &[u8]) -> String {
     let t = text(&bytes[..bytes.len().min(24)]);
     if bytes.len() > 24 {
         format!("{t}…")

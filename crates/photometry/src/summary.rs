@@ -57,10 +57,23 @@ impl Summary {
 
     /// Summarise a file whose distribution is already built.
     pub fn with_distribution(file: &IesFile, dist: &Distribution) -> Summary {
+        Summary::from_parts(
+            dist,
+            file.lamp_lumens(),
+            (file.input_watts > 0.0).then_some(file.input_watts),
+        )
+    }
+
+    /// Summarise a distribution given the rated lamp lumens (`None` for absolute photometry)
+    /// and the input watts (`None` when not known): the form every format shares.
+    pub fn from_parts(
+        dist: &Distribution,
+        lamp_lumens: Option<f64>,
+        input_watts: Option<f64>,
+    ) -> Summary {
         let flux = dist.flux();
         let (mt, mp) = dist.max_direction();
-        let lamp_lumens = file.lamp_lumens();
-        let watts = (file.input_watts > 0.0).then_some(file.input_watts);
+        let watts = input_watts.filter(|&w| w > 0.0);
         Summary {
             total_flux_lm: flux,
             max_candela: dist.max_candela(),

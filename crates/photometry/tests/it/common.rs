@@ -8,8 +8,23 @@ pub fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/ies")
 }
 
+/// `fixtures/eulumdat` at the workspace root.
+pub fn eulumdat_fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/eulumdat")
+}
+
 /// Every `.ies` file under `dir`, recursively, sorted.
 pub fn ies_files(dir: &Path) -> Vec<PathBuf> {
+    files_with(dir, "ies")
+}
+
+/// Every `.ldt` file under `dir`, recursively, sorted.
+pub fn ldt_files(dir: &Path) -> Vec<PathBuf> {
+    files_with(dir, "ldt")
+}
+
+/// Every file with extension `ext` under `dir`, recursively, sorted.
+pub fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -17,7 +32,7 @@ pub fn ies_files(dir: &Path) -> Vec<PathBuf> {
             let p = entry.unwrap().path();
             if p.is_dir() {
                 stack.push(p);
-            } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("ies")) {
+            } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext)) {
                 out.push(p);
             }
         }

@@ -4,9 +4,7 @@
 
 #![allow(clippy::print_stderr)] // the test reports the worst flux difference it saw
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use gonio_photometry::{Distribution, Error, PhotometricType, parse};
 
 fn read(rel: &str) -> Vec<u8> {

@@ -2,9 +2,7 @@
 //! everything under `invalid/` fails. The hand-made files (one per quirk or failure) each have
 //! an expectation below, and the walk fails if a file has none, so no fixture goes unchecked.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use gonio_photometry::{Distribution, Error, IesFile, PhotometricType, Tilt, Version, parse};
 use std::f64::consts::PI;
 
@@ -171,7 +169,7 @@ fn check_valid(name: &str, f: &IesFile) {
             };
             assert_eq!(f.photometric_type, want);
         }
-        other => panic!("valid fixture {other} has no expectation in tests/fixtures.rs"),
+        other => panic!("valid fixture {other} has no expectation in tests/it/fixtures.rs"),
     }
 }
 
@@ -242,7 +240,7 @@ fn check_invalid(name: &str, e: &Error) {
         ),
         "number-too-large.ies" => matches!(e, Error::NotFinite { .. }),
         "tilt-bad-geometry.ies" => matches!(e, Error::UnknownTiltGeometry { .. }),
-        other => panic!("invalid fixture {other} has no expectation in tests/fixtures.rs"),
+        other => panic!("invalid fixture {other} has no expectation in tests/it/fixtures.rs"),
     };
     assert!(ok, "{name}: wrong error: {e:?}");
     // Every message that points at a token says where.

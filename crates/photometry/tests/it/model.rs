@@ -1,9 +1,7 @@
 //! The model against hand computations: fluxes of distributions with known integrals, the
 //! sweep expansions, the factors, and the type A/B axes on hand-made files.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use gonio_photometry::{Distribution, Summary, parse};
 use std::f64::consts::PI;
 

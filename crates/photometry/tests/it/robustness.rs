@@ -1,10 +1,8 @@
 //! Metamorphic and property tests: rewriting a file's layout never changes its photometry, and
 //! no input, random or a damaged real file, makes the library panic.
 
-mod common;
-
-use common::*;
-use gonio_photometry::{Distribution, Summary, Version, parse};
+use crate::common::*;
+use gonio_photometry::{Distribution, Summary, Version, parse, read, to_eulumdat, to_ies};
 use proptest::prelude::*;
 
 fn corpus() -> Vec<Vec<u8>> {
@@ -127,10 +125,43 @@ fn exercise(bytes: &[u8]) {
         let _ = d.intensity(0.3, -7.0);
         let _ = Summary::with_distribution(&f, &d);
     }
+    exercise_either(bytes);
+}
+
+/// Through the format sniffer, the EULUMDAT parser, every lamp set and both writers.
+fn exercise_either(bytes: &[u8]) {
+    if let Ok(p) = read(bytes) {
+        let d = p.distribution();
+        let _ = (d.flux(), d.intensity(2.0, 9.0), d.max_direction());
+        for set in 0..3 {
+            let _ = p.summary(set);
+            if let Ok(text) = to_eulumdat(&p, set) {
+                let _ = read(text.as_bytes()).map(|q| q.distribution().flux());
+            }
+            if let Ok(text) = to_ies(&p, set) {
+                let _ = read(text.as_bytes()).map(|q| q.distribution().flux());
+            }
+        }
+    }
+}
+
+fn eulumdat_corpus() -> Vec<Vec<u8>> {
+    ldt_files(&eulumdat_fixtures().join("valid"))
+        .iter()
+        .filter(|p| std::fs::metadata(p).unwrap().len() < 40_000)
+        .map(|p| std::fs::read(p).unwrap())
+        .collect()
 }
 
 fn mutated() -> impl Strategy<Value = Vec<u8>> {
-    let files = corpus();
+    mutated_from(corpus())
+}
+
+fn mutated_eulumdat() -> impl Strategy<Value = Vec<u8>> {
+    mutated_from(eulumdat_corpus())
+}
+
+fn mutated_from(files: Vec<Vec<u8>>) -> impl Strategy<Value = Vec<u8>> {
     (
         0..files.len(),
         prop::collection::vec((any::<u32>(), any::<u8>(), 0u8..5), 1..12),
@@ -177,6 +208,21 @@ proptest! {
     #[test]
     fn mutated_corpus_files_never_panic(bytes in mutated()) {
         exercise(&bytes);
+    }
+
+    #[test]
+    fn mutated_eulumdat_files_never_panic(bytes in mutated_eulumdat()) {
+        exercise_either(&bytes);
+    }
+
+    #[test]
+    fn random_eulumdat_shaped_text_never_panics(
+        head in prop::collection::vec("([0-9]{1,3}|[ -~]{0,6})", 0..48),
+        body in prop::collection::vec("[-+0-9.,e \t\r\n]{1,8}", 0..80),
+    ) {
+        // A header of short lines (numbers land where counts are read), then a number soup.
+        let text = format!("ACME\n{}\n{}", head.join("\n"), body.concat());
+        exercise_either(text.as_bytes());
     }
 
     #[test]
