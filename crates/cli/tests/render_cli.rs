@@ -105,11 +105,12 @@ fn false_colour_draws_a_legend() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(&png).unwrap().into_rgb8();
-    // The legend's white label text sits at the top right.
+    // The legend's white label text sits at the top right. It is antialiased, so count light
+    // pixels: no band colour is light in all three channels, and the panel behind is dark.
     let (w, _) = img.dimensions();
     let white = (w - 40..w)
         .flat_map(|x| (0..20).map(move |y| (x, y)))
-        .filter(|&(x, y)| img.get_pixel(x, y).0 == [255, 255, 255])
+        .filter(|&(x, y)| img.get_pixel(x, y).0.iter().all(|&c| c > 150))
         .count();
     assert!(white > 10, "{white} white legend pixels");
 }

@@ -182,14 +182,17 @@ pub fn draw_legend(rgba: &mut [u8], width: u32, height: u32, scale: &Scale) {
         return;
     };
     const WHITE: [u8; 3] = [255, 255, 255];
-    // Text grows with the image so the legend reads the same on a thumbnail and a 4K frame.
-    let size = (height as f32 / 36.0).clamp(11.0, 32.0);
+    let rows = scale.bands as i64 + 2; // title, bands, "below"
+    // Text grows with the image so the legend reads the same on a 4K frame as on a small one,
+    // and shrinks on a thumbnail so that every row still fits: a row is at least a line of text
+    // (1.12 em in Ubuntu Light) and the margins 0.4 em each.
+    let fit = height as f32 / (rows as f32 * 1.13 + 0.8);
+    let size = (height as f32 / 36.0).clamp(11.0, 32.0).min(fit).max(6.0);
     let style = TextStyle::new(size, WHITE).anchored(Align::Left, VAlign::Middle);
     let line = gonio_canvas::measure("0", size).height();
     let margin = (size * 0.4).round() as i64;
-    let rows = scale.bands as i64 + 2; // title, bands, "below"
-    // Rows a little taller than a line when the image has room, never shorter than a line.
-    let (lo, hi) = (line.ceil() as i64, (line * 1.4) as i64);
+    // Rows a little taller than a line when the image has room.
+    let (lo, hi) = (line.round() as i64, (line * 1.4) as i64);
     let row_h = ((height as i64 - 2 * margin) / rows).clamp(lo, hi.max(lo));
     let edges = scale.edges();
     let labels: Vec<String> = (0..scale.bands as usize)
@@ -318,6 +321,33 @@ mod tests {
         assert!((0..top).any(|y| (w / 2..w).any(|x| px(x, y)[0] > 200)));
         // The left of the image is untouched.
         assert_eq!(&img[..4], &[128, 128, 128, 255]);
+    }
+
+    #[test]
+    fn the_legend_fits_a_small_image() {
+        // 160 × 120: the "below the scale" swatch (the last row) is still inside the image, with
+        // a label beside it.
+        let (w, h) = (160u32, 120u32);
+        let mut img = [128u8, 128, 128, 255].repeat((w * h) as usize);
+        let s = Scale {
+            min_lux: 1.0,
+            log2_step: 1.0,
+            bands: 10,
+        };
+        draw_legend(&mut img, w, h, &s);
+        let below = s.colour_srgb8(0);
+        let rows: Vec<u32> = (0..h)
+            .filter(|&y| {
+                img[(y * w * 4) as usize..((y + 1) * w * 4) as usize]
+                    .chunks_exact(4)
+                    .any(|p| p[..3] == below)
+            })
+            .collect();
+        assert!(!rows.is_empty(), "the last row is cut off");
+        assert!(
+            *rows.last().unwrap() < h - 1,
+            "the last row touches the bottom"
+        );
     }
 
     #[test]
