@@ -1,6 +1,7 @@
 // The display pass: HDR luminance (cd/m²) → exposure → filmic tone curve → sRGB, or illuminance
 // (lux) → a banded false-colour scale. Draws one full-screen triangle into any colour target, so
-// the same pass serves offscreen PNG output and a window surface.
+// the same pass serves offscreen PNG output and a window surface. Composed after the generated
+// binding slots only (it shares nothing else with the forward pass).
 
 const MAX_BANDS: u32 = 16u;
 
@@ -23,9 +24,9 @@ struct Params {
     palette: array<vec4<f32>, 17>,
 }
 
-@group(0) @binding(0) var<uniform> params: Params;
-@group(0) @binding(1) var hdr: texture_2d<f32>;
-@group(0) @binding(2) var lux: texture_2d<f32>;
+@group(GROUP_DISPLAY) @binding(BINDING_DISPLAY_PARAMS) var<uniform> params: Params;
+@group(GROUP_DISPLAY) @binding(BINDING_DISPLAY_LUMINANCE) var hdr: texture_2d<f32>;
+@group(GROUP_DISPLAY) @binding(BINDING_DISPLAY_ILLUMINANCE) var lux: texture_2d<f32>;
 
 @vertex
 fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {

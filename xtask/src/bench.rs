@@ -438,7 +438,7 @@ fn load_base_scene(root: &Path) -> Result<Scene> {
         .to_path_buf();
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let assets = move |p: &Path| std::fs::read(dir.join(p)).map_err(|e| e.to_string());
+    let assets = move |p: &Path| std::fs::read(dir.join(p));
     Scene::load(&text, &path.display().to_string(), &assets)
         .with_context(|| format!("cannot load {}", path.display()))
 }
@@ -531,6 +531,8 @@ pub fn light_grid(scene: &Scene, count: usize) -> Vec<Light> {
 struct Gpu {
     renderer: Renderer,
     timer: Option<Timer>,
+    /// The camera's view slot, written before each timed frame is recorded.
+    views: gonio_render::Views,
 }
 
 struct Timer {
@@ -542,57 +544,48 @@ struct Timer {
 
 impl Gpu {
     fn new() -> Result<Gpu> {
-        Gpu::with_shader(gonio_render::gpu::SCENE_WGSL)
+        Gpu::with_shader(&gonio_render::shaders::forward())
     }
 
-    /// A renderer whose scene pass runs `scene_wgsl` (a variant of the shipped shader).
-    fn with_shader(scene_wgsl: &str) -> Result<Gpu> {
+    /// A renderer whose forward pass runs `forward_wgsl` (a variant of the shipped shader), on a
+    /// device opened by the renderer's one device opener, with timestamps where the adapter has
+    /// them.
+    fn with_shader(forward_wgsl: &str) -> Result<Gpu> {
         // WGPU_BACKEND if set; otherwise the native APIs (Vulkan, Metal, DX12), never GL, so the
         // figures come from the same driver CI uses.
-        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
-        let instance = gonio_render::gpu::create_instance(backends);
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        let gpu = gonio_render::GpuDevice::new(&gonio_render::GpuOptions {
+            backends: Some(wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY)),
             power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            apply_limit_buckets: false,
-        }))
-        .context("no wgpu adapter (on Debian: apt-get install mesa-vulkan-drivers)")?;
-        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let features = adapter.features()
-            & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::FLOAT32_FILTERABLE);
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("gonio bench"),
-            required_features: features,
-            required_limits: adapter.limits(),
-            experimental_features: wgpu::ExperimentalFeatures::disabled(),
-            memory_hints: wgpu::MemoryHints::Performance,
-            trace: wgpu::Trace::Off,
-        }))
-        .context("cannot open the adapter")?;
-        let timer = timestamps.then(|| Timer {
-            set: device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("scene pass"),
+            timestamps: true,
+        })
+        .context("no usable wgpu adapter (on Debian: apt-get install mesa-vulkan-drivers)")?;
+        let timer = gpu.has_timestamps().then(|| Timer {
+            set: gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("forward pass"),
                 ty: wgpu::QueryType::Timestamp,
                 count: 2,
             }),
-            resolve: device.create_buffer(&wgpu::BufferDescriptor {
+            resolve: gpu.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("timestamps"),
                 size: 16,
                 usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             }),
-            read: device.create_buffer(&wgpu::BufferDescriptor {
+            read: gpu.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("timestamps read-back"),
                 size: 16,
                 usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
                 mapped_at_creation: false,
             }),
-            period_ns: f64::from(queue.get_timestamp_period()),
+            period_ns: f64::from(gpu.queue.get_timestamp_period()),
         });
-        let renderer =
-            Renderer::from_parts_with_scene_shader(instance, adapter, device, queue, scene_wgsl);
-        Ok(Gpu { renderer, timer })
+        let renderer = Renderer::from_device_with_forward_shader(gpu, forward_wgsl);
+        let views = renderer.create_views(1);
+        Ok(Gpu {
+            renderer,
+            timer,
+            views,
+        })
     }
 
     fn timing_name(&self) -> &'static str {
@@ -619,11 +612,22 @@ impl Gpu {
                 .context("waiting for the GPU")?;
             return Ok((None, t0.elapsed().as_secs_f64() * 1e3));
         };
+        let view = gonio_render::View::from_camera(
+            &frame.camera,
+            target.width(),
+            target.height(),
+            frame.ambient_cd_m2,
+        );
+        self.renderer
+            .write_views(&self.views, 0, &[view])
+            .context("writing the view")?;
         let mut encoder = device.create_command_encoder(&Default::default());
-        self.renderer.record_render(
+        self.renderer.record_forward(
             &mut encoder,
             scene,
-            frame,
+            &self.views,
+            0,
+            frame.shading,
             target,
             Some(wgpu::RenderPassTimestampWrites {
                 query_set: &timer.set,
@@ -787,11 +791,11 @@ const NO_FACING_SKIP: [Edit; 2] = [
 /// The shipped shader with `edits` applied; an edit that no longer matches is an error, so the
 /// variants cannot silently drift from the shader they claim to vary.
 fn shader_variant(edits: &[&Edit], naive_lookup: bool) -> Result<String> {
-    let mut wgsl = gonio_render::gpu::SCENE_WGSL.to_string();
+    let mut wgsl = gonio_render::shaders::forward();
     for e in edits {
         if wgsl.matches(e.find).count() != 1 {
             bail!(
-                "shaders/scene.wgsl changed: `{}` is no longer found once; update the lookup variants in xtask/src/bench.rs",
+                "the forward shader changed: `{}` is no longer found once; update the lookup variants in xtask/src/bench.rs",
                 e.find
             );
         }
@@ -800,11 +804,11 @@ fn shader_variant(edits: &[&Edit], naive_lookup: bool) -> Result<String> {
     if naive_lookup {
         let start = wgsl
             .find("fn ldt_st(")
-            .context("shaders/scene.wgsl changed: no `fn ldt_st(`; update xtask/src/bench.rs")?;
+            .context("the forward shader changed: no `fn ldt_st(`; update xtask/src/bench.rs")?;
         let end = start
             + wgsl[start..]
                 .find("\n}\n")
-                .context("shaders/scene.wgsl: end of ldt_st not found")?
+                .context("the forward shader: end of ldt_st not found")?
             + 2;
         wgsl.replace_range(start..end, NAIVE_LDT_ST);
     }
@@ -1335,7 +1339,7 @@ mod tests {
                 .unwrap();
             image.illuminance.pixels
         };
-        let shipped = draw(gonio_render::gpu::SCENE_WGSL, LdtStorage::Auto);
+        let shipped = draw(&gonio_render::shaders::forward(), LdtStorage::Auto);
         let max = shipped.iter().map(|p| p[1]).fold(0.0f32, f32::max);
         assert!(max > 1.0, "the room is lit: {max}");
         for (name, _, edits, naive, storage, _) in variants() {

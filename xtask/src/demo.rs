@@ -222,7 +222,7 @@ impl Demo {
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("cannot read the scene {}", path.display()))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let assets = move |p: &Path| std::fs::read(dir.join(p)).map_err(|e| e.to_string());
+        let assets = move |p: &Path| std::fs::read(dir.join(p));
         Scene::load(&text, &path.display().to_string(), &assets)
             .with_context(|| format!("cannot load the scene {}", path.display()))
     }

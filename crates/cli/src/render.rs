@@ -94,9 +94,9 @@ impl FsAssets {
 }
 
 impl AssetReader for FsAssets {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
         let full = self.root.join(path);
-        let bytes = std::fs::read(&full).map_err(|e| e.to_string())?;
+        let bytes = std::fs::read(&full)?;
         self.read.borrow_mut().push(full);
         Ok(bytes)
     }

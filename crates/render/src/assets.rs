@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 /// Supplies the bytes of the files a scene refers to.
 pub trait AssetReader {
     /// Reads `path`, which is relative to the scene file's folder (or absolute, if the scene wrote
-    /// an absolute path). The error is a human-readable reason such as "No such file or directory".
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String>;
+    /// an absolute path). The error is kept as the cause of the renderer's error.
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>>;
 
     /// How `path` should appear in error messages (e.g. resolved against the scene folder).
     fn display(&self, path: &Path) -> String {
@@ -20,8 +20,8 @@ pub trait AssetReader {
     }
 }
 
-impl<F: Fn(&Path) -> Result<Vec<u8>, String>> AssetReader for F {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
+impl<F: Fn(&Path) -> std::io::Result<Vec<u8>>> AssetReader for F {
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
         self(path)
     }
 }
@@ -49,11 +49,10 @@ impl MemoryAssets {
 }
 
 impl AssetReader for MemoryAssets {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
-        self.files
-            .get(&normalise(path))
-            .cloned()
-            .ok_or_else(|| "no such file".to_string())
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        self.files.get(&normalise(path)).cloned().ok_or_else(|| {
+            std::io::Error::new(std::io::ErrorKind::NotFound, "no such file in memory")
+        })
     }
 }
 
@@ -116,6 +115,7 @@ mod tests {
         let mut m = MemoryAssets::new();
         m.insert("./a/b.obj", b"v 0 0 0".to_vec());
         assert_eq!(m.read(Path::new("a/x/../b.obj")).unwrap(), b"v 0 0 0");
-        assert!(m.read(Path::new("a/c.obj")).is_err());
+        let missing = m.read(Path::new("a/c.obj")).unwrap_err();
+        assert_eq!(missing.kind(), std::io::ErrorKind::NotFound);
     }
 }

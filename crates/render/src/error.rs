@@ -38,6 +38,9 @@ impl fmt::Display for Location {
 }
 
 /// Everything that can go wrong while loading or rendering a scene.
+///
+/// Variants about a file name it first; variants caused by another library keep that library's
+/// error as their [`source`](std::error::Error::source), so nothing is flattened into a string.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The scene file is not valid TOML, has an unknown key, a wrong type or a bad value.
@@ -52,38 +55,69 @@ pub enum Error {
         /// What is wrong and what was expected.
         message: String,
     },
-    /// A file the scene refers to could not be read.
-    #[error("{file}: cannot read {what}: {message}")]
+    /// A file the scene file names could not be read.
+    #[error("{file}:{location}: {key}: cannot read {what} {path}: {source}")]
+    SceneAsset {
+        /// The scene file, as the caller named it.
+        file: String,
+        /// Where in the scene file the path is written.
+        location: Location,
+        /// The key naming the file, e.g. `model[0].path`.
+        key: String,
+        /// What the file is (`model`, `file`).
+        what: &'static str,
+        /// The path as the asset reader shows it.
+        path: String,
+        /// The reader's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file that another file refers to could not be read.
+    #[error("{file}: cannot read {what}: {source}")]
     Asset {
         /// The path as resolved against the scene's folder.
         file: String,
         /// What the file was for (`model`, `material library`, `LDT`, `IES file`).
         what: &'static str,
-        /// The reader's message (e.g. "No such file or directory").
-        message: String,
+        /// The reader's error (e.g. "No such file or directory").
+        #[source]
+        source: std::io::Error,
     },
     /// An OBJ or MTL file could not be parsed.
     #[error("{file}: invalid OBJ/MTL: {message}")]
     Obj {
         /// The model file.
         file: String,
-        /// What tobj reported.
+        /// What is wrong (our own check, such as a face index out of range, or tobj's words).
         message: String,
+        /// tobj's error, where it reported one.
+        #[source]
+        source: Option<tobj::LoadError>,
     },
     /// An LDT image could not be decoded.
-    #[error("{file}: invalid LDT: {message}")]
+    #[error("{file}: invalid LDT: {source}")]
     Ldt {
         /// The LDT file.
         file: String,
-        /// What the decoder reported.
-        message: String,
+        /// The decoder's error.
+        #[source]
+        source: gonio_ldt::Error,
     },
     /// An IES file could not be parsed.
-    #[error("{file}: invalid IES file: {message}")]
+    #[error("{file}: invalid IES file: {source}")]
     Ies {
         /// The IES file.
         file: String,
-        /// What the parser reported.
+        /// The parser's error (with line and column).
+        #[source]
+        source: gonio_photometry::Error,
+    },
+    /// A light distribution file whose format could not be told.
+    #[error("{file}: unknown light distribution format: {message}")]
+    UnknownFormat {
+        /// The file.
+        file: String,
+        /// What was found and what was expected.
         message: String,
     },
     /// No graphics adapter is available.
@@ -95,10 +129,26 @@ pub enum Error {
     NoAdapter {
         /// A note on the backends asked for, e.g. " for WGPU_BACKEND=vulkan", or empty.
         backend: String,
+        /// wgpu's reason.
+        #[source]
+        source: wgpu::RequestAdapterError,
     },
-    /// The adapter refused to create a device, or a GPU operation failed.
-    #[error("GPU error: {0}")]
-    Gpu(String),
+    /// The adapter refused to open a device.
+    #[error("cannot open the graphics adapter: {source}")]
+    Device {
+        /// wgpu's reason.
+        #[source]
+        source: wgpu::RequestDeviceError,
+    },
+    /// A GPU operation (waiting for the device, mapping a read-back buffer) failed.
+    #[error("GPU error while {what}: {source}")]
+    Gpu {
+        /// What the renderer was doing, e.g. "waiting for the GPU".
+        what: &'static str,
+        /// wgpu's reason.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// An argument given by the caller (not a file) is out of range.
     #[error("invalid {what}: {message}")]
     Invalid {
@@ -112,9 +162,25 @@ pub enum Error {
     Encode {
         /// The kind of output (PNG, EXR).
         what: &'static str,
-        /// The encoder's message.
+        /// Why, in the encoder's words.
         message: String,
+        /// The encoder's error, where there is one.
+        #[source]
+        source: Option<Box<dyn std::error::Error + Send + Sync>>,
     },
+}
+
+impl Error {
+    /// A [`Error::Gpu`] from what was being done and wgpu's error.
+    pub(crate) fn gpu(
+        what: &'static str,
+        e: impl std::error::Error + Send + Sync + 'static,
+    ) -> Error {
+        Error::Gpu {
+            what,
+            source: Box::new(e),
+        }
+    }
 }
 
 impl Error {
@@ -124,10 +190,12 @@ impl Error {
         matches!(
             self,
             Error::Scene { .. }
+                | Error::SceneAsset { .. }
                 | Error::Asset { .. }
                 | Error::Obj { .. }
                 | Error::Ldt { .. }
                 | Error::Ies { .. }
+                | Error::UnknownFormat { .. }
                 | Error::Invalid { .. }
         )
     }

@@ -5,7 +5,7 @@
 //! illuminance rounded up to 1, 2 or 5 × 10ⁿ unless the user fixes it, so legends of different
 //! renders are comparable when `max_lux` is given.
 
-use crate::gpu::HdrImage;
+use crate::image::HdrImage;
 
 /// The band colours from lowest to highest, 8-bit sRGB.
 const PALETTE_SRGB: [[u8; 3]; 10] = [

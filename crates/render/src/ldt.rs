@@ -5,8 +5,8 @@ pub use gonio_ldt::{BakeOptions, Format, Ldt, Metadata, luminance, st_from_angle
 
 /// Parses an IES file and bakes it into a `size × size` LDT (4 × 4 supersamples per texel), the
 /// size of the texture array, so the GPU sees the bake without a second resampling.
-pub fn bake_ies(bytes: &[u8], source: &str, size: u32) -> Result<Ldt, String> {
-    let file = gonio_photometry::parse(bytes).map_err(|e| e.to_string())?;
+pub fn bake_ies(bytes: &[u8], source: &str, size: u32) -> Result<Ldt, gonio_photometry::Error> {
+    let file = gonio_photometry::parse(bytes)?;
     let dist = gonio_photometry::Distribution::from_ies(&file);
     let opts = BakeOptions {
         size,

@@ -91,15 +91,18 @@ impl Scene {
         assets: &dyn AssetReader,
         cache: &mut BakeCache,
     ) -> Result<Scene, Error> {
-        let missing =
-            |what: &str, key: String, location: Option<Location>, path: &Path, why: String| {
-                Error::Scene {
-                    file: file.to_string(),
-                    location: location.unwrap_or(Location { line: 1, column: 1 }),
-                    key,
-                    message: format!("cannot read {what} {}: {why}", assets.display(path)),
-                }
-            };
+        let missing = |what: &'static str,
+                       key: String,
+                       location: Option<Location>,
+                       path: &Path,
+                       source: std::io::Error| Error::SceneAsset {
+            file: file.to_string(),
+            location: location.unwrap_or(Location { line: 1, column: 1 }),
+            key,
+            what,
+            path: assets.display(path),
+            source,
+        };
         let mut mesh = Mesh::new();
         let mut warnings = Vec::new();
         for (i, m) in desc.models.iter().enumerate() {
@@ -129,9 +132,9 @@ impl Scene {
                         LightSource::Ldt(_) => load_ldt(l, &bytes, &path, assets, file, &key)?,
                         LightSource::Ies(_) => cache
                             .get_or_bake(&bytes, &source_name(&path), desc.render.ldt_size)
-                            .map_err(|message| Error::Ies {
+                            .map_err(|source| Error::Ies {
                                 file: assets.display(&path),
-                                message,
+                                source,
                             })?,
                     };
                     ldts.push(ldt);
@@ -195,9 +198,9 @@ fn load_ldt(
             assets.display(path)
         ),
     })?;
-    Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
+    Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
         file: assets.display(path),
-        message: e.to_string(),
+        source,
     })
 }
 
@@ -222,7 +225,12 @@ impl BakeCache {
     }
     /// The bake of `bytes` at `size`, from the cache or parsed and baked now (`source` names the
     /// file in the LDT's metadata).
-    pub fn get_or_bake(&mut self, bytes: &[u8], source: &str, size: u32) -> Result<Ldt, String> {
+    pub fn get_or_bake(
+        &mut self,
+        bytes: &[u8],
+        source: &str,
+        size: u32,
+    ) -> Result<Ldt, gonio_photometry::Error> {
         if let Some((_, _, ldt)) = self
             .entries
             .iter()
@@ -246,18 +254,18 @@ pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Resu
         let source = path
             .file_name()
             .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
-        return crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|message| Error::Ies {
+        return crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|source| Error::Ies {
             file: name.to_string(),
-            message,
+            source,
         });
     }
-    let format = Format::from_extension(ext).ok_or_else(|| Error::Ldt {
+    let format = Format::from_extension(ext).ok_or_else(|| Error::UnknownFormat {
         file: name.to_string(),
-        message: format!("unknown extension \"{ext}\"; expected .ies, .hdr, .exr or .png"),
+        message: format!("extension \"{ext}\"; expected .ies, .hdr, .exr or .png"),
     })?;
-    Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
+    Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
         file: name.to_string(),
-        message: e.to_string(),
+        source,
     })
 }
 

@@ -27,6 +27,22 @@ pub struct Vertex {
     pub material: u32,
 }
 
+impl Vertex {
+    /// The vertex attributes at `@location(0..3)` of every scene-space pass.
+    const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Uint32];
+
+    /// The one vertex-buffer layout of the scene's geometry, shared by every pipeline that draws
+    /// it (the forward pass now, a depth-only shadow pass next).
+    pub fn layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &Vertex::ATTRIBUTES,
+        }
+    }
+}
+
 /// A surface material (32 bytes, the layout of the shader's `Material`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
@@ -133,6 +149,7 @@ impl Mesh {
             .map_err(|e| Error::Obj {
                 file: assets.display(obj_path),
                 message: e.to_string(),
+                source: Some(e),
             })?;
         warnings.extend(mtl_errors.into_inner());
         let materials = match materials {
@@ -175,6 +192,7 @@ impl Mesh {
                 return Err(Error::Obj {
                     file: assets.display(obj_path),
                     message: format!("object `{}` has a face index out of range", model.name),
+                    source: None,
                 });
             }
             let has_normals = mesh.normals.len() == mesh.positions.len();

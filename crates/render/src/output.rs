@@ -1,7 +1,7 @@
 //! Encoding rendered images to file bytes (PNG, OpenEXR). The caller writes them (atomically).
 
 use crate::error::Error;
-use crate::gpu::HdrImage;
+use crate::image::HdrImage;
 
 /// Encodes an 8-bit RGBA image as PNG.
 pub fn encode_png(width: u32, height: u32, rgba8: &[u8]) -> Result<Vec<u8>, Error> {
@@ -9,19 +9,21 @@ pub fn encode_png(width: u32, height: u32, rgba8: &[u8]) -> Result<Vec<u8>, Erro
         image::RgbaImage::from_raw(width, height, rgba8.to_vec()).ok_or_else(|| Error::Encode {
             what: "PNG",
             message: "pixel buffer does not match the size".into(),
+            source: None,
         })?;
     let mut out = std::io::Cursor::new(Vec::new());
     img.write_to(&mut out, image::ImageFormat::Png)
         .map_err(|e| Error::Encode {
             what: "PNG",
             message: e.to_string(),
+            source: Some(Box::new(e)),
         })?;
     Ok(out.into_inner())
 }
 
 /// Encodes the RGB channels of an HDR image as a 32-bit float OpenEXR file (linear, the values
 /// as rendered: cd/m² or lux).
-pub fn encode_exr(img: &HdrImage) -> Result<Vec<u8>, crate::error::Error> {
+pub fn encode_exr(img: &HdrImage) -> Result<Vec<u8>, Error> {
     use exr::prelude::*;
     let (w, h) = (img.width as usize, img.height as usize);
     let channels = SpecificChannels::rgb(|p: Vec2<usize>| {
@@ -37,6 +39,7 @@ pub fn encode_exr(img: &HdrImage) -> Result<Vec<u8>, crate::error::Error> {
         .map_err(|e| crate::error::Error::Encode {
             what: "EXR",
             message: e.to_string(),
+            source: Some(Box::new(e)),
         })?;
     Ok(out.into_inner())
 }

@@ -27,8 +27,8 @@ impl FsAssets {
 }
 
 impl AssetReader for FsAssets {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
-        std::fs::read(self.root.join(path)).map_err(|e| e.to_string())
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        std::fs::read(self.root.join(path))
     }
     fn display(&self, path: &Path) -> String {
         self.root.join(path).display().to_string()
@@ -102,7 +102,7 @@ pub fn decode_distribution(bytes: &[u8], path: &Path, ldt_size: u32) -> Result<L
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        return bake_ies(bytes, &name, ldt_size);
+        return bake_ies(bytes, &name, ldt_size).map_err(|e| e.to_string());
     }
     let format = Format::from_extension(&ext).ok_or_else(|| {
         format!("unknown extension \".{ext}\"; expected .hdr, .exr, .png (an LDT) or .ies")

@@ -2,8 +2,7 @@
 //! against the CPU, the inverse-square law, orientation, superposition and colour temperature.
 //! Renders are small (63 × 63: odd, so the centre pixel looks exactly at the nadir).
 
-mod common;
-use common::*;
+use crate::common::*;
 use glam::DVec3;
 use gonio_render::*;
 use std::f64::consts::PI;

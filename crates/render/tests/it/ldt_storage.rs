@@ -2,8 +2,7 @@
 //! render exactly as the RGBA array does; colour LDTs keep their colour, also when one replaces a
 //! monochrome LDT in a live scene. The lights' reach skip must not change any pixel either.
 
-mod common;
-use common::*;
+use crate::common::*;
 use gonio_render::ldt::Ldt;
 use gonio_render::*;
 

@@ -1,8 +1,7 @@
 //! Helpers shared by the GPU tests: a renderer on the CI adapter, synthetic scenes, and an
 //! independent baker for analytic distributions.
-#![allow(dead_code)]
 
-use gonio_render::camera::Camera;
+use gonio_render::Camera;
 use gonio_render::ldt::{Ldt, Metadata};
 use gonio_render::mesh::{Material, Mesh, Vertex};
 use gonio_render::scene::{RenderSettings, SceneDesc};

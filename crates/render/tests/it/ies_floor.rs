@@ -4,8 +4,7 @@
 //! sampler (within 0.5 %), with each pixel's floor point rebuilt from the documented camera model.
 //! The scene goes through the scene file and IES baking, as a user's would.
 
-mod common;
-use common::*;
+use crate::common::*;
 use glam::DVec3;
 use gonio_render::*;
 use std::path::Path;

@@ -14,7 +14,7 @@ fn dir(kind: &str) -> PathBuf {
 fn load(path: &Path) -> Result<Scene, Error> {
     let text = std::fs::read_to_string(path).unwrap();
     let root = path.parent().unwrap().to_path_buf();
-    let assets = move |p: &Path| std::fs::read(root.join(p)).map_err(|e| e.to_string());
+    let assets = move |p: &Path| std::fs::read(root.join(p));
     Scene::load(&text, &path.display().to_string(), &assets)
 }
 
@@ -78,6 +78,24 @@ fn invalid_scene_files_fail_naming_file_line_and_key() {
                 .to_string();
                 assert!(shown.starts_with(&format!("{file}:{line}:")), "{shown}");
                 assert!(shown.contains(key), "{shown}");
+            }
+            Err(e @ Error::SceneAsset { .. }) => {
+                let Error::SceneAsset {
+                    file,
+                    location,
+                    key: got,
+                    ..
+                } = &e
+                else {
+                    unreachable!()
+                };
+                // A file the scene names cannot be read: the scene's line and key, and the
+                // reader's error kept as the cause.
+                assert_eq!(file, &path.display().to_string());
+                assert_eq!((location.line, got.as_str()), (line, key), "{e}");
+                let cause = std::error::Error::source(&e).expect("the I/O error is kept");
+                assert!(cause.downcast_ref::<std::io::Error>().is_some(), "{cause}");
+                assert!(e.to_string().starts_with(&format!("{file}:{line}:")), "{e}");
             }
             Err(other) => panic!("{}: expected a scene error, got: {other}", path.display()),
             Ok(_) => panic!("{}: loaded but should fail", path.display()),

@@ -1,0 +1,205 @@
+//! The bind-group plan: groups by how often they change, with named slots shared by Rust and WGSL.
+//!
+//! | group | changes when | slots |
+//! |---|---|---|
+//! | [`GROUP_VIEW`] = 0 | every pass (camera, later each shadow-map face) | the view record, dynamic offset |
+//! | [`GROUP_SCENE`] = 1 | lights are edited | scene parameters, lights, materials |
+//! | [`GROUP_LDT`] = 2 | an LDT is swapped or the array is rebuilt | LDT array, its sampler |
+//! | [`GROUP_DISPLAY`] = 0 | every display (its own pipeline) | parameters, luminance, illuminance |
+//!
+//! The constants below are the only place the numbers are written: [`wgsl_slots`] turns them
+//! into WGSL `const`s that every composed shader starts with, and the layouts here use the same
+//! constants, so Rust and WGSL cannot disagree about a slot. A shadow-map group (depth cube
+//! array and comparison sampler) will be group 3 of the forward pass.
+
+/// The view (camera) group of every scene-space pass.
+pub const GROUP_VIEW: u32 = 0;
+/// Scene-wide data: parameters, lights, materials.
+pub const GROUP_SCENE: u32 = 1;
+/// The LDT texture array and its sampler.
+pub const GROUP_LDT: u32 = 2;
+/// The display pass's only group.
+pub const GROUP_DISPLAY: u32 = 0;
+
+/// The view record (`View` in `common.wgsl`), with a dynamic offset.
+pub const BINDING_VIEW: u32 = 0;
+/// `SceneParams` (light count, single-channel flag).
+pub const BINDING_SCENE_PARAMS: u32 = 0;
+/// The light records.
+pub const BINDING_LIGHTS: u32 = 1;
+/// The materials.
+pub const BINDING_MATERIALS: u32 = 2;
+/// The LDT texture array.
+pub const BINDING_LDTS: u32 = 0;
+/// The LDT array's bilinear sampler.
+pub const BINDING_LDT_SAMPLER: u32 = 1;
+/// The display parameters.
+pub const BINDING_DISPLAY_PARAMS: u32 = 0;
+/// The luminance attachment, read by the display pass.
+pub const BINDING_DISPLAY_LUMINANCE: u32 = 1;
+/// The illuminance attachment, read by the display pass.
+pub const BINDING_DISPLAY_ILLUMINANCE: u32 = 2;
+
+/// Every slot by its WGSL name.
+const SLOTS: [(&str, u32); 13] = [
+    ("GROUP_VIEW", GROUP_VIEW),
+    ("GROUP_SCENE", GROUP_SCENE),
+    ("GROUP_LDT", GROUP_LDT),
+    ("GROUP_DISPLAY", GROUP_DISPLAY),
+    ("BINDING_VIEW", BINDING_VIEW),
+    ("BINDING_SCENE_PARAMS", BINDING_SCENE_PARAMS),
+    ("BINDING_LIGHTS", BINDING_LIGHTS),
+    ("BINDING_MATERIALS", BINDING_MATERIALS),
+    ("BINDING_LDTS", BINDING_LDTS),
+    ("BINDING_LDT_SAMPLER", BINDING_LDT_SAMPLER),
+    ("BINDING_DISPLAY_PARAMS", BINDING_DISPLAY_PARAMS),
+    ("BINDING_DISPLAY_LUMINANCE", BINDING_DISPLAY_LUMINANCE),
+    ("BINDING_DISPLAY_ILLUMINANCE", BINDING_DISPLAY_ILLUMINANCE),
+];
+
+/// The slots as WGSL constants, the first lines of every composed shader.
+pub fn wgsl_slots() -> String {
+    let mut s = String::from("// Generated from crates/render/src/gpu/bindings.rs.\n");
+    for (name, value) in SLOTS {
+        s.push_str(&format!("const {name}: u32 = {value}u;\n"));
+    }
+    s
+}
+
+/// The bind-group layouts of all passes, made once per device.
+pub(crate) struct Layouts {
+    pub view: wgpu::BindGroupLayout,
+    pub scene: wgpu::BindGroupLayout,
+    pub ldt: wgpu::BindGroupLayout,
+    pub display: wgpu::BindGroupLayout,
+}
+
+fn entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    ty: wgpu::BindingType,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty,
+        count: None,
+    }
+}
+
+fn buffer(ty: wgpu::BufferBindingType, dynamic: bool) -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty,
+        has_dynamic_offset: dynamic,
+        min_binding_size: None,
+    }
+}
+
+fn texture(filterable: bool, dimension: wgpu::TextureViewDimension) -> wgpu::BindingType {
+    wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Float { filterable },
+        view_dimension: dimension,
+        multisampled: false,
+    }
+}
+
+impl Layouts {
+    pub fn new(device: &wgpu::Device) -> Layouts {
+        let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT;
+        let fs = wgpu::ShaderStages::FRAGMENT;
+        let uniform = wgpu::BufferBindingType::Uniform;
+        let storage = wgpu::BufferBindingType::Storage { read_only: true };
+        let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries,
+            })
+        };
+        Layouts {
+            view: layout("view", &[entry(BINDING_VIEW, vf, buffer(uniform, true))]),
+            scene: layout(
+                "scene",
+                &[
+                    entry(BINDING_SCENE_PARAMS, fs, buffer(uniform, false)),
+                    entry(BINDING_LIGHTS, fs, buffer(storage, false)),
+                    entry(BINDING_MATERIALS, fs, buffer(storage, false)),
+                ],
+            ),
+            ldt: layout(
+                "ldt",
+                &[
+                    entry(
+                        BINDING_LDTS,
+                        fs,
+                        texture(true, wgpu::TextureViewDimension::D2Array),
+                    ),
+                    entry(
+                        BINDING_LDT_SAMPLER,
+                        fs,
+                        wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    ),
+                ],
+            ),
+            display: layout(
+                "display",
+                &[
+                    entry(BINDING_DISPLAY_PARAMS, fs, buffer(uniform, false)),
+                    entry(
+                        BINDING_DISPLAY_LUMINANCE,
+                        fs,
+                        texture(false, wgpu::TextureViewDimension::D2),
+                    ),
+                    entry(
+                        BINDING_DISPLAY_ILLUMINANCE,
+                        fs,
+                        texture(false, wgpu::TextureViewDimension::D2),
+                    ),
+                ],
+            ),
+        }
+    }
+}
+
+/// A bind-group entry for a whole buffer.
+pub(crate) fn whole(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: buffer.as_entire_binding(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_slot_constant_is_in_the_wgsl_prelude_once() {
+        let wgsl = wgsl_slots();
+        for (name, value) in SLOTS {
+            let line = format!("const {name}: u32 = {value}u;");
+            assert_eq!(wgsl.matches(&line).count(), 1, "{line}");
+        }
+        // No two bindings of one group share a number.
+        let groups = [
+            (
+                GROUP_SCENE,
+                vec![BINDING_SCENE_PARAMS, BINDING_LIGHTS, BINDING_MATERIALS],
+            ),
+            (GROUP_LDT, vec![BINDING_LDTS, BINDING_LDT_SAMPLER]),
+            (
+                GROUP_DISPLAY,
+                vec![
+                    BINDING_DISPLAY_PARAMS,
+                    BINDING_DISPLAY_LUMINANCE,
+                    BINDING_DISPLAY_ILLUMINANCE,
+                ],
+            ),
+        ];
+        for (g, mut b) in groups {
+            let n = b.len();
+            b.sort();
+            b.dedup();
+            assert_eq!(b.len(), n, "group {g}");
+        }
+    }
+}

@@ -1,0 +1,301 @@
+//! The light record as the shader reads it, and the storage buffer that holds them all.
+//!
+//! A [`Light`] (what the viewer edits) becomes a [`GpuLight`] (the frame as three axes, public,
+//! for tools and tests of the packing) and then the 48-byte `ShaderLight` the buffer holds. The
+//! record is small on purpose: on lavapipe every component a fragment reads from the light buffer
+//! costs a loop over the SIMD lanes, and those reads were a third of the LDT lookup's cost. The
+//! frame travels as one quaternion (4 components instead of S, O and O × S, 9), and "off" is a
+//! negative layer, so the goniometric path reads 5 components more than a point light instead
+//! of 11.
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use crate::load::Light;
+
+/// A light with its frame as three axes (80 bytes), before it is packed for the shader.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuLight {
+    /// Position, metres.
+    pub position: [f32; 3],
+    /// LDT layer, −1 for none.
+    pub layer: i32,
+    /// S, unit.
+    pub aim: [f32; 3],
+    /// 1 = on.
+    pub enabled: u32,
+    /// O, unit, ⟂ S.
+    pub orient: [f32; 3],
+    /// cos θ of the light's reach: where cos θ is below this, every texel the LDT lookup could
+    /// read is zero, so the shader skips the light exactly. −2 = reaches everywhere (the value
+    /// [`GpuLight::from_light`] gives; the GPU scene fills it in from its LDT layer).
+    pub cos_reach: f32,
+    /// O × S.
+    pub side: [f32; 3],
+    /// Padding.
+    pub _pad1: f32,
+    /// Candela per channel for an LDT value of 1.
+    pub colour: [f32; 3],
+    /// Padding.
+    pub _pad2: f32,
+}
+
+impl GpuLight {
+    /// Packs a light for the GPU.
+    pub fn from_light(l: &Light) -> GpuLight {
+        let (s, o, p) = l.frame();
+        let f = |v: [f64; 3]| v.map(|c| c as f32);
+        GpuLight {
+            position: f(l.position),
+            layer: l.ldt.map_or(-1, |k| k as i32),
+            aim: f(s),
+            enabled: u32::from(l.enabled && l.intensity > 0.0),
+            orient: f(o),
+            cos_reach: -2.0,
+            side: f(p),
+            _pad1: 0.0,
+            colour: l.colour(),
+            _pad2: 0.0,
+        }
+    }
+}
+
+/// The light as the shader reads it (48 bytes; `Light` in `shaders/light.wgsl`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub(crate) struct ShaderLight {
+    pub position: [f32; 3],
+    /// Texture-array layer: 0 is the isotropic layer (all ones), LDT k is layer k + 1; −1 = off.
+    pub layer: i32,
+    /// Unit quaternion (x, y, z, w) turning the local axes (O, S × O, S) into world axes.
+    pub frame: [f32; 4],
+    pub colour: [f32; 3],
+    pub cos_reach: f32,
+}
+
+impl ShaderLight {
+    fn from_gpu(g: &GpuLight) -> ShaderLight {
+        let v = |a: [f32; 3]| glam::DVec3::from(a.map(f64::from));
+        let (o, s) = (v(g.orient), v(g.aim));
+        // (O, S × O, S) is right-handed (O × (S × O) = S for unit O ⟂ S), so it is a rotation.
+        let q = glam::DQuat::from_mat3(&glam::DMat3::from_cols(o, s.cross(o), s)).normalize();
+        ShaderLight {
+            position: g.position,
+            layer: if g.enabled == 0 { -1 } else { g.layer + 1 },
+            frame: [q.x as f32, q.y as f32, q.z as f32, q.w as f32],
+            colour: g.colour,
+            cos_reach: g.cos_reach,
+        }
+    }
+}
+
+/// The reach of LDT `layer` (−2, everywhere, for a light without an LDT).
+pub(crate) fn layer_reach(reach: &[f32], layer: i32) -> f32 {
+    usize::try_from(layer)
+        .ok()
+        .and_then(|k| reach.get(k).copied())
+        .unwrap_or(-2.0)
+}
+
+/// `lights` packed with the reach of their LDT layers (`reach[k]` for LDT k).
+pub(crate) fn pack(lights: &[Light], reach: &[f32]) -> Vec<GpuLight> {
+    lights
+        .iter()
+        .map(|l| {
+            let mut g = GpuLight::from_light(l);
+            g.cos_reach = layer_reach(reach, g.layer);
+            g
+        })
+        .collect()
+}
+
+/// The bytes the light buffer receives for `packed`: one `ShaderLight` each, and one zeroed
+/// record when there are none (a storage binding must not be empty; the shader reads
+/// `light_count` = 0 entries of it).
+pub(crate) fn buffer_bytes(packed: &[GpuLight]) -> Vec<u8> {
+    let mut records: Vec<ShaderLight> = packed.iter().map(ShaderLight::from_gpu).collect();
+    if records.is_empty() {
+        records.push(ShaderLight::zeroed());
+    }
+    bytemuck::cast_slice(&records).to_vec()
+}
+
+/// The light storage buffer and what it holds.
+pub(crate) struct LightBuffer {
+    pub buffer: wgpu::Buffer,
+    /// Records the buffer has room for.
+    capacity: usize,
+    /// The lights as packed, kept to refill `cos_reach` when an LDT changes.
+    pub packed: Vec<GpuLight>,
+}
+
+impl LightBuffer {
+    pub fn new(device: &wgpu::Device, packed: Vec<GpuLight>) -> LightBuffer {
+        let bytes = buffer_bytes(&packed);
+        LightBuffer {
+            buffer: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lights"),
+                contents: &bytes,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            }),
+            capacity: packed.len().max(1),
+            packed,
+        }
+    }
+
+    /// Number of lights.
+    pub fn len(&self) -> usize {
+        self.packed.len()
+    }
+
+    /// Replaces the contents; returns true when the buffer had to grow (a new buffer, so the
+    /// bind group that holds it must be made again).
+    pub fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        packed: Vec<GpuLight>,
+    ) -> bool {
+        if packed.len() > self.capacity {
+            *self = LightBuffer::new(device, packed);
+            return true;
+        }
+        queue.write_buffer(&self.buffer, 0, &buffer_bytes(&packed));
+        self.packed = packed;
+        false
+    }
+
+    /// Refills every light's `cos_reach` from `reach` (after an LDT changed) and uploads.
+    pub fn refresh_reach(&mut self, queue: &wgpu::Queue, reach: &[f32]) {
+        for l in &mut self.packed {
+            l.cos_reach = layer_reach(reach, l.layer);
+        }
+        queue.write_buffer(&self.buffer, 0, &buffer_bytes(&self.packed));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The byte offset of each member of the WGSL struct `name`, as naga lays it out: the
+    /// shader's view of the record, independent of the Rust struct.
+    fn wgsl_offsets(name: &str) -> (u32, Vec<(String, u32)>) {
+        let wgsl = crate::shaders::forward();
+        let module = naga::front::wgsl::parse_str(&wgsl).expect("forward shader parses");
+        // The WGSL front end lays structs out (member offsets and span) as WGSL requires.
+        let (_, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .expect("struct in the shader");
+        let naga::TypeInner::Struct { members, span } = &ty.inner else {
+            panic!("{name} is not a struct");
+        };
+        let members = members
+            .iter()
+            .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+            .collect();
+        (*span, members)
+    }
+
+    fn light(aim: [f64; 3], orient: [f64; 3], ldt: Option<usize>, enabled: bool) -> Light {
+        Light {
+            name: "a".into(),
+            ldt,
+            position: [1.0, 2.0, 3.0],
+            aim,
+            orient,
+            intensity: 0.5,
+            candela_scale: 1000.0,
+            cct_k: None,
+            enabled,
+        }
+    }
+
+    #[test]
+    fn the_buffer_holds_what_the_shader_reads_frame_layer_colour_and_reach() {
+        let (span, members) = wgsl_offsets("Light");
+        let at = |field: &str| {
+            members
+                .iter()
+                .find(|(n, _)| n == field)
+                .map(|(_, o)| *o as usize)
+                .unwrap_or_else(|| panic!("no member {field}"))
+        };
+        let stride = span as usize;
+        assert_eq!(stride, 48, "the record is 48 bytes for the shader");
+        // Frames with every kind of rotation, including half turns (w = 0), where building a
+        // quaternion from a matrix is most fragile; orientations not yet orthogonal to the aim.
+        let frames = [
+            ([0.0, -1.0, 0.0], [1.0, 0.0, 0.0]),
+            ([0.0, 0.0, 1.0], [1.0, 0.0, 0.0]),
+            ([0.0, 0.0, -2.0], [-1.0, 0.0, 0.3]),
+            ([0.6, 0.0, 0.8], [0.0, 1.0, 0.0]),
+            ([0.48, 0.6, 0.64], [0.8, 0.0, -0.6]),
+        ];
+        let lights: Vec<Light> = frames
+            .iter()
+            .enumerate()
+            .map(|(k, (a, o))| light(*a, *o, k.checked_sub(1), true))
+            .chain([light([0.0, -1.0, 0.0], [1.0, 0.0, 0.0], Some(0), false)])
+            .collect();
+        let reach = [0.25, 0.5, 0.75, -0.5];
+        let bytes = buffer_bytes(&pack(&lights, &reach));
+        assert_eq!(bytes.len(), stride * lights.len());
+        let f32s = |off: usize, n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| {
+                    let b = &bytes[off + 4 * i..off + 4 * i + 4];
+                    f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                })
+                .collect()
+        };
+        let i32_at = |off: usize| {
+            i32::from_le_bytes([bytes[off], bytes[off + 1], bytes[off + 2], bytes[off + 3]])
+        };
+        for (k, l) in lights.iter().enumerate() {
+            let base = k * stride;
+            let layer = i32_at(base + at("layer"));
+            if !l.enabled {
+                assert_eq!(layer, -1, "a light that is off reads layer −1");
+                continue;
+            }
+            // No LDT reads the layer of ones, 0; LDT k reads layer k + 1.
+            assert_eq!(layer, l.ldt.map_or(0, |k| k as i32 + 1), "light {k}");
+            assert_eq!(f32s(base + at("position"), 3), vec![1.0, 2.0, 3.0]);
+            assert_eq!(f32s(base + at("colour"), 3), vec![500.0; 3]);
+            let want_reach = l.ldt.map_or(-2.0, |k| reach[k]);
+            assert_eq!(f32s(base + at("cos_reach"), 1), vec![f64::from(want_reach)]);
+            let q = f32s(base + at("frame"), 4);
+            let q = glam::DQuat::from_xyzw(q[0], q[1], q[2], q[3]);
+            // Against the axes of the frame, computed here from aim and orient by Gram–Schmidt.
+            let s = glam::DVec3::from(l.aim).normalize();
+            let o0 = glam::DVec3::from(l.orient);
+            let o = (o0 - s * o0.dot(s)).normalize();
+            for (local, want) in [
+                (glam::DVec3::X, o),
+                (glam::DVec3::Y, s.cross(o)),
+                (glam::DVec3::Z, s),
+            ] {
+                let got = q * local;
+                assert!((got - want).length() < 1e-6, "light {k}: {got} vs {want}");
+            }
+        }
+        // No lights: one zeroed record, so the binding is never empty.
+        assert_eq!(buffer_bytes(&[]), vec![0u8; stride]);
+    }
+
+    #[test]
+    fn gpu_light_has_an_orthonormal_frame_and_photometric_colour() {
+        let mut l = light([0.0, -2.0, 0.0], [1.0, 0.5, 0.0], Some(0), true);
+        l.position = [0.0, 2.0, 0.0];
+        let g = GpuLight::from_light(&l);
+        assert_eq!(g.aim, [0.0, -1.0, 0.0]);
+        assert_eq!(g.orient, [1.0, 0.0, 0.0]);
+        // O × S for S = −Y, O = +X: X × (−Y) = −Z.
+        assert_eq!(g.side, [0.0, 0.0, -1.0]);
+        assert_eq!(g.colour, [500.0; 3]);
+    }
+}

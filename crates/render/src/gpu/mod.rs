@@ -1,0 +1,28 @@
+//! GPU resources, one job per file (the pattern of Bevy's `bevy_pbr/src/render/`):
+//!
+//! - [`device`]: the one place that opens an adapter and device (features, limits, timestamps);
+//! - [`bindings`]: the bind-group plan by update frequency and the slot numbers WGSL shares;
+//! - [`views`]: view (camera) records in one buffer, bound with dynamic offsets;
+//! - [`lights`]: the shader's light record and its storage buffer;
+//! - [`ldt_array`]: the LDT texture array, its format and each layer's reach;
+//! - [`scene`]: a scene's buffers and bind groups ([`GpuScene`]);
+//! - [`target`]: the HDR attachments a frame renders into;
+//! - [`readback`]: the one read-back of textures to the CPU.
+
+pub mod bindings;
+pub mod context;
+pub mod device;
+pub(crate) mod ldt_array;
+pub mod lights;
+pub(crate) mod readback;
+pub(crate) mod scene;
+pub(crate) mod target;
+pub mod views;
+
+pub use context::GpuContext;
+pub use device::{GpuDevice, GpuOptions, backends_from_env, create_instance};
+pub use ldt_array::{LDT_FORMAT, LDT_FORMAT_MONO, LdtStorage, cos_reach};
+pub use lights::GpuLight;
+pub use scene::GpuScene;
+pub use target::{HDR_FORMAT, LDR_FORMAT, RenderTarget};
+pub use views::{View, Views};

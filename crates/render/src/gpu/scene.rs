@@ -1,0 +1,204 @@
+//! A scene on the GPU: geometry, materials, the light buffer and the LDT array, each bound by
+//! how often it changes (see [`bindings`](super::bindings)).
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use super::bindings::{BINDING_LIGHTS, BINDING_MATERIALS, BINDING_SCENE_PARAMS, whole};
+use super::context::GpuContext;
+use super::ldt_array::{LdtArray, LdtStorage};
+use super::lights::{self, LightBuffer};
+use super::views::Views;
+use crate::error::Error;
+use crate::ldt::Ldt;
+use crate::load::{Light, Scene};
+
+/// `SceneParams` in `shaders/light.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct SceneParams {
+    light_count: u32,
+    /// 1 when the LDT array is single-channel.
+    mono: u32,
+    _pad: [u32; 2],
+}
+
+/// View slots every scene brings for [`Renderer::render`](crate::Renderer::render) (slot 0 is
+/// the camera).
+const SCENE_VIEWS: usize = 1;
+
+/// A scene uploaded to the GPU.
+pub struct GpuScene {
+    pub(crate) vertices: wgpu::Buffer,
+    pub(crate) indices: wgpu::Buffer,
+    pub(crate) index_count: u32,
+    materials: wgpu::Buffer,
+    lights: LightBuffer,
+    pub(crate) ldts: LdtArray,
+    params: wgpu::Buffer,
+    pub(crate) scene_group: wgpu::BindGroup,
+    /// The camera's view slot for [`Renderer::render`](crate::Renderer::render).
+    pub(crate) views: Views,
+    triangles: usize,
+}
+
+impl GpuScene {
+    pub(crate) fn new(
+        ctx: &GpuContext,
+        scene: &Scene,
+        ldt_size: u32,
+        ldt_storage: LdtStorage,
+    ) -> Result<GpuScene, Error> {
+        let device = ctx.device();
+        let mesh = &scene.mesh;
+        // Empty buffers are not allowed; a scene without geometry draws nothing.
+        let vertices: &[u8] = if mesh.vertices.is_empty() {
+            &[0u8; std::mem::size_of::<crate::mesh::Vertex>()]
+        } else {
+            bytemuck::cast_slice(&mesh.vertices)
+        };
+        let indices: &[u8] = if mesh.indices.is_empty() {
+            &[0u8; 12]
+        } else {
+            bytemuck::cast_slice(&mesh.indices)
+        };
+        let init = |label, contents, usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        let vertices = init("vertices", vertices, wgpu::BufferUsages::VERTEX);
+        let indices = init("indices", indices, wgpu::BufferUsages::INDEX);
+        let materials = init(
+            "materials",
+            bytemuck::cast_slice(&mesh.materials),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let ldts = LdtArray::new(ctx, &scene.ldts, ldt_size, ldt_storage)?;
+        let lights = LightBuffer::new(device, lights::pack(&scene.lights, &ldts.reach));
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("scene params"),
+            size: std::mem::size_of::<SceneParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let scene_group = scene_group(ctx, &params, &lights.buffer, &materials);
+        let gpu = GpuScene {
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            materials,
+            lights,
+            ldts,
+            params,
+            scene_group,
+            views: Views::new(ctx, SCENE_VIEWS),
+            triangles: mesh.triangle_count(),
+        };
+        gpu.write_params(ctx);
+        Ok(gpu)
+    }
+
+    /// Number of triangles drawn.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles
+    }
+    /// Side of the LDT texture array.
+    pub fn ldt_size(&self) -> u32 {
+        self.ldts.size
+    }
+    /// Number of lights in the buffer.
+    pub fn light_count(&self) -> usize {
+        self.lights.len()
+    }
+    /// The texture format the LDT array was given (see [`LdtStorage`]).
+    pub fn ldt_format(&self) -> wgpu::TextureFormat {
+        self.ldts.texture.format()
+    }
+
+    fn write_params(&self, ctx: &GpuContext) {
+        let params = SceneParams {
+            light_count: self.lights.len() as u32,
+            mono: u32::from(self.ldts.single_channel()),
+            _pad: [0; 2],
+        };
+        ctx.queue()
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+    }
+
+    /// Rewrites the light storage buffer from `lights` (grown if there are more lights than
+    /// before). Light `ldt` indices must be below the number of uploaded LDTs.
+    pub fn set_lights(
+        &mut self,
+        ctx: &impl AsRef<GpuContext>,
+        lights: &[Light],
+    ) -> Result<(), Error> {
+        let ctx = ctx.as_ref();
+        let n = self.ldts.len();
+        if let Some(l) = lights.iter().find(|l| l.ldt.is_some_and(|k| k >= n)) {
+            return Err(Error::Invalid {
+                what: format!("light \"{}\"", l.name),
+                message: format!("LDT index {:?} but only {n} LDTs are uploaded", l.ldt),
+            });
+        }
+        let packed = lights::pack(lights, &self.ldts.reach);
+        if self.lights.write(ctx.device(), ctx.queue(), packed) {
+            self.scene_group = scene_group(ctx, &self.params, &self.lights.buffer, &self.materials);
+        }
+        self.write_params(ctx);
+        Ok(())
+    }
+
+    /// Replaces the distribution of LDT `layer` (e.g. the viewer picked another file for a
+    /// light, or a watched file changed); it is resampled to [`GpuScene::ldt_size`].
+    pub fn set_ldt(
+        &mut self,
+        ctx: &impl AsRef<GpuContext>,
+        layer: usize,
+        ldt: &Ldt,
+    ) -> Result<(), Error> {
+        let ctx = ctx.as_ref();
+        if let Some(array) = self.ldts.replace(ctx, layer, ldt)? {
+            self.ldts = array;
+        }
+        self.after_ldts_changed(ctx);
+        Ok(())
+    }
+
+    /// Replaces all distributions (the texture array is rebuilt at `size`).
+    pub fn set_ldts(
+        &mut self,
+        ctx: &impl AsRef<GpuContext>,
+        ldts: &[Ldt],
+        size: u32,
+    ) -> Result<(), Error> {
+        let ctx = ctx.as_ref();
+        self.ldts = LdtArray::new(ctx, ldts, size, self.ldts.storage())?;
+        self.after_ldts_changed(ctx);
+        Ok(())
+    }
+
+    fn after_ldts_changed(&mut self, ctx: &GpuContext) {
+        self.lights.refresh_reach(ctx.queue(), &self.ldts.reach);
+        self.write_params(ctx);
+    }
+}
+
+fn scene_group(
+    ctx: &GpuContext,
+    params: &wgpu::Buffer,
+    lights: &wgpu::Buffer,
+    materials: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    ctx.device().create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("scene"),
+        layout: &ctx.layouts.scene,
+        entries: &[
+            whole(BINDING_SCENE_PARAMS, params),
+            whole(BINDING_LIGHTS, lights),
+            whole(BINDING_MATERIALS, materials),
+        ],
+    })
+}

@@ -1,0 +1,150 @@
+//! The forward pass: every fragment lit by every light, into the HDR luminance and illuminance
+//! attachments. One pipeline per [`Shading`] mode, specialised by the `SHADING` override constant
+//! of `shaders/forward.wgsl`, so no fragment branches on the mode.
+
+use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_VIEW, Layouts};
+use crate::gpu::scene::GpuScene;
+use crate::gpu::target::{DEPTH_FORMAT, HDR_FORMAT, RenderTarget};
+use crate::gpu::views::Views;
+use crate::mesh::Vertex;
+use crate::scene::Shading;
+
+/// The forward pass's pipelines.
+pub(crate) struct ForwardPass {
+    physical: wgpu::RenderPipeline,
+    paper: wgpu::RenderPipeline,
+    point: wgpu::RenderPipeline,
+}
+
+/// The value of the shader's `SHADING` constant for `shading`.
+fn shading_constant(shading: Shading) -> f64 {
+    match shading {
+        Shading::Physical => 0.0,
+        Shading::Paper => 1.0,
+        Shading::Point => 2.0,
+    }
+}
+
+impl ForwardPass {
+    /// Builds the pipelines from `wgsl`, the composed forward shader (or a variant of it with
+    /// the same bindings, entry points and `SHADING` constant).
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, wgsl: &str) -> ForwardPass {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("forward.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+        });
+        let mut groups = [None; 3];
+        groups[GROUP_VIEW as usize] = Some(&layouts.view);
+        groups[GROUP_SCENE as usize] = Some(&layouts.scene);
+        groups[GROUP_LDT as usize] = Some(&layouts.ldt);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("forward"),
+            bind_group_layouts: &groups,
+            immediate_size: 0,
+        });
+        let make = |shading: Shading| {
+            let constants = [("SHADING", shading_constant(shading))];
+            let options = wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                zero_initialize_workgroup_memory: false,
+            };
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("forward"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: options.clone(),
+                    buffers: &[Some(Vertex::layout())],
+                },
+                primitive: wgpu::PrimitiveState {
+                    // Surfaces are two-sided (the shader flips the normal towards the camera).
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    // Reversed depth: nearer is larger.
+                    depth_compare: Some(wgpu::CompareFunction::Greater),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: options,
+                    targets: &[Some(HDR_FORMAT.into()), Some(HDR_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        ForwardPass {
+            physical: make(Shading::Physical),
+            paper: make(Shading::Paper),
+            point: make(Shading::Point),
+        }
+    }
+
+    fn pipeline(&self, shading: Shading) -> &wgpu::RenderPipeline {
+        match shading {
+            Shading::Physical => &self.physical,
+            Shading::Paper => &self.paper,
+            Shading::Point => &self.point,
+        }
+    }
+
+    /// Records the pass: `scene` seen from slot `view` of `views` (written before), into
+    /// `target`, optionally with GPU timestamps at its start and end.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        views: &Views,
+        view: usize,
+        shading: Shading,
+        target: &RenderTarget,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let clear = |view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("forward"),
+            color_attachments: &[clear(&target.hdr_view), clear(&target.lux_view)],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &target.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if scene.index_count == 0 {
+            return;
+        }
+        let (view_group, offset) = views.bind(view);
+        pass.set_pipeline(self.pipeline(shading));
+        pass.set_bind_group(GROUP_VIEW, view_group, &[offset]);
+        pass.set_bind_group(GROUP_SCENE, &scene.scene_group, &[]);
+        pass.set_bind_group(GROUP_LDT, &scene.ldts.bind_group, &[]);
+        pass.set_vertex_buffer(0, scene.vertices.slice(..));
+        pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..scene.index_count, 0, 0..1);
+    }
+}

@@ -1,0 +1,51 @@
+//! The WGSL modules and the one way they are composed.
+//!
+//! Each file under `shaders/` does one job: `common.wgsl` (constants, the view record),
+//! `light.wgsl` (the light record, its frame, the LDT lookup), `brdf.wgsl` (materials and the
+//! BRDFs), `forward.wgsl` (the lit pass's entry points) and `tonemap.wgsl` (the display pass).
+//! A pass's shader is their plain concatenation in a fixed order, after the binding slots
+//! generated from [`crate::gpu::bindings`]: no preprocessor, no imports, so what the GPU compiles
+//! is exactly the text [`forward`] and [`display`] return (naga validates both in a CPU test).
+//! A module may use only what the modules before it define.
+
+use crate::gpu::bindings::wgsl_slots;
+
+/// `shaders/common.wgsl`.
+pub const COMMON: &str = include_str!("../../../shaders/common.wgsl");
+/// `shaders/light.wgsl`.
+pub const LIGHT: &str = include_str!("../../../shaders/light.wgsl");
+/// `shaders/brdf.wgsl`.
+pub const BRDF: &str = include_str!("../../../shaders/brdf.wgsl");
+/// `shaders/forward.wgsl`.
+pub const FORWARD: &str = include_str!("../../../shaders/forward.wgsl");
+/// `shaders/tonemap.wgsl`.
+pub const TONEMAP: &str = include_str!("../../../shaders/tonemap.wgsl");
+
+/// The modules of the forward pass, in composition order.
+pub const FORWARD_MODULES: [(&str, &str); 4] = [
+    ("common.wgsl", COMMON),
+    ("light.wgsl", LIGHT),
+    ("brdf.wgsl", BRDF),
+    ("forward.wgsl", FORWARD),
+];
+/// The modules of the display pass, in composition order.
+pub const DISPLAY_MODULES: [(&str, &str); 1] = [("tonemap.wgsl", TONEMAP)];
+
+fn compose(modules: &[(&str, &str)]) -> String {
+    let mut s = wgsl_slots();
+    for (name, text) in modules {
+        s.push_str(&format!("\n// ---- shaders/{name} ----\n"));
+        s.push_str(text);
+    }
+    s
+}
+
+/// The forward pass's shader, composed.
+pub fn forward() -> String {
+    compose(&FORWARD_MODULES)
+}
+
+/// The display pass's shader, composed.
+pub fn display() -> String {
+    compose(&DISPLAY_MODULES)
+}

@@ -1,0 +1,11 @@
+//! The renderer's integration tests, one binary (every separate test binary links wgpu again).
+//!
+//! GPU tests run on whatever adapter `WGPU_BACKEND` selects (lavapipe in CI); `wgsl` needs none.
+
+mod common;
+mod golden;
+mod ies_floor;
+mod ldt_storage;
+mod photometric;
+mod scene_files;
+mod wgsl;

@@ -1,0 +1,110 @@
+// The forward (lit) pass: OBJ geometry lit by goniometric luminaires, in photometric units.
+//
+// Outputs two Rgba16Float attachments: location 0 holds the luminance leaving the surface towards
+// the camera in cd/m², location 1 the direct illuminance arriving at the surface in lux (before the
+// BRDF). Alpha is 1 where geometry was drawn and stays 0 (the clear value) elsewhere, which lets
+// auto-exposure ignore the background.
+//
+// The shading mode is a pipeline-overridable constant, so each mode gets its own specialised
+// pipeline with no per-pixel branch on it.
+
+// 0 = physical (Lambert + normalised Blinn–Phong), 1 = paper (the paper's Eq. 1), 2 = point
+// (physical shading, LDT ignored). Set from the Rust `Shading` enum.
+override SHADING: u32 = 0u;
+
+struct VsIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) material: u32,
+}
+
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) @interpolate(flat) material: u32,
+}
+
+@vertex
+fn vs_main(v: VsIn) -> VsOut {
+    var out: VsOut;
+    out.clip = view.view_proj * vec4<f32>(v.position, 1.0);
+    out.world = v.position;
+    out.normal = v.normal;
+    out.material = v.material;
+    return out;
+}
+
+struct FsOut {
+    @location(0) luminance: vec4<f32>,
+    @location(1) illuminance: vec4<f32>,
+}
+
+// What one light adds at a fragment: luminance towards the camera (cd/m²) and illuminance (lx).
+struct Lit {
+    lum: vec3<f32>,
+    ill: vec3<f32>,
+}
+
+// The light `l` at surface point `world` with unit normal `n` (facing the camera), unit view
+// vector `v` and material `m`.
+fn shade(l: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
+    var out = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
+    if l.layer < 0 {
+        return out;
+    }
+    let to_light = l.position - world;
+    let d2 = dot(to_light, to_light);
+    let dl = to_light * inverseSqrt(d2);
+    let ndl = dot(n, dl);
+    // A surface facing away from the light receives nothing: skip the texture fetch.
+    if ndl <= 0.0 {
+        return out;
+    }
+    var intensity = l.colour;
+    if SHADING != 2u {
+        let p = to_local(-dl, l.frame);
+        // Outside the distribution's reach the lookup returns exactly zero (the CPU measured
+        // the last non-zero texel): the light cannot reach this point, skip it.
+        if p.z < l.cos_reach {
+            return out;
+        }
+        let st = ldt_st(p);
+        let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);
+        intensity *= select(t.rgb, t.rrr, scene.mono != 0u);
+    }
+    // E = I · cos ε / d², lux.
+    let e = intensity * (ndl / d2);
+    out.ill = e;
+    if SHADING == 1u {
+        out.lum = intensity / d2 * brdf_paper(m, n, dl, v, ndl);
+    } else {
+        out.lum = brdf_physical(m, n, dl, v) * e;
+    }
+    return out;
+}
+
+@fragment
+fn fs_main(in: VsOut) -> FsOut {
+    let m = materials[in.material];
+    let v = normalize(view.position - in.world);
+    var n = normalize(in.normal);
+    // Surfaces are two-sided: the side facing the camera is the lit one.
+    if dot(n, v) < 0.0 {
+        n = -n;
+    }
+    var lum = vec3<f32>(0.0);
+    var ill = vec3<f32>(0.0);
+    for (var i = 0u; i < scene.light_count; i++) {
+        let lit = shade(lights[i], in.world, n, v, m);
+        lum += lit.lum;
+        ill += lit.ill;
+    }
+    lum += m.kd * view.ambient;
+    var out: FsOut;
+    // Rgba16Float holds at most 65504; saturate there rather than store infinity (which the
+    // tone curve would turn into NaN). That is 65504 cd/m² or lux, far above interior levels.
+    out.luminance = vec4<f32>(min(lum, vec3<f32>(F16_MAX)), 1.0);
+    out.illuminance = vec4<f32>(min(ill, vec3<f32>(F16_MAX)), 1.0);
+    return out;
+}
