@@ -8,7 +8,7 @@
 
 use gonio_canvas::{Align, Canvas, Format, TextStyle, VAlign};
 
-use crate::gpu::HdrImage;
+use crate::image::HdrImage;
 
 /// The band colours from lowest to highest, 8-bit sRGB.
 const PALETTE_SRGB: [[u8; 3]; 10] = [
