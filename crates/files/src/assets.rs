@@ -42,19 +42,14 @@ impl FsAssets {
         // `join` keeps an absolute `path` as it is.
         self.root.join(path)
     }
+}
 
-    /// Reads `path` relative to the root.
-    pub fn read_file(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+impl AssetReader for FsAssets {
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
         let full = self.resolve(path);
         let bytes = std::fs::read(&full)?;
         self.read.borrow_mut().push(full);
         Ok(bytes)
-    }
-}
-
-impl AssetReader for FsAssets {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
-        self.read_file(path).map_err(|e| e.to_string())
     }
     fn display(&self, path: &Path) -> String {
         self.resolve(path).display().to_string()
@@ -76,8 +71,9 @@ mod tests {
         let got = AssetReader::read(&assets, Path::new("models/box.obj")).unwrap();
         assert_eq!(got, b"v 0 0 0");
         assert_eq!(assets.files_read(), [dir.path().join("models/box.obj")]);
-        // A missing file is an error, says where it looked, and is not counted as read.
-        assert!(AssetReader::read(&assets, Path::new("models/gone.obj")).is_err());
+        // A missing file is the system's error, kept as it is, and is not counted as read.
+        let e = AssetReader::read(&assets, Path::new("models/gone.obj")).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::NotFound);
         assert_eq!(
             assets.display(Path::new("models/gone.obj")),
             dir.path().join("models/gone.obj").display().to_string()

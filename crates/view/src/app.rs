@@ -2,8 +2,8 @@
 //! for the panel.
 //!
 //! Each frame the 3D view is rendered by `gonio_render::Renderer` into its HDR target at the
-//! viewport's size, metered (automatic exposure reads the luminance back, exactly as `gonio
-//! render` does), and shown through the renderer's own display pass into an 8-bit texture
+//! viewport's size, metered by the renderer's one policy (`Renderer::meter`, as `gonio render`
+//! meters), and shown through the renderer's own display pass into an 8-bit texture
 //! (`Rgba8Unorm`, sRGB-encoded by the shader). egui draws that texture into the window, with the
 //! panel beside it; screenshots read the same texture back, so they are what the user sees. The
 //! 3D view is redrawn only when something changed (an edit, the camera, a reload, a resize), so an
@@ -16,7 +16,6 @@ use std::time::{Duration, Instant};
 use gonio_render::ldt::Ldt;
 use gonio_render::{
     Display, Exposure, FalseColour, FrameSettings, GpuScene, RenderTarget, Renderer, Scene,
-    auto_ev100,
 };
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
@@ -684,10 +683,7 @@ impl App {
                 self.model.scale = Some(scale.clone());
                 Display::FalseColour(scale)
             } else {
-                let ev100 = match self.model.look.exposure {
-                    Exposure::Ev100(ev) => ev,
-                    Exposure::Auto => auto_ev100(&g.renderer.read_luminance(target)?),
-                };
+                let ev100 = g.renderer.meter(target, self.model.look.exposure)?;
                 self.model.ev100 = ev100;
                 Display::Tone {
                     ev100,

@@ -9,8 +9,7 @@
 //! says so. All of this is plain data and is unit-tested without a window or a GPU.
 
 use glam::DVec3;
-use gonio_render::colour::{CCT_MAX_K, CCT_MIN_K};
-use gonio_render::scene::{default_orient, orthogonalise};
+use gonio_render::{CCT_MAX_K, CCT_MIN_K, default_orient, orthogonalise};
 
 use crate::error::Error;
 
