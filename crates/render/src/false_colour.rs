@@ -272,16 +272,25 @@ mod tests {
         assert_eq!(s.colour_srgb8(10), PALETTE_SRGB[9]);
     }
 
+    /// Ten one-stop bands from 1 lux.
+    const TEN_BANDS: Scale = Scale {
+        min_lux: 1.0,
+        log2_step: 1.0,
+        bands: 10,
+    };
+
+    /// The legend of [`TEN_BANDS`] drawn on an opaque grey `w × h` RGBA8 image.
+    fn legend_on_grey(w: u32, h: u32) -> Vec<u8> {
+        let mut img = [128u8, 128, 128, 255].repeat((w * h) as usize);
+        draw_legend(&mut img, w, h, &TEN_BANDS);
+        img
+    }
+
     #[test]
     fn legend_paints_every_band_colour_and_white_text() {
         let (w, h) = (200u32, 240u32);
-        let mut img = [128u8, 128, 128, 255].repeat((w * h) as usize);
-        let s = Scale {
-            min_lux: 1.0,
-            log2_step: 1.0,
-            bands: 10,
-        };
-        draw_legend(&mut img, w, h, &s);
+        let img = legend_on_grey(w, h);
+        let s = TEN_BANDS;
         let px = |x: u32, y: u32| {
             let i = ((y * w + x) * 4) as usize;
             [img[i], img[i + 1], img[i + 2], img[i + 3]]
@@ -328,14 +337,8 @@ mod tests {
         // 160 × 120: the "below the scale" swatch (the last row) is still inside the image, with
         // a label beside it.
         let (w, h) = (160u32, 120u32);
-        let mut img = [128u8, 128, 128, 255].repeat((w * h) as usize);
-        let s = Scale {
-            min_lux: 1.0,
-            log2_step: 1.0,
-            bands: 10,
-        };
-        draw_legend(&mut img, w, h, &s);
-        let below = s.colour_srgb8(0);
+        let img = legend_on_grey(w, h);
+        let below = TEN_BANDS.colour_srgb8(0);
         let rows: Vec<u32> = (0..h)
             .filter(|&y| {
                 img[(y * w * 4) as usize..((y + 1) * w * 4) as usize]
