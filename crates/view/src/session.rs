@@ -191,7 +191,10 @@ mod tests {
         std::fs::write(dir.path().join("bad.exr"), b"garbage").unwrap();
         let e = read_distribution(&dir.path().join("bad.exr"), 64).unwrap_err();
         assert!(e.is_bad_input() && e.to_string().contains("bad.exr"), "{e}");
-        assert!(std::error::Error::source(&e).is_some(), "the decoder's error is kept");
+        assert!(
+            std::error::Error::source(&e).is_some(),
+            "the decoder's error is kept"
+        );
     }
 
     #[test]
