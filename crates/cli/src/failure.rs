@@ -11,6 +11,16 @@ pub enum Failure {
 }
 
 impl Failure {
+    /// A library error's message, as bad input (exit 2) when `bad_input` says the user's input
+    /// caused it, else as a failure (exit 1): the one mapping every subcommand uses.
+    pub fn of(bad_input: bool, error: &dyn std::error::Error) -> Failure {
+        if bad_input {
+            Failure::BadInput(error.to_string())
+        } else {
+            Failure::Failed(error.to_string())
+        }
+    }
+
     /// The process exit code: 2 for bad input, 1 for other failures.
     pub fn exit_code(&self) -> u8 {
         match self {

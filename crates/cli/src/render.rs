@@ -45,11 +45,7 @@ pub use crate::Failure;
 
 impl From<gonio_render::Error> for Failure {
     fn from(e: gonio_render::Error) -> Failure {
-        if e.is_bad_input() {
-            Failure::BadInput(e.to_string())
-        } else {
-            Failure::Failed(e.to_string())
-        }
+        Failure::of(e.is_bad_input(), &e)
     }
 }
 

@@ -55,11 +55,7 @@ pub struct PreviewArgs {
 
 impl From<gonio_view::Error> for Failure {
     fn from(e: gonio_view::Error) -> Failure {
-        if e.is_bad_input() {
-            Failure::BadInput(e.to_string())
-        } else {
-            Failure::Failed(e.to_string())
-        }
+        Failure::of(e.is_bad_input(), &e)
     }
 }
 

@@ -12,15 +12,7 @@ fn fixture(rel: &str) -> PathBuf {
 }
 
 fn info_json(rel: &str) -> Value {
-    let path = fixture(rel);
-    let out = gonio(&["info", path.to_str().unwrap(), "--json"]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+    crate::info_json(&fixture(rel))
 }
 
 fn num(v: &Value, key: &str) -> f64 {

@@ -3,23 +3,10 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use serde_json::Value;
-
-use crate::gonio;
+use crate::{gonio, info_json as json};
 
 fn painted(name: &str) -> PathBuf {
     crate::repo().join("fixtures/ldt/painted").join(name)
-}
-
-fn json(path: &std::path::Path) -> Value {
-    let out = gonio(&["info", path.to_str().unwrap(), "--json"]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
 }
 
 #[test]

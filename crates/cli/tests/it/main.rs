@@ -37,6 +37,13 @@ pub fn gonio(args: &[&str]) -> Output {
     gonio_command().args(args).output().expect("run gonio")
 }
 
+/// `gonio info PATH --json`, which must succeed, as the JSON object it prints.
+pub fn info_json(path: &Path) -> serde_json::Value {
+    let out = gonio(&["info", path.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
+    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+}
+
 /// What a finished command wrote on stderr.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -270,6 +270,16 @@ fn wait_for_rewrite(p: &Path, since: std::time::SystemTime) {
 
 struct KillOnDrop(Child);
 
+/// Starts `cmd` (a viewer that keeps running) with its stderr piped for [`lines`].
+fn spawn(cmd: &mut Command) -> KillOnDrop {
+    KillOnDrop(
+        cmd.stderr(Stdio::piped())
+            .stdout(Stdio::null())
+            .spawn()
+            .unwrap(),
+    )
+}
+
 impl Drop for KillOnDrop {
     fn drop(&mut self) {
         let _ = self.0.kill();
@@ -303,16 +313,12 @@ fn preview_reloads_on_save_and_keeps_the_last_good_ldt_on_garbage() {
 
     std::fs::copy(&spot, &watched).unwrap();
     let shot = dir.path().join("shot.png");
-    let mut child = KillOnDrop(
+    let mut child = spawn(
         gonio(&x)
             .arg("preview")
             .arg(&watched)
             .args(["--no-ui", "--width", "160", "--screenshot"])
-            .arg(&shot)
-            .stderr(Stdio::piped())
-            .stdout(Stdio::null())
-            .spawn()
-            .unwrap(),
+            .arg(&shot),
     );
     let log = lines(&mut child.0);
     wait_for_match(&mut child.0, &shot, &want_spot, "the first LDT");
@@ -434,17 +440,13 @@ fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
     let scene = dir.path().join("test-room.toml");
     let original = std::fs::read(&scene).unwrap();
     let shot = dir.path().join("shot.png");
-    let mut child = KillOnDrop(
+    let mut child = spawn(
         gonio(&x)
             .current_dir(dir.path())
             .arg("view")
             .arg(&scene)
             .args(["--width", "160", "--ldt-size", "128", "--screenshot"])
-            .arg(&shot)
-            .stderr(Stdio::piped())
-            .stdout(Stdio::null())
-            .spawn()
-            .unwrap(),
+            .arg(&shot),
     );
     let log = lines(&mut child.0);
     let end = Instant::now() + Duration::from_secs(120);
