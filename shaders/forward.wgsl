@@ -5,8 +5,8 @@
 // BRDF). Alpha is 1 where geometry was drawn and stays 0 (the clear value) elsewhere, which lets
 // auto-exposure ignore the background.
 //
-// The shading mode is a pipeline-overridable constant, so each mode gets its own specialised
-// pipeline with no per-pixel branch on it.
+// The shading mode and whether shadows are looked up are pipeline-overridable constants, so each
+// combination gets its own specialised pipeline with no per-pixel branch on them.
 
 // 0 = physical (Lambert + normalised Blinn–Phong), 1 = paper (the paper's Eq. 1), 2 = point
 // (physical shading, LDT ignored). Set from the Rust `Shading` enum.
@@ -46,9 +46,9 @@ struct Lit {
     ill: vec3<f32>,
 }
 
-// The light `l` at surface point `world` with unit normal `n` (facing the camera), unit view
-// vector `v` and material `m`.
-fn shade(l: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
+// The light `l` (number `i`) at surface point `world` with unit normal `n` (facing the camera),
+// unit view vector `v` and material `m`.
+fn shade(i: u32, l: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
     var out = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
     if l.layer < 0 {
         return out;
@@ -73,6 +73,9 @@ fn shade(l: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) ->
         let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);
         intensity *= select(t.rgb, t.rrr, scene.mono != 0u);
     }
+    if SHADOWS != 0u {
+        intensity *= visibility(i, l.position, world, n, ndl);
+    }
     // E = I · cos ε / d², lux.
     let e = intensity * (ndl / d2);
     out.ill = e;
@@ -96,7 +99,7 @@ fn fs_main(in: VsOut) -> FsOut {
     var lum = vec3<f32>(0.0);
     var ill = vec3<f32>(0.0);
     for (var i = 0u; i < scene.light_count; i++) {
-        let lit = shade(lights[i], in.world, n, v, m);
+        let lit = shade(i, lights[i], in.world, n, v, m);
         lum += lit.lum;
         ill += lit.ill;
     }

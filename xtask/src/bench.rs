@@ -628,6 +628,7 @@ impl Gpu {
             &self.views,
             0,
             frame.shading,
+            frame.shadows,
             target,
             Some(wgpu::RenderPassTimestampWrites {
                 query_set: &timer.set,
@@ -679,6 +680,8 @@ impl Gpu {
             camera: scene.desc.camera,
             shading,
             ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+            // The paper's experiment without occlusion, as before shadows existed.
+            shadows: false,
         };
         let modes = [settings(Shading::Point), settings(Shading::Physical)];
         let mut gpu_ms = [Vec::new(), Vec::new()];
@@ -1322,6 +1325,7 @@ mod tests {
             camera: scene.desc.camera,
             shading: Shading::Physical,
             ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+            shadows: false,
         };
         let output = gonio_render::OutputSettings {
             width: 96,

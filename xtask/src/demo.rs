@@ -252,6 +252,7 @@ impl Demo {
             camera: scene.desc.camera,
             shading,
             ambient_cd_m2: r.ambient_cd_m2,
+            shadows: r.shadows,
         };
         let t = Instant::now();
         let output = OutputSettings {
@@ -278,6 +279,7 @@ impl Demo {
             camera: scene.desc.camera,
             shading,
             ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+            shadows: scene.desc.render.shadows,
         };
         let target = self.renderer.create_target(w, h)?;
         self.renderer.render(gpu, &frame, &target);

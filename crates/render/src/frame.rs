@@ -13,6 +13,8 @@ pub struct FrameSettings {
     pub shading: Shading,
     /// Ambient luminance of a white surface, cd/m².
     pub ambient_cd_m2: f64,
+    /// Whether lights that cast shadows are occluded by the scene in this frame.
+    pub shadows: bool,
 }
 
 /// How a rendered frame becomes a displayable image.
@@ -64,6 +66,7 @@ impl FrameSettings {
             camera: desc.camera,
             shading: desc.render.shading,
             ambient_cd_m2: desc.render.ambient_cd_m2,
+            shadows: desc.render.shadows,
         }
     }
 }

@@ -31,6 +31,8 @@ pub struct Light {
     pub cct_k: Option<f64>,
     /// On or off.
     pub enabled: bool,
+    /// Whether the scene occludes this light (shadows on in the frame as well).
+    pub shadows: bool,
 }
 
 impl Light {
@@ -170,6 +172,7 @@ fn light_from_desc(l: &LightDesc, ldt: usize, data: &Ldt) -> Light {
         candela_scale: l.candela.unwrap_or(data.meta.candela_scale),
         cct_k: l.cct_k,
         enabled: l.enabled,
+        shadows: l.shadows,
     }
 }
 
@@ -321,6 +324,7 @@ mod tests {
             candela_scale: 100.0,
             cct_k: Some(4000.0),
             enabled: true,
+            shadows: true,
         };
         let c = l.colour();
         let y = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];

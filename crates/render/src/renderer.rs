@@ -15,12 +15,14 @@ use crate::image::{HdrImage, RenderedImage};
 use crate::load::Scene;
 use crate::pass::display::DisplayPass;
 use crate::pass::forward::ForwardPass;
+use crate::pass::shadow::ShadowPass;
 use crate::scene::{Exposure, Shading};
 
 /// Owns the GPU and the passes; renders any number of [`GpuScene`]s into [`RenderTarget`]s.
 pub struct Renderer {
     ctx: GpuContext,
     forward: ForwardPass,
+    shadow: ShadowPass,
     display: DisplayPass,
 }
 
@@ -64,9 +66,11 @@ impl Renderer {
         let ctx = GpuContext::new(gpu);
         let forward = ForwardPass::new(ctx.device(), &ctx.layouts, forward_wgsl);
         let display = DisplayPass::new(ctx.device(), &ctx.layouts, &crate::shaders::display());
+        let shadow = ShadowPass::new(ctx.device(), &ctx.layouts, &crate::shaders::shadow_depth());
         Renderer {
             ctx,
             forward,
+            shadow,
             display,
         }
     }
@@ -141,8 +145,28 @@ impl Renderer {
         RenderTarget::new(&self.ctx.gpu.device, width, height)
     }
 
-    /// Renders `scene` as `frame` into `target` and submits: the camera goes into the scene's own
-    /// view slot, then the forward pass is recorded.
+    /// Records the depth passes of every shadow-map face `scene`'s lights need for `shading`
+    /// that is not rendered for their present positions (none when no light moved); returns how
+    /// many. Call before [`Renderer::record_forward`] with shadows, in the same encoder.
+    pub fn record_shadows(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        shading: Shading,
+    ) -> Result<usize, Error> {
+        scene.shadows.update(
+            &self.ctx,
+            scene.packed_lights(),
+            shading == Shading::Point,
+            |encoder, views, slot, face| self.shadow.record_face(encoder, scene, views, slot, face),
+            encoder,
+        )?;
+        Ok(scene.shadow_faces_rendered())
+    }
+
+    /// Renders `scene` as `frame` into `target` and submits: the shadow faces that are stale
+    /// (when the frame has shadows), the camera into the scene's own view slot, then the forward
+    /// pass.
     pub fn render(&self, scene: &GpuScene, frame: &FrameSettings, target: &RenderTarget) {
         let view = View::from_camera(
             &frame.camera,
@@ -153,12 +177,18 @@ impl Renderer {
         // Slot 0 always exists, so this cannot fail.
         let _ = scene.views.write(self, 0, &[view]);
         let mut encoder = self.encoder("forward");
+        // Only a view slot out of range can fail here, and the face slots always exist.
+        let shadows = frame.shadows
+            && self
+                .record_shadows(&mut encoder, scene, frame.shading)
+                .is_ok();
         self.record_forward(
             &mut encoder,
             scene,
             &scene.views,
             0,
             frame.shading,
+            shadows,
             target,
             None,
         );
@@ -166,9 +196,10 @@ impl Renderer {
     }
 
     /// Records the forward pass into `encoder` (the caller submits): `scene` seen from slot
-    /// `view` of `views` (written before with [`Renderer::write_views`]), optionally with GPU
-    /// timestamps at the start and end of the pass (for benchmarks). Nothing is written to the
-    /// GPU here, so any number of passes can go into one submission.
+    /// `view` of `views` (written before with [`Renderer::write_views`]), with shadow lookups
+    /// when `shadows` (after [`Renderer::record_shadows`]), optionally with GPU timestamps at the
+    /// start and end of the pass (for benchmarks). Nothing is written to the GPU here, so any
+    /// number of passes can go into one submission.
     #[allow(clippy::too_many_arguments)]
     pub fn record_forward(
         &self,
@@ -177,6 +208,7 @@ impl Renderer {
         views: &Views,
         view: usize,
         shading: Shading,
+        shadows: bool,
         target: &RenderTarget,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -187,6 +219,7 @@ impl Renderer {
             views,
             view,
             shading,
+            shadows,
             target,
             timestamp_writes,
         );

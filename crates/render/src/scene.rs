@@ -21,6 +21,9 @@
 //! shading = "physical"          # "physical" | "paper" | "point"
 //! tone_curve = "aces"           # "aces" | "agx"
 //! ldt_size = 512                # side of the LDT texture array
+//! shadows = true                # every light casts shadows (a light can opt out)
+//! shadow_map_size = 1024        # texels per cube-map face, before the memory budget
+//! shadow_budget_mb = 512        # all shadow maps together; the size steps down to fit
 //!
 //! [[model]]
 //! path = "room.obj"
@@ -36,6 +39,7 @@
 //! candela = 1200.0              # optional
 //! cct_k = 3000                  # optional
 //! enabled = true
+//! shadows = true                # optional: false = this light is not occluded
 //! ```
 
 use serde::Deserialize;
@@ -49,6 +53,12 @@ use crate::error::{Error, Location};
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 /// Default side of the LDT texture array.
 pub const DEFAULT_LDT_SIZE: u32 = 512;
+/// Default side of a shadow cube-map face: at room scale (a light 2.5 m above the floor) a texel
+/// covers about 5 mm of floor, so contact shadows start within a centimetre.
+pub const DEFAULT_SHADOW_MAP_SIZE: u32 = 1024;
+/// Default memory budget of all shadow maps, MiB: 21 lights at 1024² (24 MiB each), more at
+/// smaller sizes.
+pub const DEFAULT_SHADOW_BUDGET_MB: u32 = 512;
 
 /// How the exposure of the tone-mapped image is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,6 +148,12 @@ pub struct RenderSettings {
     pub tone_curve: ToneCurve,
     /// Side of the square LDT texture array every LDT is resampled to.
     pub ldt_size: u32,
+    /// Whether lights cast shadows (each light can opt out).
+    pub shadows: bool,
+    /// Texels per side of one shadow cube-map face, before the budget.
+    pub shadow_map_size: u32,
+    /// Most memory all shadow maps together may take, MiB; the face size steps down to fit.
+    pub shadow_budget_mb: u32,
 }
 
 impl Default for RenderSettings {
@@ -150,6 +166,9 @@ impl Default for RenderSettings {
             shading: Shading::Physical,
             tone_curve: ToneCurve::Aces,
             ldt_size: DEFAULT_LDT_SIZE,
+            shadows: true,
+            shadow_map_size: DEFAULT_SHADOW_MAP_SIZE,
+            shadow_budget_mb: DEFAULT_SHADOW_BUDGET_MB,
         }
     }
 }
@@ -243,6 +262,8 @@ pub struct LightDesc {
     pub cct_k: Option<f64>,
     /// Whether the light is on.
     pub enabled: bool,
+    /// Whether the scene occludes this light (with `[render] shadows` on).
+    pub shadows: bool,
     /// Where the source path is written, for errors found when the file is read.
     pub location: Option<Location>,
 }
@@ -290,6 +311,9 @@ struct RawRender {
     shading: Option<Spanned<String>>,
     tone_curve: Option<Spanned<String>>,
     ldt_size: Option<Spanned<i64>>,
+    shadows: Option<bool>,
+    shadow_map_size: Option<Spanned<i64>>,
+    shadow_budget_mb: Option<Spanned<i64>>,
 }
 
 #[derive(Deserialize)]
@@ -320,6 +344,7 @@ struct RawLight {
     candela: Option<Spanned<f64>>,
     cct_k: Option<Spanned<f64>>,
     enabled: Option<bool>,
+    shadows: Option<bool>,
 }
 
 /// Builds errors that point into the scene text.
@@ -536,6 +561,15 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
         if let Some(n) = &r.ldt_size {
             render.ldt_size = cx.integer(n, "render.ldt_size", 2, 8192)?;
         }
+        if let Some(on) = r.shadows {
+            render.shadows = on;
+        }
+        if let Some(n) = &r.shadow_map_size {
+            render.shadow_map_size = cx.integer(n, "render.shadow_map_size", 16, 8192)?;
+        }
+        if let Some(n) = &r.shadow_budget_mb {
+            render.shadow_budget_mb = cx.integer(n, "render.shadow_budget_mb", 1, 65536)?;
+        }
     }
 
     let mut models = Vec::new();
@@ -649,6 +683,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             candela,
             cct_k,
             enabled: l.enabled.unwrap_or(true),
+            shadows: l.shadows.unwrap_or(true),
             location: Some(Location::from_offset(text, src_span.start)),
         });
     }

@@ -1,8 +1,9 @@
 //! The WGSL modules and the one way they are composed.
 //!
 //! Each file under `shaders/` does one job: `common.wgsl` (constants, the view record),
-//! `light.wgsl` (the light record, its frame, the LDT lookup), `brdf.wgsl` (materials and the
-//! BRDFs), `forward.wgsl` (the lit pass's entry points) and `tonemap.wgsl` (the display pass).
+//! `light.wgsl` (the light record, its frame, the LDT lookup), `shadow.wgsl` (the shadow-map
+//! lookup), `brdf.wgsl` (materials and the BRDFs), `forward.wgsl` (the lit pass's entry points),
+//! `shadow_depth.wgsl` (the shadow-map faces) and `tonemap.wgsl` (the display pass).
 //! A pass's shader is their plain concatenation in a fixed order, after the binding slots
 //! generated from [`crate::gpu::bindings`]: no preprocessor, no imports, so what the GPU compiles
 //! is exactly the text [`forward`] and [`display`] return (naga validates both in a CPU test).
@@ -14,6 +15,10 @@ use crate::gpu::bindings::wgsl_slots;
 pub const COMMON: &str = include_str!("../../../shaders/common.wgsl");
 /// `shaders/light.wgsl`.
 pub const LIGHT: &str = include_str!("../../../shaders/light.wgsl");
+/// `shaders/shadow.wgsl`.
+pub const SHADOW: &str = include_str!("../../../shaders/shadow.wgsl");
+/// `shaders/shadow_depth.wgsl`.
+pub const SHADOW_DEPTH: &str = include_str!("../../../shaders/shadow_depth.wgsl");
 /// `shaders/brdf.wgsl`.
 pub const BRDF: &str = include_str!("../../../shaders/brdf.wgsl");
 /// `shaders/forward.wgsl`.
@@ -22,12 +27,16 @@ pub const FORWARD: &str = include_str!("../../../shaders/forward.wgsl");
 pub const TONEMAP: &str = include_str!("../../../shaders/tonemap.wgsl");
 
 /// The modules of the forward pass, in composition order.
-pub const FORWARD_MODULES: [(&str, &str); 4] = [
+pub const FORWARD_MODULES: [(&str, &str); 5] = [
     ("common.wgsl", COMMON),
     ("light.wgsl", LIGHT),
+    ("shadow.wgsl", SHADOW),
     ("brdf.wgsl", BRDF),
     ("forward.wgsl", FORWARD),
 ];
+/// The modules of the shadow-depth pass, in composition order.
+pub const SHADOW_DEPTH_MODULES: [(&str, &str); 2] =
+    [("common.wgsl", COMMON), ("shadow_depth.wgsl", SHADOW_DEPTH)];
 /// The modules of the display pass, in composition order.
 pub const DISPLAY_MODULES: [(&str, &str); 1] = [("tonemap.wgsl", TONEMAP)];
 
@@ -43,6 +52,11 @@ fn compose(modules: &[(&str, &str)]) -> String {
 /// The forward pass's shader, composed.
 pub fn forward() -> String {
     compose(&FORWARD_MODULES)
+}
+
+/// The shadow-depth pass's shader, composed.
+pub fn shadow_depth() -> String {
+    compose(&SHADOW_DEPTH_MODULES)
 }
 
 /// The display pass's shader, composed.

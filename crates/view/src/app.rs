@@ -682,6 +682,8 @@ impl App {
                 },
                 shading: self.model.look.shading,
                 ambient_cd_m2: self.ambient,
+                // The scene file's setting (the viewer has no toggle of its own yet).
+                shadows: self.frame.shadows,
             };
             let (Some(target), Some((_, view))) = (&g.target, &g.view) else {
                 unreachable!("created above")

@@ -357,6 +357,7 @@ impl ViewState {
                 candela_scale: l.candela_scale(),
                 cct_k: l.cct_k,
                 enabled: self.is_lit(i),
+                shadows: true,
             })
             .collect()
     }

@@ -5,12 +5,12 @@
 //! | [`GROUP_VIEW`] = 0 | every pass (camera, later each shadow-map face) | the view record, dynamic offset |
 //! | [`GROUP_SCENE`] = 1 | lights are edited | scene parameters, lights, materials |
 //! | [`GROUP_LDT`] = 2 | an LDT is swapped or the array is rebuilt | LDT array, its sampler |
+//! | [`GROUP_SHADOW`] = 3 | shadowed lights are added or the maps resized | depth cube array, comparison sampler, shadow records |
 //! | [`GROUP_DISPLAY`] = 0 | every display (its own pipeline) | parameters, luminance, illuminance |
 //!
 //! The constants below are the only place the numbers are written: [`wgsl_slots`] turns them
 //! into WGSL `const`s that every composed shader starts with, and the layouts here use the same
-//! constants, so Rust and WGSL cannot disagree about a slot. A shadow-map group (depth cube
-//! array and comparison sampler) will be group 3 of the forward pass.
+//! constants, so Rust and WGSL cannot disagree about a slot.
 
 /// The view (camera) group of every scene-space pass.
 pub const GROUP_VIEW: u32 = 0;
@@ -18,6 +18,8 @@ pub const GROUP_VIEW: u32 = 0;
 pub const GROUP_SCENE: u32 = 1;
 /// The LDT texture array and its sampler.
 pub const GROUP_LDT: u32 = 2;
+/// The shadow maps of the forward pass.
+pub const GROUP_SHADOW: u32 = 3;
 /// The display pass's only group.
 pub const GROUP_DISPLAY: u32 = 0;
 
@@ -33,6 +35,12 @@ pub const BINDING_MATERIALS: u32 = 2;
 pub const BINDING_LDTS: u32 = 0;
 /// The LDT array's bilinear sampler.
 pub const BINDING_LDT_SAMPLER: u32 = 1;
+/// The depth cube-map array of the shadowed lights.
+pub const BINDING_SHADOW_MAPS: u32 = 0;
+/// The comparison sampler of the shadow maps (hardware 2×2 PCF).
+pub const BINDING_SHADOW_SAMPLER: u32 = 1;
+/// Each light's shadow record (its cube, its range).
+pub const BINDING_SHADOWS: u32 = 2;
 /// The display parameters.
 pub const BINDING_DISPLAY_PARAMS: u32 = 0;
 /// The luminance attachment, read by the display pass.
@@ -41,10 +49,14 @@ pub const BINDING_DISPLAY_LUMINANCE: u32 = 1;
 pub const BINDING_DISPLAY_ILLUMINANCE: u32 = 2;
 
 /// Every slot by its WGSL name.
-const SLOTS: [(&str, u32); 13] = [
+const SLOTS: [(&str, u32); 17] = [
     ("GROUP_VIEW", GROUP_VIEW),
     ("GROUP_SCENE", GROUP_SCENE),
     ("GROUP_LDT", GROUP_LDT),
+    ("GROUP_SHADOW", GROUP_SHADOW),
+    ("BINDING_SHADOW_MAPS", BINDING_SHADOW_MAPS),
+    ("BINDING_SHADOW_SAMPLER", BINDING_SHADOW_SAMPLER),
+    ("BINDING_SHADOWS", BINDING_SHADOWS),
     ("GROUP_DISPLAY", GROUP_DISPLAY),
     ("BINDING_VIEW", BINDING_VIEW),
     ("BINDING_SCENE_PARAMS", BINDING_SCENE_PARAMS),
@@ -71,6 +83,7 @@ pub(crate) struct Layouts {
     pub view: wgpu::BindGroupLayout,
     pub scene: wgpu::BindGroupLayout,
     pub ldt: wgpu::BindGroupLayout,
+    pub shadow: wgpu::BindGroupLayout,
     pub display: wgpu::BindGroupLayout,
 }
 
@@ -140,6 +153,26 @@ impl Layouts {
                     ),
                 ],
             ),
+            shadow: layout(
+                "shadow",
+                &[
+                    entry(
+                        BINDING_SHADOW_MAPS,
+                        fs,
+                        wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Depth,
+                            view_dimension: wgpu::TextureViewDimension::CubeArray,
+                            multisampled: false,
+                        },
+                    ),
+                    entry(
+                        BINDING_SHADOW_SAMPLER,
+                        fs,
+                        wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    ),
+                    entry(BINDING_SHADOWS, fs, buffer(storage, false)),
+                ],
+            ),
             display: layout(
                 "display",
                 &[
@@ -186,6 +219,10 @@ mod tests {
                 vec![BINDING_SCENE_PARAMS, BINDING_LIGHTS, BINDING_MATERIALS],
             ),
             (GROUP_LDT, vec![BINDING_LDTS, BINDING_LDT_SAMPLER]),
+            (
+                GROUP_SHADOW,
+                vec![BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER, BINDING_SHADOWS],
+            ),
             (
                 GROUP_DISPLAY,
                 vec![

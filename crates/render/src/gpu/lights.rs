@@ -211,6 +211,7 @@ mod tests {
             candela_scale: 1000.0,
             cct_k: None,
             enabled,
+            shadows: true,
         }
     }
 

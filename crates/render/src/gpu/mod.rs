@@ -16,6 +16,7 @@ pub(crate) mod ldt_array;
 pub mod lights;
 pub(crate) mod readback;
 pub(crate) mod scene;
+pub mod shadows;
 pub(crate) mod target;
 pub mod views;
 

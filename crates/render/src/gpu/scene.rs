@@ -8,6 +8,7 @@ use super::bindings::{BINDING_LIGHTS, BINDING_MATERIALS, BINDING_SCENE_PARAMS, w
 use super::context::GpuContext;
 use super::ldt_array::{LdtArray, LdtStorage};
 use super::lights::{self, LightBuffer};
+use super::shadows::{ShadowMaps, ShadowSettings};
 use super::views::Views;
 use crate::error::Error;
 use crate::ldt::Ldt;
@@ -39,6 +40,8 @@ pub struct GpuScene {
     pub(crate) scene_group: wgpu::BindGroup,
     /// The camera's view slot for [`Renderer::render`](crate::Renderer::render).
     pub(crate) views: Views,
+    /// The lights' shadow maps.
+    pub(crate) shadows: ShadowMaps,
     triangles: usize,
 }
 
@@ -85,6 +88,15 @@ impl GpuScene {
             mapped_at_creation: false,
         });
         let scene_group = scene_group(ctx, &params, &lights.buffer, &materials);
+        let r = &scene.desc.render;
+        let settings = ShadowSettings {
+            size: r.shadow_map_size,
+            budget_bytes: u64::from(r.shadow_budget_mb) << 20,
+        };
+        // A scene without geometry has nothing to cast shadows; any box will do.
+        let (lo, hi) = mesh.bounds().unwrap_or(([0.0; 3], [1.0; 3]));
+        let bounds = (glam::Vec3::from(lo), glam::Vec3::from(hi));
+        let shadows = ShadowMaps::new(ctx, settings, bounds, &shadowed(&scene.lights))?;
         let gpu = GpuScene {
             vertices,
             indices,
@@ -95,6 +107,7 @@ impl GpuScene {
             params,
             scene_group,
             views: Views::new(ctx, SCENE_VIEWS),
+            shadows,
             triangles: mesh.triangle_count(),
         };
         gpu.write_params(ctx);
@@ -113,6 +126,24 @@ impl GpuScene {
     pub fn light_count(&self) -> usize {
         self.lights.len()
     }
+    /// Texels per side of a shadow cube-map face, after the memory budget.
+    pub fn shadow_map_size(&self) -> u32 {
+        self.shadows.size()
+    }
+    /// The face size the scene asked for (larger than [`GpuScene::shadow_map_size`] when the
+    /// budget stepped it down).
+    pub fn requested_shadow_map_size(&self) -> u32 {
+        self.shadows.requested_size()
+    }
+    /// Shadow-map faces rendered by the last frame (0 when no light moved).
+    pub fn shadow_faces_rendered(&self) -> usize {
+        self.shadows.last_faces()
+    }
+    /// The lights as packed for the GPU.
+    pub(crate) fn packed_lights(&self) -> &[super::lights::GpuLight] {
+        &self.lights.packed
+    }
+
     /// The texture format the LDT array was given (see [`LdtStorage`]).
     pub fn ldt_format(&self) -> wgpu::TextureFormat {
         self.ldts.texture.format()
@@ -147,6 +178,7 @@ impl GpuScene {
         if self.lights.write(ctx.device(), ctx.queue(), packed) {
             self.scene_group = scene_group(ctx, &self.params, &self.lights.buffer, &self.materials);
         }
+        self.shadows.set_lights(ctx, &shadowed(lights))?;
         self.write_params(ctx);
         Ok(())
     }
@@ -184,6 +216,11 @@ impl GpuScene {
         self.lights.refresh_reach(ctx.queue(), &self.ldts.reach);
         self.write_params(ctx);
     }
+}
+
+/// Which lights cast shadows.
+fn shadowed(lights: &[Light]) -> Vec<bool> {
+    lights.iter().map(|l| l.shadows).collect()
 }
 
 fn scene_group(

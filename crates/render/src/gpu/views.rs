@@ -22,6 +22,8 @@ pub struct View {
     pub position: [f32; 3],
     /// Ambient luminance of a white surface, cd/m².
     pub ambient_cd_m2: f32,
+    /// 1 / range, metres⁻¹, for a shadow face (its depth is distance / range); 0 otherwise.
+    pub inv_range: f32,
 }
 
 impl View {
@@ -31,17 +33,20 @@ impl View {
             view_proj: camera.view_proj(width, height),
             position: camera.position.map(|c| c as f32),
             ambient_cd_m2: ambient_cd_m2 as f32,
+            inv_range: 0.0,
         }
     }
 }
 
-/// The record of `View` in `shaders/common.wgsl` (80 bytes).
+/// The record of `View` in `shaders/common.wgsl` (96 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 struct ViewRecord {
     view_proj: [[f32; 4]; 4],
     position: [f32; 3],
     ambient: f32,
+    inv_range: f32,
+    _pad: [f32; 3],
 }
 
 /// A uniform buffer of view slots and the bind group ([`GROUP_VIEW`](super::bindings::GROUP_VIEW))
@@ -118,6 +123,8 @@ impl Views {
                 view_proj: v.view_proj.to_cols_array_2d(),
                 position: v.position,
                 ambient: v.ambient_cd_m2,
+                inv_range: v.inv_range,
+                _pad: [0.0; 3],
             };
             let at = k * self.stride as usize;
             bytes[at..at + std::mem::size_of::<ViewRecord>()]

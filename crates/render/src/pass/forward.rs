@@ -1,19 +1,20 @@
 //! The forward pass: every fragment lit by every light, into the HDR luminance and illuminance
-//! attachments. One pipeline per [`Shading`] mode, specialised by the `SHADING` override constant
-//! of `shaders/forward.wgsl`, so no fragment branches on the mode.
+//! attachments. One pipeline per [`Shading`] mode and shadows on or off, specialised by the
+//! `SHADING` and `SHADOWS` override constants, so no fragment branches on them (a frame without
+//! shadows runs exactly the unshadowed shader).
 
-use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_VIEW, Layouts};
+use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_SHADOW, GROUP_VIEW, Layouts};
 use crate::gpu::scene::GpuScene;
 use crate::gpu::target::{DEPTH_FORMAT, HDR_FORMAT, RenderTarget};
 use crate::gpu::views::Views;
 use crate::mesh::Vertex;
 use crate::scene::Shading;
 
-/// The forward pass's pipelines.
+/// The forward pass's pipelines: per shading mode, without and with shadow lookups.
 pub(crate) struct ForwardPass {
-    physical: wgpu::RenderPipeline,
-    paper: wgpu::RenderPipeline,
-    point: wgpu::RenderPipeline,
+    physical: [wgpu::RenderPipeline; 2],
+    paper: [wgpu::RenderPipeline; 2],
+    point: [wgpu::RenderPipeline; 2],
 }
 
 /// The value of the shader's `SHADING` constant for `shading`.
@@ -33,17 +34,21 @@ impl ForwardPass {
             label: Some("forward.wgsl"),
             source: wgpu::ShaderSource::Wgsl(wgsl.into()),
         });
-        let mut groups = [None; 3];
+        let mut groups = [None; 4];
         groups[GROUP_VIEW as usize] = Some(&layouts.view);
         groups[GROUP_SCENE as usize] = Some(&layouts.scene);
         groups[GROUP_LDT as usize] = Some(&layouts.ldt);
+        groups[GROUP_SHADOW as usize] = Some(&layouts.shadow);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("forward"),
             bind_group_layouts: &groups,
             immediate_size: 0,
         });
-        let make = |shading: Shading| {
-            let constants = [("SHADING", shading_constant(shading))];
+        let make = |shading: Shading, shadows: bool| {
+            let constants = [
+                ("SHADING", shading_constant(shading)),
+                ("SHADOWS", f64::from(u8::from(shadows))),
+            ];
             let options = wgpu::PipelineCompilationOptions {
                 constants: &constants,
                 zero_initialize_workgroup_memory: false,
@@ -81,19 +86,21 @@ impl ForwardPass {
                 cache: None,
             })
         };
+        let both = |shading| [make(shading, false), make(shading, true)];
         ForwardPass {
-            physical: make(Shading::Physical),
-            paper: make(Shading::Paper),
-            point: make(Shading::Point),
+            physical: both(Shading::Physical),
+            paper: both(Shading::Paper),
+            point: both(Shading::Point),
         }
     }
 
-    fn pipeline(&self, shading: Shading) -> &wgpu::RenderPipeline {
-        match shading {
+    fn pipeline(&self, shading: Shading, shadows: bool) -> &wgpu::RenderPipeline {
+        let pair = match shading {
             Shading::Physical => &self.physical,
             Shading::Paper => &self.paper,
             Shading::Point => &self.point,
-        }
+        };
+        &pair[usize::from(shadows)]
     }
 
     /// Records the pass: `scene` seen from slot `view` of `views` (written before), into
@@ -106,6 +113,7 @@ impl ForwardPass {
         views: &Views,
         view: usize,
         shading: Shading,
+        shadows: bool,
         target: &RenderTarget,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -139,10 +147,11 @@ impl ForwardPass {
             return;
         }
         let (view_group, offset) = views.bind(view);
-        pass.set_pipeline(self.pipeline(shading));
+        pass.set_pipeline(self.pipeline(shading, shadows));
         pass.set_bind_group(GROUP_VIEW, view_group, &[offset]);
         pass.set_bind_group(GROUP_SCENE, &scene.scene_group, &[]);
         pass.set_bind_group(GROUP_LDT, &scene.ldts.bind_group, &[]);
+        pass.set_bind_group(GROUP_SHADOW, &scene.shadows.bind_group, &[]);
         pass.set_vertex_buffer(0, scene.vertices.slice(..));
         pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..scene.index_count, 0, 0..1);

@@ -1,5 +1,6 @@
-//! The render passes, one file each: the forward (lit) pass and the display pass. A shadow-depth
-//! pass per light will join them here, recorded before the forward pass into the same encoder.
+//! The render passes, one file each: the shadow-depth pass (faces of the lights' cube maps,
+//! recorded first), the forward (lit) pass and the display pass, all into one encoder.
 
 pub(crate) mod display;
 pub(crate) mod forward;
+pub(crate) mod shadow;

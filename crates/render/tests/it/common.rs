@@ -81,6 +81,7 @@ pub fn downlight(name: &str, position: [f64; 3], candela_scale: f64) -> Light {
         candela_scale,
         cct_k: None,
         enabled: true,
+        shadows: true,
     }
 }
 
@@ -110,6 +111,7 @@ pub fn frame(scene: &Scene, shading: Shading) -> FrameSettings {
         camera: scene.desc.camera,
         shading,
         ambient_cd_m2: 0.0,
+        shadows: scene.desc.render.shadows,
     }
 }
 

@@ -8,4 +8,5 @@ mod ies_floor;
 mod ldt_storage;
 mod photometric;
 mod scene_files;
+mod shadows;
 mod wgsl;

@@ -65,6 +65,7 @@ fn every_file_in_shaders_is_composed() {
     on_disk.sort();
     let mut composed: Vec<String> = shaders::FORWARD_MODULES
         .iter()
+        .chain(&shaders::SHADOW_DEPTH_MODULES)
         .chain(&shaders::DISPLAY_MODULES)
         .map(|(n, _)| n.to_string())
         .collect();
