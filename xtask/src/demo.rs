@@ -13,8 +13,8 @@ use gonio_ldt::diagram::Diagram;
 use gonio_ldt::{BakeOptions, Format, Ldt};
 use gonio_photometry::Distribution;
 use gonio_render::{
-    Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, OutputSettings, Renderer, Scene,
-    Shading,
+    Camera, Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, OutputSettings, Renderer,
+    Scene, Shading,
 };
 use image::{Rgb, RgbImage};
 
@@ -22,7 +22,7 @@ use crate::canvas::{grid, inset_bottom_right, labelled};
 use crate::gallery::{self, Entry};
 
 /// The figures, in gallery order, with the name `--only` selects them by.
-pub const FIGURES: [&str; 8] = [
+pub const FIGURES: [&str; 9] = [
     "fig1",
     "fig4",
     "fig5",
@@ -31,13 +31,14 @@ pub const FIGURES: [&str; 8] = [
     "fig8",
     "car",
     "false-colour",
+    "fig-shadows",
 ];
 
 const USAGE: &str = "\
 usage: cargo xtask render [--only NAME[,NAME…]] [--width W] [--out DIR]
 
 Renders the demo figures into target/demo/ (or DIR) with an index.html gallery.
-  --only      figures to render: fig1 fig4 fig5 fig6 fig7 fig8 car false-colour
+  --only      figures to render: fig1 fig4 fig5 fig6 fig7 fig8 car false-colour fig-shadows
   --width     width of one panel in pixels (default 640; height follows the scene's aspect)
   --out       output folder (default target/demo)
 ";
@@ -212,6 +213,7 @@ impl Demo {
             "fig8" => self.fig8(),
             "car" => self.car(),
             "false-colour" => self.false_colour(),
+            "fig-shadows" => self.fig_shadows(),
             other => bail!("unknown figure `{other}`"),
         }
     }
@@ -236,6 +238,16 @@ impl Demo {
         Ok(self.renderer.upload(scene, ldt_size)?)
     }
 
+    /// The frame the scene file asks for (its camera, ambient and shadow setting) in `shading`.
+    fn frame(scene: &Scene, shading: Shading) -> FrameSettings {
+        FrameSettings {
+            camera: scene.desc.camera,
+            shading,
+            ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+            shadows: scene.desc.render.shadows,
+        }
+    }
+
     fn shot(
         &self,
         scene: &Scene,
@@ -244,14 +256,21 @@ impl Demo {
         exposure: Exposure,
         false_colour: Option<&FalseColour>,
     ) -> Result<Shot> {
+        let frame = Self::frame(scene, shading);
+        self.shot_frame(scene, gpu, &frame, exposure, false_colour)
+    }
+
+    /// A render of `frame` at the panel size, with the scene's tone curve.
+    fn shot_frame(
+        &self,
+        scene: &Scene,
+        gpu: &GpuScene,
+        frame: &FrameSettings,
+        exposure: Exposure,
+        false_colour: Option<&FalseColour>,
+    ) -> Result<Shot> {
         let (w, h) = self.panel_size(scene);
         let r = &scene.desc.render;
-        let frame = FrameSettings {
-            camera: scene.desc.camera,
-            shading,
-            ambient_cd_m2: r.ambient_cd_m2,
-            shadows: r.shadows,
-        };
         let t = Instant::now();
         let output = OutputSettings {
             width: w,
@@ -260,7 +279,7 @@ impl Demo {
             tone_curve: r.tone_curve,
             false_colour: false_colour.copied(),
         };
-        let img = self.renderer.render_image(gpu, &frame, &output)?;
+        let img = self.renderer.render_image(gpu, frame, &output)?;
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let image = rgba_to_rgb(w, h, &img.rgba8)?;
         Ok(Shot {
@@ -272,15 +291,14 @@ impl Demo {
 
     /// Auto exposure metered on one render, to be shared by the panels of a comparison.
     fn meter(&self, scene: &Scene, gpu: &GpuScene, shading: Shading) -> Result<f64> {
+        self.meter_frame(scene, gpu, &Self::frame(scene, shading))
+    }
+
+    /// Auto exposure metered on a render of `frame` at the panel size.
+    fn meter_frame(&self, scene: &Scene, gpu: &GpuScene, frame: &FrameSettings) -> Result<f64> {
         let (w, h) = self.panel_size(scene);
-        let frame = FrameSettings {
-            camera: scene.desc.camera,
-            shading,
-            ambient_cd_m2: scene.desc.render.ambient_cd_m2,
-            shadows: scene.desc.render.shadows,
-        };
         let target = self.renderer.create_target(w, h)?;
-        self.renderer.render(gpu, &frame, &target);
+        self.renderer.render(gpu, frame, &target);
         Ok(self.renderer.meter(&target, Exposure::Auto)?)
     }
 
@@ -545,38 +563,79 @@ impl Demo {
     }
 
     fn fig8(&self) -> Result<Figure> {
-        let base = self.load_scene("living-room/living-room.toml")?;
-        // A narrow beam shows what a coarse texture loses: its edge and peak.
-        let path = self.corpus_file("00c6ce79e1d2cdf3a1fb491aaaa47ae0.ies")?;
+        let mut base = self.load_scene("test-room/test-room.toml")?;
+        // The spot stands 1.5 m in front of the back wall, aimed straight at it, and the camera
+        // looks over it at the 64 cm disc the 24° cone lights: one texel of a 128² LDT (2.8°)
+        // then spans 7 cm of wall, tens of pixels in the panel.
+        base.desc.camera = Camera {
+            position: [0.0, 1.5, 1.6],
+            look_at: [0.0, 1.5, -1.5],
+            up: [0.0, 1.0, 0.0],
+            fov_y: 19f64.to_radians(),
+        };
+        let light = base
+            .lights
+            .first_mut()
+            .context("the test room has no luminaire")?;
+        light.position = [0.0, 1.5, 0.0];
+        light.aim = [0.0, 0.0, -1.0];
+        light.orient = [1.0, 0.0, 0.0];
         let mut panels = Vec::new();
         let mut shots = Vec::new();
         let mut last = None;
-        let mut ev = f64::NAN;
+        // Exposed by hand, not metered: a meter averages the dark wall around the spot and
+        // burns the rings out. The bright rings' luminance on the white wall (kd 0.8) at 1.5 m,
+        // L = 0.8/π · I/d², is put at display value 1.0, where ACES has not yet clipped, so
+        // the dim rings (1/13 of it) stay distinctly darker.
+        let peak_cd_m2 = 0.8 / std::f64::consts::PI * TARGET_BRIGHT_CD / (1.5 * 1.5);
+        let ev = (peak_cd_m2 * 0.18 / 0.125).log2();
         for size in [2048u32, 128] {
             let mut scene = base.clone();
-            Self::use_ldt(&mut scene, self.ldt(&path, size)?, None);
+            let ldt = Ldt::bake_fn(
+                target_beam,
+                &BakeOptions {
+                    size,
+                    samples: if size > 1024 { 2 } else { 4 },
+                    source: Some("target beam (analytic)".into()),
+                },
+            );
+            let inset =
+                ldt_centre_picture(&ldt, TARGET_BEAM_DEG * 1.25, (self.panel_width / 4).max(32));
+            Self::use_ldt(&mut scene, ldt, None);
             let gpu = self.upload(&scene, size)?;
-            if ev.is_nan() {
-                ev = self.meter(&scene, &gpu, Shading::Physical)?;
-            }
             let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
-            panels.push(labelled(&shot.image, &format!("LDT {size} × {size}")));
+            let mut img = shot.image.clone();
+            inset_bottom_right(&mut img, &inset, 6);
+            panels.push(labelled(&img, &format!("LDT {size} × {size}")));
             shots.push(shot);
             last = Some((scene, gpu));
         }
         let image = grid(&panels, 2, 8, "Fig. 8: LDT resolution, 2048² versus 128²");
         let (scene, gpu) = last.context("no panels")?;
         let refs: Vec<&Shot> = shots.iter().collect();
+        let mut facts = scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene));
+        facts.push((
+            "beam".into(),
+            format!(
+                "{TARGET_BEAM_DEG:.0}° half angle, {TARGET_BANDS} rings of {:.2}°, 1.5 m from the wall",
+                TARGET_BEAM_DEG / f64::from(TARGET_BANDS)
+            ),
+        ));
+        facts.push(("one texel".into(), "0.18° at 2048², 2.8° at 128²".into()));
         Ok(Figure {
             image,
             panels: shots.iter().map(|s| s.image.clone()).collect(),
             gallery: Entry {
                 file: "fig8-ldt-resolution.png".into(),
                 title: "Fig. 8 — LDT resolution".into(),
-                caption: "The living room lit by a narrow-beam luminaire (BEGA 84693K4) whose LDT is baked at \
-                          2048² (left) and 128² (right): the coarse texture blurs the beam's edge. Same exposure."
+                caption: "A narrow spot with fine structure (an analytic 12° beam of sharp rings crossed by \
+                          eight spokes) aimed at the test room's wall from 1.5 m, its LDT baked at 2048² (left) \
+                          and 128² (right); the insets show the texture around the axis texel by texel. \
+                          Look at the rings: at 2048² (0.18° a texel) they and the beam's edge are sharp; at \
+                          128² a texel is 2.8°, wider than a ring, so the pattern melts into a blotchy blur \
+                          with a soft, square-ish edge. Same exposure."
                     .into(),
-                facts: scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene)),
+                facts,
             },
         })
     }
@@ -627,6 +686,70 @@ impl Demo {
                           bands that each double the one below; the legend gives the band edges."
                     .into(),
                 facts: scene_facts(&scene, &gpu, &[&shot], f64::NAN, self.panel_size(&scene)),
+            },
+        })
+    }
+
+    fn fig_shadows(&self) -> Result<Figure> {
+        let mut panels = Vec::new();
+        let mut shots = Vec::new();
+        let mut facts = Vec::new();
+        for (name, rel) in [
+            ("living room", "living-room/living-room.toml"),
+            ("showroom", "showroom/showroom.toml"),
+        ] {
+            let scene = self.load_scene(rel)?;
+            let gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
+            let on = FrameSettings {
+                shadows: true,
+                ..Self::frame(&scene, Shading::Physical)
+            };
+            let off = FrameSettings {
+                shadows: false,
+                ..on
+            };
+            // Metered once, on the shadowed picture, so the unshadowed one shows how much light
+            // used to pass through the furniture and the car.
+            let ev = self.meter_frame(&scene, &gpu, &on)?;
+            for (frame, state) in [(&off, "off"), (&on, "on")] {
+                let shot = self.shot_frame(&scene, &gpu, frame, Exposure::Ev100(ev), None)?;
+                panels.push(labelled(&shot.image, &format!("{name}, shadows {state}")));
+                facts.push((
+                    format!("{name}, shadows {state}"),
+                    format!(
+                        "{} lights, {} triangles, EV100 {ev:.2}, {:.0} ms",
+                        scene.lights.len(),
+                        gpu.triangle_count(),
+                        shot.ms
+                    ),
+                ));
+                shots.push(shot);
+            }
+        }
+        let image = grid(
+            &panels,
+            2,
+            8,
+            "Shadows off (left) and on (right), same exposure per scene",
+        );
+        facts.push((
+            "resolution per panel".into(),
+            format!("{} px wide", self.panel_width),
+        ));
+        Ok(Figure {
+            image,
+            panels: shots.iter().map(|s| s.image.clone()).collect(),
+            gallery: Entry {
+                file: "fig-shadows.png".into(),
+                title: "Shadows — off and on".into(),
+                caption: "The living room and the car showroom without (left) and with (right) shadows, \
+                          each scene at one exposure metered on the shadowed render. Every luminaire \
+                          casts shadows from every triangle through an omnidirectional shadow map: \
+                          without them the floor under the dining and coffee tables is as bright as \
+                          the table tops and the sedan stands in a pool of light; with them the tables, \
+                          chairs and car cast hard point-source shadows."
+                    .into(),
+                facts,
             },
         })
     }
@@ -719,6 +842,50 @@ fn srgb8(linear: f32) -> u8 {
     (s * 255.0 + 0.5) as u8
 }
 
+/// Half angle of Fig. 8's beam, degrees.
+const TARGET_BEAM_DEG: f64 = 12.0;
+/// Intensity of the bright parts of Fig. 8's beam, candela (the dim rings have 1/13 of it).
+const TARGET_BRIGHT_CD: f64 = 20_000.0;
+/// Concentric bands of Fig. 8's beam, alternately bright and dim, the outermost bright.
+const TARGET_BANDS: u32 = 7;
+
+/// Fig. 8's beam, candela at (θ, φ): a sharp-edged [`TARGET_BEAM_DEG`] spot of alternating
+/// bright and dim rings ([`TARGET_BANDS`] of 1.7°), the dim ones crossed by eight 12° spokes.
+/// Its detail is finer than a 128² texel (2.8°) and coarser than ten 2048² texels, so the two
+/// bakes differ visibly, which a smooth measured spot does not show.
+fn target_beam(theta: f64, phi: f64) -> f64 {
+    let deg = theta.to_degrees();
+    if deg >= TARGET_BEAM_DEG {
+        return 0.0;
+    }
+    let band = (deg / TARGET_BEAM_DEG * f64::from(TARGET_BANDS)).floor() as u32;
+    let spoke = {
+        let a = phi.to_degrees().rem_euclid(45.0);
+        !(6.0..=39.0).contains(&a)
+    };
+    if band % 2 == 0 || spoke {
+        TARGET_BRIGHT_CD
+    } else {
+        TARGET_BRIGHT_CD / 13.0
+    }
+}
+
+/// The texels of `ldt` within `theta_deg` of the axis, nearest-neighbour, so the texel grid shows.
+fn ldt_centre_picture(ldt: &Ldt, theta_deg: f64, side: u32) -> RgbImage {
+    let n = ldt.size();
+    // The square of texture coordinates around the centre that reaches θ = theta_deg.
+    let half = 0.5 * theta_deg / 180.0;
+    let mut img = RgbImage::new(side, side);
+    for (x, y, p) in img.enumerate_pixels_mut() {
+        let s = 0.5 + half * (2.0 * (f64::from(x) + 0.5) / f64::from(side) - 1.0);
+        let t = 0.5 + half * (2.0 * (f64::from(y) + 0.5) / f64::from(side) - 1.0);
+        let texel = |c: f64| ((c * f64::from(n)).floor() as i64).clamp(0, i64::from(n) - 1) as u32;
+        let rgb = ldt.texel(texel(s), texel(t));
+        *p = Rgb([srgb8(rgb[0]), srgb8(rgb[1]), srgb8(rgb[2])]);
+    }
+    img
+}
+
 /// The LDT as a person sees it in an image viewer (linear values, sRGB-encoded), resampled to
 /// `side` pixels with the crate's own bilinear sampler.
 fn ldt_picture(ldt: &Ldt, side: u32) -> RgbImage {
@@ -806,6 +973,96 @@ mod tests {
             }
             Err(e) => panic!("{e}"),
         }
+    }
+
+    /// The pixel of a `w × h` render of `camera` that shows the world point `p` (pinhole
+    /// projection, worked out here from the camera's basis and field of view).
+    fn project(camera: &Camera, p: [f64; 3], w: u32, h: u32) -> (u32, u32) {
+        let b = camera.basis();
+        let d: Vec<f64> = (0..3).map(|k| p[k] - camera.position[k]).collect();
+        let dot = |v: [f64; 3]| d[0] * v[0] + d[1] * v[1] + d[2] * v[2];
+        let t = (camera.fov_y / 2.0).tan();
+        let x = dot(b.right) / (dot(b.forward) * t * f64::from(w) / f64::from(h));
+        let y = dot(b.up) / (dot(b.forward) * t);
+        let px = (x + 1.0) / 2.0 * f64::from(w);
+        let py = (1.0 - y) / 2.0 * f64::from(h);
+        (px as u32, py as u32)
+    }
+
+    /// Shadows darken what the furniture hides from the lights: the floor under the dining table
+    /// (1.2..2.8 × −0.5..0.5 m, top at 0.76 m, lit from 2.62 m straight above) is much darker
+    /// with shadows on than off at the same exposure, while the whole picture darkens less.
+    #[test]
+    fn fig_shadows_darkens_the_floor_under_the_table() {
+        let root = crate::workspace_root().unwrap();
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+        let renderer = Renderer::new(&GpuOptions {
+            backends: Some(backends),
+            ..Default::default()
+        })
+        .expect("a wgpu adapter (install mesa-vulkan-drivers)");
+        let options = Options::parse(&args(&["--width", "128"]), &root).unwrap();
+        let demo = Demo::with_renderer(renderer, &root, &options);
+        let fig = demo.figure("fig-shadows").unwrap();
+        assert_eq!(fig.panels.len(), 4);
+        let (off, on) = (&fig.panels[0], &fig.panels[1]);
+        let camera = demo
+            .load_scene("living-room/living-room.toml")
+            .unwrap()
+            .desc
+            .camera;
+        let (w, h) = off.dimensions();
+        // A floor point under the table's front-left quarter that no chair or leg hides.
+        let floor = [1.5, 0.0, 0.3];
+        let (cx, cy) = project(&camera, floor, w, h);
+        // The renderer's own ray through that pixel points at the same place (within a pixel).
+        let ray = camera.ray_at(f64::from(cx) + 0.5, f64::from(cy) + 0.5, w, h);
+        let to: Vec<f64> = (0..3).map(|k| floor[k] - camera.position[k]).collect();
+        let len = to.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let cos = (0..3).map(|k| ray[k] * to[k] / len).sum::<f64>();
+        assert!(
+            cos.acos() < 2.0 * camera.fov_y / f64::from(h),
+            "projection is off"
+        );
+        let region = |img: &RgbImage| {
+            let mut sum = 0.0;
+            let mut n = 0.0;
+            for y in cy.saturating_sub(1)..=(cy + 1).min(h - 1) {
+                for x in cx.saturating_sub(2)..=(cx + 2).min(w - 1) {
+                    let p = img.get_pixel(x, y);
+                    sum += 0.2126 * f64::from(p[0])
+                        + 0.7152 * f64::from(p[1])
+                        + 0.0722 * f64::from(p[2]);
+                    n += 1.0;
+                }
+            }
+            sum / n
+        };
+        let mean = |p: &RgbImage| {
+            p.as_raw().iter().map(|&v| f64::from(v)).sum::<f64>() / p.as_raw().len() as f64
+        };
+        let (under_off, under_on) = (region(off), region(on));
+        eprintln!(
+            "under the table at ({cx}, {cy}): {under_off:.1} off, {under_on:.1} on; \
+             whole panels {:.1} off, {:.1} on",
+            mean(off),
+            mean(on)
+        );
+        assert!(
+            under_off > 60.0,
+            "the floor under the table is dark without shadows: {under_off:.1}"
+        );
+        assert!(
+            under_on < 0.5 * under_off,
+            "the table casts no shadow: {under_on:.1} on vs {under_off:.1} off"
+        );
+        assert!(mean(on) < mean(off), "shadows brightened the living room");
+        assert!(
+            mean(on) > 0.5 * mean(off),
+            "shadows blacked out the living room"
+        );
+        // The sedan's shadow darkens the showroom too.
+        assert!(mean(&fig.panels[3]) < mean(&fig.panels[2]));
     }
 
     #[test]
