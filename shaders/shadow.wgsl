@@ -4,7 +4,9 @@
 // direction from the light, the distance to the nearest surface divided by the light's range
 // (see shadow_depth.wgsl). A point is lit where its own distance, less a bias, is not beyond the
 // stored one; the comparison sampler filters four such tests (2×2 PCF), so shadow edges are
-// smooth over a texel.
+// smooth over a texel. How the maps are stored and read (`shadow_compare`) comes from the module
+// before this one: shadow_cube.wgsl (a cube-map array) or shadow_faces.wgsl (a 2D array of
+// faces, for adapters without cube-map arrays).
 
 // 0 = no shadows (the pipeline compiles without any lookup), 1 = shadowed lights are looked up.
 override SHADOWS: u32 = 0u;
@@ -19,8 +21,6 @@ struct Shadow {
     _pad: f32,
 }
 
-@group(GROUP_SHADOW) @binding(BINDING_SHADOW_MAPS) var shadow_maps: texture_depth_cube_array;
-@group(GROUP_SHADOW) @binding(BINDING_SHADOW_SAMPLER) var shadow_sampler: sampler_comparison;
 @group(GROUP_SHADOW) @binding(BINDING_SHADOWS) var<storage, read> shadows: array<Shadow>;
 
 // The fraction of light `i` (at `light`) that reaches surface point `world` with unit normal `n`
@@ -41,5 +41,5 @@ fn visibility(i: u32, light: vec3<f32>, world: vec3<f32>, n: vec3<f32>, ndl: f32
     let p = world + n * texel;
     let v = p - light;
     let reference = (length(v) - texel * (1.0 + 2.0 * tan_e)) * s.inv_range;
-    return textureSampleCompareLevel(shadow_maps, shadow_sampler, v, s.cube, reference);
+    return shadow_compare(v, s.cube, reference);
 }

@@ -557,6 +557,7 @@ impl Gpu {
             backends: Some(wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY)),
             power_preference: wgpu::PowerPreference::HighPerformance,
             timestamps: true,
+            ..Default::default()
         })
         .context("no usable wgpu adapter (on Debian: apt-get install mesa-vulkan-drivers)")?;
         let timer = gpu.has_timestamps().then(|| Timer {

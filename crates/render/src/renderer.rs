@@ -55,11 +55,12 @@ impl Renderer {
 
     /// Builds the passes on an opened device.
     pub fn from_device(gpu: GpuDevice) -> Renderer {
-        Renderer::from_device_with_forward_shader(gpu, &crate::shaders::forward())
+        let wgsl = crate::shaders::forward_for(gpu.cube_array_shadows);
+        Renderer::from_device_with_forward_shader(gpu, &wgsl)
     }
 
     /// Like [`Renderer::from_device`], with `forward_wgsl` in place of the composed forward
-    /// shader ([`crate::shaders::forward`]). It must keep that shader's bindings, entry points
+    /// shader ([`crate::shaders::forward_for`] the device). It must keep that shader's bindings, entry points
     /// and `SHADING` constant; this exists so that the benchmarks can time variants of the
     /// lookup against the real pipelines.
     pub fn from_device_with_forward_shader(gpu: GpuDevice, forward_wgsl: &str) -> Renderer {

@@ -2,7 +2,8 @@
 //!
 //! Each file under `shaders/` does one job: `common.wgsl` (constants, the view record),
 //! `light.wgsl` (the light record, its frame, the LDT lookup), `shadow.wgsl` (the shadow-map
-//! lookup), `brdf.wgsl` (materials and the BRDFs), `forward.wgsl` (the lit pass's entry points),
+//! lookup; `shadow_cube.wgsl` or `shadow_faces.wgsl` before it say how the maps are read),
+//! `brdf.wgsl` (materials and the BRDFs), `forward.wgsl` (the lit pass's entry points),
 //! `shadow_depth.wgsl` (the shadow-map faces) and `tonemap.wgsl` (the display pass).
 //! A pass's shader is their plain concatenation in a fixed order, after the binding slots
 //! generated from [`crate::gpu::bindings`]: no preprocessor, no imports, so what the GPU compiles
@@ -17,6 +18,10 @@ pub const COMMON: &str = include_str!("../../../shaders/common.wgsl");
 pub const LIGHT: &str = include_str!("../../../shaders/light.wgsl");
 /// `shaders/shadow.wgsl`.
 pub const SHADOW: &str = include_str!("../../../shaders/shadow.wgsl");
+/// `shaders/shadow_cube.wgsl`.
+pub const SHADOW_CUBE: &str = include_str!("../../../shaders/shadow_cube.wgsl");
+/// `shaders/shadow_faces.wgsl`.
+pub const SHADOW_FACES: &str = include_str!("../../../shaders/shadow_faces.wgsl");
 /// `shaders/shadow_depth.wgsl`.
 pub const SHADOW_DEPTH: &str = include_str!("../../../shaders/shadow_depth.wgsl");
 /// `shaders/brdf.wgsl`.
@@ -27,9 +32,20 @@ pub const FORWARD: &str = include_str!("../../../shaders/forward.wgsl");
 pub const TONEMAP: &str = include_str!("../../../shaders/tonemap.wgsl");
 
 /// The modules of the forward pass, in composition order.
-pub const FORWARD_MODULES: [(&str, &str); 5] = [
+pub const FORWARD_MODULES: [(&str, &str); 6] = [
     ("common.wgsl", COMMON),
     ("light.wgsl", LIGHT),
+    ("shadow_cube.wgsl", SHADOW_CUBE),
+    ("shadow.wgsl", SHADOW),
+    ("brdf.wgsl", BRDF),
+    ("forward.wgsl", FORWARD),
+];
+/// The forward modules on adapters without cube-map arrays: `shadow_faces.wgsl` in place of
+/// `shadow_cube.wgsl`.
+pub const FORWARD_FACE_ARRAY_MODULES: [(&str, &str); 6] = [
+    ("common.wgsl", COMMON),
+    ("light.wgsl", LIGHT),
+    ("shadow_faces.wgsl", SHADOW_FACES),
     ("shadow.wgsl", SHADOW),
     ("brdf.wgsl", BRDF),
     ("forward.wgsl", FORWARD),
@@ -49,9 +65,19 @@ fn compose(modules: &[(&str, &str)]) -> String {
     s
 }
 
-/// The forward pass's shader, composed.
+/// The forward pass's shader, composed (shadow maps as a cube-map array).
 pub fn forward() -> String {
     compose(&FORWARD_MODULES)
+}
+
+/// The forward pass's shader for a device: [`forward`] where shadow maps are a cube-map array,
+/// else with the 2D face array (see [`GpuDevice::cube_array_shadows`](crate::GpuDevice)).
+pub fn forward_for(cube_array_shadows: bool) -> String {
+    if cube_array_shadows {
+        forward()
+    } else {
+        compose(&FORWARD_FACE_ARRAY_MODULES)
+    }
 }
 
 /// The shadow-depth pass's shader, composed.

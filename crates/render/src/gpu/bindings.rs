@@ -117,7 +117,9 @@ fn texture(filterable: bool, dimension: wgpu::TextureViewDimension) -> wgpu::Bin
 }
 
 impl Layouts {
-    pub fn new(device: &wgpu::Device) -> Layouts {
+    /// The layouts on `device`; shadow maps bind as a cube-map array when `cube_array_shadows`,
+    /// else as a 2D array of faces.
+    pub fn new(device: &wgpu::Device, cube_array_shadows: bool) -> Layouts {
         let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT;
         let fs = wgpu::ShaderStages::FRAGMENT;
         let uniform = wgpu::BufferBindingType::Uniform;
@@ -161,7 +163,7 @@ impl Layouts {
                         fs,
                         wgpu::BindingType::Texture {
                             sample_type: wgpu::TextureSampleType::Depth,
-                            view_dimension: wgpu::TextureViewDimension::CubeArray,
+                            view_dimension: shadow_view_dimension(cube_array_shadows),
                             multisampled: false,
                         },
                     ),
@@ -190,6 +192,15 @@ impl Layouts {
                 ],
             ),
         }
+    }
+}
+
+/// How shadow maps are bound.
+pub(crate) fn shadow_view_dimension(cube_array_shadows: bool) -> wgpu::TextureViewDimension {
+    if cube_array_shadows {
+        wgpu::TextureViewDimension::CubeArray
+    } else {
+        wgpu::TextureViewDimension::D2Array
     }
 }
 

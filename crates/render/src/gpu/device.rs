@@ -21,6 +21,9 @@ pub struct GpuOptions {
     pub power_preference: wgpu::PowerPreference,
     /// Ask for GPU timestamp queries where the adapter has them (benchmarks).
     pub timestamps: bool,
+    /// Store shadow maps as a 2D array of faces even where the adapter has cube-map arrays
+    /// (to test the fallback).
+    pub shadow_face_array: bool,
 }
 
 /// An opened GPU: what a [`crate::Renderer`] is built on.
@@ -34,6 +37,9 @@ pub struct GpuDevice {
     pub device: wgpu::Device,
     /// Its queue.
     pub queue: wgpu::Queue,
+    /// Whether shadow maps are a depth cube-map array (the adapter has them and the fallback was
+    /// not asked for); else a 2D array of faces.
+    pub cube_array_shadows: bool,
 }
 
 /// The backends selected by `WGPU_BACKEND` (e.g. `vulkan`, `gl`), or all.
@@ -92,11 +98,17 @@ impl GpuDevice {
             })
             .await
             .map_err(|source| Error::Device { source })?;
+        let cube_array_shadows = !options.shadow_face_array
+            && adapter
+                .get_downlevel_capabilities()
+                .flags
+                .contains(wgpu::DownlevelFlags::CUBE_ARRAY_TEXTURES);
         Ok(GpuDevice {
             instance,
             adapter,
             device,
             queue,
+            cube_array_shadows,
         })
     }
 

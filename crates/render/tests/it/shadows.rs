@@ -69,13 +69,13 @@ fn occluded(tris: &[[DVec3; 3]], p: DVec3, n: DVec3, light: DVec3) -> bool {
 /// Per pixel: (GPU lux, reference lux with occlusion, reference lux without), for the first
 /// light, whose intensity is `intensity(world direction from the light)`.
 fn compare(
+    r: &Renderer,
     scene: &Scene,
     frame: &FrameSettings,
     w: u32,
     h: u32,
     intensity: &dyn Fn(DVec3) -> f64,
 ) -> Vec<(u32, u32, f64, f64, f64)> {
-    let r = renderer();
     let gpu = r.upload(scene, scene.desc.render.ldt_size).unwrap();
     let mut output = out(w);
     output.height = h;
@@ -123,6 +123,24 @@ fn percentile(v: &mut [f64], p: f64) -> f64 {
 
 #[test]
 fn shadows_of_a_table_and_a_box_match_a_cpu_ray_cast() {
+    table_and_box_against_the_ray_cast(&renderer());
+}
+
+#[test]
+fn the_face_array_fallback_matches_the_ray_cast_too() {
+    // As on an adapter without cube-map arrays: six 2D layers per light, faces chosen in WGSL.
+    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+    let r = Renderer::new(&GpuOptions {
+        backends: Some(backends),
+        shadow_face_array: true,
+        ..Default::default()
+    })
+    .unwrap();
+    assert!(!r.gpu().cube_array_shadows);
+    table_and_box_against_the_ray_cast(&r);
+}
+
+fn table_and_box_against_the_ray_cast(r: &Renderer) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let bytes = std::fs::read(root.join(IES)).unwrap();
     let dist = gonio_photometry::Distribution::from_ies(&gonio_photometry::parse(&bytes).unwrap());
@@ -150,7 +168,7 @@ fn shadows_of_a_table_and_a_box_match_a_cpu_ray_cast() {
         let theta = d.dot(s).clamp(-1.0, 1.0).acos();
         dist.intensity(theta, d.dot(side).atan2(d.dot(o)))
     };
-    let rows = compare(&scene, &frame, 128, 96, &intensity);
+    let rows = compare(r, &scene, &frame, 128, 96, &intensity);
     let max = rows.iter().map(|r| r.3).fold(0.0, f64::max);
     let mut errors: Vec<f64> = rows
         .iter()
@@ -177,7 +195,7 @@ fn shadows_of_a_table_and_a_box_match_a_cpu_ray_cast() {
         shadows: false,
         ..frame
     };
-    let rows = compare(&scene, &unshadowed, 128, 96, &intensity);
+    let rows = compare(r, &scene, &unshadowed, 128, 96, &intensity);
     let lit_umbra = rows
         .iter()
         .filter(|r| r.4 >= 0.05 * max && r.3 < 0.02 * r.4 && r.2 > 0.5 * r.4)
@@ -366,4 +384,34 @@ fn shadow_maps_are_rendered_again_only_when_a_light_moves() {
     gpu.set_lights(&r, &scene.lights).unwrap();
     r.render(&gpu, &unshadowed, &target);
     assert_eq!(gpu.shadow_faces_rendered(), 0);
+}
+
+#[test]
+fn two_hundred_and_fifty_six_shadowed_lights_fit_the_budget_and_render() {
+    // 256 isotropic lights under a 16 × 16 grid, 2.5 m up, over a floor with a slab at 0.7 m.
+    let mut mesh = floor();
+    cuboid(&mut mesh, [-0.5, 0.7, -0.5], [0.5, 0.75, 0.5]);
+    let ones = Ldt::new(16, vec![[1.0; 3]; 256], Default::default()).unwrap();
+    let lights: Vec<Light> = (0..256)
+        .map(|k| {
+            let (x, z) = ((k % 16) as f64 * 0.5 - 3.75, (k / 16) as f64 * 0.5 - 3.75);
+            downlight(&format!("l{k}"), [x, 2.5, z], 10.0)
+        })
+        .collect();
+    let mut scene = scene(mesh, vec![ones], lights, top_camera(3.0, 90.0), 48);
+    // The default budget (512 MiB) holds 256 cubes at 256² (384 MiB), not at 512² (1.5 GiB).
+    scene.desc.render.shadow_budget_mb = 512;
+    let r = renderer();
+    let gpu = r.upload(&scene, 16).unwrap();
+    assert_eq!(gpu.requested_shadow_map_size(), 1024);
+    assert_eq!(gpu.shadow_map_size(), 256);
+    let img = r
+        .render_image(&gpu, &frame(&scene, Shading::Physical), &out(48))
+        .unwrap();
+    assert_eq!(gpu.shadow_faces_rendered(), 256 * 6);
+    // The centre of the image is the slab's top, lit by all 256; the floor just beside the slab
+    // is lit by fewer (the slab hides the lights on its far side), and nothing is NaN.
+    let centre = img.illuminance.get(24, 24)[1];
+    assert!(centre.is_finite() && centre > 0.0, "{centre}");
+    assert!(img.illuminance.pixels.iter().all(|p| p[1].is_finite()));
 }
