@@ -1,6 +1,6 @@
 //! What the subcommands' arguments share. [`LookArgs`] are the look options `gonio render`,
 //! `gonio view` and `gonio preview` all take (clap `#[command(flatten)]`): picture size, LDT
-//! texture size, exposure, shading, tone curve, false colour. One definition, so the three
+//! texture size, exposure, shading, tone curve, false colour, shadows. One definition, so the three
 //! commands take the same flags with the same meaning and refuse the same bad values with the
 //! same words. Beside them the checks on output paths every command makes.
 
@@ -34,6 +34,10 @@ pub struct LookArgs {
     /// Show illuminance as labelled false-colour bands (lux) instead of the picture.
     #[arg(long, alias = "false-color")]
     pub false_colour: bool,
+    /// Light passes through the scene: no light casts shadows (default: the scene's
+    /// `[render] shadows`, on unless the file says otherwise).
+    #[arg(long)]
+    pub no_shadows: bool,
 }
 
 impl LookArgs {

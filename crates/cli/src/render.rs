@@ -116,6 +116,9 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         })?;
         scene.lights[k].enabled = on;
     }
+    if look.no_shadows {
+        scene.desc.render.shadows = false;
+    }
     let mut frame = FrameSettings::from_desc(&scene.desc);
     if let Some(s) = look.shading() {
         frame.shading = s;
@@ -162,6 +165,24 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     }
     let t = Instant::now();
     let gpu = renderer.upload(&scene, scene.desc.render.ldt_size)?;
+    if args.verbose && frame.shadows {
+        let shadowed = scene.lights.iter().filter(|l| l.shadows).count();
+        let (size, asked) = (gpu.shadow_map_size(), gpu.requested_shadow_map_size());
+        log(format!(
+            "shadows: {shadowed} of {} lights, cube maps of 6 × {size}² ({} MiB){}",
+            scene.lights.len(),
+            (shadowed.max(1) as u64 * 6 * u64::from(size) * u64::from(size) * 4) >> 20,
+            if size < asked {
+                format!(
+                    "; stepped down from {asked}² to fit shadow_budget_mb = {} (raise it, or \
+                     set shadows = false on some lights, for sharper shadows)",
+                    scene.desc.render.shadow_budget_mb
+                )
+            } else {
+                String::new()
+            }
+        ));
+    }
     let image = renderer.render_image(&gpu, &frame, &output)?;
     if args.verbose {
         log(format!(

@@ -74,6 +74,7 @@ fn check(common: &Common) -> Result<Options, Failure> {
         shading: look.shading(),
         tone_curve: look.tone(),
         false_colour: look.false_colour,
+        no_shadows: look.no_shadows,
         frames: common.frames,
         screenshot: common.screenshot.clone(),
         no_ui: common.no_ui,

@@ -78,6 +78,8 @@ pub struct Options {
     pub tone_curve: Option<gonio_render::ToneCurve>,
     /// Start in the false-colour illuminance view.
     pub false_colour: bool,
+    /// Start with shadows off (whatever the scene's `[render] shadows` says).
+    pub no_shadows: bool,
     /// Where messages go.
     pub log: Option<Logger>,
 }
@@ -214,6 +216,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             shading: options.shading.unwrap_or(r.shading),
             tone_curve: options.tone_curve.unwrap_or(r.tone_curve),
             false_colour: options.false_colour,
+            shadows: r.shadows && !options.no_shadows,
         },
         ev100: 0.0,
         scale: None,
@@ -672,8 +675,7 @@ impl App {
                 },
                 shading: self.model.look.shading,
                 ambient_cd_m2: self.ambient,
-                // The scene file's setting (the viewer has no toggle of its own yet).
-                shadows: self.frame.shadows,
+                shadows: self.model.look.shadows,
             };
             let (Some(target), Some((_, view))) = (&g.target, &g.view) else {
                 unreachable!("created above")

@@ -26,6 +26,8 @@ pub struct Look {
     pub tone_curve: ToneCurve,
     /// Show illuminance in false colour instead of the picture.
     pub false_colour: bool,
+    /// Lights that cast shadows are occluded by the scene.
+    pub shadows: bool,
 }
 
 /// What `gonio preview` shows beside the room.
@@ -427,6 +429,7 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
                 }
             });
     });
+    ui.checkbox(&mut m.look.shadows, "shadows");
     ui.checkbox(&mut m.look.false_colour, "false-colour lux");
     if m.look.false_colour
         && let Some(s) = &m.scale

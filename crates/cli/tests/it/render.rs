@@ -216,3 +216,70 @@ fn no_adapter_exits_1_saying_what_to_install() {
     assert!(stderr(&o).contains("WGPU_BACKEND=metal"), "{}", stderr(&o));
     assert!(!png.exists());
 }
+
+/// Mean illuminance of the rows in the lower third of an OpenEXR file (the floor under the table
+/// in the room fixture).
+fn lower_third_lux(path: &std::path::Path) -> f64 {
+    use exr::prelude::*;
+    let img = read_first_rgba_layer_from_file(
+        path,
+        |res, _| vec![vec![0f32; res.width()]; res.height()],
+        |px: &mut Vec<Vec<f32>>, p: Vec2<usize>, (_, g, _, _): (f32, f32, f32, f32)| {
+            px[p.y()][p.x()] = g;
+        },
+    )
+    .unwrap();
+    let rows = &img.layer_data.channel_data.pixels;
+    let lower = &rows[rows.len() * 2 / 3..];
+    let n: usize = lower.iter().map(Vec::len).sum();
+    lower.iter().flatten().map(|&v| f64::from(v)).sum::<f64>() / n as f64
+}
+
+#[test]
+fn no_shadows_lets_light_through_the_table_and_verbose_reports_the_maps() {
+    let out = tempfile::tempdir().unwrap();
+    let room = crate::repo().join("fixtures/golden/room");
+    // The room with a one-MiB shadow budget, so the maps must step down (two lights at 1024²
+    // need 48 MiB; 2 · 6 · 4 · 128² = 768 KiB fits).
+    let text = std::fs::read_to_string(room.join("room.toml"))
+        .unwrap()
+        .replace("ldt_size = 256", "ldt_size = 256\nshadow_budget_mb = 1")
+        .replace("\"room.obj\"", &format!("{:?}", room.join("room.obj")))
+        .replace(
+            "\"downlight.ies\"",
+            &format!("{:?}", room.join("downlight.ies")),
+        )
+        .replace(
+            "\"wall-washer.hdr\"",
+            &format!("{:?}", room.join("wall-washer.hdr")),
+        );
+    let scene = out.path().join("room.toml");
+    std::fs::write(&scene, text).unwrap();
+    let (on, off) = (out.path().join("on.exr"), out.path().join("off.exr"));
+    let png = out.path().join("x.png");
+    for (lux, extra) in [(&on, None), (&off, Some("--no-shadows"))] {
+        let mut args = vec![
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--illuminance",
+            lux.to_str().unwrap(),
+            "--verbose",
+        ];
+        args.extend(extra);
+        let o = gonio(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let said = stderr(&o);
+        if extra.is_none() {
+            assert!(
+                said.contains("shadows: 2 of 2 lights") && said.contains("stepped down from 1024²"),
+                "{said}"
+            );
+        } else {
+            assert!(!said.contains("shadows:"), "{said}");
+        }
+    }
+    // The floor under the table is in the table's shadow only with shadows on.
+    let (shadowed, through) = (lower_third_lux(&on), lower_third_lux(&off));
+    assert!(shadowed < 0.8 * through, "{shadowed} lx vs {through} lx");
+}
