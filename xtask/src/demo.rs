@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+use gonio_ldt::Ldt;
 use gonio_ldt::diagram::Diagram;
-use gonio_ldt::{BakeOptions, Format, Ldt};
 use gonio_photometry::Distribution;
 use gonio_render::{
     Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, OutputSettings, Renderer, Scene,
@@ -284,26 +284,16 @@ impl Demo {
         Ok(self.renderer.meter(&target, Exposure::Auto)?)
     }
 
-    /// A light distribution from the fixtures: IES files are baked, images decoded.
+    /// A light distribution from the fixtures, by the renderer's one decoder: IES files are
+    /// baked at `size`, LDT images decoded.
     fn ldt(&self, path: &Path, size: u32) -> Result<Ldt> {
         let bytes =
             std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-        if ext.eq_ignore_ascii_case("ies") {
-            let file = gonio_photometry::parse(&bytes)
-                .with_context(|| format!("cannot parse {}", path.display()))?;
-            let dist = Distribution::from_ies(&file);
-            let opts = BakeOptions {
-                size,
-                samples: if size > 1024 { 2 } else { 4 },
-                source: path.file_name().map(|n| n.to_string_lossy().into_owned()),
-            };
-            Ok(Ldt::bake(&dist, &opts))
-        } else {
-            let format = Format::from_extension(ext)
-                .with_context(|| format!("{} is not an LDT image", path.display()))?;
-            Ldt::decode(&bytes, format).with_context(|| format!("cannot decode {}", path.display()))
-        }
+        Ok(gonio_render::distribution_from_bytes(
+            &bytes,
+            &path.display().to_string(),
+            size,
+        )?)
     }
 
     /// Puts `ldt` on every light of `scene` (all demo scenes' lights share one distribution),
