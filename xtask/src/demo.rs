@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use gonio_ldt::Ldt;
 use gonio_ldt::diagram::Diagram;
+use gonio_ldt::{BakeOptions, Ldt};
 use gonio_photometry::Distribution;
 use gonio_render::{
     Camera, Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, OutputSettings, Renderer,
@@ -853,7 +853,7 @@ fn target_beam(theta: f64, phi: f64) -> f64 {
         let a = phi.to_degrees().rem_euclid(45.0);
         !(6.0..=39.0).contains(&a)
     };
-    if band % 2 == 0 || spoke {
+    if band.is_multiple_of(2) || spoke {
         TARGET_BRIGHT_CD
     } else {
         TARGET_BRIGHT_CD / 13.0
