@@ -921,12 +921,9 @@ mod tests {
         assert!(Options::parse(&args(&["--only"]), root).is_err());
     }
 
-    /// Renders Fig. 7 small on the CI adapter (lavapipe unless `WGPU_BACKEND` says otherwise) and
-    /// compares it with its committed reference by FLIP (gonio-golden): a missing reference fails
-    /// unless `UPDATE_GOLDEN=1`; on a mismatch `reference-actual.png` and
-    /// `reference-difference.png` are left beside it.
-    #[test]
-    fn fig7_renders_and_matches_its_golden_image() {
+    /// The workspace root and a demo of 128-pixel panels on the CI adapter (lavapipe unless
+    /// `WGPU_BACKEND` says otherwise).
+    fn small_demo() -> (PathBuf, Demo) {
         let root = crate::workspace_root().unwrap();
         let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
         let renderer = Renderer::new(&GpuOptions {
@@ -934,9 +931,19 @@ mod tests {
             ..Default::default()
         })
         .expect("a wgpu adapter (install mesa-vulkan-drivers)");
-        let (pw, ph) = (128u32, 72u32);
         let options = Options::parse(&args(&["--width", "128"]), &root).unwrap();
         let demo = Demo::with_renderer(renderer, &root, &options);
+        (root, demo)
+    }
+
+    /// Renders Fig. 7 small on the CI adapter (lavapipe unless `WGPU_BACKEND` says otherwise) and
+    /// compares it with its committed reference by FLIP (gonio-golden): a missing reference fails
+    /// unless `UPDATE_GOLDEN=1`; on a mismatch `reference-actual.png` and
+    /// `reference-difference.png` are left beside it.
+    #[test]
+    fn fig7_renders_and_matches_its_golden_image() {
+        let (root, demo) = small_demo();
+        let (pw, ph) = (128u32, 72u32);
         let fig = demo.figure("fig7").unwrap();
         let img = &fig.image;
         assert!(img.width() > 2 * pw && img.height() > 2 * ph);
@@ -984,15 +991,7 @@ mod tests {
     /// with shadows on than off at the same exposure, while the whole picture darkens less.
     #[test]
     fn fig_shadows_darkens_the_floor_under_the_table() {
-        let root = crate::workspace_root().unwrap();
-        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
-        let renderer = Renderer::new(&GpuOptions {
-            backends: Some(backends),
-            ..Default::default()
-        })
-        .expect("a wgpu adapter (install mesa-vulkan-drivers)");
-        let options = Options::parse(&args(&["--width", "128"]), &root).unwrap();
-        let demo = Demo::with_renderer(renderer, &root, &options);
+        let (_, demo) = small_demo();
         let fig = demo.figure("fig-shadows").unwrap();
         assert_eq!(fig.panels.len(), 4);
         let (off, on) = (&fig.panels[0], &fig.panels[1]);
