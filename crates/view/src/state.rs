@@ -78,6 +78,8 @@ pub struct LightState {
     pub cct_k: Option<f64>,
     /// The light's own switch.
     pub enabled: bool,
+    /// Whether the scene occludes this light (the scene file's `shadows`).
+    pub shadows: bool,
 }
 
 impl LightState {
@@ -92,6 +94,8 @@ impl LightState {
 pub enum LightEdit {
     /// Switch on or off.
     Enabled(bool),
+    /// Cast shadows or pass through the scene.
+    Shadows(bool),
     /// Dimming factor (≥ 0).
     Intensity(f64),
     /// Colour temperature in kelvin, or `None` for the LDT's own colour.
@@ -316,6 +320,7 @@ impl ViewState {
                     ldt_candela: scene.ldts.get(layer).map_or(1.0, |x| x.meta.candela_scale),
                     cct_k: l.cct_k,
                     enabled: l.enabled,
+                    shadows: l.shadows,
                 }
             })
             .collect();
@@ -337,7 +342,7 @@ impl ViewState {
                 candela_scale: l.candela_scale(),
                 cct_k: l.cct_k,
                 enabled: self.is_lit(i),
-                shadows: true,
+                shadows: l.shadows,
             })
             .collect()
     }
@@ -365,6 +370,7 @@ pub enum LayerPlan {
 fn apply_light_edit(l: &mut LightState, e: LightEdit) -> Result<(), Error> {
     match e {
         LightEdit::Enabled(on) => l.enabled = on,
+        LightEdit::Shadows(on) => l.shadows = on,
         LightEdit::Intensity(x) => {
             if !x.is_finite() || x < 0.0 {
                 return Err(Error::Edit(format!(
@@ -431,6 +437,7 @@ pub(crate) mod tests {
             ldt_candela: 900.0,
             cct_k: Some(3000.0),
             enabled: true,
+            shadows: true,
         }
     }
 
@@ -547,6 +554,15 @@ pub(crate) mod tests {
 
     fn rec709_y(c: [f32; 3]) -> f64 {
         0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64
+    }
+
+    #[test]
+    fn a_light_can_stop_casting_shadows_and_the_renderer_sees_it() {
+        let mut s = state();
+        assert!(s.render_lights().iter().all(|l| l.shadows));
+        s.apply(Edit::Light(1, LightEdit::Shadows(false))).unwrap();
+        let shadows: Vec<bool> = s.render_lights().iter().map(|l| l.shadows).collect();
+        assert_eq!(shadows, [true, false, true]);
     }
 
     #[test]

@@ -519,6 +519,10 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
             }
         })
         .body(|ui| {
+            let mut shadows = l.shadows;
+            if ui.checkbox(&mut shadows, "casts shadows").changed() {
+                out.edits.push(Edit::Light(i, LightEdit::Shadows(shadows)));
+            }
             let mut x = l.intensity;
             if ui
                 .add(egui::Slider::new(&mut x, 0.0..=4.0).text("intensity"))

@@ -145,6 +145,9 @@ fn write_light(t: &mut Table, old: &LightState, new: &LightState) {
     if new.enabled != old.enabled {
         set(t, "enabled", Value::from(new.enabled));
     }
+    if new.shadows != old.shadows {
+        set(t, "shadows", Value::from(new.shadows));
+    }
 }
 
 #[cfg(test)]
@@ -284,5 +287,11 @@ position = [0.0, 2.6, 0.0]
         new[0].enabled = false;
         let out = write_lights(text, "s.toml", &old, &new).unwrap();
         assert!(out.ends_with("enabled = false\n"), "{out}");
+        // A light that stops casting shadows gets the key; the scene parser reads it back.
+        new[0].shadows = false;
+        let out = write_lights(text, "s.toml", &old, &new).unwrap();
+        assert!(out.ends_with("shadows = false\n"), "{out}");
+        let desc = gonio_render::parse_scene(&out, "s.toml").unwrap();
+        assert!(!desc.lights[0].shadows && !desc.lights[0].enabled);
     }
 }
