@@ -741,10 +741,10 @@ mod tests {
     fn committed_scenes_are_what_the_generator_makes() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let committed = root.join("fixtures/scenes");
-        let fresh = std::env::temp_dir().join(format!("gonio-xtask-scenes-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&fresh);
-        generate(&root.join("../shared/corpus"), &fresh).unwrap();
-        let made = tree(&fresh);
+        let tmp = tempfile::tempdir().unwrap();
+        let fresh = tmp.path();
+        generate(&root.join("../shared/corpus"), fresh).unwrap();
+        let made = tree(fresh);
         assert!(made.len() >= 15, "{made:?}");
         for rel in &made {
             let want = fs::read(fresh.join(rel)).unwrap();
@@ -764,7 +764,6 @@ mod tests {
                 rel.display()
             );
         }
-        fs::remove_dir_all(&fresh).unwrap();
     }
 
     /// Every quad's stored normal must agree with its winding, or lighting and culling break.
