@@ -6,7 +6,7 @@
 //! The array has its own bind group ([`GROUP_LDT`](super::bindings::GROUP_LDT)), rebuilt only
 //! when the array is.
 
-use super::bindings::{BINDING_LDT_SAMPLER, BINDING_LDTS};
+use super::bindings::{self, BINDING_LDT_SAMPLER, BINDING_LDTS};
 use super::context::GpuContext;
 use super::device::GpuDevice;
 use crate::error::Error;
@@ -275,14 +275,8 @@ impl LdtArray {
             label: Some("ldt"),
             layout: &ctx.layouts.ldt,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: BINDING_LDTS,
-                    resource: wgpu::BindingResource::TextureView(&view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: BINDING_LDT_SAMPLER,
-                    resource: wgpu::BindingResource::Sampler(&ctx.ldt_sampler),
-                },
+                bindings::view(BINDING_LDTS, &view),
+                bindings::sampler(BINDING_LDT_SAMPLER, &ctx.ldt_sampler),
             ],
         });
         Ok(LdtArray {

@@ -21,7 +21,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 
-use super::bindings::{BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER, BINDING_SHADOWS};
+use super::bindings::{self, BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER, BINDING_SHADOWS};
 use super::context::GpuContext;
 use super::lights::GpuLight;
 use super::views::{View, Views};
@@ -464,7 +464,7 @@ fn bind_group(
 ) -> wgpu::BindGroup {
     let view = texture.create_view(&wgpu::TextureViewDescriptor {
         label: Some("shadow cubes"),
-        dimension: Some(super::bindings::shadow_view_dimension(
+        dimension: Some(bindings::shadow_view_dimension(
             ctx.gpu.cube_array_shadows,
         )),
         ..Default::default()
@@ -473,15 +473,9 @@ fn bind_group(
         label: Some("shadow"),
         layout: &ctx.layouts.shadow,
         entries: &[
-            wgpu::BindGroupEntry {
-                binding: BINDING_SHADOW_MAPS,
-                resource: wgpu::BindingResource::TextureView(&view),
-            },
-            wgpu::BindGroupEntry {
-                binding: BINDING_SHADOW_SAMPLER,
-                resource: wgpu::BindingResource::Sampler(sampler),
-            },
-            super::bindings::whole(BINDING_SHADOWS, records),
+            bindings::view(BINDING_SHADOW_MAPS, &view),
+            bindings::sampler(BINDING_SHADOW_SAMPLER, sampler),
+            bindings::whole(BINDING_SHADOWS, records),
         ],
     })
 }

@@ -11,7 +11,7 @@ use wgpu::util::DeviceExt;
 use crate::exposure::exposure_scale;
 use crate::frame::Display;
 use crate::gpu::bindings::{
-    BINDING_DISPLAY_ILLUMINANCE, BINDING_DISPLAY_LUMINANCE, BINDING_DISPLAY_PARAMS, GROUP_DISPLAY,
+    self, BINDING_DISPLAY_ILLUMINANCE, BINDING_DISPLAY_LUMINANCE, BINDING_DISPLAY_PARAMS, GROUP_DISPLAY,
     Layouts, whole,
 };
 use crate::gpu::context::GpuContext;
@@ -141,14 +141,8 @@ impl DisplayPass {
             layout: &ctx.layouts.display,
             entries: &[
                 whole(BINDING_DISPLAY_PARAMS, &params),
-                wgpu::BindGroupEntry {
-                    binding: BINDING_DISPLAY_LUMINANCE,
-                    resource: wgpu::BindingResource::TextureView(&target.hdr_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: BINDING_DISPLAY_ILLUMINANCE,
-                    resource: wgpu::BindingResource::TextureView(&target.lux_view),
-                },
+                bindings::view(BINDING_DISPLAY_LUMINANCE, &target.hdr_view),
+                bindings::view(BINDING_DISPLAY_ILLUMINANCE, &target.lux_view),
             ],
         });
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
