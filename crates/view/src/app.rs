@@ -223,6 +223,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         adapter: String::new(),
         frame_ms: 0.0,
         render_ms: 0.0,
+        shadow_faces: 0,
         status: None,
         no_ui: options.no_ui,
         preview: watched.as_ref().map(|w| PreviewPanel {
@@ -695,7 +696,11 @@ impl App {
                 }
             };
             g.renderer.display(target, &display, view, VIEW_FORMAT);
+            // Wait for the GPU so the time shown is the frame's, shadow faces included, not
+            // just the time to submit it.
+            g.renderer.wait_idle()?;
             self.model.render_ms = t0.elapsed().as_secs_f64() * 1000.0;
+            self.model.shadow_faces = g.gpu.shadow_faces_rendered();
             self.need_3d = false;
             if let (None, Some(p)) = (self.options.frames, self.options.screenshot.clone()) {
                 self.screenshot(&p, None)?;

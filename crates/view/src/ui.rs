@@ -60,6 +60,8 @@ pub struct Model {
     pub frame_ms: f64,
     /// Time the last 3D frame took (render, meter, display), ms.
     pub render_ms: f64,
+    /// Shadow-map faces the last 3D frame rendered (lights that moved).
+    pub shadow_faces: usize,
     /// The latest message for the status line, and whether it is an error.
     pub status: Option<(String, bool)>,
     /// Hide the panel (the 3D view fills the window).
@@ -339,8 +341,8 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
         }
         if !m.no_ui {
             let text = format!(
-                "{:.1} ms/frame · 3D {:.1} ms · {}",
-                m.frame_ms, m.render_ms, m.adapter
+                "{:.1} ms/frame · 3D {:.1} ms ({} shadow faces) · {}",
+                m.frame_ms, m.render_ms, m.shadow_faces, m.adapter
             );
             let p = ui.painter();
             let pos = rect.left_top() + Vec2::new(6.0, 4.0);

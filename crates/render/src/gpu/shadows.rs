@@ -464,9 +464,7 @@ fn bind_group(
 ) -> wgpu::BindGroup {
     let view = texture.create_view(&wgpu::TextureViewDescriptor {
         label: Some("shadow cubes"),
-        dimension: Some(bindings::shadow_view_dimension(
-            ctx.gpu.cube_array_shadows,
-        )),
+        dimension: Some(bindings::shadow_view_dimension(ctx.gpu.cube_array_shadows)),
         ..Default::default()
     });
     ctx.device().create_bind_group(&wgpu::BindGroupDescriptor {

@@ -11,8 +11,8 @@ use wgpu::util::DeviceExt;
 use crate::exposure::exposure_scale;
 use crate::frame::Display;
 use crate::gpu::bindings::{
-    self, BINDING_DISPLAY_ILLUMINANCE, BINDING_DISPLAY_LUMINANCE, BINDING_DISPLAY_PARAMS, GROUP_DISPLAY,
-    Layouts, whole,
+    self, BINDING_DISPLAY_ILLUMINANCE, BINDING_DISPLAY_LUMINANCE, BINDING_DISPLAY_PARAMS,
+    GROUP_DISPLAY, Layouts, whole,
 };
 use crate::gpu::context::GpuContext;
 use crate::gpu::target::RenderTarget;
