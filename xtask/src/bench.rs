@@ -64,6 +64,22 @@ pub struct Config {
     pub only_lookup: bool,
     /// Only the paper's experiment (a quick check of the headline ratio).
     pub only_paper: bool,
+    /// Time shadows (the `shadows` section of the report).
+    pub shadows: bool,
+    /// Only the shadow rows (the other tables stay empty).
+    pub only_shadows: bool,
+    /// Timed frames per mode of the shadowed-against-unshadowed rows.
+    pub shadow_frames: usize,
+    /// Timed frames per mode of the rows that move lights (each frame re-renders faces).
+    pub shadow_move_frames: usize,
+    /// Shadow-map face side of the paper's workload with shadows.
+    pub shadow_map_size: u32,
+    /// Face sides of the shadow-map-size table.
+    pub shadow_sizes: Vec<u32>,
+    /// Lights of the many-lights shadow row.
+    pub shadow_many_lights: usize,
+    /// Samples of the many-lights first frame (every face rendered).
+    pub shadow_first_frames: usize,
 }
 
 impl Config {
@@ -90,6 +106,14 @@ impl Config {
             variants: true,
             only_lookup: false,
             only_paper: false,
+            shadows: true,
+            only_shadows: false,
+            shadow_frames: 40,
+            shadow_move_frames: 12,
+            shadow_map_size: 1024,
+            shadow_sizes: vec![256, 512, 1024, 2048],
+            shadow_many_lights: 256,
+            shadow_first_frames: 2,
         }
     }
 
@@ -112,6 +136,14 @@ impl Config {
             variants: true,
             only_lookup: false,
             only_paper: false,
+            shadows: true,
+            only_shadows: false,
+            shadow_frames: 2,
+            shadow_move_frames: 1,
+            shadow_map_size: 32,
+            shadow_sizes: vec![16, 32],
+            shadow_many_lights: 3,
+            shadow_first_frames: 1,
         }
     }
 }
@@ -176,6 +208,107 @@ pub struct FormatRow {
     pub keeps_half_percent: bool,
 }
 
+/// Shadows on the paper's workload: what occlusion costs with the maps cached, and what moving
+/// lights costs (their faces rendered again every frame). Every time here spans the whole frame:
+/// the shadow faces rendered (if any), then the forward pass; `physical` shading throughout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShadowReport {
+    /// Triangles drawn (into the image and into every face rendered).
+    pub triangles: usize,
+    /// Lights, all casting shadows.
+    pub lights: usize,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Side of one shadow cube-map face, texels (after the memory budget).
+    pub map_size: u32,
+    /// Timed frames per mode of the cached rows.
+    pub frames: usize,
+    /// Median frame time with shadows off, ms.
+    pub unshadowed_ms: f64,
+    /// Median frame time with shadows on and every map cached (no face rendered), ms.
+    pub shadowed_ms: f64,
+    /// `shadowed_ms / unshadowed_ms`.
+    pub ratio: f64,
+    /// Median of shadowed ÷ unshadowed over back-to-back frame pairs.
+    pub pair_ratio: f64,
+    /// Median wall time around submit + wait, shadows off, ms.
+    pub unshadowed_wall_ms: f64,
+    /// Median wall time around submit + wait, shadows on and cached, ms.
+    pub shadowed_wall_ms: f64,
+    /// Timed frames per mode of the rows that move lights.
+    pub move_frames: usize,
+    /// Median frame time when one light moves before every frame (its faces rendered again), ms.
+    pub move_one_light_ms: f64,
+    /// Faces that frame renders.
+    pub move_one_light_faces: usize,
+    /// Median of (one light moved) ÷ (cached) over back-to-back frame pairs.
+    pub move_one_light_pair_ratio: f64,
+    /// Median frame time when every light moves before every frame, ms.
+    pub move_all_lights_ms: f64,
+    /// Faces that frame renders.
+    pub move_all_lights_faces: usize,
+    /// Median of (all lights moved) ÷ (cached) over back-to-back frame pairs.
+    pub move_all_lights_pair_ratio: f64,
+    /// The same workload at several shadow-map sizes.
+    pub sizes: Vec<ShadowSizeRow>,
+    /// Many lights with shadows, at the scaling tables' size.
+    pub many_lights: ShadowLightsRow,
+}
+
+/// The paper's workload with shadows at one shadow-map size: one light moved per frame against
+/// the maps cached.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShadowSizeRow {
+    /// Face side asked for.
+    pub requested: u32,
+    /// Face side used (the budget is raised so that it is the one asked for).
+    pub map_size: u32,
+    /// Timed frames per mode.
+    pub frames: usize,
+    /// Median frame time, maps cached, ms.
+    pub cached_ms: f64,
+    /// Median frame time, one light moved before every frame, ms.
+    pub move_one_light_ms: f64,
+    /// Faces that frame renders.
+    pub faces: usize,
+    /// Median of (one light moved) ÷ (cached) over back-to-back frame pairs.
+    pub pair_ratio: f64,
+}
+
+/// Many lights with shadows: cached against unshadowed, and the first frame (every face).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShadowLightsRow {
+    /// Lights, all casting shadows.
+    pub lights: usize,
+    /// Triangles drawn.
+    pub triangles: usize,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Side of one face after the scene's default memory budget.
+    pub map_size: u32,
+    /// Timed frames per mode of the cached comparison.
+    pub frames: usize,
+    /// Median frame time with shadows off, ms.
+    pub unshadowed_ms: f64,
+    /// Median frame time with shadows on and every map cached, ms.
+    pub shadowed_ms: f64,
+    /// `shadowed_ms / unshadowed_ms`.
+    pub ratio: f64,
+    /// Median of shadowed ÷ unshadowed over back-to-back frame pairs.
+    pub pair_ratio: f64,
+    /// Median time of a frame that renders every face (as the first frame does: every light
+    /// moved), ms.
+    pub first_frame_ms: f64,
+    /// Faces that frame renders.
+    pub first_frame_faces: usize,
+    /// Samples of the first frame.
+    pub first_frames: usize,
+}
+
 /// Everything one run measured.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
@@ -200,6 +333,9 @@ pub struct Report {
     pub lookup: Vec<VariantRow>,
     /// How exactly each candidate LDT texture format stores the scene's distribution.
     pub formats: Vec<FormatRow>,
+    /// Shadows (absent in reports from before shadows, and with `--only-paper`, `--only-lookup`).
+    #[serde(default)]
+    pub shadows: Option<ShadowReport>,
     /// Seconds the whole run took.
     pub elapsed_s: f64,
 }
@@ -216,6 +352,8 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
             "--criterion" => criterion = true,
             "--only-lookup" => config.only_lookup = true,
             "--only-paper" => config.only_paper = true,
+            "--only-shadows" => config.only_shadows = true,
+            "--no-shadows" => config.shadows = false,
             "--frames" => {
                 let n: usize = it
                     .next()
@@ -224,6 +362,8 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
                     .context("--frames needs a whole number")?;
                 config.paper_frames = n.max(1);
                 config.scaling_frames = n.max(1);
+                config.shadow_frames = n.max(1);
+                config.shadow_move_frames = n.max(1);
             }
             "--out" => {
                 out = PathBuf::from(it.next().context("--out needs a folder")?);
@@ -258,6 +398,8 @@ usage: cargo xtask bench [--quick] [--criterion] [--out DIR]
   --quick       smoke run on tiny sizes (seconds; the figures mean nothing)
   --only-lookup time only the lookup variants (for shader work)
   --only-paper  time only the paper's experiment (the headline ratio)
+  --only-shadows time only shadows (cached vs off, moving lights, map sizes, many lights)
+  --no-shadows  skip the shadow rows
   --frames N    timed frames per mode in every measurement
   --criterion   also run the criterion benches (IES parse MB/s, bake time per texel, scene load)
   --out DIR     where report.md and report.json go (default target/bench)
@@ -295,8 +437,9 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     ));
 
     let paper_scene = with_triangles(&base, config.paper_triangles);
-    // A report of the paper's row and the lookup log only (`--only-paper`, `--only-lookup`).
-    let partial = |paper: Row, lookup: Vec<VariantRow>| Report {
+    // A report of the paper's row, the lookup log or the shadows only (`--only-paper`,
+    // `--only-lookup`, `--only-shadows`).
+    let partial = |paper: Row, lookup: Vec<VariantRow>, shadows: Option<ShadowReport>| Report {
         adapter: adapter.clone(),
         backend: format!("{:?}", gpu.renderer.adapter_info().backend),
         timing: gpu.timing_name().into(),
@@ -307,25 +450,30 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         ldt_size: vec![],
         lookup,
         formats: vec![],
+        shadows,
         elapsed_s: started.elapsed().as_secs_f64(),
+    };
+    let not_measured = Row {
+        triangles: paper_scene.mesh.triangle_count(),
+        lights: 0,
+        ldt_size: 0,
+        width: 0,
+        height: 0,
+        frames: 0,
+        point_ms: f64::NAN,
+        goniometric_ms: f64::NAN,
+        ratio: f64::NAN,
+        pair_ratio: f64::NAN,
+        point_wall_ms: f64::NAN,
+        goniometric_wall_ms: f64::NAN,
     };
     if config.only_lookup {
         let lookup = lookup_variants(&paper_scene, config, progress)?;
-        let not_measured = Row {
-            triangles: paper_scene.mesh.triangle_count(),
-            lights: 0,
-            ldt_size: 0,
-            width: 0,
-            height: 0,
-            frames: 0,
-            point_ms: f64::NAN,
-            goniometric_ms: f64::NAN,
-            ratio: f64::NAN,
-            pair_ratio: f64::NAN,
-            point_wall_ms: f64::NAN,
-            goniometric_wall_ms: f64::NAN,
-        };
-        return Ok(partial(not_measured, lookup));
+        return Ok(partial(not_measured, lookup, None));
+    }
+    if config.only_shadows {
+        let shadows = shadow_rows(&gpu, &base, &paper_scene, config, progress)?;
+        return Ok(partial(not_measured, vec![], Some(shadows)));
     }
     let (w, h) = config.paper_size;
     progress(&format!(
@@ -346,7 +494,7 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     };
     progress(&row_line("paper", &paper));
     if config.only_paper {
-        return Ok(partial(paper, vec![]));
+        return Ok(partial(paper, vec![], None));
     }
 
     let size = config.scaling_size;
@@ -386,6 +534,12 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         triangles.push(row);
     }
 
+    let shadows = if config.shadows {
+        Some(shadow_rows(&gpu, &base, &paper_scene, config, progress)?)
+    } else {
+        None
+    };
+
     let lookup = if config.variants {
         lookup_variants(&paper_scene, config, progress)?
     } else {
@@ -411,8 +565,204 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         ldt_size,
         lookup,
         formats,
+        shadows,
         elapsed_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// The shadow rows: the paper's workload with shadows on (maps cached) against off, with one and
+/// with every light moving, at every shadow-map size, and with many lights.
+fn shadow_rows(
+    gpu: &Gpu,
+    base: &Scene,
+    paper_scene: &Scene,
+    config: &Config,
+    progress: &mut dyn FnMut(&str),
+) -> Result<ShadowReport> {
+    let size = config.paper_size;
+    let (warmup, frames, move_frames) = (
+        config.warmup,
+        config.shadow_frames.max(1),
+        config.shadow_move_frames.max(1),
+    );
+    let all: Vec<usize> = (0..paper_scene.lights.len()).collect();
+    let mut scene = with_shadow_maps(paper_scene, config.shadow_map_size);
+    let mut uploaded = gpu.renderer.upload(&scene, config.fixed_ldt_size)?;
+    progress(&format!(
+        "shadows: {} triangles, {} lights, {}×{}, maps {}², {frames} frames per mode",
+        uploaded.triangle_count(),
+        uploaded.light_count(),
+        size.0,
+        size.1,
+        uploaded.shadow_map_size()
+    ));
+    use ShadowMode::{Cached, Move, Off};
+    let cached = gpu.compare_shadows(&scene, &mut uploaded, size, warmup, frames, [Off, Cached])?;
+    progress(&cached.line("shadows cached ÷ off"));
+    let one = gpu.compare_shadows(
+        &scene,
+        &mut uploaded,
+        size,
+        warmup,
+        move_frames,
+        [Cached, Move(&all[..1])],
+    )?;
+    progress(&one.line("one light moved ÷ cached"));
+    let every = gpu.compare_shadows(
+        &scene,
+        &mut uploaded,
+        size,
+        warmup,
+        move_frames,
+        [Cached, Move(&all)],
+    )?;
+    progress(&every.line("every light moved ÷ cached"));
+    let map_size = uploaded.shadow_map_size();
+    drop(uploaded);
+
+    let mut sizes = Vec::new();
+    for &n in &config.shadow_sizes {
+        scene = with_shadow_maps(paper_scene, n);
+        let mut uploaded = gpu.renderer.upload(&scene, config.fixed_ldt_size)?;
+        let pair = gpu.compare_shadows(
+            &scene,
+            &mut uploaded,
+            size,
+            warmup,
+            move_frames,
+            [Cached, Move(&all[..1])],
+        )?;
+        progress(&pair.line(&format!("maps {n}²: one light moved ÷ cached")));
+        sizes.push(ShadowSizeRow {
+            requested: n,
+            map_size: uploaded.shadow_map_size(),
+            frames: pair.frames,
+            cached_ms: pair.ms[0],
+            move_one_light_ms: pair.ms[1],
+            faces: pair.faces[1],
+            pair_ratio: pair.pair_ratio,
+        });
+    }
+
+    // Many lights: the lights table's scene and size, with the scene's default map size and
+    // memory budget (what a user gets; the size steps down to fit).
+    let mut many = with_triangles(base, config.fixed_triangles);
+    many.lights = light_grid(&many, config.shadow_many_lights);
+    let mut uploaded = gpu.renderer.upload(&many, config.fixed_ldt_size)?;
+    let all_many: Vec<usize> = (0..many.lights.len()).collect();
+    let small = config.scaling_size;
+    let many_cached = gpu.compare_shadows(
+        &many,
+        &mut uploaded,
+        small,
+        warmup,
+        config.scaling_frames.max(1),
+        [Off, Cached],
+    )?;
+    progress(&many_cached.line(&format!(
+        "{} lights, maps {}²: cached ÷ off",
+        many.lights.len(),
+        uploaded.shadow_map_size()
+    )));
+    // No warm-up: the maps are current after the comparison above, so the first frame of
+    // each pair that moves every light renders every face, as a scene's first frame does.
+    let first = gpu.compare_shadows(
+        &many,
+        &mut uploaded,
+        small,
+        0,
+        config.shadow_first_frames.max(1),
+        [Cached, Move(&all_many)],
+    )?;
+    progress(&first.line("every light moved (first frame) ÷ cached"));
+    let many_lights = ShadowLightsRow {
+        lights: uploaded.light_count(),
+        triangles: uploaded.triangle_count(),
+        width: small.0,
+        height: small.1,
+        map_size: uploaded.shadow_map_size(),
+        frames: many_cached.frames,
+        unshadowed_ms: many_cached.ms[0],
+        shadowed_ms: many_cached.ms[1],
+        ratio: many_cached.ms[1] / many_cached.ms[0],
+        pair_ratio: many_cached.pair_ratio,
+        first_frame_ms: first.ms[1],
+        first_frame_faces: first.faces[1],
+        first_frames: first.frames,
+    };
+
+    Ok(ShadowReport {
+        triangles: paper_scene.mesh.triangle_count(),
+        lights: paper_scene.lights.len(),
+        width: size.0,
+        height: size.1,
+        map_size,
+        frames: cached.frames,
+        unshadowed_ms: cached.ms[0],
+        shadowed_ms: cached.ms[1],
+        ratio: cached.ms[1] / cached.ms[0],
+        pair_ratio: cached.pair_ratio,
+        unshadowed_wall_ms: cached.wall_ms[0],
+        shadowed_wall_ms: cached.wall_ms[1],
+        move_frames: one.frames,
+        move_one_light_ms: one.ms[1],
+        move_one_light_faces: one.faces[1],
+        move_one_light_pair_ratio: one.pair_ratio,
+        move_all_lights_ms: every.ms[1],
+        move_all_lights_faces: every.faces[1],
+        move_all_lights_pair_ratio: every.pair_ratio,
+        sizes,
+        many_lights,
+    })
+}
+
+/// `scene` with shadows on, faces of `size` texels, and a memory budget that holds every light's
+/// cube at that size (so the size table measures the size it names).
+fn with_shadow_maps(scene: &Scene, size: u32) -> Scene {
+    let mut scene = scene.clone();
+    let r = &mut scene.desc.render;
+    r.shadows = true;
+    r.shadow_map_size = size;
+    let bytes = scene.lights.len() as u64 * 6 * u64::from(size) * u64::from(size) * 4;
+    r.shadow_budget_mb = r.shadow_budget_mb.max(bytes.div_ceil(1 << 20) as u32);
+    for l in &mut scene.lights {
+        l.shadows = true;
+    }
+    scene
+}
+
+/// One side of a shadow comparison (`physical` shading, whole frames).
+#[derive(Debug, Clone, Copy)]
+enum ShadowMode<'a> {
+    /// Shadows off.
+    Off,
+    /// Shadows on, no light moved since the last frame: no face is rendered.
+    Cached,
+    /// These lights moved (1 cm, back and forth) just before the frame: their faces are
+    /// rendered again.
+    Move(&'a [usize]),
+}
+
+/// Two shadow modes timed alternately.
+struct ShadowPair {
+    frames: usize,
+    /// Median frame time per mode, ms (GPU timestamps where available).
+    ms: [f64; 2],
+    /// Median wall time around submit + wait per mode, ms.
+    wall_ms: [f64; 2],
+    /// Median of mode 1 ÷ mode 0 over back-to-back frame pairs.
+    pair_ratio: f64,
+    /// Shadow faces every timed frame of each mode rendered.
+    faces: [usize; 2],
+}
+
+impl ShadowPair {
+    fn line(&self, what: &str) -> String {
+        format!(
+            "{what}: {:.2} ms ({} faces) vs {:.2} ms ({} faces), paired {:.3}",
+            self.ms[1], self.faces[1], self.ms[0], self.faces[0], self.pair_ratio
+        )
+    }
 }
 
 fn row_line(what: &str, r: &Row) -> String {
@@ -527,6 +877,15 @@ pub fn light_grid(scene: &Scene, count: usize) -> Vec<Light> {
         .collect()
 }
 
+/// What the timestamps of a timed frame span.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Span {
+    /// The forward pass (the shading experiments: no shadow pass is recorded).
+    Forward,
+    /// The whole frame: the shadow faces rendered, if any, then the forward pass.
+    Frame,
+}
+
 /// The renderer on a device opened with timestamp queries where the adapter has them.
 struct Gpu {
     renderer: Renderer,
@@ -596,21 +955,31 @@ impl Gpu {
         }
     }
 
-    /// Renders one frame and waits for it: (timestamp ms if available, wall ms).
+    /// Renders one frame and waits for it: (timestamp ms if available, wall ms, shadow faces
+    /// rendered). The timestamps span the forward pass, or with `Span::Frame` the whole frame
+    /// (the stale shadow faces, then the forward pass).
     fn frame(
         &self,
         scene: &GpuScene,
         frame: &FrameSettings,
         target: &gonio_render::RenderTarget,
-    ) -> Result<(Option<f64>, f64)> {
+        span: Span,
+    ) -> Result<(Option<f64>, f64, usize)> {
         let device = self.renderer.device();
         let t0 = Instant::now();
+        let faces = |shadows: bool| {
+            if shadows {
+                scene.shadow_faces_rendered()
+            } else {
+                0
+            }
+        };
         let Some(timer) = &self.timer else {
             self.renderer.render(scene, frame, target);
             device
                 .poll(wgpu::PollType::wait_indefinitely())
                 .context("waiting for the GPU")?;
-            return Ok((None, t0.elapsed().as_secs_f64() * 1e3));
+            return Ok((None, t0.elapsed().as_secs_f64() * 1e3, faces(frame.shadows)));
         };
         let view = gonio_render::View::from_camera(
             &frame.camera,
@@ -622,6 +991,24 @@ impl Gpu {
             .write_views(&self.views, 0, &[view])
             .context("writing the view")?;
         let mut encoder = device.create_command_encoder(&Default::default());
+        let whole = span == Span::Frame;
+        if whole {
+            // The shadow passes take no timestamp writes, so an empty compute pass before
+            // them marks the frame's start.
+            drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("frame start"),
+                timestamp_writes: Some(wgpu::ComputePassTimestampWrites {
+                    query_set: &timer.set,
+                    beginning_of_pass_write_index: Some(0),
+                    end_of_pass_write_index: None,
+                }),
+            }));
+        }
+        if frame.shadows {
+            self.renderer
+                .record_shadows(&mut encoder, scene, frame.shading)
+                .context("recording the shadow maps")?;
+        }
         self.renderer.record_forward(
             &mut encoder,
             scene,
@@ -632,7 +1019,7 @@ impl Gpu {
             target,
             Some(wgpu::RenderPassTimestampWrites {
                 query_set: &timer.set,
-                beginning_of_pass_write_index: Some(0),
+                beginning_of_pass_write_index: (!whole).then_some(0),
                 end_of_pass_write_index: Some(1),
             }),
         );
@@ -663,7 +1050,84 @@ impl Gpu {
             t[1].saturating_sub(t[0])
         };
         timer.read.unmap();
-        Ok((Some(ticks as f64 * timer.period_ns / 1e6), wall))
+        Ok((
+            Some(ticks as f64 * timer.period_ns / 1e6),
+            wall,
+            faces(frame.shadows),
+        ))
+    }
+
+    /// Times two shadow modes of `scene` (uploaded as `uploaded`) alternately, ABBA, `physical`
+    /// shading, whole frames. Fails if a mode's frames do not all render the same number of
+    /// faces (a cached frame that renders any would not be cached).
+    fn compare_shadows(
+        &self,
+        scene: &Scene,
+        uploaded: &mut GpuScene,
+        (width, height): (u32, u32),
+        warmup: usize,
+        frames: usize,
+        modes: [ShadowMode; 2],
+    ) -> Result<ShadowPair> {
+        let target = self.renderer.create_target(width, height)?;
+        let settings = |shadows| FrameSettings {
+            camera: scene.desc.camera,
+            shading: Shading::Physical,
+            ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+            shadows,
+        };
+        let mut moved = scene.lights.clone();
+        let mut nudged = false;
+        let mut ms = [Vec::new(), Vec::new()];
+        let mut wall_ms = [Vec::new(), Vec::new()];
+        let mut faces = [Vec::new(), Vec::new()];
+        for k in 0..warmup + frames {
+            let order = if k % 2 == 0 { [0, 1] } else { [1, 0] };
+            for m in order {
+                let frame = match modes[m] {
+                    ShadowMode::Off => settings(false),
+                    ShadowMode::Cached => settings(true),
+                    ShadowMode::Move(which) => {
+                        // Back and forth by 1 cm, so every move is a move and the lights stay
+                        // where the scene puts them.
+                        nudged = !nudged;
+                        for &i in which {
+                            moved[i].position[0] =
+                                scene.lights[i].position[0] + if nudged { 0.01 } else { 0.0 };
+                        }
+                        uploaded.set_lights(&self.renderer, &moved)?;
+                        settings(true)
+                    }
+                };
+                let (gpu, wall, n) = self.frame(uploaded, &frame, &target, Span::Frame)?;
+                if k >= warmup {
+                    ms[m].push(gpu.unwrap_or(wall));
+                    wall_ms[m].push(wall);
+                    faces[m].push(n);
+                }
+            }
+        }
+        uploaded.set_lights(&self.renderer, &scene.lights)?;
+        let faces = [0, 1].map(|m| {
+            let f = &faces[m];
+            if f.iter().all(|&n| n == f[0]) {
+                Ok(f[0])
+            } else {
+                Err(anyhow::anyhow!(
+                    "{:?} frames rendered {f:?} shadow faces: not one number",
+                    modes[m]
+                ))
+            }
+        });
+        let [f0, f1] = faces;
+        let mut pair: Vec<f64> = ms[1].iter().zip(&ms[0]).map(|(b, a)| b / a).collect();
+        Ok(ShadowPair {
+            frames,
+            ms: [median(&mut ms[0]), median(&mut ms[1])],
+            wall_ms: [median(&mut wall_ms[0]), median(&mut wall_ms[1])],
+            pair_ratio: median(&mut pair),
+            faces: [f0?, f1?],
+        })
     }
 
     /// Times `scene` with point and physical shading alternately.
@@ -690,7 +1154,7 @@ impl Gpu {
             // ABBA order, so that neither mode always follows the other.
             let order = if k % 2 == 0 { [0, 1] } else { [1, 0] };
             for m in order {
-                let (gpu, wall) = self.frame(uploaded, &modes[m], &target)?;
+                let (gpu, wall, _) = self.frame(uploaded, &modes[m], &target, Span::Forward)?;
                 if k >= warmup {
                     gpu_ms[m].push(gpu.unwrap_or(wall));
                     wall_ms[m].push(wall);
@@ -1123,6 +1587,9 @@ pub fn markdown(r: &Report) -> String {
         }
         let _ = writeln!(s);
     }
+    if let Some(sh) = &r.shadows {
+        shadow_markdown(&mut s, sh);
+    }
     if !r.lookup.is_empty() {
         let _ = writeln!(
             s,
@@ -1194,6 +1661,102 @@ pub fn markdown(r: &Report) -> String {
         let _ = writeln!(s);
     }
     s
+}
+
+/// The shadow tables of the report.
+fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
+    let _ = writeln!(s, "## Shadows\n");
+    let _ = writeln!(
+        s,
+        "The paper's workload ({} triangles, {} lights, {}×{}, `physical` shading) with shadows; maps \
+         {}² unless varied. Every time spans the whole frame: the shadow faces rendered, then the \
+         forward pass. A moved light moves by 1 cm before every frame, so its faces are rendered \
+         again, as while dragging it in the viewer. {} timed frames per mode for the cached row, {} \
+         for the others; paired = median over back-to-back frames of the row ÷ the frame it is \
+         compared with.\n",
+        sh.triangles, sh.lights, sh.width, sh.height, sh.map_size, sh.frames, sh.move_frames
+    );
+    let _ = writeln!(
+        s,
+        "| frame | faces rendered | time | compared with | ratio | paired |\n|---|---:|---:|---|---:|---:|"
+    );
+    let _ = writeln!(
+        s,
+        "| shadows off | 0 | {} | | | |",
+        ms_fps(sh.unshadowed_ms)
+    );
+    let _ = writeln!(
+        s,
+        "| shadows on, maps cached | 0 | {} | shadows off | {:.3} | {:.3} |",
+        ms_fps(sh.shadowed_ms),
+        sh.ratio,
+        sh.pair_ratio
+    );
+    for (what, ms, faces, pair) in [
+        (
+            "one light moved",
+            sh.move_one_light_ms,
+            sh.move_one_light_faces,
+            sh.move_one_light_pair_ratio,
+        ),
+        (
+            "every light moved",
+            sh.move_all_lights_ms,
+            sh.move_all_lights_faces,
+            sh.move_all_lights_pair_ratio,
+        ),
+    ] {
+        let _ = writeln!(
+            s,
+            "| {what} | {faces} | {} | maps cached | {:.3} | {pair:.3} |",
+            ms_fps(ms),
+            ms / sh.shadowed_ms
+        );
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "### Shadow-map size\n");
+    let _ = writeln!(
+        s,
+        "One light moved per frame against the maps cached, same workload.\n\n\
+         | map | faces rendered | cached | one light moved | paired |\n|---:|---:|---:|---:|---:|"
+    );
+    for row in &sh.sizes {
+        let _ = writeln!(
+            s,
+            "| {}² | {} | {} | {} | {:.3} |",
+            row.map_size,
+            row.faces,
+            ms_fps(row.cached_ms),
+            ms_fps(row.move_one_light_ms),
+            row.pair_ratio
+        );
+    }
+    let m = &sh.many_lights;
+    let _ = writeln!(s);
+    let _ = writeln!(s, "### {} lights with shadows\n", m.lights);
+    let _ = writeln!(
+        s,
+        "{} triangles at {}×{}, maps {}² (the default size, stepped down to fit the default \
+         memory budget); {} timed frames per mode cached, {} samples of the first frame (every \
+         light moved, so every face rendered).\n\n\
+         | frame | faces rendered | time | ratio to shadows off | paired |\n|---|---:|---:|---:|---:|",
+        m.triangles, m.width, m.height, m.map_size, m.frames, m.first_frames
+    );
+    let _ = writeln!(s, "| shadows off | 0 | {} | | |", ms_fps(m.unshadowed_ms));
+    let _ = writeln!(
+        s,
+        "| shadows on, maps cached | 0 | {} | {:.3} | {:.3} |",
+        ms_fps(m.shadowed_ms),
+        m.ratio,
+        m.pair_ratio
+    );
+    let _ = writeln!(
+        s,
+        "| first frame | {} | {} | {:.1} | |\n",
+        m.first_frame_faces,
+        ms_fps(m.first_frame_ms),
+        m.first_frame_ms / m.unshadowed_ms
+    );
 }
 
 fn ms_fps(ms: f64) -> String {
@@ -1355,6 +1918,66 @@ mod tests {
         }
     }
 
+    /// The shadow section of a quick report: every documented key, positive finite times, and
+    /// face counts that follow from the scene: its eight lights are one downlight aimed down, so
+    /// moving all of them renders eight times the faces of moving one, at any map size, and the
+    /// grid of copies of that downlight renders that many per light on its first frame.
+    fn check_shadows(sh: &serde_json::Value, config: &Config) {
+        let positive = |row: &serde_json::Value, key: &str| {
+            let v = row[key]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{key} missing in {row}"));
+            assert!(v.is_finite() && v > 0.0, "{key} = {v} in {row}");
+        };
+        for key in [
+            "unshadowed_ms",
+            "shadowed_ms",
+            "ratio",
+            "pair_ratio",
+            "move_one_light_ms",
+            "move_one_light_pair_ratio",
+            "move_all_lights_ms",
+            "move_all_lights_pair_ratio",
+        ] {
+            positive(sh, key);
+        }
+        assert_eq!(sh["lights"], 8);
+        assert_eq!(sh["map_size"], config.shadow_map_size);
+        let one = sh["move_one_light_faces"].as_u64().unwrap();
+        assert!((1..=6).contains(&one), "a cube has six faces: {one}");
+        assert_eq!(sh["move_all_lights_faces"].as_u64().unwrap(), 8 * one);
+        let sizes = sh["sizes"].as_array().unwrap();
+        let asked: Vec<u64> = sizes
+            .iter()
+            .map(|r| r["requested"].as_u64().unwrap())
+            .collect();
+        let used: Vec<u64> = sizes
+            .iter()
+            .map(|r| r["map_size"].as_u64().unwrap())
+            .collect();
+        let want: Vec<u64> = config.shadow_sizes.iter().map(|&n| n.into()).collect();
+        assert_eq!(asked, want);
+        assert_eq!(used, want, "the budget must hold the size asked for");
+        for row in sizes {
+            positive(row, "cached_ms");
+            positive(row, "move_one_light_ms");
+            positive(row, "pair_ratio");
+            assert_eq!(row["faces"].as_u64().unwrap(), one);
+        }
+        let many = &sh["many_lights"];
+        assert_eq!(
+            many["lights"].as_u64().unwrap(),
+            config.shadow_many_lights as u64
+        );
+        for key in ["unshadowed_ms", "shadowed_ms", "ratio", "first_frame_ms"] {
+            positive(many, key);
+        }
+        assert_eq!(
+            many["first_frame_faces"].as_u64().unwrap(),
+            config.shadow_many_lights as u64 * one
+        );
+    }
+
     /// The smoke run the issue asks CI to do: the whole bench on tiny sizes, checking the report's
     /// structure and that every time is positive and finite (never their values).
     #[test]
@@ -1427,10 +2050,12 @@ mod tests {
         }
         let formats = json["formats"].as_array().unwrap();
         assert!(formats.iter().any(|f| f["format"] == "R16Float"));
+        check_shadows(&json["shadows"], &config);
         let md = markdown(&report);
         assert!(
             md.contains("## Lights") && md.contains("## Triangles") && md.contains("## LDT size")
         );
+        assert!(md.contains("## Shadows") && md.contains("### Shadow-map size"));
         // The JSON round-trips into the same report.
         let back: Report = serde_json::from_value(json).unwrap();
         assert_eq!(back, report);
