@@ -1,5 +1,6 @@
-//! `cargo xtask bench`: the paper's performance experiment and how the cost grows with lights,
-//! triangles and LDT size; writes `target/bench/report.md` and `target/bench/report.json`.
+//! `cargo xtask bench`: the paper's performance experiment, how the cost grows with lights,
+//! triangles and LDT size, and what shadows cost; writes `target/bench/report.md` and
+//! `target/bench/report.json`.
 //!
 //! The paper (point lights 56 fps, goniometric 50 fps: a ratio of 1.12 for 8 lights and 103,379
 //! triangles) compares the same scene lit by the same lights with and without the LDT lookup. We do
@@ -15,6 +16,13 @@
 //! every triangle is split into n² smaller ones to reach a triangle count without changing what the
 //! camera sees, and extra lights are laid out on a grid under the ceiling. `--quick` runs the same
 //! code on tiny sizes; the test at the bottom runs it so the bench cannot rot.
+//!
+//! Shadows are timed apart from the shading experiments (which keep them off, as in the paper):
+//! the same `physical` frame with shadows on (maps cached: no face rendered) against off, and
+//! with one or every light moved 1 cm before each frame (its cube faces rendered again, as when a
+//! light is dragged in the viewer) against cached. Those timestamps span the whole frame, shadow
+//! passes and forward pass: an empty compute pass marks the start, since the renderer records
+//! the shadow passes itself.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -78,6 +86,9 @@ pub struct Config {
     pub shadow_sizes: Vec<u32>,
     /// Lights of the many-lights shadow row.
     pub shadow_many_lights: usize,
+    /// Timed frames per mode of the many-lights cached comparison (its frames are slow: every
+    /// fragment looks up every light's map).
+    pub shadow_many_frames: usize,
     /// Samples of the many-lights first frame (every face rendered).
     pub shadow_first_frames: usize,
 }
@@ -108,12 +119,16 @@ impl Config {
             only_paper: false,
             shadows: true,
             only_shadows: false,
-            shadow_frames: 40,
-            shadow_move_frames: 12,
+            // On the busy shared machine a paper-sized frame takes 1–2 s with shadows and the
+            // 256-light first frame (1,280 faces) about 30 s: these counts keep `--only-shadows`
+            // near 6 minutes.
+            shadow_frames: 30,
+            shadow_move_frames: 10,
             shadow_map_size: 1024,
             shadow_sizes: vec![256, 512, 1024, 2048],
             shadow_many_lights: 256,
-            shadow_first_frames: 2,
+            shadow_many_frames: 4,
+            shadow_first_frames: 1,
         }
     }
 
@@ -143,6 +158,7 @@ impl Config {
             shadow_map_size: 32,
             shadow_sizes: vec![16, 32],
             shadow_many_lights: 3,
+            shadow_many_frames: 1,
             shadow_first_frames: 1,
         }
     }
@@ -364,6 +380,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
                 config.scaling_frames = n.max(1);
                 config.shadow_frames = n.max(1);
                 config.shadow_move_frames = n.max(1);
+                config.shadow_many_frames = n.max(1);
             }
             "--out" => {
                 out = PathBuf::from(it.next().context("--out needs a folder")?);
@@ -656,7 +673,7 @@ fn shadow_rows(
         &mut uploaded,
         small,
         warmup,
-        config.scaling_frames.max(1),
+        config.shadow_many_frames.max(1),
         [Off, Cached],
     )?;
     progress(&many_cached.line(&format!(
