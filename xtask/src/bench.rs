@@ -919,14 +919,20 @@ struct Timer {
 }
 
 impl Gpu {
+    /// The shipped renderer (with the forward shader the device needs: cube-map arrays or the
+    /// 2D face-array fallback).
     fn new() -> Result<Gpu> {
-        Gpu::with_shader(&gonio_render::shaders::forward())
+        Gpu::open(None)
     }
 
-    /// A renderer whose forward pass runs `forward_wgsl` (a variant of the shipped shader), on a
-    /// device opened by the renderer's one device opener, with timestamps where the adapter has
-    /// them.
+    /// A renderer whose forward pass runs `forward_wgsl` (a variant of the shipped shader).
     fn with_shader(forward_wgsl: &str) -> Result<Gpu> {
+        Gpu::open(Some(forward_wgsl))
+    }
+
+    /// A renderer on a device opened by the renderer's one device opener, with timestamps where
+    /// the adapter has them; its forward pass runs `forward_wgsl` if given.
+    fn open(forward_wgsl: Option<&str>) -> Result<Gpu> {
         // WGPU_BACKEND if set; otherwise the native APIs (Vulkan, Metal, DX12), never GL, so the
         // figures come from the same driver CI uses.
         let gpu = gonio_render::GpuDevice::new(&gonio_render::GpuOptions {
@@ -956,7 +962,10 @@ impl Gpu {
             }),
             period_ns: f64::from(gpu.queue.get_timestamp_period()),
         });
-        let renderer = Renderer::from_device_with_forward_shader(gpu, forward_wgsl);
+        let renderer = match forward_wgsl {
+            Some(wgsl) => Renderer::from_device_with_forward_shader(gpu, wgsl),
+            None => Renderer::from_device(gpu),
+        };
         let views = renderer.create_views(1);
         Ok(Gpu {
             renderer,
