@@ -94,7 +94,8 @@ pub struct Config {
 }
 
 impl Config {
-    /// The full run (under 10 minutes on lavapipe with 2 cores).
+    /// The full run (on lavapipe with 2 cores: about 3.5 minutes idle, plus about 5.5 for the
+    /// shadow rows on the busy shared machine).
     pub fn full() -> Config {
         Config {
             quick: false,
@@ -1787,7 +1788,10 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
 }
 
 fn ms_fps(ms: f64) -> String {
-    format!("{ms:.2} ms ({:.1} fps)", 1e3 / ms)
+    let fps = 1e3 / ms;
+    // Shadowed many-light frames on a software adapter take seconds: keep two digits there.
+    let digits = if fps < 1.0 { 2 } else { 1 };
+    format!("{ms:.2} ms ({fps:.digits$} fps)")
 }
 
 #[cfg(test)]
