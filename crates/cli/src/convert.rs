@@ -1,5 +1,6 @@
-//! `ies2ldt`: IES files to Light Distribution Textures, one at a time or in batches, and the
-//! polar candela diagram.
+//! `ies2ldt`: photometric files (IES or EULUMDAT, told apart by content) to Light Distribution
+//! Textures, one at a time or in batches, and the polar candela diagram. The output is always a
+//! texture (`.hdr`, `.exr`), whatever the input's extension: an EULUMDAT `x.ldt` gives `x.hdr`.
 //!
 //! ```text
 //! ies2ldt INPUT.ies [-o OUT.hdr|OUT.exr] [--size 512] [--samples 4] [--force]
@@ -44,14 +45,15 @@ impl OutFormat {
 #[command(
     name = "ies2ldt",
     version,
-    about = "Convert IES photometric files to Light Distribution Textures (.hdr, .exr)",
+    about = "Convert IES or EULUMDAT photometric files to Light Distribution Textures (.hdr, .exr)",
     after_help = "Examples:\n  ies2ldt downlight.ies                     writes downlight.hdr beside it\n  \
                   ies2ldt downlight.ies -o downlight.exr --size 1024\n  \
-                  ies2ldt lights/ more.ies --out-dir ldt/   converts every .ies, in parallel\n  \
+                  ies2ldt catalogue.ldt                     an EULUMDAT file: writes catalogue.hdr\n  \
+                  ies2ldt lights/ more.ies --out-dir ldt/   converts every .ies and .ldt, in parallel\n  \
                   ies2ldt downlight.ies --diagram polar.svg"
 )]
 pub struct Args {
-    /// IES files; with --out-dir also folders, searched recursively for *.ies.
+    /// IES or EULUMDAT files; with --out-dir also folders, searched recursively for *.ies, *.ldt.
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
     /// The LDT to write (.hdr or .exr); default: the input's name with the format's extension.
@@ -103,7 +105,7 @@ impl Outcome {
     }
 }
 
-/// Reads one IES file: its distribution, its file name and the parser's warnings.
+/// Reads one photometric file (IES or EULUMDAT): its distribution, its file name and the parser's warnings.
 fn load(input: &Path) -> Result<(Distribution, String, Vec<String>), Failure> {
     let bytes = std::fs::read(input).map_err(|e| {
         let msg = format!("{}: cannot read: {e}", input.display());
@@ -114,9 +116,10 @@ fn load(input: &Path) -> Result<(Distribution, String, Vec<String>), Failure> {
             _ => Failure::Failed(msg),
         }
     })?;
-    let file = gonio_photometry::parse(&bytes)
+    // IES or EULUMDAT, by content: the output is a texture whatever the input's extension.
+    let file = gonio_photometry::read(&bytes)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", input.display())))?;
-    let dist = Distribution::from_ies(&file);
+    let dist: Distribution = file.distribution();
     if dist.max_candela().is_nan() || dist.max_candela() <= 0.0 {
         return Err(Failure::BadInput(format!(
             "{}: every candela value is zero; there is no distribution to bake",
@@ -128,7 +131,7 @@ fn load(input: &Path) -> Result<(Distribution, String, Vec<String>), Failure> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let warnings = file
-        .warnings
+        .warnings()
         .iter()
         .map(|w| format!("{}: warning: {w}", input.display()))
         .collect();
@@ -341,7 +344,7 @@ struct Job {
     output: PathBuf,
 }
 
-/// Every `.ies` (any case) under `dir`, sorted, with its path relative to `dir`.
+/// Every `.ies` and EULUMDAT `.ldt` (any case) under `dir`, sorted, with its path relative to `dir`.
 fn walk(dir: &Path, rel: &Path, out: &mut Vec<(PathBuf, PathBuf)>) -> std::io::Result<()> {
     let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
     entries.sort_by_key(|e| e.file_name());
@@ -352,7 +355,7 @@ fn walk(dir: &Path, rel: &Path, out: &mut Vec<(PathBuf, PathBuf)>) -> std::io::R
             walk(&path, &rel, out)?;
         } else if path
             .extension()
-            .is_some_and(|x| x.eq_ignore_ascii_case("ies"))
+            .is_some_and(|x| x.eq_ignore_ascii_case("ies") || x.eq_ignore_ascii_case("ldt"))
         {
             out.push((path, rel));
         }
@@ -378,9 +381,10 @@ fn run_batch(args: &Args, progress: bool) -> Result<Outcome, Failure> {
                 continue;
             }
             if found.is_empty() {
-                outcome
-                    .failed
-                    .push((input.clone(), "the folder holds no .ies files".into()));
+                outcome.failed.push((
+                    input.clone(),
+                    "the folder holds no .ies or .ldt files".into(),
+                ));
             }
             // Folders keep their structure under the output folder, so equal names in
             // different sub-folders do not collide.

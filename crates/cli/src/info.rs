@@ -1,4 +1,5 @@
-//! `gonio info FILE [--json]`: what a lighting designer checks in an IES file.
+//! `gonio info FILE [--json]`: what a lighting designer checks in an IES file (EULUMDAT files
+//! go to [`crate::eulumdat_info`], LDT images to [`crate::ldt_info`]).
 //!
 //! Reads the file (and a `TILT=<file>` next to it), parses it with `gonio-photometry` and
 //! renders the [`Summary`] as a table or one JSON object. Rendering is separate from printing so
@@ -12,8 +13,12 @@ use serde_json::{Map, Value, json};
 /// Arguments of `gonio info`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
-    /// The IES LM-63 file, or LDT image (.hdr, .exr, .png), to read.
+    /// The photometric file (IES LM-63 or EULUMDAT, told apart by content) or LDT image (.hdr,
+    /// .exr, .png) to read.
     pub file: PathBuf,
+    /// For EULUMDAT files with several lamp sets: the set the numbers are for (from 1).
+    #[arg(long, default_value_t = 1)]
+    pub lamp_set: usize,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -84,6 +89,20 @@ pub fn run(args: &Args) -> Result<String, Failure> {
     if let Some(ldt) = crate::ldt_info::run(&args.file, args.json) {
         return ldt;
     }
+    // EULUMDAT, told from IES by content (its usual extension, .ldt, names our textures too).
+    let bytes = read(&args.file, "the photometric file")?;
+    if gonio_photometry::sniff(&bytes) == Ok(gonio_photometry::Format::Eulumdat) {
+        let file = gonio_photometry::eulumdat::parse(&bytes)
+            .map_err(|e| Failure::BadInput(format!("{}: {e}", args.file.display())))?;
+        return crate::eulumdat_info::run(&args.file, file, args.lamp_set, args.json);
+    }
+    if args.lamp_set != 1 {
+        return Err(Failure::BadInput(format!(
+            "{}: --lamp-set {}: an IES file has one lamp set",
+            args.file.display(),
+            args.lamp_set
+        )));
+    }
     let r = report(&args.file)?;
     Ok(if args.json {
         let mut s = serde_json::to_string_pretty(&to_json(&r))
@@ -122,6 +141,7 @@ pub fn to_json(r: &Report) -> Value {
     let range = |a: &[f64]| json!([a.first(), a.last()]);
     json!({
         "file": r.path.display().to_string(),
+        "format": "IES",
         "version": f.version.as_str(),
         "photometric_type": f.photometric_type.letter().to_string(),
         "vertical_angles": f.vertical_angles.len(),
@@ -171,6 +191,7 @@ pub fn to_table(r: &Report) -> String {
         _ => String::new(),
     };
     row("file", r.path.display().to_string());
+    row("format", "IES".to_owned());
     row("version", f.version.as_str().to_owned());
     row("photometric type", f.photometric_type.letter().to_string());
     row(

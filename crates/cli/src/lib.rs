@@ -3,9 +3,11 @@
 //! Each subcommand lives in its own module; the binaries only parse arguments and print.
 
 pub mod convert;
+pub mod eulumdat_info;
 mod failure;
 pub mod info;
 pub mod ldt_info;
+pub mod photometry_convert;
 pub mod render;
 pub mod view;
 

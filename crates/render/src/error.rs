@@ -78,12 +78,12 @@ pub enum Error {
         /// What the decoder reported.
         message: String,
     },
-    /// An IES file could not be parsed.
-    #[error("{file}: invalid IES file: {message}")]
+    /// A photometric file (IES or EULUMDAT, told apart by content) could not be parsed.
+    #[error("{file}: {message}")]
     Ies {
-        /// The IES file.
+        /// The photometric file.
         file: String,
-        /// What the parser reported.
+        /// What the parser reported, starting with the format it was read as.
         message: String,
     },
     /// No graphics adapter is available.

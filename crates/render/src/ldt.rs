@@ -1,13 +1,19 @@
-//! The bridge to the Light Distribution Texture crate: decoding, IES baking and resampling every
-//! LDT to the one size of the GPU texture array.
+//! The bridge to the Light Distribution Texture crate: decoding, baking photometric files (IES
+//! or EULUMDAT) and resampling every LDT to the one size of the GPU texture array.
 
 pub use gonio_ldt::{BakeOptions, Format, Ldt, Metadata, luminance, st_from_angles};
 
-/// Parses an IES file and bakes it into a `size × size` LDT (4 × 4 supersamples per texel), the
-/// size of the texture array, so the GPU sees the bake without a second resampling.
+/// Parses a photometric file, IES or EULUMDAT (told apart by content, EULUMDAT with its first
+/// lamp set), and bakes it into a `size × size` LDT (4 × 4 supersamples per texel), the size of
+/// the texture array, so the GPU sees the bake without a second resampling.
 pub fn bake_ies(bytes: &[u8], source: &str, size: u32) -> Result<Ldt, String> {
-    let file = gonio_photometry::parse(bytes).map_err(|e| e.to_string())?;
-    let dist = gonio_photometry::Distribution::from_ies(&file);
+    let what = match gonio_photometry::sniff(bytes) {
+        Ok(format) => format!("invalid {} file", format.name()),
+        Err(_) => "neither an LDT image (Radiance .hdr, OpenEXR .exr, PNG) nor a photometric file (IES .ies, EULUMDAT .ldt)".to_owned(),
+    };
+    let dist = gonio_photometry::read(bytes)
+        .map_err(|e| format!("{what}: {e}"))?
+        .distribution();
     let opts = BakeOptions {
         size,
         samples: 4,

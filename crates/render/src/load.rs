@@ -121,13 +121,14 @@ impl Scene {
                     let key = match l.source {
                         LightSource::Ldt(_) => format!("light[{i}].ldt"),
                         LightSource::Ies(_) => format!("light[{i}].ies"),
+                        LightSource::Photometry(_) => format!("light[{i}].photometry"),
                     };
                     let bytes = assets
                         .read(&path)
                         .map_err(|e| missing("file", key.clone(), l.location, &path, e))?;
                     let ldt = match l.source {
                         LightSource::Ldt(_) => load_ldt(l, &bytes, &path, assets, file, &key)?,
-                        LightSource::Ies(_) => cache
+                        LightSource::Ies(_) | LightSource::Photometry(_) => cache
                             .get_or_bake(&bytes, &source_name(&path), desc.render.ldt_size)
                             .map_err(|message| Error::Ies {
                                 file: assets.display(&path),
@@ -186,15 +187,26 @@ fn load_ldt(
     key: &str,
 ) -> Result<Ldt, Error> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    let format = Format::from_extension(ext).ok_or_else(|| Error::Scene {
-        file: file.to_string(),
-        location: l.location.unwrap_or(Location { line: 1, column: 1 }),
-        key: key.to_string(),
-        message: format!(
-            "{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png",
-            assets.display(path)
-        ),
-    })?;
+    let format = Format::sniff(bytes)
+        .or_else(|| Format::from_extension(ext))
+        .ok_or_else(|| Error::Scene {
+            file: file.to_string(),
+            location: l.location.unwrap_or(Location { line: 1, column: 1 }),
+            key: key.to_string(),
+            message: match gonio_photometry::sniff(bytes) {
+                // An EULUMDAT `.ldt` (or an IES file) under the texture key.
+                Ok(f) => format!(
+                    "{} is an {} file, not an LDT image: write photometry = \"{}\"",
+                    assets.display(path),
+                    f.name(),
+                    l.source.path()
+                ),
+                Err(_) => format!(
+                    "{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png",
+                    assets.display(path)
+                ),
+            },
+        })?;
     Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
         file: assets.display(path),
         message: e.to_string(),
@@ -236,28 +248,24 @@ impl BakeCache {
     }
 }
 
-/// Reads a light distribution from file bytes, choosing by `name`'s extension: `.ies` is parsed
-/// and baked at `bake_size`; `.hdr`, `.exr` and `.png` are decoded as LDTs. For the viewer's "pick
-/// another LDT" and the previewer's live reload; `name` is only used for the format and messages.
+/// Reads a light distribution from file bytes, choosing by content, never by `name`'s
+/// extension (gonio's "LDT" textures and EULUMDAT `.ldt` files share a name): an LDT image
+/// (Radiance `.hdr`, OpenEXR, PNG, by their signatures) is decoded; anything else is read as a
+/// photometric file (IES or EULUMDAT) and baked at `bake_size`. For the viewer's "pick another
+/// LDT" and the previewer's live reload; `name` is only used in the LDT's metadata and messages.
 pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Result<Ldt, Error> {
-    let path = Path::new(name);
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if ext.eq_ignore_ascii_case("ies") {
-        let source = path
-            .file_name()
-            .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
-        return crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|message| Error::Ies {
+    if let Some(format) = Format::sniff(bytes) {
+        return Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
             file: name.to_string(),
-            message,
+            message: e.to_string(),
         });
     }
-    let format = Format::from_extension(ext).ok_or_else(|| Error::Ldt {
+    let source = Path::new(name)
+        .file_name()
+        .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
+    crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|message| Error::Ies {
         file: name.to_string(),
-        message: format!("unknown extension \"{ext}\"; expected .ies, .hdr, .exr or .png"),
-    })?;
-    Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
-        file: name.to_string(),
-        message: e.to_string(),
+        message,
     })
 }
 
@@ -266,19 +274,71 @@ mod tests {
     use super::*;
 
     #[test]
-    fn distributions_load_by_extension_and_errors_name_the_file() {
+    fn distributions_load_by_content_and_errors_name_the_file() {
         let ldt = Ldt::new(16, vec![[0.5; 3]; 256], Default::default()).unwrap();
-        let bytes = ldt.encode(Format::Exr).unwrap();
-        let back = distribution_from_bytes(&bytes, "a/spot.EXR", 64).unwrap();
-        assert_eq!(back.size(), 16);
-        assert_eq!(back.texels()[0], [0.5; 3]);
+        for format in [Format::Exr, Format::Hdr, Format::Png] {
+            let bytes = ldt.encode(format).unwrap();
+            // The name's extension does not matter: an EULUMDAT-looking name still decodes.
+            for name in ["a/spot.EXR", "x.ldt", "x.tga"] {
+                let back = distribution_from_bytes(&bytes, name, 64).unwrap();
+                assert_eq!(back.size(), 16, "{format:?} {name}");
+                assert!(
+                    (back.texels()[0][0] - 0.5).abs() < 0.01,
+                    "{format:?} {name}"
+                );
+            }
+        }
         let err = distribution_from_bytes(b"not an ies file", "x.ies", 64).unwrap_err();
         assert!(
             matches!(err, Error::Ies { ref file, .. } if file == "x.ies"),
             "{err}"
         );
-        let err = distribution_from_bytes(&bytes, "x.tga", 64).unwrap_err();
-        assert!(err.to_string().contains("x.tga"), "{err}");
+        // An EULUMDAT file named .ldt is photometry, baked like an IES file of the same luminaire.
+        let fixtures = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/");
+        let ldt_bytes = std::fs::read(format!("{fixtures}eulumdat/valid/isym1.ldt")).unwrap();
+        let baked = distribution_from_bytes(&ldt_bytes, "isym1.ldt", 32).unwrap();
+        // isym1.ldt: 100 cd/klm at nadir with 2000 lm, i.e. 200 cd, falling to 0 at γ 180°.
+        let peak = baked.meta.candela_scale;
+        assert!(peak <= 200.0 + 1e-6 && peak > 180.0, "{peak}");
+        let err = distribution_from_bytes(b"ACME\n1\n9\n", "bad.ldt", 32).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("bad.ldt: invalid EULUMDAT file: line 3, column 1"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn scene_keys_photometry_and_ies_take_eulumdat_by_content() {
+        let ldt = std::fs::read(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/eulumdat/valid/isym1.ldt"
+        ))
+        .unwrap();
+        let mut assets = crate::MemoryAssets::new();
+        assets.insert("room.obj", b"v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\n".to_vec());
+        assets.insert("lum.ldt", ldt);
+        let scene = |key: &str| {
+            format!(
+                "[camera]\nposition = [0, 1, 4]\nlook_at = [0, 1, 0]\n[render]\nldt_size = 32\n\
+                 [[model]]\npath = \"room.obj\"\n[[light]]\n{key} = \"lum.ldt\"\n\
+                 position = [0, 2, 0]\naim = [0, -1, 0]\n"
+            )
+        };
+        for key in ["photometry", "ies"] {
+            let s = Scene::load(&scene(key), "s.toml", &assets).unwrap();
+            // isym1.ldt: 100 cd/klm at nadir × 2000 lm / 1000 = 200 cd, the bake's peak texel
+            // a little below (it averages the falling beam over a few degrees).
+            let peak = s.ldts[0].meta.candela_scale;
+            assert!(peak <= 200.0 + 1e-6 && peak > 180.0, "{key}: {peak}");
+        }
+        // Under the texture key the EULUMDAT file is named for what it is.
+        let err = Scene::load(&scene("ldt"), "s.toml", &assets).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("is an EULUMDAT file, not an LDT image: write photometry"),
+            "{err}"
+        );
     }
 
     #[test]

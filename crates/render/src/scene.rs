@@ -28,7 +28,7 @@
 //!
 //! [[light]]
 //! name = "table-1"
-//! ldt = "downlight.hdr"         # or: ies = "x.ies"
+//! ldt = "downlight.hdr"         # or: photometry = "x.ldt" (EULUMDAT or IES, by content)
 //! position = [0.5, 2.6, 0.0]
 //! aim = [0.0, -1.0, 0.0]
 //! orient = [1.0, 0.0, 0.0]
@@ -209,15 +209,18 @@ pub struct ModelDesc {
 pub enum LightSource {
     /// An LDT image (`.hdr`, `.exr` or `.png`), relative to the scene file.
     Ldt(String),
-    /// An IES file, baked into an LDT when the scene is loaded.
+    /// A photometric file under the key `ies`, baked into an LDT when the scene is loaded; IES
+    /// or EULUMDAT, told apart by content.
     Ies(String),
+    /// A photometric file under the key `photometry`: the same as [`LightSource::Ies`].
+    Photometry(String),
 }
 
 impl LightSource {
     /// The path as written.
     pub fn path(&self) -> &str {
         match self {
-            LightSource::Ldt(p) | LightSource::Ies(p) => p,
+            LightSource::Ldt(p) | LightSource::Ies(p) | LightSource::Photometry(p) => p,
         }
     }
 }
@@ -313,6 +316,7 @@ struct RawLight {
     name: Option<Spanned<String>>,
     ldt: Option<Spanned<String>>,
     ies: Option<Spanned<String>>,
+    photometry: Option<Spanned<String>>,
     position: Spanned<[f64; 3]>,
     aim: Spanned<[f64; 3]>,
     orient: Option<Spanned<[f64; 3]>>,
@@ -589,21 +593,30 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             }
             None => format!("light-{}", i + 1),
         };
-        let (source, src_span) = match (&l.ldt, &l.ies) {
-            (Some(p), None) => (LightSource::Ldt(p.get_ref().clone()), p.span()),
-            (None, Some(p)) => (LightSource::Ies(p.get_ref().clone()), p.span()),
-            (Some(_), Some(p)) => {
-                return Err(cx.err(
-                    p.span().start,
-                    key("ies"),
-                    "give either ldt or ies, not both",
-                ));
-            }
-            (None, None) => {
+        let given: Vec<(&str, &Spanned<String>)> = [
+            ("ldt", &l.ldt),
+            ("ies", &l.ies),
+            ("photometry", &l.photometry),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
+        .collect();
+        let (source, src_span) = match given.as_slice() {
+            [("ldt", p)] => (LightSource::Ldt(p.get_ref().clone()), p.span()),
+            [("ies", p)] => (LightSource::Ies(p.get_ref().clone()), p.span()),
+            [(_, p)] => (LightSource::Photometry(p.get_ref().clone()), p.span()),
+            [] => {
                 return Err(cx.err(
                     l.position.span().start,
                     format!("light[{i}]"),
-                    "missing key: ldt = \"….hdr\" or ies = \"….ies\"",
+                    "missing key: ldt = \"….hdr\" (an LDT image) or photometry = \"….ies\" / \"….ldt\" (IES or EULUMDAT)",
+                ));
+            }
+            [_, (k, p), ..] => {
+                return Err(cx.err(
+                    p.span().start,
+                    key(k),
+                    "give one of ldt, ies and photometry, not several",
                 ));
             }
         };
@@ -854,6 +867,26 @@ enabled = false
             "{CAM}[[light]]\nldt = \"a.hdr\"\nies = \"a.ies\"\nposition = [0,2,0]\naim = [0,-1,0]\n"
         ));
         assert_eq!(key, "light[0].ies");
+        let (line, key, msg) = scene_error(&format!(
+            "{CAM}[[light]]\nies = \"a.ies\"\nphotometry = \"a.ldt\"\nposition = [0,2,0]\naim = [0,-1,0]\n"
+        ));
+        assert_eq!((line, key.as_str()), (6, "light[0].photometry"), "{msg}");
+    }
+
+    #[test]
+    fn photometry_takes_either_format_beside_ies() {
+        let s = parse_scene(
+            &format!(
+                "{CAM}[[light]]\nphotometry = \"lum.ldt\"\nposition = [0,2,0]\naim = [0,-1,0]\n"
+            ),
+            "s.toml",
+        )
+        .unwrap();
+        assert_eq!(
+            s.lights[0].source,
+            LightSource::Photometry("lum.ldt".into())
+        );
+        assert_eq!(s.lights[0].source.path(), "lum.ldt");
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gonio_render::ldt::{Format, Ldt, bake_ies};
+use gonio_render::ldt::Ldt;
 use gonio_render::{AssetReader, MemoryAssets, Scene};
 
 use crate::error::Error;
@@ -89,25 +89,12 @@ pub fn save_scene(
     Ok(true)
 }
 
-/// Decodes a distribution file by its extension: an LDT image (`.hdr`, `.exr`, `.png`) or an IES
-/// file, baked at `ldt_size` (the texture array's size).
+/// Decodes a distribution file by its content (the renderer's one decoder): an LDT image
+/// (`.hdr`, `.exr`, `.png`) or a photometric file (IES, EULUMDAT), baked at `ldt_size` (the
+/// texture array's size).
 pub fn decode_distribution(bytes: &[u8], path: &Path, ldt_size: u32) -> Result<Ldt, String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if ext == "ies" {
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        return bake_ies(bytes, &name, ldt_size);
-    }
-    let format = Format::from_extension(&ext).ok_or_else(|| {
-        format!("unknown extension \".{ext}\"; expected .hdr, .exr, .png (an LDT) or .ies")
-    })?;
-    Ldt::decode(bytes, format).map_err(|e| e.to_string())
+    gonio_render::distribution_from_bytes(bytes, &path.display().to_string(), ldt_size)
+        .map_err(|e| e.to_string())
 }
 
 /// Reads and loads a scene file; returns the scene and its text.
@@ -142,7 +129,7 @@ pub fn preview_scene(ldt: Ldt, ldt_size: Option<u32>) -> Result<Scene, Error> {
     Ok(scene)
 }
 
-/// The distribution files (`.hdr`, `.exr`, `.png`, `.ies`) in `folder`, sorted, as names relative
+/// The distribution files (`.hdr`, `.exr`, `.png`, `.ies`, `.ldt`) in `folder`, sorted, as names relative
 /// to it: the choices offered for swapping a light's LDT.
 pub fn distribution_files(folder: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(folder)
@@ -152,7 +139,7 @@ pub fn distribution_files(folder: &Path) -> Vec<String> {
         .filter_map(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
             let ext = Path::new(&name).extension()?.to_str()?.to_ascii_lowercase();
-            (["hdr", "exr", "png", "ies"].contains(&ext.as_str()) && !name.starts_with('.'))
+            (["hdr", "exr", "png", "ies", "ldt"].contains(&ext.as_str()) && !name.starts_with('.'))
                 .then_some(name)
         })
         .collect();

@@ -24,7 +24,7 @@ pub const CCT_SLIDER_K: std::ops::RangeInclusive<f64> = 1800.0..=12000.0;
 pub enum SourceRef {
     /// `ldt = "…"`: an LDT image.
     Ldt(String),
-    /// `ies = "…"`: an IES file baked on load.
+    /// `ies = "…"` (or `photometry = "…"`): a photometric file, IES or EULUMDAT, baked on load.
     Ies(String),
 }
 
@@ -42,12 +42,14 @@ impl SourceRef {
             SourceRef::Ies(_) => "ies",
         }
     }
-    /// The reference for a path, by its extension (`.ies` → IES, anything else → LDT image).
+    /// The reference for a path, by its extension (`.ies` and EULUMDAT `.ldt` → photometric
+    /// file, anything else → LDT image). Only the scene-file key depends on it: the file
+    /// itself is decoded by content.
     pub fn from_path(path: &str) -> SourceRef {
         let is_ies = std::path::Path::new(path)
             .extension()
             .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("ies"));
+            .is_some_and(|e| e.eq_ignore_ascii_case("ies") || e.eq_ignore_ascii_case("ldt"));
         if is_ies {
             SourceRef::Ies(path.to_string())
         } else {
@@ -325,7 +327,8 @@ impl ViewState {
                     name: l.name.clone(),
                     source: match &d.source {
                         gonio_render::LightSource::Ldt(p) => SourceRef::Ldt(p.clone()),
-                        gonio_render::LightSource::Ies(p) => SourceRef::Ies(p.clone()),
+                        gonio_render::LightSource::Ies(p)
+                        | gonio_render::LightSource::Photometry(p) => SourceRef::Ies(p.clone()),
                     },
                     layer,
                     position: l.position,

@@ -14,7 +14,7 @@
 use toml_edit::{Array, DocumentMut, Item, Table, Value};
 
 use crate::error::Error;
-use crate::state::{LightState, SourceRef};
+use crate::state::LightState;
 
 /// Values are written rounded to this many decimals (micrometres for positions): enough for any
 /// luminaire, and it keeps `0.30000000000000004` out of a file people read.
@@ -102,11 +102,12 @@ pub fn write_lights(
 
 fn write_light(t: &mut Table, old: &LightState, new: &LightState) {
     if new.source != old.source {
-        let other = match new.source {
-            SourceRef::Ldt(_) => "ies",
-            SourceRef::Ies(_) => "ldt",
-        };
-        t.remove(other);
+        // One source key per light: drop the others (`photometry` is read like `ies`).
+        for other in ["ldt", "ies", "photometry"] {
+            if other != new.source.key() {
+                t.remove(other);
+            }
+        }
         set(t, new.source.key(), Value::from(new.source.path()));
     }
     if new.position != old.position {
@@ -148,6 +149,7 @@ fn write_light(t: &mut Table, old: &LightState, new: &LightState) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::state::SourceRef;
     use crate::state::tests::light;
 
     const SCENE: &str = r#"# My living room.

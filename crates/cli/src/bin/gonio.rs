@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::{info, render, view};
+use gonio_cli::{info, photometry_convert, render, view};
 
 #[derive(Parser)]
 #[command(
@@ -19,13 +19,15 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print the photometry of an IES file: flux, peak candela, beam angles, keywords…
+    /// Print the photometry of an IES or EULUMDAT file: flux, peak candela, beam angles…
     Info(info::Args),
+    /// Convert a photometric file between IES (LM-63-2019) and EULUMDAT (format from -o's extension)
+    Convert(photometry_convert::Args),
     /// Render a scene file to a PNG (and linear EXRs of luminance and illuminance)
     Render(Box<render::Args>),
     /// Open a scene in a window: move, dim, recolour and switch luminaires live; Ctrl+S saves
     View(view::ViewArgs),
-    /// Light the test room with one LDT or IES file, reloading it on every save
+    /// Light the test room with one LDT image or IES/EULUMDAT file, reloading it on every save
     Preview(view::PreviewArgs),
 }
 
@@ -41,6 +43,18 @@ fn main() -> ExitCode {
                 ExitCode::from(f.exit_code())
             }
         },
+        Command::Convert(args) => {
+            match photometry_convert::run(&args, &mut |w| eprintln!("gonio convert: {w}")) {
+                Ok(line) => {
+                    println!("{line}");
+                    ExitCode::SUCCESS
+                }
+                Err(f) => {
+                    eprintln!("gonio convert: {}", f.message());
+                    ExitCode::from(f.exit_code())
+                }
+            }
+        }
         Command::Render(args) => {
             match render::run(&args, &mut |line| eprintln!("gonio render: {line}")) {
                 Ok(_) => ExitCode::SUCCESS,

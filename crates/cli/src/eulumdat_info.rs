@@ -1,0 +1,299 @@
+//! The EULUMDAT branch of `gonio info`: the same numbers as for an IES file (flux, peak, beam
+//! and field angles, LOR…) plus what only EULUMDAT states: luminaire name and number, the
+//! symmetry indicator, LORL and DFF as stated beside the values computed from the distribution,
+//! every lamp set (alternatives; `--lamp-set N` picks the one the numbers are for) and the
+//! direct ratios.
+
+use std::path::Path;
+
+use gonio_photometry::eulumdat::ROOM_INDICES;
+use gonio_photometry::{Distribution, EulumdatFile, Summary};
+use serde_json::{Value, json};
+
+use crate::Failure;
+
+/// Everything the report shows about one EULUMDAT file.
+pub struct Report<'a> {
+    /// The path as given.
+    pub path: &'a Path,
+    /// The parsed file.
+    pub file: &'a EulumdatFile,
+    /// The lamp set the numbers are for, 0-based.
+    pub lamp_set: usize,
+    /// The summary numbers with that set.
+    pub summary: Summary,
+}
+
+/// Summarise `file` with lamp set `lamp_set` (1-based, as the user writes it).
+pub fn run(
+    path: &Path,
+    file: EulumdatFile,
+    lamp_set: usize,
+    json: bool,
+) -> Result<String, Failure> {
+    let sets = file.lamp_sets.len();
+    if lamp_set == 0 || lamp_set > sets {
+        return Err(Failure::BadInput(format!(
+            "{}: --lamp-set {lamp_set}: the file has {sets} lamp set{} (numbered from 1)",
+            path.display(),
+            if sets == 1 { "" } else { "s" }
+        )));
+    }
+    let set = &file.lamp_sets[lamp_set - 1];
+    let dist = Distribution::from_eulumdat(&file, lamp_set - 1)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
+    let summary = Summary::from_parts(
+        &dist,
+        (!set.is_absolute()).then_some(set.flux_lm),
+        Some(set.watts),
+    );
+    let r = Report {
+        path,
+        file: &file,
+        lamp_set: lamp_set - 1,
+        summary,
+    };
+    Ok(if json {
+        let mut s = serde_json::to_string_pretty(&to_json(&r))
+            .map_err(|e| Failure::Failed(e.to_string()))?;
+        s.push('\n');
+        s
+    } else {
+        to_table(&r)
+    })
+}
+
+/// LORL and DFF in percent as computed from the distribution (LORL against the set's flux).
+fn computed(r: &Report) -> (Option<f64>, Option<f64>) {
+    let s = &r.summary;
+    let set = &r.file.lamp_sets[r.lamp_set];
+    let lorl = (set.flux_lm > 0.0).then(|| 100.0 * s.total_flux_lm / set.flux_lm);
+    (lorl, s.downward_flux_fraction.map(|d| 100.0 * d))
+}
+
+/// The JSON object `--json` prints: the keys of the IES report, then EULUMDAT's own.
+pub fn to_json(r: &Report) -> Value {
+    let f = r.file;
+    let s = &r.summary;
+    let set = &f.lamp_sets[r.lamp_set];
+    let range = |a: &[f64]| json!([a.first(), a.last()]);
+    let (lorl, dff) = computed(r);
+    let lamps = set.count.unsigned_abs();
+    let mut v = json!({
+        "file": r.path.display().to_string(),
+        "format": "EULUMDAT",
+        "version": "EULUMDAT",
+        "photometric_type": "C",
+        "vertical_angles": f.ng,
+        "horizontal_angles": f.mc,
+        "vertical_range_deg": range(&f.gamma_angles),
+        "horizontal_range_deg": range(&f.c_angles),
+        "max_candela": s.max_candela,
+        "max_candela_direction_deg": { "theta": s.max_direction_deg.0, "phi": s.max_direction_deg.1 },
+        "nadir_candela": s.nadir_candela,
+        "total_flux_lm": s.total_flux_lm,
+        "downward_flux_fraction": s.downward_flux_fraction,
+        "lamps": lamps,
+        "lumens_per_lamp": (!set.is_absolute() && lamps > 0).then(|| set.flux_lm / lamps as f64),
+        "lamp_lumens": s.lamp_lumens,
+        "absolute_photometry": set.is_absolute(),
+        "lor": s.lor,
+        "candela_multiplier": f.conversion_factor,
+        "ballast_factor": Value::Null,
+        "ballast_lamp_factor": Value::Null,
+        "file_generation_type": Value::Null,
+        "beam_angle_deg": { "c0_c180": s.beam_angle_deg.c0_c180, "c90_c270": s.beam_angle_deg.c90_c270 },
+        "field_angle_deg": { "c0_c180": s.field_angle_deg.c0_c180, "c90_c270": s.field_angle_deg.c90_c270 },
+        "input_watts": s.input_watts,
+        "efficacy_lm_per_w": s.efficacy_lm_per_w,
+        "luminous_opening_m": {
+            "width": f.luminous_area_mm[1] / 1000.0,
+            "length": f.luminous_area_mm[0] / 1000.0,
+            "height": f.luminous_heights_mm[0] / 1000.0,
+        },
+        "tilt": { "kind": "none", "tilt_during_measurement_deg": f.tilt_deg },
+        "keywords": {},
+        "warnings": f.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+    });
+    // EULUMDAT's own keys (a second object: one macro call this long exceeds its recursion).
+    let own = json!({
+        "company": f.company,
+        "luminaire_name": f.luminaire_name,
+        "luminaire_number": f.luminaire_number,
+        "report_number": f.report_number,
+        "file_name": f.file_name,
+        "date_user": f.date_user,
+        "type_indicator": f.type_indicator,
+        "symmetry": { "isym": f.symmetry.isym(), "description": f.symmetry.describe() },
+        "lorl_percent": { "stated": f.lorl_percent, "computed": lorl },
+        "dff_percent": { "stated": f.dff_percent, "computed": dff },
+        "conversion_factor": f.conversion_factor,
+        "luminaire_mm": { "length": f.luminaire_mm[0], "width": f.luminaire_mm[1], "height": f.luminaire_mm[2] },
+        "luminous_area_mm": {
+            "length": f.luminous_area_mm[0],
+            "width": f.luminous_area_mm[1],
+            "heights_c0_c90_c180_c270": f.luminous_heights_mm,
+        },
+        "lamp_set": r.lamp_set + 1,
+        "lamp_sets": f.lamp_sets.iter().map(|l| json!({
+            "count": l.count,
+            "absolute_photometry": l.is_absolute(),
+            "lamp_type": l.lamp_type,
+            "flux_lm": l.flux_lm,
+            "colour": l.colour,
+            "colour_rendering": l.colour_rendering,
+            "watts": l.watts,
+        })).collect::<Vec<_>>(),
+        "direct_ratios": ROOM_INDICES.iter().zip(f.direct_ratios).map(|(k, d)| json!({
+            "room_index": k,
+            "ratio": d,
+        })).collect::<Vec<_>>(),
+    });
+    if let (Value::Object(map), Value::Object(more)) = (&mut v, own) {
+        map.extend(more);
+    }
+    v
+}
+
+fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map(f).unwrap_or_else(|| "—".to_owned())
+}
+
+/// The readable table printed without `--json`.
+pub fn to_table(r: &Report) -> String {
+    use std::fmt::Write;
+    let f = r.file;
+    let s = &r.summary;
+    let set = &f.lamp_sets[r.lamp_set];
+    let (lorl, dff) = computed(r);
+    let mut out = String::new();
+    let mut row = |k: &str, v: String| {
+        let _ = writeln!(out, "{k:<22}{v}");
+    };
+    let range = |a: &[f64]| match (a.first(), a.last()) {
+        (Some(x), Some(y)) => format!("{x}°–{y}°"),
+        _ => String::new(),
+    };
+    row("file", r.path.display().to_string());
+    row("format", "EULUMDAT".into());
+    row("company", f.company.clone());
+    row("luminaire", f.luminaire_name.clone());
+    row("luminaire number", f.luminaire_number.clone());
+    row("photometric type", "C".into());
+    row(
+        "symmetry",
+        format!("Isym {}: {}", f.symmetry.isym(), f.symmetry.describe()),
+    );
+    row(
+        "angles",
+        format!(
+            "{} γ ({}) × {} C-planes ({})",
+            f.ng,
+            range(&f.gamma_angles),
+            f.mc,
+            range(&f.c_angles)
+        ),
+    );
+    row(
+        "lamps",
+        format!(
+            "set {} of {}: {} × {}, {} lm{}",
+            r.lamp_set + 1,
+            f.lamp_sets.len(),
+            set.count.unsigned_abs(),
+            set.lamp_type,
+            set.flux_lm,
+            if set.is_absolute() {
+                " (absolute photometry)"
+            } else {
+                ""
+            }
+        ),
+    );
+    row("conversion factor", format!("{}", f.conversion_factor));
+    row("total flux", format!("{:.1} lm", s.total_flux_lm));
+    row(
+        "max candela",
+        format!(
+            "{:.1} cd at θ {:.1}°, φ {:.1}°",
+            s.max_candela, s.max_direction_deg.0, s.max_direction_deg.1
+        ),
+    );
+    row("nadir candela", format!("{:.1} cd", s.nadir_candela));
+    row(
+        "downward flux",
+        format!(
+            "{} (stated DFF {} %)",
+            opt(dff, |d| format!("{d:.1} %")),
+            f.dff_percent
+        ),
+    );
+    row(
+        "LORL",
+        format!(
+            "{} (stated {} %)",
+            opt(lorl, |l| format!("{l:.1} %")),
+            f.lorl_percent
+        ),
+    );
+    row("LOR", opt(s.lor, |l| format!("{:.1} %", 100.0 * l)));
+    row(
+        "beam angle (50 %)",
+        format!(
+            "C0–C180 {:.1}°, C90–C270 {:.1}°",
+            s.beam_angle_deg.c0_c180, s.beam_angle_deg.c90_c270
+        ),
+    );
+    row(
+        "field angle (10 %)",
+        format!(
+            "C0–C180 {:.1}°, C90–C270 {:.1}°",
+            s.field_angle_deg.c0_c180, s.field_angle_deg.c90_c270
+        ),
+    );
+    row("input watts", opt(s.input_watts, |w| format!("{w} W")));
+    row(
+        "efficacy",
+        opt(s.efficacy_lm_per_w, |e| format!("{e:.1} lm/W")),
+    );
+    row(
+        "luminous area",
+        format!(
+            "{} × {} mm (length × width; width 0: round)",
+            f.luminous_area_mm[0], f.luminous_area_mm[1]
+        ),
+    );
+    out.push_str("lamp sets\n");
+    for (k, l) in f.lamp_sets.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "  {}{} {} × {}, {} lm, {}, {}, {} W",
+            k + 1,
+            if k == r.lamp_set { "*" } else { " " },
+            l.count,
+            l.lamp_type,
+            l.flux_lm,
+            l.colour,
+            l.colour_rendering,
+            l.watts
+        );
+    }
+    out.push_str("direct ratios\n");
+    let _ = writeln!(
+        out,
+        "  {}",
+        ROOM_INDICES
+            .iter()
+            .zip(f.direct_ratios)
+            .map(|(k, d)| format!("k {k}: {d}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if !f.warnings.is_empty() {
+        out.push_str("warnings\n");
+        for w in &f.warnings {
+            let _ = writeln!(out, "  {w}");
+        }
+    }
+    out
+}
