@@ -6,14 +6,8 @@ pub use gonio_ldt::{BakeOptions, Format, Ldt, Metadata, luminance, st_from_angle
 /// Parses a photometric file, IES or EULUMDAT (told apart by content, EULUMDAT with its first
 /// lamp set), and bakes it into a `size × size` LDT (4 × 4 supersamples per texel), the size of
 /// the texture array, so the GPU sees the bake without a second resampling.
-pub fn bake_ies(bytes: &[u8], source: &str, size: u32) -> Result<Ldt, String> {
-    let what = match gonio_photometry::sniff(bytes) {
-        Ok(format) => format!("invalid {} file", format.name()),
-        Err(_) => "neither an LDT image (Radiance .hdr, OpenEXR .exr, PNG) nor a photometric file (IES .ies, EULUMDAT .ldt)".to_owned(),
-    };
-    let dist = gonio_photometry::read(bytes)
-        .map_err(|e| format!("{what}: {e}"))?
-        .distribution();
+pub fn bake_ies(bytes: &[u8], source: &str, size: u32) -> Result<Ldt, gonio_photometry::Error> {
+    let dist = gonio_photometry::read(bytes)?.distribution();
     let opts = BakeOptions {
         size,
         samples: 4,

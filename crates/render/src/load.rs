@@ -91,15 +91,18 @@ impl Scene {
         assets: &dyn AssetReader,
         cache: &mut BakeCache,
     ) -> Result<Scene, Error> {
-        let missing =
-            |what: &str, key: String, location: Option<Location>, path: &Path, why: String| {
-                Error::Scene {
-                    file: file.to_string(),
-                    location: location.unwrap_or(Location { line: 1, column: 1 }),
-                    key,
-                    message: format!("cannot read {what} {}: {why}", assets.display(path)),
-                }
-            };
+        let missing = |what: &'static str,
+                       key: String,
+                       location: Option<Location>,
+                       path: &Path,
+                       source: std::io::Error| Error::SceneAsset {
+            file: file.to_string(),
+            location: location.unwrap_or(Location { line: 1, column: 1 }),
+            key,
+            what,
+            path: assets.display(path),
+            source,
+        };
         let mut mesh = Mesh::new();
         let mut warnings = Vec::new();
         for (i, m) in desc.models.iter().enumerate() {
@@ -130,9 +133,9 @@ impl Scene {
                         LightSource::Ldt(_) => load_ldt(l, &bytes, &path, assets, file, &key)?,
                         LightSource::Ies(_) | LightSource::Photometry(_) => cache
                             .get_or_bake(&bytes, &source_name(&path), desc.render.ldt_size)
-                            .map_err(|message| Error::Ies {
+                            .map_err(|source| Error::Ies {
                                 file: assets.display(&path),
-                                message,
+                                source,
                             })?,
                     };
                     ldts.push(ldt);
@@ -207,9 +210,9 @@ fn load_ldt(
                 ),
             },
         })?;
-    Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
+    Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
         file: assets.display(path),
-        message: e.to_string(),
+        source,
     })
 }
 
@@ -234,7 +237,12 @@ impl BakeCache {
     }
     /// The bake of `bytes` at `size`, from the cache or parsed and baked now (`source` names the
     /// file in the LDT's metadata).
-    pub fn get_or_bake(&mut self, bytes: &[u8], source: &str, size: u32) -> Result<Ldt, String> {
+    pub fn get_or_bake(
+        &mut self,
+        bytes: &[u8],
+        source: &str,
+        size: u32,
+    ) -> Result<Ldt, gonio_photometry::Error> {
         if let Some((_, _, ldt)) = self
             .entries
             .iter()
@@ -255,17 +263,27 @@ impl BakeCache {
 /// LDT" and the previewer's live reload; `name` is only used in the LDT's metadata and messages.
 pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Result<Ldt, Error> {
     if let Some(format) = Format::sniff(bytes) {
-        return Ldt::decode(bytes, format).map_err(|e| Error::Ldt {
+        return Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
             file: name.to_string(),
-            message: e.to_string(),
+            source,
         });
     }
     let source = Path::new(name)
         .file_name()
         .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
-    crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|message| Error::Ies {
-        file: name.to_string(),
-        message,
+    crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|e| match e {
+        gonio_photometry::Error::UnknownFormat { .. } | gonio_photometry::Error::NotPhotometry { .. } => {
+            Error::UnknownFormat {
+                file: name.to_string(),
+                message: format!(
+                    "neither an LDT image (Radiance .hdr, OpenEXR .exr, PNG) nor a photometric file (IES .ies, EULUMDAT .ldt): {e}"
+                ),
+            }
+        }
+        source => Error::Ies {
+            file: name.to_string(),
+            source,
+        },
     })
 }
 
@@ -288,9 +306,16 @@ mod tests {
                 );
             }
         }
+        // Text that is neither format, whatever its name, says so.
         let err = distribution_from_bytes(b"not an ies file", "x.ies", 64).unwrap_err();
         assert!(
-            matches!(err, Error::Ies { ref file, .. } if file == "x.ies"),
+            matches!(err, Error::UnknownFormat { ref file, .. } if file == "x.ies"),
+            "{err}"
+        );
+        // A broken IES file is reported by the IES parser, with line and column.
+        let err = distribution_from_bytes(b"IESNA:LM-63-2002\nno tilt\n", "y.ies", 64).unwrap_err();
+        assert!(
+            matches!(err, Error::Ies { ref file, .. } if file == "y.ies"),
             "{err}"
         );
         // An EULUMDAT file named .ldt is photometry, baked like an IES file of the same luminaire.
@@ -303,7 +328,7 @@ mod tests {
         let err = distribution_from_bytes(b"ACME\n1\n9\n", "bad.ldt", 32).unwrap_err();
         assert!(
             err.to_string()
-                .starts_with("bad.ldt: invalid EULUMDAT file: line 3, column 1"),
+                .starts_with("bad.ldt: invalid photometric file: line 3, column 1: unknown symmetry indicator Isym 9"),
             "{err}"
         );
     }

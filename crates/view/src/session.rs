@@ -27,8 +27,8 @@ impl FsAssets {
 }
 
 impl AssetReader for FsAssets {
-    fn read(&self, path: &Path) -> Result<Vec<u8>, String> {
-        std::fs::read(self.root.join(path)).map_err(|e| e.to_string())
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        std::fs::read(self.root.join(path))
     }
     fn display(&self, path: &Path) -> String {
         self.root.join(path).display().to_string()
