@@ -238,8 +238,8 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let report = measure(root, &config, &mut |line| eprintln!("bench: {line}"))?;
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let json = serde_json::to_string_pretty(&report)? + "\n";
-    write_atomic(&out.join("report.json"), json.as_bytes())?;
-    write_atomic(&out.join("report.md"), markdown(&report).as_bytes())?;
+    gonio_files::write_atomic(&out.join("report.json"), json.as_bytes())?;
+    gonio_files::write_atomic(&out.join("report.md"), markdown(&report).as_bytes())?;
     println!("{}", markdown(&report));
     println!(
         "wrote {} and {}",
@@ -628,6 +628,7 @@ impl Gpu {
             &self.views,
             0,
             frame.shading,
+            frame.shadows,
             target,
             Some(wgpu::RenderPassTimestampWrites {
                 query_set: &timer.set,
@@ -679,6 +680,8 @@ impl Gpu {
             camera: scene.desc.camera,
             shading,
             ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+            // The paper's experiment without occlusion, as before shadows existed.
+            shadows: false,
         };
         let modes = [settings(Shading::Point), settings(Shading::Physical)];
         let mut gpu_ms = [Vec::new(), Vec::new()];
@@ -1197,18 +1200,6 @@ fn ms_fps(ms: f64) -> String {
     format!("{ms:.2} ms ({:.1} fps)", 1e3 / ms)
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().context("output path has no folder")?;
-    let name = path
-        .file_name()
-        .context("output path has no file name")?
-        .to_string_lossy();
-    let tmp = dir.join(format!(".{name}.tmp"));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1322,6 +1313,7 @@ mod tests {
             camera: scene.desc.camera,
             shading: Shading::Physical,
             ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+            shadows: false,
         };
         let output = gonio_render::OutputSettings {
             width: 96,

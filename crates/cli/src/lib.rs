@@ -3,10 +3,9 @@
 //! Each subcommand lives in its own module; the binaries only parse arguments and print.
 
 pub mod convert;
-pub mod eulumdat_info;
 mod failure;
 pub mod info;
-pub mod ldt_info;
+pub mod options;
 pub mod photometry_convert;
 pub mod render;
 pub mod view;

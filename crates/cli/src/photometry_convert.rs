@@ -2,7 +2,8 @@
 //!
 //! The input is IES or EULUMDAT, told apart by content; the output format comes from OUT's
 //! extension: `.ies` writes IES LM-63-2019, `.ldt` writes EULUMDAT (the tightest symmetry that
-//! holds exactly, else Isym 0). The write is atomic (gonio-files), never replaces an input, and
+//! holds exactly, else Isym 0). The write is atomic (`options::write_output`, through gonio-files),
+//! never replaces an input, and
 //! replaces an existing OUT only with `--force`. Exit codes as `ies2ldt`: 0 ok, 1 failure (OUT
 //! exists, the write failed), 2 bad input (unreadable or invalid IN, a bad extension, a lamp set
 //! the file lacks, a distribution the target format cannot hold).
@@ -74,16 +75,7 @@ pub fn run(args: &Args, warn: &mut dyn FnMut(&str)) -> Result<String, Failure> {
             _ => Failure::Failed(msg),
         }
     })?;
-    let same = matches!(
-        (std::fs::canonicalize(input), std::fs::canonicalize(output)),
-        (Ok(a), Ok(b)) if a == b
-    );
-    if same {
-        return Err(Failure::BadInput(format!(
-            "{}: refusing to overwrite the input",
-            output.display()
-        )));
-    }
+    crate::options::refuse_overwriting_inputs(output, std::slice::from_ref(input))?;
     let bad = |e: gonio_photometry::Error| Failure::BadInput(format!("{}: {e}", input.display()));
     let p = gonio_photometry::read(&bytes).map_err(bad)?;
     for w in p.warnings() {
@@ -95,18 +87,12 @@ pub fn run(args: &Args, warn: &mut dyn FnMut(&str)) -> Result<String, Failure> {
         Target::Eulumdat => gonio_photometry::to_eulumdat(&p, set),
     }
     .map_err(bad)?;
-    let write = if args.force {
-        gonio_files::write_atomic(output, text.as_bytes())
-    } else {
-        gonio_files::write_new(output, text.as_bytes())
-    };
-    write.map_err(|e| match e {
-        gonio_files::Error::Exists { .. } => Failure::Failed(format!(
-            "{}: already exists; pass --force to replace it",
-            output.display()
-        )),
-        e => Failure::Failed(e.to_string()),
-    })?;
+    crate::options::write_output(
+        output,
+        text.as_bytes(),
+        args.force,
+        std::slice::from_ref(input),
+    )?;
     let (from, to) = (
         p.format().name(),
         match target {

@@ -21,6 +21,9 @@
 //! shading = "physical"          # "physical" | "paper" | "point"
 //! tone_curve = "aces"           # "aces" | "agx"
 //! ldt_size = 512                # side of the LDT texture array
+//! shadows = true                # every light casts shadows (a light can opt out)
+//! shadow_map_size = 1024        # texels per cube-map face, before the memory budget
+//! shadow_budget_mb = 512        # all shadow maps together; the size steps down to fit
 //!
 //! [[model]]
 //! path = "room.obj"
@@ -36,6 +39,7 @@
 //! candela = 1200.0              # optional
 //! cct_k = 3000                  # optional
 //! enabled = true
+//! shadows = true                # optional: false = this light is not occluded
 //! ```
 
 use serde::Deserialize;
@@ -49,6 +53,12 @@ use crate::error::{Error, Location};
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 /// Default side of the LDT texture array.
 pub const DEFAULT_LDT_SIZE: u32 = 512;
+/// Default side of a shadow cube-map face: at room scale (a light 2.5 m above the floor) a texel
+/// covers about 5 mm of floor, so contact shadows start within a centimetre.
+pub const DEFAULT_SHADOW_MAP_SIZE: u32 = 1024;
+/// Default memory budget of all shadow maps, MiB: 21 lights at 1024² (24 MiB each), more at
+/// smaller sizes.
+pub const DEFAULT_SHADOW_BUDGET_MB: u32 = 512;
 
 /// How the exposure of the tone-mapped image is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,6 +148,12 @@ pub struct RenderSettings {
     pub tone_curve: ToneCurve,
     /// Side of the square LDT texture array every LDT is resampled to.
     pub ldt_size: u32,
+    /// Whether lights cast shadows (each light can opt out).
+    pub shadows: bool,
+    /// Texels per side of one shadow cube-map face, before the budget.
+    pub shadow_map_size: u32,
+    /// Most memory all shadow maps together may take, MiB; the face size steps down to fit.
+    pub shadow_budget_mb: u32,
 }
 
 impl Default for RenderSettings {
@@ -150,7 +166,34 @@ impl Default for RenderSettings {
             shading: Shading::Physical,
             tone_curve: ToneCurve::Aces,
             ldt_size: DEFAULT_LDT_SIZE,
+            shadows: true,
+            shadow_map_size: DEFAULT_SHADOW_MAP_SIZE,
+            shadow_budget_mb: DEFAULT_SHADOW_BUDGET_MB,
         }
+    }
+}
+
+impl RenderSettings {
+    /// The picture size for optional `width`/`height` overrides (the CLI's `--width`/`--height`):
+    /// both given, or one with the other following this scene's aspect ratio (rounded, at least
+    /// 1), or the scene's own size; [`Error::Invalid`] outside 1..=[`MAX_IMAGE_SIDE`] per side.
+    pub fn size_for(&self, width: Option<u32>, height: Option<u32>) -> Result<(u32, u32), Error> {
+        let (sw, sh) = (u64::from(self.width), u64::from(self.height));
+        let follow = |a: u32, num: u64, den: u64| ((u64::from(a) * num + den / 2) / den).max(1);
+        let (w, h) = match (width, height) {
+            (Some(w), Some(h)) => (u64::from(w), u64::from(h)),
+            (Some(w), None) => (u64::from(w), follow(w, sh, sw)),
+            (None, Some(h)) => (follow(h, sw, sh), u64::from(h)),
+            (None, None) => (sw, sh),
+        };
+        let side = 1..=u64::from(MAX_IMAGE_SIDE);
+        if !side.contains(&w) || !side.contains(&h) {
+            return Err(Error::Invalid {
+                what: "picture size".into(),
+                message: format!("{w}×{h}: expected 1..={MAX_IMAGE_SIDE} per side"),
+            });
+        }
+        Ok((w as u32, h as u32))
     }
 }
 
@@ -246,6 +289,8 @@ pub struct LightDesc {
     pub cct_k: Option<f64>,
     /// Whether the light is on.
     pub enabled: bool,
+    /// Whether the scene occludes this light (with `[render] shadows` on).
+    pub shadows: bool,
     /// Where the source path is written, for errors found when the file is read.
     pub location: Option<Location>,
 }
@@ -293,6 +338,9 @@ struct RawRender {
     shading: Option<Spanned<String>>,
     tone_curve: Option<Spanned<String>>,
     ldt_size: Option<Spanned<i64>>,
+    shadows: Option<bool>,
+    shadow_map_size: Option<Spanned<i64>>,
+    shadow_budget_mb: Option<Spanned<i64>>,
 }
 
 #[derive(Deserialize)]
@@ -324,6 +372,7 @@ struct RawLight {
     candela: Option<Spanned<f64>>,
     cct_k: Option<Spanned<f64>>,
     enabled: Option<bool>,
+    shadows: Option<bool>,
 }
 
 /// Builds errors that point into the scene text.
@@ -540,6 +589,15 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
         if let Some(n) = &r.ldt_size {
             render.ldt_size = cx.integer(n, "render.ldt_size", 2, 8192)?;
         }
+        if let Some(on) = r.shadows {
+            render.shadows = on;
+        }
+        if let Some(n) = &r.shadow_map_size {
+            render.shadow_map_size = cx.integer(n, "render.shadow_map_size", 16, 8192)?;
+        }
+        if let Some(n) = &r.shadow_budget_mb {
+            render.shadow_budget_mb = cx.integer(n, "render.shadow_budget_mb", 1, 65536)?;
+        }
     }
 
     let mut models = Vec::new();
@@ -662,6 +720,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             candela,
             cct_k,
             enabled: l.enabled.unwrap_or(true),
+            shadows: l.shadows.unwrap_or(true),
             location: Some(Location::from_offset(text, src_span.start)),
         });
     }
@@ -697,6 +756,24 @@ pub fn default_orient(aim: [f64; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn size_overrides_keep_the_aspect_ratio_and_stay_in_range() {
+        let r = RenderSettings {
+            width: 1280,
+            height: 720,
+            ..Default::default()
+        };
+        assert_eq!(r.size_for(None, None).unwrap(), (1280, 720));
+        assert_eq!(r.size_for(Some(320), None).unwrap(), (320, 180));
+        // 100 · 16/9 = 177.8 → 178.
+        assert_eq!(r.size_for(None, Some(100)).unwrap(), (178, 100));
+        assert_eq!(r.size_for(Some(3), Some(5)).unwrap(), (3, 5));
+        assert_eq!(r.size_for(Some(1), None).unwrap(), (1, 1));
+        let e = r.size_for(Some(0), Some(3)).unwrap_err();
+        assert!(e.is_bad_input() && e.to_string().contains("0×3"), "{e}");
+        assert!(r.size_for(Some(8193), None).is_err());
+    }
 
     const GOOD: &str = r#"
 [camera]

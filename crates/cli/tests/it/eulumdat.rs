@@ -8,8 +8,10 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+use crate::{gonio, repo, stderr};
+
 fn fixtures() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+    repo().join("fixtures")
 }
 
 fn run(bin: &str, args: &[&str]) -> Output {
@@ -17,14 +19,6 @@ fn run(bin: &str, args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("run the binary")
-}
-
-fn gonio(args: &[&str]) -> Output {
-    run(env!("CARGO_BIN_EXE_gonio"), args)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn ldt_fixture(name: &str) -> String {

@@ -53,14 +53,11 @@ pub fn run(
         lamp_set: lamp_set - 1,
         summary,
     };
-    Ok(if json {
-        let mut s = serde_json::to_string_pretty(&to_json(&r))
-            .map_err(|e| Failure::Failed(e.to_string()))?;
-        s.push('\n');
-        s
+    if json {
+        super::output::json_text(&to_json(&r))
     } else {
-        to_table(&r)
-    })
+        Ok(to_table(&r))
+    }
 }
 
 /// LORL and DFF in percent as computed from the distribution (LORL against the set's flux).
