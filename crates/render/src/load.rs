@@ -274,19 +274,30 @@ pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Resu
     let source = Path::new(name)
         .file_name()
         .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
-    crate::ldt::bake_ies(bytes, &source, bake_size).map_err(|e| match e {
+    let ext = Path::new(name).extension().and_then(|e| e.to_str());
+    crate::ldt::bake_ies(bytes, &source, bake_size).or_else(|e| match e {
+        // Neither by content: a name that promises an image gets that decoder's own error.
+        gonio_photometry::Error::UnknownFormat { .. } | gonio_photometry::Error::NotPhotometry { .. }
+            if ext.and_then(Format::from_extension).is_some() =>
+        {
+            let format = ext.and_then(Format::from_extension).unwrap_or(Format::Hdr);
+            Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
+                file: name.to_string(),
+                source,
+            })
+        }
         gonio_photometry::Error::UnknownFormat { .. } | gonio_photometry::Error::NotPhotometry { .. } => {
-            Error::UnknownFormat {
+            Err(Error::UnknownFormat {
                 file: name.to_string(),
                 message: format!(
                     "neither an LDT image (Radiance .hdr, OpenEXR .exr, PNG) nor a photometric file (IES .ies, EULUMDAT .ldt): {e}"
                 ),
-            }
+            })
         }
-        source => Error::Ies {
+        source => Err(Error::Ies {
             file: name.to_string(),
             source,
-        },
+        }),
     })
 }
 
@@ -309,7 +320,13 @@ mod tests {
                 );
             }
         }
-        // Text that is neither format, whatever its name, says so.
+        // Bytes of neither kind under an image name get that decoder's error; under another
+        // name, a message that names both kinds.
+        let err = distribution_from_bytes(b"garbage", "bad.exr", 64).unwrap_err();
+        assert!(
+            matches!(err, Error::Ldt { ref file, .. } if file == "bad.exr"),
+            "{err}"
+        );
         let err = distribution_from_bytes(b"not an ies file", "x.ies", 64).unwrap_err();
         assert!(
             matches!(err, Error::UnknownFormat { ref file, .. } if file == "x.ies"),
