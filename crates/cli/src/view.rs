@@ -55,11 +55,7 @@ pub struct PreviewArgs {
 
 impl From<gonio_view::Error> for Failure {
     fn from(e: gonio_view::Error) -> Failure {
-        if e.is_bad_input() {
-            Failure::BadInput(e.to_string())
-        } else {
-            Failure::Failed(e.to_string())
-        }
+        Failure::of(e.is_bad_input(), &e)
     }
 }
 
@@ -78,6 +74,7 @@ fn check(common: &Common) -> Result<Options, Failure> {
         shading: look.shading(),
         tone_curve: look.tone(),
         false_colour: look.false_colour,
+        no_shadows: look.no_shadows,
         frames: common.frames,
         screenshot: common.screenshot.clone(),
         no_ui: common.no_ui,

@@ -26,6 +26,8 @@ pub struct Look {
     pub tone_curve: ToneCurve,
     /// Show illuminance in false colour instead of the picture.
     pub false_colour: bool,
+    /// Lights that cast shadows are occluded by the scene.
+    pub shadows: bool,
 }
 
 /// What `gonio preview` shows beside the room.
@@ -427,6 +429,7 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
                 }
             });
     });
+    ui.checkbox(&mut m.look.shadows, "shadows");
     ui.checkbox(&mut m.look.false_colour, "false-colour lux");
     if m.look.false_colour
         && let Some(s) = &m.scale
@@ -516,6 +519,10 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
             }
         })
         .body(|ui| {
+            let mut shadows = l.shadows;
+            if ui.checkbox(&mut shadows, "casts shadows").changed() {
+                out.edits.push(Edit::Light(i, LightEdit::Shadows(shadows)));
+            }
             let mut x = l.intensity;
             if ui
                 .add(egui::Slider::new(&mut x, 0.0..=4.0).text("intensity"))
