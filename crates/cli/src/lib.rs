@@ -6,6 +6,7 @@ pub mod convert;
 mod failure;
 pub mod info;
 pub mod options;
+pub mod photometry_convert;
 pub mod render;
 pub mod view;
 

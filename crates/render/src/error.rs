@@ -103,10 +103,10 @@ pub enum Error {
         #[source]
         source: gonio_ldt::Error,
     },
-    /// An IES file could not be parsed.
-    #[error("{file}: invalid IES file: {source}")]
+    /// A photometric file (IES or EULUMDAT, told apart by content) could not be parsed.
+    #[error("{file}: invalid photometric file: {source}")]
     Ies {
-        /// The IES file.
+        /// The photometric file.
         file: String,
         /// The parser's error (with line and column).
         #[source]

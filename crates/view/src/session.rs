@@ -93,7 +93,7 @@ pub fn preview_scene(ldt: Ldt, ldt_size: Option<u32>) -> Result<Scene, Error> {
     Ok(scene)
 }
 
-/// The distribution files (`.hdr`, `.exr`, `.png`, `.ies`) in `folder`, sorted, as names relative
+/// The distribution files (`.hdr`, `.exr`, `.png`, `.ies`, EULUMDAT `.ldt`) in `folder`, sorted, as names relative
 /// to it: the choices offered for swapping a light's LDT.
 pub fn distribution_files(folder: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(folder)
@@ -103,7 +103,7 @@ pub fn distribution_files(folder: &Path) -> Vec<String> {
         .filter_map(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
             let ext = Path::new(&name).extension()?.to_str()?.to_ascii_lowercase();
-            (["hdr", "exr", "png", "ies"].contains(&ext.as_str()) && !name.starts_with('.'))
+            (["hdr", "exr", "png", "ies", "ldt"].contains(&ext.as_str()) && !name.starts_with('.'))
                 .then_some(name)
         })
         .collect();
