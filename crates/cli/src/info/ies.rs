@@ -84,6 +84,7 @@ pub fn to_json(r: &Report) -> Value {
     let range = |a: &[f64]| json!([a.first(), a.last()]);
     json!({
         "file": r.path.display().to_string(),
+        "format": "IES",
         "version": f.version.as_str(),
         "photometric_type": f.photometric_type.letter().to_string(),
         "vertical_angles": f.vertical_angles.len(),
@@ -130,6 +131,7 @@ pub fn to_table(r: &Report) -> String {
         _ => String::new(),
     };
     row("file", r.path.display().to_string());
+    row("format", "IES".to_owned());
     row("version", f.version.as_str().to_owned());
     row("photometric type", f.photometric_type.letter().to_string());
     row(

@@ -1,8 +1,9 @@
 //! `gonio info FILE [--json]`: what a lighting designer checks in a photometric file.
 //!
 //! This module reads the file once, tells its kind from its bytes (an image signature means a
-//! Light Distribution Texture, whatever the name; else an IES file) and hands the bytes to the
-//! kind's report: [`ies`] (LM-63) or [`ldt`] (`.hdr`, `.exr`, `.png`). Each report renders a
+//! Light Distribution Texture, whatever the name; the EULUMDAT line layout means EULUMDAT,
+//! whatever the name, `.ldt` included; else an IES file) and hands the bytes to the kind's
+//! report: [`ies`] (LM-63), [`eulumdat`] or [`ldt`] (`.hdr`, `.exr`, `.png`). Each report renders a
 //! table or one JSON object with the shared helpers in [`output`]. Dependencies go one way:
 //! this dispatcher → the reports → `output`. A new kind is a new report module and one arm in
 //! [`run`]. Rendering is separate from printing so the binary stays a thin shell and the output
@@ -12,6 +13,7 @@ use std::path::PathBuf;
 
 use gonio_ldt::Format;
 
+pub mod eulumdat;
 pub mod ies;
 pub mod ldt;
 pub mod output;
@@ -22,8 +24,12 @@ pub use ies::{Report, report, to_json, to_table};
 /// Arguments of `gonio info`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
-    /// The IES LM-63 file, or LDT image (.hdr, .exr, .png), to read.
+    /// The photometric file (IES LM-63 or EULUMDAT, told apart by content) or LDT image (.hdr,
+    /// .exr, .png) to read.
     pub file: PathBuf,
+    /// For EULUMDAT files with several lamp sets: the set the numbers are for (from 1).
+    #[arg(long, default_value_t = 1)]
+    pub lamp_set: usize,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -33,6 +39,7 @@ pub struct Args {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Kind {
     Ies,
+    Eulumdat,
     Ldt(Format),
 }
 
@@ -47,6 +54,9 @@ fn kind(path: &std::path::Path, bytes: &[u8]) -> Kind {
     if ext.as_deref() == Some("ies") {
         return Kind::Ies;
     }
+    if gonio_photometry::sniff(bytes) == Ok(gonio_photometry::Format::Eulumdat) {
+        return Kind::Eulumdat;
+    }
     Format::sniff(bytes)
         .or_else(|| ext.as_deref().and_then(Format::from_extension))
         .map_or(Kind::Ies, Kind::Ldt)
@@ -57,6 +67,16 @@ pub fn run(args: &Args) -> Result<String, Failure> {
     let bytes = output::read(&args.file, "the file")?;
     match kind(&args.file, &bytes) {
         Kind::Ldt(format) => ldt::describe(&args.file, &bytes, format, args.json),
+        Kind::Eulumdat => {
+            let file = gonio_photometry::eulumdat::parse(&bytes)
+                .map_err(|e| Failure::BadInput(format!("{}: {e}", args.file.display())))?;
+            eulumdat::run(&args.file, file, args.lamp_set, args.json)
+        }
+        Kind::Ies if args.lamp_set != 1 => Err(Failure::BadInput(format!(
+            "{}: --lamp-set {}: an IES file has one lamp set",
+            args.file.display(),
+            args.lamp_set
+        ))),
         Kind::Ies => {
             let r = ies::report_bytes(&args.file, &bytes)?;
             if args.json {
@@ -83,5 +103,14 @@ mod tests {
             Kind::Ldt(Format::Png)
         );
         assert_eq!(kind(Path::new("light.txt"), b"IESNA:LM-63-2002"), Kind::Ies);
+        // EULUMDAT by its line layout, whatever the name (`.ldt` also names our textures).
+        assert_eq!(
+            kind(Path::new("a.ldt"), b"ACME\n1\n2\n36\n"),
+            Kind::Eulumdat
+        );
+        assert_eq!(
+            kind(Path::new("a.txt"), b"ACME\n1\n2\n36\n"),
+            Kind::Eulumdat
+        );
     }
 }
