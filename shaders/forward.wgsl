@@ -46,13 +46,17 @@ struct Lit {
     ill: vec3<f32>,
 }
 
-// The light `l` (number `i`) at surface point `world` with unit normal `n` (facing the camera),
-// unit view vector `v` and material `m`.
-fn shade(i: u32, l: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
+// The light `light` at surface point `world` with unit normal `n` (facing the camera), unit view
+// vector `v` and material `m`.
+fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
     var out = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
-    if l.layer < 0 {
+    if light.layer < 0 {
         return out;
     }
+    // Unpack the texture layer and the shadow cube (see `Light` in light.wgsl).
+    var l = light;
+    l.layer = light.layer & 0xFFF;
+    let cube = (light.layer >> 12u) - 1;
     let to_light = l.position - world;
     let d2 = dot(to_light, to_light);
     let dl = to_light * inverseSqrt(d2);
@@ -73,8 +77,8 @@ fn shade(i: u32, l: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Mate
         let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);
         intensity *= select(t.rgb, t.rrr, scene.mono != 0u);
     }
-    if SHADOWS != 0u {
-        intensity *= visibility(i, l.position, world, n, ndl);
+    if SHADOWS != 0u && cube >= 0 {
+        intensity *= visibility(cube, l.position, world, n, ndl);
     }
     // E = I · cos ε / d², lux.
     let e = intensity * (ndl / d2);
@@ -99,7 +103,7 @@ fn fs_main(in: VsOut) -> FsOut {
     var lum = vec3<f32>(0.0);
     var ill = vec3<f32>(0.0);
     for (var i = 0u; i < scene.light_count; i++) {
-        let lit = shade(i, lights[i], in.world, n, v, m);
+        let lit = shade(lights[i], in.world, n, v, m);
         lum += lit.lum;
         ill += lit.ill;
     }

@@ -8,8 +8,11 @@ struct SceneParams {
     // 1 when the LDT array is single-channel (R16Float or R32Float, every LDT monochrome): use
     // red for all three channels.
     mono: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // The angular size of a shadow-map texel, 2 / (map size): a face spans 90°, 2 units at
+    // distance 1.
+    shadow_texel: f32,
+    // 1 / the range of every shadow map: a face stores distance · shadow_inv_range.
+    shadow_inv_range: f32,
 }
 
 // One luminaire (48 bytes). It is kept small on purpose: on lavapipe, every component a fragment
@@ -17,7 +20,9 @@ struct SceneParams {
 // than three axes, and "off" is a negative layer rather than a flag of its own.
 struct Light {
     position: vec3<f32>,
-    // Layer of the LDT texture array: 0 holds ones (a light without an LDT), −1 = off.
+    // −1 = off. Else the layer of the LDT texture array in the low 12 bits (0 holds ones, for a
+    // light without an LDT) and 1 + its shadow cube above them (0 = casts no shadow): packed so
+    // that a shadowed light reads nothing more than one that is not.
     layer: i32,
     // Unit quaternion (x, y, z, w) turning the local axes (O, S × O, S) into world axes.
     frame: vec4<f32>,

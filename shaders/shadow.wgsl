@@ -11,35 +11,21 @@
 // 0 = no shadows (the pipeline compiles without any lookup), 1 = shadowed lights are looked up.
 override SHADOWS: u32 = 0u;
 
-struct Shadow {
-    // Cube of the cube-map array; −1 = this light casts no shadow.
-    cube: i32,
-    // 1 / range: the depth a face stores is distance · inv_range.
-    inv_range: f32,
-    // The angular size of a texel, 2 / (map size): a face spans 90°, 2 units at distance 1.
-    texel: f32,
-    _pad: f32,
-}
-
-@group(GROUP_SHADOW) @binding(BINDING_SHADOWS) var<storage, read> shadows: array<Shadow>;
-
-// The fraction of light `i` (at `light`) that reaches surface point `world` with unit normal `n`
-// (facing the camera), `dl` the unit direction to the light and `ndl` = n·dl > 0.
+// The fraction of the light at `light` whose cube is `cube` that reaches surface point `world`
+// with unit normal `n` (facing the camera), `ndl` = n·dl > 0 for `dl` the unit direction to the
+// light. Every face stores distance / range with one range for all lights
+// (`scene.shadow_inv_range`), so a light's record needs nothing but its cube.
 //
 // Bias: a texel covers 2·d/size metres at distance d, so its stored depth stands for a patch of
 // surface whose distance varies by about texel·tan ε across it (ε the angle of incidence). The
 // lookup point moves one texel along the normal (normal offset), and the distance compared is
 // shortened by texel·(1 + 2·tan ε) (slope-scaled), enough for the 2×2 filter's neighbours.
-fn visibility(i: u32, light: vec3<f32>, world: vec3<f32>, n: vec3<f32>, ndl: f32) -> f32 {
-    let s = shadows[i];
-    if s.cube < 0 {
-        return 1.0;
-    }
+fn visibility(cube: i32, light: vec3<f32>, world: vec3<f32>, n: vec3<f32>, ndl: f32) -> f32 {
     let d = distance(world, light);
-    let texel = s.texel * d;
+    let texel = scene.shadow_texel * d;
     let tan_e = min(sqrt(max(1.0 - ndl * ndl, 0.0)) / ndl, 8.0);
     let p = world + n * texel;
     let v = p - light;
-    let reference = (length(v) - texel * (1.0 + 2.0 * tan_e)) * s.inv_range;
-    return shadow_compare(v, s.cube, reference);
+    let reference = (length(v) - texel * (1.0 + 2.0 * tan_e)) * scene.shadow_inv_range;
+    return shadow_compare(v, cube, min(reference, 1.0));
 }

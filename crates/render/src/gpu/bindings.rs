@@ -5,7 +5,7 @@
 //! | [`GROUP_VIEW`] = 0 | every pass (camera, later each shadow-map face) | the view record, dynamic offset |
 //! | [`GROUP_SCENE`] = 1 | lights are edited | scene parameters, lights, materials |
 //! | [`GROUP_LDT`] = 2 | an LDT is swapped or the array is rebuilt | LDT array, its sampler |
-//! | [`GROUP_SHADOW`] = 3 | shadowed lights are added or the maps resized | depth cube array, comparison sampler, shadow records |
+//! | [`GROUP_SHADOW`] = 3 | the maps are resized | depth cube array, comparison sampler |
 //! | [`GROUP_DISPLAY`] = 0 | every display (its own pipeline) | parameters, luminance, illuminance |
 //!
 //! The constants below are the only place the numbers are written: [`wgsl_slots`] turns them
@@ -39,8 +39,6 @@ pub const BINDING_LDT_SAMPLER: u32 = 1;
 pub const BINDING_SHADOW_MAPS: u32 = 0;
 /// The comparison sampler of the shadow maps (hardware 2×2 PCF).
 pub const BINDING_SHADOW_SAMPLER: u32 = 1;
-/// Each light's shadow record (its cube, its range).
-pub const BINDING_SHADOWS: u32 = 2;
 /// The display parameters.
 pub const BINDING_DISPLAY_PARAMS: u32 = 0;
 /// The luminance attachment, read by the display pass.
@@ -49,14 +47,13 @@ pub const BINDING_DISPLAY_LUMINANCE: u32 = 1;
 pub const BINDING_DISPLAY_ILLUMINANCE: u32 = 2;
 
 /// Every slot by its WGSL name.
-const SLOTS: [(&str, u32); 17] = [
+const SLOTS: [(&str, u32); 16] = [
     ("GROUP_VIEW", GROUP_VIEW),
     ("GROUP_SCENE", GROUP_SCENE),
     ("GROUP_LDT", GROUP_LDT),
     ("GROUP_SHADOW", GROUP_SHADOW),
     ("BINDING_SHADOW_MAPS", BINDING_SHADOW_MAPS),
     ("BINDING_SHADOW_SAMPLER", BINDING_SHADOW_SAMPLER),
-    ("BINDING_SHADOWS", BINDING_SHADOWS),
     ("GROUP_DISPLAY", GROUP_DISPLAY),
     ("BINDING_VIEW", BINDING_VIEW),
     ("BINDING_SCENE_PARAMS", BINDING_SCENE_PARAMS),
@@ -172,7 +169,6 @@ impl Layouts {
                         fs,
                         wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                     ),
-                    entry(BINDING_SHADOWS, fs, buffer(storage, false)),
                 ],
             ),
             display: layout(
@@ -248,7 +244,7 @@ mod tests {
             (GROUP_LDT, vec![BINDING_LDTS, BINDING_LDT_SAMPLER]),
             (
                 GROUP_SHADOW,
-                vec![BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER, BINDING_SHADOWS],
+                vec![BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER],
             ),
             (
                 GROUP_DISPLAY,

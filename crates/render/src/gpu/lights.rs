@@ -33,8 +33,8 @@ pub struct GpuLight {
     pub cos_reach: f32,
     /// O × S.
     pub side: [f32; 3],
-    /// Padding.
-    pub _pad1: f32,
+    /// The light's shadow cube, −1 when it casts no shadow (the GPU scene fills it in).
+    pub shadow_cube: i32,
     /// Candela per channel for an LDT value of 1.
     pub colour: [f32; 3],
     /// Padding.
@@ -54,7 +54,7 @@ impl GpuLight {
             orient: f(o),
             cos_reach: -2.0,
             side: f(p),
-            _pad1: 0.0,
+            shadow_cube: -1,
             colour: l.colour(),
             _pad2: 0.0,
         }
@@ -66,13 +66,18 @@ impl GpuLight {
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub(crate) struct ShaderLight {
     pub position: [f32; 3],
-    /// Texture-array layer: 0 is the isotropic layer (all ones), LDT k is layer k + 1; −1 = off.
+    /// −1 = off; else the texture-array layer (0 is the isotropic layer of ones, LDT k is layer
+    /// k + 1) in the low [`LAYER_BITS`] bits and 1 + the shadow cube (0 = none) above them.
     pub layer: i32,
     /// Unit quaternion (x, y, z, w) turning the local axes (O, S × O, S) into world axes.
     pub frame: [f32; 4],
     pub colour: [f32; 3],
     pub cos_reach: f32,
 }
+
+/// Bits of [`ShaderLight::layer`] that hold the texture-array layer (`& 0xFFF` in the shader);
+/// arrays have at most 2048 layers.
+pub(crate) const LAYER_BITS: u32 = 12;
 
 impl ShaderLight {
     fn from_gpu(g: &GpuLight) -> ShaderLight {
@@ -82,7 +87,11 @@ impl ShaderLight {
         let q = glam::DQuat::from_mat3(&glam::DMat3::from_cols(o, s.cross(o), s)).normalize();
         ShaderLight {
             position: g.position,
-            layer: if g.enabled == 0 { -1 } else { g.layer + 1 },
+            layer: if g.enabled == 0 {
+                -1
+            } else {
+                (g.layer + 1) | ((g.shadow_cube + 1) << LAYER_BITS)
+            },
             frame: [q.x as f32, q.y as f32, q.z as f32, q.w as f32],
             colour: g.colour,
             cos_reach: g.cos_reach,
@@ -98,13 +107,16 @@ pub(crate) fn layer_reach(reach: &[f32], layer: i32) -> f32 {
         .unwrap_or(-2.0)
 }
 
-/// `lights` packed with the reach of their LDT layers (`reach[k]` for LDT k).
-pub(crate) fn pack(lights: &[Light], reach: &[f32]) -> Vec<GpuLight> {
+/// `lights` packed with the reach of their LDT layers (`reach[k]` for LDT k) and their shadow
+/// cubes (`cubes[i]` for light i, −1 for none).
+pub(crate) fn pack(lights: &[Light], reach: &[f32], cubes: &[i32]) -> Vec<GpuLight> {
     lights
         .iter()
-        .map(|l| {
+        .enumerate()
+        .map(|(i, l)| {
             let mut g = GpuLight::from_light(l);
             g.cos_reach = layer_reach(reach, g.layer);
+            g.shadow_cube = cubes.get(i).copied().unwrap_or(-1);
             g
         })
         .collect()
@@ -243,7 +255,9 @@ mod tests {
             .chain([light([0.0, -1.0, 0.0], [1.0, 0.0, 0.0], Some(0), false)])
             .collect();
         let reach = [0.25, 0.5, 0.75, -0.5];
-        let bytes = buffer_bytes(&pack(&lights, &reach));
+        // Lights 1 and 3 cast shadows from cubes 0 and 7.
+        let cubes = [-1, 0, -1, 7, -1, -1];
+        let bytes = buffer_bytes(&pack(&lights, &reach, &cubes));
         assert_eq!(bytes.len(), stride * lights.len());
         let f32s = |off: usize, n: usize| -> Vec<f64> {
             (0..n)
@@ -263,8 +277,14 @@ mod tests {
                 assert_eq!(layer, -1, "a light that is off reads layer −1");
                 continue;
             }
-            // No LDT reads the layer of ones, 0; LDT k reads layer k + 1.
-            assert_eq!(layer, l.ldt.map_or(0, |k| k as i32 + 1), "light {k}");
+            // No LDT reads the layer of ones, 0; LDT k reads layer k + 1; above 12 bits, 1 + the
+            // shadow cube (as the shader unpacks it: `& 0xFFF`, `>> 12`).
+            assert_eq!(
+                layer & 0xFFF,
+                l.ldt.map_or(0, |k| k as i32 + 1),
+                "light {k}"
+            );
+            assert_eq!((layer >> 12) - 1, cubes[k], "light {k}");
             assert_eq!(f32s(base + at("position"), 3), vec![1.0, 2.0, 3.0]);
             assert_eq!(f32s(base + at("colour"), 3), vec![500.0; 3]);
             let want_reach = l.ldt.map_or(-2.0, |k| reach[k]);

@@ -8,7 +8,7 @@ use super::bindings::{BINDING_LIGHTS, BINDING_MATERIALS, BINDING_SCENE_PARAMS, w
 use super::context::GpuContext;
 use super::ldt_array::{LdtArray, LdtStorage};
 use super::lights::{self, LightBuffer};
-use super::shadows::{ShadowMaps, ShadowSettings};
+use super::shadows::{SHADOW_RANGE_M, ShadowMaps, ShadowSettings};
 use super::views::Views;
 use crate::error::Error;
 use crate::ldt::Ldt;
@@ -21,7 +21,10 @@ struct SceneParams {
     light_count: u32,
     /// 1 when the LDT array is single-channel.
     mono: u32,
-    _pad: [u32; 2],
+    /// 2 / shadow-map size.
+    shadow_texel: f32,
+    /// 1 / the shadow maps' range.
+    shadow_inv_range: f32,
 }
 
 /// View slots every scene brings for [`Renderer::render`](crate::Renderer::render) (slot 0 is
@@ -80,7 +83,14 @@ impl GpuScene {
             wgpu::BufferUsages::STORAGE,
         );
         let ldts = LdtArray::new(ctx, &scene.ldts, ldt_size, ldt_storage)?;
-        let lights = LightBuffer::new(device, lights::pack(&scene.lights, &ldts.reach));
+        let r = &scene.desc.render;
+        let settings = ShadowSettings {
+            size: r.shadow_map_size,
+            budget_bytes: u64::from(r.shadow_budget_mb) << 20,
+        };
+        let shadows = ShadowMaps::new(ctx, settings, &shadowed(&scene.lights))?;
+        let packed = lights::pack(&scene.lights, &ldts.reach, shadows.cubes());
+        let lights = LightBuffer::new(device, packed);
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("scene params"),
             size: std::mem::size_of::<SceneParams>() as u64,
@@ -88,15 +98,6 @@ impl GpuScene {
             mapped_at_creation: false,
         });
         let scene_group = scene_group(ctx, &params, &lights.buffer, &materials);
-        let r = &scene.desc.render;
-        let settings = ShadowSettings {
-            size: r.shadow_map_size,
-            budget_bytes: u64::from(r.shadow_budget_mb) << 20,
-        };
-        // A scene without geometry has nothing to cast shadows; any box will do.
-        let (lo, hi) = mesh.bounds().unwrap_or(([0.0; 3], [1.0; 3]));
-        let bounds = (glam::Vec3::from(lo), glam::Vec3::from(hi));
-        let shadows = ShadowMaps::new(ctx, settings, bounds, &shadowed(&scene.lights))?;
         let gpu = GpuScene {
             vertices,
             indices,
@@ -153,7 +154,8 @@ impl GpuScene {
         let params = SceneParams {
             light_count: self.lights.len() as u32,
             mono: u32::from(self.ldts.single_channel()),
-            _pad: [0; 2],
+            shadow_texel: 2.0 / self.shadows.size() as f32,
+            shadow_inv_range: 1.0 / SHADOW_RANGE_M,
         };
         ctx.queue()
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
@@ -174,11 +176,11 @@ impl GpuScene {
                 message: format!("LDT index {:?} but only {n} LDTs are uploaded", l.ldt),
             });
         }
-        let packed = lights::pack(lights, &self.ldts.reach);
+        self.shadows.set_lights(ctx, &shadowed(lights))?;
+        let packed = lights::pack(lights, &self.ldts.reach, self.shadows.cubes());
         if self.lights.write(ctx.device(), ctx.queue(), packed) {
             self.scene_group = scene_group(ctx, &self.params, &self.lights.buffer, &self.materials);
         }
-        self.shadows.set_lights(ctx, &shadowed(lights))?;
         self.write_params(ctx);
         Ok(())
     }

@@ -17,11 +17,9 @@
 
 use std::sync::Mutex;
 
-use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
-use wgpu::util::DeviceExt;
 
-use super::bindings::{self, BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER, BINDING_SHADOWS};
+use super::bindings::{self, BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER};
 use super::context::GpuContext;
 use super::lights::GpuLight;
 use super::views::{View, Views};
@@ -34,6 +32,10 @@ pub const FACE_RADIUS: f32 = 0.955_316_6;
 /// Geometry nearer to a light than this (metres) casts no shadow (the luminaire's own housing
 /// is not modelled).
 const NEAR_M: f32 = 0.005;
+/// The range of every shadow map, metres: a face stores distance / range. One range for all
+/// lights keeps the light record free of it (the depth is a float, so its precision is relative
+/// to the distance whatever the range); beyond it nothing casts a shadow.
+pub const SHADOW_RANGE_M: f32 = 10_000.0;
 
 /// The cube faces in layer order (+X, −X, +Y, −Y, +Z, −Z): the axis and the up vector whose view,
 /// mirrored in x, puts each direction where a cube-map lookup reads it (Vulkan's face selection:
@@ -95,23 +97,6 @@ pub fn fit_size(size: u32, cubes: usize, budget_bytes: u64) -> u32 {
     s
 }
 
-/// `Shadow` in `shaders/shadow.wgsl`.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-struct ShadowRecord {
-    cube: i32,
-    inv_range: f32,
-    texel: f32,
-    _pad: f32,
-}
-
-const UNSHADOWED: ShadowRecord = ShadowRecord {
-    cube: -1,
-    inv_range: 0.0,
-    texel: 0.0,
-    _pad: 0.0,
-};
-
 /// What a cube holds now.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Cube {
@@ -124,7 +109,6 @@ struct Cube {
 #[derive(Debug, Default)]
 struct State {
     cubes: Vec<Option<Cube>>,
-    records: Vec<ShadowRecord>,
     /// Faces rendered by the last update.
     last_faces: usize,
 }
@@ -139,13 +123,9 @@ pub(crate) struct ShadowMaps {
     assignment: Vec<i32>,
     texture: wgpu::Texture,
     face_views: Vec<wgpu::TextureView>,
-    records: wgpu::Buffer,
-    record_capacity: usize,
     pub views: Views,
     pub bind_group: wgpu::BindGroup,
     sampler: wgpu::Sampler,
-    /// The scene's bounding box, for each light's range.
-    bounds: (Vec3, Vec3),
     state: Mutex<State>,
 }
 
@@ -153,7 +133,6 @@ impl ShadowMaps {
     pub fn new(
         ctx: &GpuContext,
         settings: ShadowSettings,
-        bounds: (Vec3, Vec3),
         shadowed: &[bool],
     ) -> Result<ShadowMaps, Error> {
         let sampler = ctx.device().create_sampler(&wgpu::SamplerDescriptor {
@@ -174,27 +153,22 @@ impl ShadowMaps {
             cubes.max(1),
         );
         let (texture, face_views) = create_maps(ctx, size, capacity)?;
-        let records = records_buffer(ctx, shadowed.len());
         let views = Views::new(ctx, 6 * capacity);
-        let bind_group = bind_group(ctx, &texture, &sampler, &records);
+        let bind_group = bind_group(ctx, &texture, &sampler);
         Ok(ShadowMaps {
             settings,
             size,
             capacity,
             state: Mutex::new(State {
                 cubes: vec![None; capacity],
-                records: vec![UNSHADOWED; shadowed.len()],
                 last_faces: 0,
             }),
             assignment,
             texture,
             face_views,
-            records,
-            record_capacity: shadowed.len().max(1),
             views,
             bind_group,
             sampler,
-            bounds,
         })
     }
 
@@ -206,6 +180,11 @@ impl ShadowMaps {
     /// The size asked for.
     pub fn requested_size(&self) -> u32 {
         self.settings.size
+    }
+
+    /// Each light's cube, −1 for a light that casts no shadow.
+    pub fn cubes(&self) -> &[i32] {
+        &self.assignment
     }
 
     /// Faces rendered by the last frame.
@@ -234,17 +213,10 @@ impl ShadowMaps {
             state.cubes = vec![None; capacity];
             rebind = true;
         }
-        if shadowed.len() > self.record_capacity {
-            self.records = records_buffer(ctx, shadowed.len());
-            self.record_capacity = shadowed.len();
-            rebind = true;
-        }
         if rebind {
-            self.bind_group = bind_group(ctx, &self.texture, &self.sampler, &self.records);
+            self.bind_group = bind_group(ctx, &self.texture, &self.sampler);
         }
-        state.records = vec![UNSHADOWED; shadowed.len()];
-        // A cube now assigned to another light holds the wrong light's view: forget it. The
-        // records are refilled by the next update.
+        // A cube now assigned to another light holds the wrong light's view: forget it.
         for (light, &cube) in assignment.iter().enumerate() {
             if let Some(c) = usize::try_from(cube)
                 .ok()
@@ -259,8 +231,8 @@ impl ShadowMaps {
     }
 
     /// Records the depth passes of every face a light needs that is not rendered for its
-    /// position, with `pass` (the shadow-depth pass), into `encoder`; writes the face views and
-    /// the shadow records through the queue first.
+    /// position, with `record_face` (the shadow-depth pass), into `encoder`; writes the face
+    /// views through the queue first.
     pub fn update(
         &self,
         ctx: &GpuContext,
@@ -271,7 +243,6 @@ impl ShadowMaps {
     ) -> Result<(), Error> {
         let mut state = self.state.lock().unwrap_or_else(|p| p.into_inner());
         let mut faces = 0;
-        let mut records_changed = false;
         for (i, light) in lights.iter().enumerate() {
             let Some(cube) = self
                 .assignment
@@ -280,19 +251,6 @@ impl ShadowMaps {
             else {
                 continue;
             };
-            let range = self.range(light.position);
-            let record = ShadowRecord {
-                cube: cube as i32,
-                inv_range: 1.0 / range,
-                texel: 2.0 / self.size as f32,
-                _pad: 0.0,
-            };
-            if state.records.get(i) != Some(&record) {
-                if let Some(r) = state.records.get_mut(i) {
-                    *r = record;
-                }
-                records_changed = true;
-            }
             let fresh = Cube {
                 light: i,
                 position: light.position,
@@ -316,7 +274,7 @@ impl ShadowMaps {
                     view_proj: face_view_proj(light.position, f),
                     position: light.position,
                     ambient_cd_m2: 0.0,
-                    inv_range: 1.0 / range,
+                    inv_range: 1.0 / SHADOW_RANGE_M,
                 })
                 .collect();
             self.views.write(ctx, 6 * cube, &face_views)?;
@@ -331,25 +289,8 @@ impl ShadowMaps {
             }
             current.valid |= todo;
         }
-        if records_changed {
-            ctx.queue()
-                .write_buffer(&self.records, 0, bytemuck::cast_slice(&state.records));
-        }
         state.last_faces = faces;
         Ok(())
-    }
-
-    /// The distance from `position` beyond which the scene has nothing: to the farthest corner
-    /// of its bounding box, with a margin.
-    fn range(&self, position: [f32; 3]) -> f32 {
-        let p = Vec3::from(position);
-        let (lo, hi) = self.bounds;
-        let far = Vec3::new(
-            (p.x - lo.x).abs().max((hi.x - p.x).abs()),
-            (p.y - lo.y).abs().max((hi.y - p.y).abs()),
-            (p.z - lo.z).abs().max((hi.z - p.z).abs()),
-        );
-        far.length() * 1.01 + 0.01
     }
 }
 
@@ -425,7 +366,7 @@ fn create_maps(
     Ok((texture, face_views))
 }
 
-/// Begins a depth-only pass into one face, cleared to 1 (the light's range).
+/// Begins a depth-only pass into one face, cleared to 1 (the maps' range).
 pub(crate) fn clear_face<'a>(
     encoder: &'a mut wgpu::CommandEncoder,
     view: &'a wgpu::TextureView,
@@ -447,20 +388,10 @@ pub(crate) fn clear_face<'a>(
     })
 }
 
-fn records_buffer(ctx: &GpuContext, lights: usize) -> wgpu::Buffer {
-    ctx.device()
-        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("shadow records"),
-            contents: bytemuck::cast_slice(&vec![UNSHADOWED; lights.max(1)]),
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        })
-}
-
 fn bind_group(
     ctx: &GpuContext,
     texture: &wgpu::Texture,
     sampler: &wgpu::Sampler,
-    records: &wgpu::Buffer,
 ) -> wgpu::BindGroup {
     let view = texture.create_view(&wgpu::TextureViewDescriptor {
         label: Some("shadow cubes"),
@@ -473,7 +404,6 @@ fn bind_group(
         entries: &[
             bindings::view(BINDING_SHADOW_MAPS, &view),
             bindings::sampler(BINDING_SHADOW_SAMPLER, sampler),
-            bindings::whole(BINDING_SHADOWS, records),
         ],
     })
 }
