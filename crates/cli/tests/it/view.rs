@@ -529,3 +529,49 @@ fn false_colour_and_fixed_look_match_gonio_render_too() {
         assert_matches(&a, &b, &format!("test-room-{name}"), 0.05);
     }
 }
+
+#[test]
+fn preview_and_scene_files_take_an_eulumdat_file() {
+    // The same EULUMDAT file through `gonio preview` (decoded by content) and through a scene
+    // file's `photometry = "….ldt"` key rendered by `gonio render`: the same lit picture.
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let ldt = repo().join("fixtures/eulumdat/valid/isym2.ldt");
+    let room = repo().join("fixtures/scenes/test-room");
+    for f in ["test-room.obj", "test-room.mtl"] {
+        std::fs::copy(room.join(f), dir.path().join(f)).unwrap();
+    }
+    std::fs::copy(&ldt, dir.path().join("lum.ldt")).unwrap();
+    let text = std::fs::read_to_string(room.join("test-room.toml"))
+        .unwrap()
+        .replace("ies = \"downlight.ies\"", "photometry = \"lum.ldt\"");
+    assert!(text.contains("photometry = \"lum.ldt\""));
+    std::fs::write(dir.path().join("room.toml"), text).unwrap();
+    let reference = dir.path().join("render.png");
+    run(gonio(&x)
+        .arg("render")
+        .arg(dir.path().join("room.toml"))
+        .args(["--width", "160", "-o"])
+        .arg(&reference));
+    let shot = dir.path().join("preview.png");
+    run(gonio(&x)
+        .arg("preview")
+        .arg(dir.path().join("lum.ldt"))
+        .args(["--no-ui", "--frames", "5", "--width", "160", "--screenshot"])
+        .arg(&shot));
+    let (a, b) = (rgb(&shot), rgb(&reference));
+    assert!(brightest(&b) > 100, "the EULUMDAT light lights the room");
+    assert_matches(&a, &b, "eulumdat-preview", 0.05);
+    // And it is this luminaire, not the room's own downlight.
+    let own = dir.path().join("own.png");
+    run(gonio(&x)
+        .arg("render")
+        .arg(room.join("test-room.toml"))
+        .args(["--width", "160", "-o"])
+        .arg(&own));
+    let apart = flip(&a, &rgb(&own));
+    assert!(
+        apart > 0.05,
+        "the preview shows the room's downlight ({apart})"
+    );
+}
