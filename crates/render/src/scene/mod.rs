@@ -1,0 +1,331 @@
+//! The scene file: TOML describing a camera, render settings, OBJ models and luminaires.
+//!
+//! [`parse_scene`] turns the text into a validated [`SceneDesc`]. Nothing here touches the file
+//! system: paths stay as written (relative to the scene file) and are resolved by the
+//! [`crate::AssetReader`] when the scene is loaded. Unknown keys are rejected, and every error names
+//! the file, line, column and key, because a typo in a scene must never silently render something
+//! else.
+//!
+//! ```toml
+//! [camera]
+//! position = [0.0, 1.6, 4.0]    # metres; right-handed, +Y up
+//! look_at  = [0.0, 1.0, 0.0]
+//! up       = [0.0, 1.0, 0.0]    # optional
+//! fov_y_deg = 60.0              # vertical field of view
+//!
+//! [render]                      # optional, every key optional
+//! width = 1280
+//! height = 720
+//! exposure_ev = "auto"          # or a number (EV100)
+//! ambient_cd_m2 = 0.0
+//! shading = "physical"          # "physical" | "paper" | "point"
+//! tone_curve = "aces"           # "aces" | "agx"
+//! ldt_size = 512                # side of the LDT texture array
+//! shadows = true                # every light casts shadows (a light can opt out)
+//! shadow_map_size = 1024        # texels per cube-map face, before the memory budget
+//! shadow_budget_mb = 512        # all shadow maps together; the size steps down to fit
+//!
+//! [[model]]
+//! path = "room.obj"
+//! transform = { translate = [0, 0, 0], rotate_y_deg = 0, scale = 1 }
+//!
+//! [[light]]
+//! name = "table-1"
+//! ldt = "downlight.hdr"         # or: photometry = "x.ldt" (EULUMDAT or IES, by content)
+//! position = [0.5, 2.6, 0.0]
+//! aim = [0.0, -1.0, 0.0]
+//! orient = [1.0, 0.0, 0.0]
+//! intensity = 1.0
+//! candela = 1200.0              # optional
+//! cct_k = 3000                  # optional
+//! enabled = true
+//! shadows = true                # optional: false = this light is not occluded
+//! ```
+
+mod parse;
+#[cfg(test)]
+mod tests;
+
+pub use parse::parse_scene;
+
+use crate::camera::Camera;
+use crate::error::{Error, Location};
+
+/// Largest image side we accept, in pixels (the common GPU texture limit).
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+/// Default side of the LDT texture array.
+pub const DEFAULT_LDT_SIZE: u32 = 512;
+/// Default side of a shadow cube-map face: at room scale (a light 2.5 m above the floor) a texel
+/// covers about 5 mm of floor, so contact shadows start within a centimetre.
+pub const DEFAULT_SHADOW_MAP_SIZE: u32 = 1024;
+/// Default memory budget of all shadow maps, MiB: 21 lights at 1024² (24 MiB each), more at
+/// smaller sizes.
+pub const DEFAULT_SHADOW_BUDGET_MB: u32 = 512;
+
+/// How the exposure of the tone-mapped image is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Exposure {
+    /// The log-average luminance of the frame maps to middle grey (0.18).
+    Auto,
+    /// A fixed exposure value at ISO 100: a surface of luminance `2^EV · 12.5 / 100` cd/m² (what a
+    /// reflected-light meter with K = 12.5 reads as EV) maps to middle grey.
+    Ev100(f64),
+}
+
+/// The shading model, for comparing the goniometric model with its simplifications.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Shading {
+    /// Lambertian diffuse plus normalised Blinn–Phong specular; the framebuffer holds cd/m².
+    #[default]
+    Physical,
+    /// The paper's Eq. (1): Phong terms multiplied by the LDT sample, divided by d².
+    Paper,
+    /// Physical shading with the LDT ignored: every light an isotropic point source.
+    Point,
+}
+
+impl Shading {
+    /// Parses `physical`, `paper` or `point`.
+    pub fn from_name(name: &str) -> Option<Shading> {
+        match name {
+            "physical" => Some(Shading::Physical),
+            "paper" => Some(Shading::Paper),
+            "point" => Some(Shading::Point),
+            _ => None,
+        }
+    }
+    /// The name used in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Physical => "physical",
+            Shading::Paper => "paper",
+            Shading::Point => "point",
+        }
+    }
+}
+
+/// The filmic curve applied after exposure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ToneCurve {
+    /// Stephen Hill's fit of the ACES RRT + sRGB ODT.
+    #[default]
+    Aces,
+    /// Troy Sobotka's AgX, in the common polynomial approximation.
+    Agx,
+}
+
+impl ToneCurve {
+    /// Parses `aces` or `agx`.
+    pub fn from_name(name: &str) -> Option<ToneCurve> {
+        match name {
+            "aces" => Some(ToneCurve::Aces),
+            "agx" => Some(ToneCurve::Agx),
+            _ => None,
+        }
+    }
+    /// The name used in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ToneCurve::Aces => "aces",
+            ToneCurve::Agx => "agx",
+        }
+    }
+}
+
+/// The `[render]` table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderSettings {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Exposure of the tone-mapped output.
+    pub exposure: Exposure,
+    /// Constant ambient luminance, cd/m², that a white (ρ = 1) surface receives; a surface of
+    /// reflectance ρ gets ρ times it.
+    pub ambient_cd_m2: f64,
+    /// Shading model.
+    pub shading: Shading,
+    /// Tone curve.
+    pub tone_curve: ToneCurve,
+    /// Side of the square LDT texture array every LDT is resampled to.
+    pub ldt_size: u32,
+    /// Whether lights cast shadows (each light can opt out).
+    pub shadows: bool,
+    /// Texels per side of one shadow cube-map face, before the budget.
+    pub shadow_map_size: u32,
+    /// Most memory all shadow maps together may take, MiB; the face size steps down to fit.
+    pub shadow_budget_mb: u32,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            width: 1280,
+            height: 720,
+            exposure: Exposure::Auto,
+            ambient_cd_m2: 0.0,
+            shading: Shading::Physical,
+            tone_curve: ToneCurve::Aces,
+            ldt_size: DEFAULT_LDT_SIZE,
+            shadows: true,
+            shadow_map_size: DEFAULT_SHADOW_MAP_SIZE,
+            shadow_budget_mb: DEFAULT_SHADOW_BUDGET_MB,
+        }
+    }
+}
+
+impl RenderSettings {
+    /// The picture size for optional `width`/`height` overrides (the CLI's `--width`/`--height`):
+    /// both given, or one with the other following this scene's aspect ratio (rounded, at least
+    /// 1), or the scene's own size; [`Error::Invalid`] outside 1..=[`MAX_IMAGE_SIDE`] per side.
+    pub fn size_for(&self, width: Option<u32>, height: Option<u32>) -> Result<(u32, u32), Error> {
+        let (sw, sh) = (u64::from(self.width), u64::from(self.height));
+        let follow = |a: u32, num: u64, den: u64| ((u64::from(a) * num + den / 2) / den).max(1);
+        let (w, h) = match (width, height) {
+            (Some(w), Some(h)) => (u64::from(w), u64::from(h)),
+            (Some(w), None) => (u64::from(w), follow(w, sh, sw)),
+            (None, Some(h)) => (follow(h, sw, sh), u64::from(h)),
+            (None, None) => (sw, sh),
+        };
+        let side = 1..=u64::from(MAX_IMAGE_SIDE);
+        if !side.contains(&w) || !side.contains(&h) {
+            return Err(Error::Invalid {
+                what: "picture size".into(),
+                message: format!("{w}×{h}: expected 1..={MAX_IMAGE_SIDE} per side"),
+            });
+        }
+        Ok((w as u32, h as u32))
+    }
+}
+
+/// A model's placement: scale, then rotation about +Y, then translation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transform {
+    /// Translation, metres.
+    pub translate: [f64; 3],
+    /// Rotation about +Y, radians, counter-clockwise seen from above.
+    pub rotate_y: f64,
+    /// Uniform scale factor (> 0).
+    pub scale: f64,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Transform {
+            translate: [0.0; 3],
+            rotate_y: 0.0,
+            scale: 1.0,
+        }
+    }
+}
+
+impl Transform {
+    /// Applies the transform to a point.
+    pub fn point(&self, p: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.rotate_y.sin_cos();
+        let [x, y, z] = p.map(|v| v * self.scale);
+        [
+            c * x + s * z + self.translate[0],
+            y + self.translate[1],
+            -s * x + c * z + self.translate[2],
+        ]
+    }
+    /// Applies the transform to a normal (rotation only; the scale is uniform).
+    pub fn normal(&self, n: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.rotate_y.sin_cos();
+        [c * n[0] + s * n[2], n[1], -s * n[0] + c * n[2]]
+    }
+}
+
+/// One `[[model]]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDesc {
+    /// OBJ path, relative to the scene file.
+    pub path: String,
+    /// Placement.
+    pub transform: Transform,
+    /// Where `path` is written, for errors found when the file is read.
+    pub location: Option<Location>,
+}
+
+/// Where a light's distribution comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LightSource {
+    /// An LDT image (`.hdr`, `.exr` or `.png`), relative to the scene file.
+    Ldt(String),
+    /// A photometric file under the key `ies`, baked into an LDT when the scene is loaded; IES
+    /// or EULUMDAT, told apart by content.
+    Ies(String),
+    /// A photometric file under the key `photometry`: the same as [`LightSource::Ies`].
+    Photometry(String),
+}
+
+impl LightSource {
+    /// The path as written.
+    pub fn path(&self) -> &str {
+        match self {
+            LightSource::Ldt(p) | LightSource::Ies(p) | LightSource::Photometry(p) => p,
+        }
+    }
+}
+
+/// One `[[light]]`: a luminaire.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightDesc {
+    /// Unique name (default `light-N`, N from 1).
+    pub name: String,
+    /// The distribution.
+    pub source: LightSource,
+    /// Photometric centre, metres.
+    pub position: [f64; 3],
+    /// S, the main axis (θ = 0), unit length.
+    pub aim: [f64; 3],
+    /// O, where φ = 0 points: unit length and orthogonal to `aim` (made so on parsing).
+    pub orient: [f64; 3],
+    /// Multiplies the LDT's candela scale (dimming), ≥ 0.
+    pub intensity: f64,
+    /// Candela of an LDT value of 1.0, overriding the LDT's own metadata.
+    pub candela: Option<f64>,
+    /// Colour temperature, kelvin; `None` keeps the LDT's own colour.
+    pub cct_k: Option<f64>,
+    /// Whether the light is on.
+    pub enabled: bool,
+    /// Whether the scene occludes this light (with `[render] shadows` on).
+    pub shadows: bool,
+    /// Where the source path is written, for errors found when the file is read.
+    pub location: Option<Location>,
+}
+
+/// A parsed and validated scene file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneDesc {
+    /// The camera.
+    pub camera: Camera,
+    /// Output settings.
+    pub render: RenderSettings,
+    /// Models, in file order.
+    pub models: Vec<ModelDesc>,
+    /// Lights, in file order.
+    pub lights: Vec<LightDesc>,
+}
+
+/// `o` made orthogonal to the unit vector `aim` and normalised, or `None` if they are parallel.
+pub fn orthogonalise(aim: [f64; 3], o: [f64; 3]) -> Option<[f64; 3]> {
+    let s = glam::DVec3::from(aim);
+    let o = glam::DVec3::from(o);
+    let p = o - s * o.dot(s);
+    if p.length() < 1e-6 * o.length().max(1e-300) {
+        return None;
+    }
+    Some(p.normalize().into())
+}
+
+/// The orientation used when a light gives none: +X made orthogonal to the aim, or +Z for a light
+/// aimed along X. For a downlight this is the guide's convention (S = −Z or −Y, O = +X).
+pub fn default_orient(aim: [f64; 3]) -> [f64; 3] {
+    orthogonalise(aim, [1.0, 0.0, 0.0])
+        .filter(|_| aim[0].abs() < 0.999)
+        .or_else(|| orthogonalise(aim, [0.0, 0.0, 1.0]))
+        .unwrap_or([0.0, 0.0, 1.0])
+}

@@ -1,0 +1,435 @@
+//! The scene file's text to a validated [`SceneDesc`]: the raw serde tables with their spans,
+//! then every value checked and converted, errors naming file, line, column and key.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::camera::Camera;
+use crate::colour::{CCT_MAX_K, CCT_MIN_K};
+use crate::error::{Error, Location};
+use super::*;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    camera: RawCamera,
+    render: Option<RawRender>,
+    #[serde(default)]
+    model: Vec<RawModel>,
+    #[serde(default)]
+    light: Vec<RawLight>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    position: Spanned<[f64; 3]>,
+    look_at: Spanned<[f64; 3]>,
+    up: Option<Spanned<[f64; 3]>>,
+    fov_y_deg: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRender {
+    width: Option<Spanned<i64>>,
+    height: Option<Spanned<i64>>,
+    exposure_ev: Option<Spanned<toml::Value>>,
+    ambient_cd_m2: Option<Spanned<f64>>,
+    shading: Option<Spanned<String>>,
+    tone_curve: Option<Spanned<String>>,
+    ldt_size: Option<Spanned<i64>>,
+    shadows: Option<bool>,
+    shadow_map_size: Option<Spanned<i64>>,
+    shadow_budget_mb: Option<Spanned<i64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawModel {
+    path: Spanned<String>,
+    transform: Option<RawTransform>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTransform {
+    translate: Option<Spanned<[f64; 3]>>,
+    rotate_y_deg: Option<Spanned<f64>>,
+    scale: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLight {
+    name: Option<Spanned<String>>,
+    ldt: Option<Spanned<String>>,
+    ies: Option<Spanned<String>>,
+    photometry: Option<Spanned<String>>,
+    position: Spanned<[f64; 3]>,
+    aim: Spanned<[f64; 3]>,
+    orient: Option<Spanned<[f64; 3]>>,
+    intensity: Option<Spanned<f64>>,
+    candela: Option<Spanned<f64>>,
+    cct_k: Option<Spanned<f64>>,
+    enabled: Option<bool>,
+    shadows: Option<bool>,
+}
+
+/// Builds errors that point into the scene text.
+struct Ctx<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, offset: usize, key: impl Into<String>, message: impl Into<String>) -> Error {
+        Error::Scene {
+            file: self.file.to_string(),
+            location: Location::from_offset(self.text, offset),
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+
+    fn vector(&self, v: &Spanned<[f64; 3]>, key: &str) -> Result<[f64; 3], Error> {
+        let a = *v.get_ref();
+        if a.iter().any(|c| !c.is_finite()) {
+            return Err(self.err(v.span().start, key, format!("{a:?} is not a finite vector")));
+        }
+        Ok(a)
+    }
+
+    fn direction(&self, v: &Spanned<[f64; 3]>, key: &str) -> Result<[f64; 3], Error> {
+        let a = self.vector(v, key)?;
+        let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        if len < 1e-9 {
+            return Err(self.err(
+                v.span().start,
+                key,
+                "zero-length vector; expected a direction",
+            ));
+        }
+        Ok(a.map(|c| c / len))
+    }
+
+    fn number(
+        &self,
+        v: &Spanned<f64>,
+        key: &str,
+        ok: impl Fn(f64) -> bool,
+        expected: &str,
+    ) -> Result<f64, Error> {
+        let x = *v.get_ref();
+        if !x.is_finite() || !ok(x) {
+            return Err(self.err(
+                v.span().start,
+                key,
+                format!("{x} is out of range; expected {expected}"),
+            ));
+        }
+        Ok(x)
+    }
+
+    fn integer(&self, v: &Spanned<i64>, key: &str, lo: i64, hi: i64) -> Result<u32, Error> {
+        let x = *v.get_ref();
+        if x < lo || x > hi {
+            return Err(self.err(
+                v.span().start,
+                key,
+                format!("{x} is out of range; expected {lo}..={hi}"),
+            ));
+        }
+        Ok(x as u32)
+    }
+
+    /// The `[table]` or `[[array]]` (with its index) that contains byte `offset`, for naming the key
+    /// of errors that toml reports without one.
+    fn table_at(&self, offset: usize) -> String {
+        let mut current = String::new();
+        let mut counts: Vec<(String, usize)> = Vec::new();
+        let mut pos = 0;
+        for line in self.text.split_inclusive('\n') {
+            if pos > offset {
+                break;
+            }
+            let t = line.trim();
+            if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
+                let name = name.trim().to_string();
+                let n = match counts.iter_mut().find(|(k, _)| *k == name) {
+                    Some((_, n)) => {
+                        *n += 1;
+                        *n
+                    }
+                    None => {
+                        counts.push((name.clone(), 0));
+                        0
+                    }
+                };
+                current = format!("{name}[{n}]");
+            } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.split(']').next()) {
+                current = name.trim().to_string();
+            }
+            pos += line.len();
+        }
+        current
+    }
+}
+
+/// Parses and validates a scene file. `file` is only used in error messages.
+pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
+    let cx = Ctx { file, text };
+    let raw: RawScene = toml::from_str(text).map_err(|e| {
+        let offset = e.span().map_or(0, |s| s.start);
+        let message = e.message().trim().to_string();
+        let table = cx.table_at(offset);
+        // toml names an unknown or missing field in backticks; make it part of the key.
+        let field = message
+            .split('`')
+            .nth(1)
+            .filter(|_| message.contains("field"));
+        let key = match (table.is_empty(), field) {
+            (false, Some(f)) if message.starts_with("unknown") => format!("{table}.{f}"),
+            (true, Some(f)) if message.starts_with("unknown") => f.to_string(),
+            (false, _) => table,
+            (true, _) => "(top level)".to_string(),
+        };
+        cx.err(offset, key, message)
+    })?;
+
+    let camera = {
+        let c = &raw.camera;
+        let position = cx.vector(&c.position, "camera.position")?;
+        let look_at = cx.vector(&c.look_at, "camera.look_at")?;
+        let up = match &c.up {
+            Some(u) => cx.direction(u, "camera.up")?,
+            None => [0.0, 1.0, 0.0],
+        };
+        let fov_y_deg = match &c.fov_y_deg {
+            Some(f) => cx.number(
+                f,
+                "camera.fov_y_deg",
+                |x| x > 0.0 && x < 180.0,
+                "0 < degrees < 180",
+            )?,
+            None => 60.0,
+        };
+        let f = glam::DVec3::from(look_at) - glam::DVec3::from(position);
+        if f.length() < 1e-9 {
+            return Err(cx.err(
+                c.look_at.span().start,
+                "camera.look_at",
+                "the camera looks at its own position",
+            ));
+        }
+        if f.normalize().cross(glam::DVec3::from(up)).length() < 1e-6 {
+            let at =
+                c.up.as_ref()
+                    .map_or(c.look_at.span().start, |u| u.span().start);
+            return Err(cx.err(
+                at,
+                "camera.up",
+                "up is parallel to the view direction; the roll is undefined",
+            ));
+        }
+        Camera {
+            position,
+            look_at,
+            up,
+            fov_y: fov_y_deg.to_radians(),
+        }
+    };
+
+    let mut render = RenderSettings::default();
+    if let Some(r) = &raw.render {
+        if let Some(w) = &r.width {
+            render.width = cx.integer(w, "render.width", 1, MAX_IMAGE_SIDE as i64)?;
+        }
+        if let Some(h) = &r.height {
+            render.height = cx.integer(h, "render.height", 1, MAX_IMAGE_SIDE as i64)?;
+        }
+        if let Some(e) = &r.exposure_ev {
+            render.exposure = match e.get_ref() {
+                toml::Value::String(s) if s == "auto" => Exposure::Auto,
+                toml::Value::Float(x) if x.is_finite() => Exposure::Ev100(*x),
+                toml::Value::Integer(x) => Exposure::Ev100(*x as f64),
+                other => {
+                    return Err(cx.err(
+                        e.span().start,
+                        "render.exposure_ev",
+                        format!("{other} is not valid; expected \"auto\" or a number (EV100)"),
+                    ));
+                }
+            };
+        }
+        if let Some(a) = &r.ambient_cd_m2 {
+            render.ambient_cd_m2 =
+                cx.number(a, "render.ambient_cd_m2", |x| x >= 0.0, "a luminance ≥ 0")?;
+        }
+        if let Some(s) = &r.shading {
+            render.shading = Shading::from_name(s.get_ref()).ok_or_else(|| {
+                cx.err(
+                    s.span().start,
+                    "render.shading",
+                    format!("\"{}\" is not a shading mode; expected \"physical\", \"paper\" or \"point\"", s.get_ref()),
+                )
+            })?;
+        }
+        if let Some(s) = &r.tone_curve {
+            render.tone_curve = ToneCurve::from_name(s.get_ref()).ok_or_else(|| {
+                cx.err(
+                    s.span().start,
+                    "render.tone_curve",
+                    format!(
+                        "\"{}\" is not a tone curve; expected \"aces\" or \"agx\"",
+                        s.get_ref()
+                    ),
+                )
+            })?;
+        }
+        if let Some(n) = &r.ldt_size {
+            render.ldt_size = cx.integer(n, "render.ldt_size", 2, 8192)?;
+        }
+        if let Some(on) = r.shadows {
+            render.shadows = on;
+        }
+        if let Some(n) = &r.shadow_map_size {
+            render.shadow_map_size = cx.integer(n, "render.shadow_map_size", 16, 8192)?;
+        }
+        if let Some(n) = &r.shadow_budget_mb {
+            render.shadow_budget_mb = cx.integer(n, "render.shadow_budget_mb", 1, 65536)?;
+        }
+    }
+
+    let mut models = Vec::new();
+    for (i, m) in raw.model.iter().enumerate() {
+        let key = |k: &str| format!("model[{i}].{k}");
+        let mut transform = Transform::default();
+        if let Some(t) = &m.transform {
+            if let Some(v) = &t.translate {
+                transform.translate = cx.vector(v, &key("transform.translate"))?;
+            }
+            if let Some(r) = &t.rotate_y_deg {
+                transform.rotate_y = cx
+                    .number(r, &key("transform.rotate_y_deg"), |_| true, "degrees")?
+                    .to_radians();
+            }
+            if let Some(s) = &t.scale {
+                transform.scale =
+                    cx.number(s, &key("transform.scale"), |x| x > 0.0, "a scale > 0")?;
+            }
+        }
+        if m.path.get_ref().trim().is_empty() {
+            return Err(cx.err(
+                m.path.span().start,
+                key("path"),
+                "empty path; expected an OBJ file",
+            ));
+        }
+        models.push(ModelDesc {
+            path: m.path.get_ref().clone(),
+            transform,
+            location: Some(Location::from_offset(text, m.path.span().start)),
+        });
+    }
+
+    let mut lights: Vec<LightDesc> = Vec::new();
+    for (i, l) in raw.light.iter().enumerate() {
+        let key = |k: &str| format!("light[{i}].{k}");
+        let name = match &l.name {
+            Some(n) if n.get_ref().trim().is_empty() => {
+                return Err(cx.err(n.span().start, key("name"), "empty name"));
+            }
+            Some(n) => {
+                if lights.iter().any(|o| o.name == *n.get_ref()) {
+                    return Err(cx.err(
+                        n.span().start,
+                        key("name"),
+                        format!("duplicate light name \"{}\"", n.get_ref()),
+                    ));
+                }
+                n.get_ref().clone()
+            }
+            None => format!("light-{}", i + 1),
+        };
+        let given: Vec<(&str, &Spanned<String>)> = [
+            ("ldt", &l.ldt),
+            ("ies", &l.ies),
+            ("photometry", &l.photometry),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
+        .collect();
+        let (source, src_span) = match given.as_slice() {
+            [("ldt", p)] => (LightSource::Ldt(p.get_ref().clone()), p.span()),
+            [("ies", p)] => (LightSource::Ies(p.get_ref().clone()), p.span()),
+            [(_, p)] => (LightSource::Photometry(p.get_ref().clone()), p.span()),
+            [] => {
+                return Err(cx.err(
+                    l.position.span().start,
+                    format!("light[{i}]"),
+                    "missing key: ldt = \"….hdr\" (an LDT image) or photometry = \"….ies\" / \"….ldt\" (IES or EULUMDAT)",
+                ));
+            }
+            [_, (k, p), ..] => {
+                return Err(cx.err(
+                    p.span().start,
+                    key(k),
+                    "give one of ldt, ies and photometry, not several",
+                ));
+            }
+        };
+        let position = cx.vector(&l.position, &key("position"))?;
+        let aim = cx.direction(&l.aim, &key("aim"))?;
+        let orient = match &l.orient {
+            Some(o) => {
+                let o_unit = cx.direction(o, &key("orient"))?;
+                orthogonalise(aim, o_unit).ok_or_else(|| {
+                    cx.err(
+                        o.span().start,
+                        key("orient"),
+                        "orient is parallel to aim; φ = 0 is undefined",
+                    )
+                })?
+            }
+            None => default_orient(aim),
+        };
+        let intensity = match &l.intensity {
+            Some(v) => cx.number(v, &key("intensity"), |x| x >= 0.0, "a factor ≥ 0")?,
+            None => 1.0,
+        };
+        let candela = match &l.candela {
+            Some(v) => Some(cx.number(v, &key("candela"), |x| x > 0.0, "candela > 0")?),
+            None => None,
+        };
+        let cct_k = match &l.cct_k {
+            Some(v) => Some(cx.number(
+                v,
+                &key("cct_k"),
+                |x| (CCT_MIN_K..=CCT_MAX_K).contains(&x),
+                "a colour temperature from 1000 to 25000 K",
+            )?),
+            None => None,
+        };
+        lights.push(LightDesc {
+            name,
+            source,
+            position,
+            aim,
+            orient,
+            intensity,
+            candela,
+            cct_k,
+            enabled: l.enabled.unwrap_or(true),
+            shadows: l.shadows.unwrap_or(true),
+            location: Some(Location::from_offset(text, src_span.start)),
+        });
+    }
+
+    Ok(SceneDesc {
+        camera,
+        render,
+        models,
+        lights,
+    })
+}
