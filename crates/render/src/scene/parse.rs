@@ -4,10 +4,10 @@
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::*;
 use crate::camera::Camera;
 use crate::colour::{CCT_MAX_K, CCT_MIN_K};
 use crate::error::{Error, Location};
-use super::*;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -198,9 +198,7 @@ fn duplicate_names_and_double_sources_are_rejected() {
 #[test]
 fn photometry_takes_either_format_beside_ies() {
     let s = parse_scene(
-        &format!(
-            "{CAM}[[light]]\nphotometry = \"lum.ldt\"\nposition = [0,2,0]\naim = [0,-1,0]\n"
-        ),
+        &format!("{CAM}[[light]]\nphotometry = \"lum.ldt\"\nposition = [0,2,0]\naim = [0,-1,0]\n"),
         "s.toml",
     )
     .unwrap();
