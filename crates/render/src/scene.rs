@@ -317,6 +317,8 @@ struct RawScene {
     model: Vec<RawModel>,
     #[serde(default)]
     light: Vec<RawLight>,
+    #[serde(rename = "grid")] // [[grid]] calculation surfaces: read and checked by gonio-calc
+    _grid: Option<serde::de::IgnoredAny>,
 }
 
 #[derive(Deserialize)]
