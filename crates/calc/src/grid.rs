@@ -332,6 +332,8 @@ fn parse_grid(cx: &Ctx, i: usize, g: &RawGrid, start: usize) -> Result<Grid, Err
     if g.flip == Some(true) {
         normal = -normal;
     }
+    // x̂ × (−ẑ) has a −0 component; reports should say 0.
+    let normal = normal + DVec3::ZERO;
     Ok(Grid {
         name,
         origin: origin.into(),

@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::{Failure, info, photometry_convert, render, view};
+use gonio_cli::{Failure, calc, info, photometry_convert, render, view};
 
 #[derive(Parser)]
 #[command(
@@ -25,6 +25,8 @@ enum Command {
     Convert(photometry_convert::Args),
     /// Render a scene file to a PNG (and linear EXRs of luminance and illuminance)
     Render(Box<render::Args>),
+    /// Compute the direct illuminance on a scene's calculation grids: Ē, Emin, U0, PASS/FAIL
+    Calc(calc::Args),
     /// Open a scene in a window: move, dim, recolour and switch luminaires live; Ctrl+S saves
     View(view::ViewArgs),
     /// Light the test room with one LDT image or IES/EULUMDAT file, reloading it on every save
@@ -55,6 +57,18 @@ fn main() -> ExitCode {
                 Err(f) => fail("render", &f),
             }
         }
+        Command::Calc(args) => match calc::run(&args, &mut |l| eprintln!("gonio calc: {l}")) {
+            Ok(outcome) => {
+                print!("{}", outcome.text);
+                if args.check && !outcome.all_pass {
+                    eprintln!("gonio calc: a requirement is not met");
+                    ExitCode::from(calc::EXIT_REQUIREMENT_FAILED)
+                } else {
+                    ExitCode::SUCCESS
+                }
+            }
+            Err(f) => fail("calc", &f),
+        },
         Command::View(args) => match view::view(&args, &mut |l| eprintln!("gonio view: {l}")) {
             Ok(()) => ExitCode::SUCCESS,
             Err(f) => fail("view", &f),

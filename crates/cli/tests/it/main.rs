@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod calc;
 mod eulumdat;
 mod ies2ldt;
 mod info;

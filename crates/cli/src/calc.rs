@@ -1,0 +1,326 @@
+//! `gonio calc SCENE.toml`: the numbers a lighting designer signs off, per calculation grid.
+//!
+//! Reads the scene and its `[[grid]]` tables, computes the direct illuminance point by point
+//! with `gonio-calc` (exact shadow rays, on the CPU) and reports, per grid, the points and
+//! spacing, Ē, Emin, Emax, U0, Ud, the maintenance factor and PASS/FAIL against the
+//! requirements, as text or one JSON object; optionally one CSV per grid. Values are
+//! maintained (MF × E) and direct only: no interreflections.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use gonio_calc::{Grid, GridResult, Occluder, compute, parse_grids};
+use gonio_files::FsAssets;
+use gonio_render::Scene;
+use serde_json::{Value, json};
+
+use crate::Failure;
+
+/// The exit code of `--check` when a grid fails a requirement.
+pub const EXIT_REQUIREMENT_FAILED: u8 = 3;
+
+/// Arguments of `gonio calc`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// The scene file (TOML) with one or more `[[grid]]` tables.
+    pub scene: PathBuf,
+    /// Print one JSON object instead of the report.
+    #[arg(long)]
+    pub json: bool,
+    /// Add each light's share of every grid's average.
+    #[arg(long)]
+    pub per_light: bool,
+    /// Write one CSV per grid (x, y, z, maintained lux) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub csv: Option<PathBuf>,
+    /// Exit with code 3 when any grid fails a requirement.
+    #[arg(long)]
+    pub check: bool,
+}
+
+impl From<gonio_calc::Error> for Failure {
+    fn from(e: gonio_calc::Error) -> Failure {
+        // Every gonio-calc error is about the scene file.
+        Failure::of(true, &e)
+    }
+}
+
+/// What was computed: the text to print and whether every requirement was met.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The report or the JSON object, ending in a newline.
+    pub text: String,
+    /// False when some grid failed a requirement (grids without requirements pass).
+    pub all_pass: bool,
+    /// The CSV files written.
+    pub written: Vec<PathBuf>,
+}
+
+/// Computes every grid of the scene as `args` say; `log` receives warnings.
+pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure> {
+    let started = Instant::now();
+    let text = std::fs::read_to_string(&args.scene).map_err(|e| {
+        Failure::BadInput(format!(
+            "{}: cannot read the scene file: {e}",
+            args.scene.display()
+        ))
+    })?;
+    let file_name = args.scene.display().to_string();
+    let assets = FsAssets::beside(&args.scene);
+    let scene = Scene::load(&text, &file_name, &assets)?;
+    for w in &scene.warnings {
+        log(format!("warning: {w}"));
+    }
+    let grids = parse_grids(&text, &file_name)?;
+    if grids.is_empty() {
+        return Err(Failure::BadInput(format!(
+            "{file_name}: no [[grid]] tables: add a calculation surface (see the README's \
+             \"Calculation surfaces\")"
+        )));
+    }
+    let occluder = Occluder::new(&scene.mesh);
+    let results: Vec<GridResult> = grids
+        .iter()
+        .map(|g| compute(&scene, &occluder, g))
+        .collect();
+    let seconds = started.elapsed().as_secs_f64();
+    let all_pass = results.iter().all(|r| r.pass != Some(false));
+
+    let mut written = Vec::new();
+    if let Some(dir) = &args.csv {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            Failure::Failed(format!("{}: cannot create the folder: {e}", dir.display()))
+        })?;
+        for (name, (g, r)) in csv_names(&grids).iter().zip(grids.iter().zip(&results)) {
+            let path = dir.join(name);
+            gonio_files::write_atomic(&path, csv(g, r).as_bytes())
+                .map_err(|e| Failure::Failed(e.to_string()))?;
+            written.push(path);
+        }
+    }
+
+    let text = if args.json {
+        let mut s = serde_json::to_string_pretty(&report_json(
+            &file_name,
+            &scene,
+            &occluder,
+            &grids,
+            &results,
+            args.per_light,
+        ))
+        .map_err(|e| Failure::Failed(format!("cannot write JSON: {e}")))?;
+        s.push('\n');
+        s
+    } else {
+        report_text(
+            &file_name,
+            &scene,
+            &occluder,
+            &grids,
+            &results,
+            args.per_light,
+            seconds,
+        )
+    };
+    Ok(Outcome {
+        text,
+        all_pass,
+        written,
+    })
+}
+
+/// File names for the grids' CSVs: the name made safe for any file system, unique.
+fn csv_names(grids: &[Grid]) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for g in grids {
+        let slug: String = g
+            .name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '-'
+                }
+            })
+            .collect();
+        let slug = slug.trim_matches('-').to_string();
+        let slug = if slug.is_empty() {
+            "grid".to_string()
+        } else {
+            slug
+        };
+        let mut name = format!("{slug}.csv");
+        let mut n = 2;
+        while names.contains(&name) {
+            name = format!("{slug}-{n}.csv");
+            n += 1;
+        }
+        names.push(name);
+    }
+    names
+}
+
+fn csv(g: &Grid, r: &GridResult) -> String {
+    let mut s = format!(
+        "# {}: maintained direct illuminance (MF = {}), lux\ni,j,x,y,z,lux\n",
+        g.name, g.maintenance_factor
+    );
+    for (k, (p, e)) in r.points.iter().zip(&r.lux).enumerate() {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{e:.3}",
+            k % g.nx,
+            k / g.nx,
+            p[0],
+            p[1],
+            p[2]
+        );
+    }
+    s
+}
+
+fn round(x: f64, digits: i32) -> f64 {
+    let k = 10f64.powi(digits);
+    (x * k).round() / k
+}
+
+fn per_light_json(scene: &Scene, r: &GridResult) -> Value {
+    scene
+        .lights
+        .iter()
+        .zip(&r.per_light_avg)
+        .map(|(l, &e)| {
+            json!({
+                "name": l.name,
+                "enabled": l.enabled,
+                "e_avg": e,
+                "share": (r.stats.e_avg > 0.0).then(|| e / r.stats.e_avg),
+            })
+        })
+        .collect()
+}
+
+fn report_json(
+    file: &str,
+    scene: &Scene,
+    occluder: &Occluder,
+    grids: &[Grid],
+    results: &[GridResult],
+    per_light: bool,
+) -> Value {
+    let grids: Vec<Value> = grids
+        .iter()
+        .zip(results)
+        .map(|(g, r)| {
+            let points: Vec<[f64; 4]> = r
+                .points
+                .iter()
+                .zip(&r.lux)
+                .map(|(p, &e)| [p[0], p[1], p[2], e])
+                .collect();
+            let mut o = json!({
+                "name": g.name,
+                "origin": g.origin,
+                "u": g.u,
+                "v": g.v,
+                "normal": g.normal,
+                "spacing": g.spacing,
+                "border": g.border,
+                "nx": g.nx,
+                "ny": g.ny,
+                "maintenance_factor": g.maintenance_factor,
+                "required_lux": g.required_lux,
+                "required_u0": g.required_u0,
+                "e_avg": r.stats.e_avg,
+                "e_min": r.stats.e_min,
+                "e_max": r.stats.e_max,
+                "u0": r.stats.u0,
+                "ud": r.stats.ud,
+                "pass": r.pass,
+                "points": points,
+            });
+            if per_light {
+                o["lights"] = per_light_json(scene, r);
+            }
+            o
+        })
+        .collect();
+    let any = results.iter().any(|r| r.pass.is_some());
+    json!({
+        "scene": file,
+        "method": "direct illuminance point by point, exact ray-cast occlusion; no interreflections; values maintained (MF × E)",
+        "lights": scene.lights.len(),
+        "lights_on": scene.lights.iter().filter(|l| l.enabled).count(),
+        "triangles": occluder.triangle_count(),
+        "pass": any.then(|| results.iter().all(|r| r.pass != Some(false))),
+        "grids": grids,
+    })
+}
+
+fn report_text(
+    file: &str,
+    scene: &Scene,
+    occluder: &Occluder,
+    grids: &[Grid],
+    results: &[GridResult],
+    per_light: bool,
+    seconds: f64,
+) -> String {
+    let on = scene.lights.iter().filter(|l| l.enabled).count();
+    let mut s = format!(
+        "{file}: {} grid{}, {} light{} ({on} on), {} triangles, {:.2} s\n\
+         Direct light only (no interreflections); values maintained (MF × E).\n",
+        grids.len(),
+        if grids.len() == 1 { "" } else { "s" },
+        scene.lights.len(),
+        if scene.lights.len() == 1 { "" } else { "s" },
+        occluder.triangle_count(),
+        seconds,
+    );
+    for (g, r) in grids.iter().zip(results) {
+        let st = &r.stats;
+        let ratio = |u: Option<f64>| u.map_or("-".to_string(), |u| format!("{:.2}", round(u, 2)));
+        let _ = writeln!(
+            s,
+            "\n{}: {} × {} = {} points, spacing {:.3} m, border {} m, MF {}",
+            g.name,
+            g.nx,
+            g.ny,
+            g.nx * g.ny,
+            g.spacing,
+            g.border,
+            g.maintenance_factor
+        );
+        let req_lux = g
+            .required_lux
+            .map_or(String::new(), |x| format!("   required ≥ {x} lx"));
+        let req_u0 = g
+            .required_u0
+            .map_or(String::new(), |x| format!("   required ≥ {x}"));
+        let _ = writeln!(s, "  Ē     {:>9.1} lx{req_lux}", st.e_avg);
+        let _ = writeln!(s, "  Emin  {:>9.1} lx", st.e_min);
+        let _ = writeln!(s, "  Emax  {:>9.1} lx", st.e_max);
+        let _ = writeln!(s, "  U0    {:>9}{req_u0}", ratio(st.u0));
+        let _ = writeln!(s, "  Ud    {:>9}", ratio(st.ud));
+        if per_light {
+            for (l, &e) in scene.lights.iter().zip(&r.per_light_avg) {
+                let share = if st.e_avg > 0.0 {
+                    format!("{:5.1} %", 100.0 * e / st.e_avg)
+                } else {
+                    "    - ".to_string()
+                };
+                let off = if l.enabled { "" } else { "  (off)" };
+                let _ = writeln!(s, "    {:<20} {:>9.1} lx  {share}{off}", l.name, e);
+            }
+        }
+        let verdict = match r.pass {
+            None => "no requirements",
+            Some(true) => "PASS",
+            Some(false) => "FAIL",
+        };
+        let _ = writeln!(s, "  {verdict}");
+    }
+    s
+}

@@ -1,0 +1,216 @@
+//! `gonio calc` end to end: the real binary on a scene written into a temporary folder.
+
+use std::path::Path;
+use std::process::Output;
+
+use crate::stderr;
+
+const IES: &str =
+    "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 1 1 2 0 0 0\n1 1 0\n0 90 180\n0\n1000 1000 1000\n";
+
+/// A 1000 cd isotropic light 2 m above the origin over a floor, and `grids`.
+fn scene(dir: &Path, grids: &str) -> std::path::PathBuf {
+    std::fs::write(
+        dir.join("floor.obj"),
+        "v -10 0 10\nv 10 0 10\nv 10 0 -10\nv -10 0 -10\nf 1 2 3 4\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("iso.ies"), IES).unwrap();
+    let path = dir.join("room.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\n\n\
+             [[model]]\npath = \"floor.obj\"\n\n\
+             [[light]]\nname = \"iso\"\nies = \"iso.ies\"\nposition = [0.0, 2.0, 0.0]\n\
+             aim = [0.0, -1.0, 0.0]\n\n\
+             [[light]]\nname = \"spare\"\nies = \"iso.ies\"\nposition = [1.0, 2.0, 0.0]\n\
+             aim = [0.0, -1.0, 0.0]\nenabled = false\n\n{grids}"
+        ),
+    )
+    .unwrap();
+    path
+}
+
+/// One point under the light: E = 1000 cd / (2 m)² = 250 lx, maintained × 0.8 = 200 lx.
+const CENTRE: &str = "[[grid]]\nname = \"centre\"\nheight = 0.0\nmin = [-0.5, -0.5]\n\
+                      max = [0.5, 0.5]\nspacing = 1\nmaintenance_factor = 0.8\n\
+                      required_lux = 150\n";
+/// 3 × 3 points over 6 m × 6 m, no requirements.
+const WIDE: &str = "\n[[grid]]\nname = \"wide floor\"\nheight = 0.0\nmin = [-3.0, -3.0]\n\
+                    max = [3.0, 3.0]\nspacing = 2\n";
+/// The same floor asking for more uniformity than one light gives.
+const STRICT: &str = "\n[[grid]]\nname = \"strict\"\nheight = 0.0\nmin = [-3.0, -3.0]\n\
+                      max = [3.0, 3.0]\nspacing = 2\nrequired_u0 = 0.9\n";
+
+fn calc(args: &[&str]) -> Output {
+    crate::gonio_command()
+        .arg("calc")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn num(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
+}
+
+#[test]
+fn json_holds_every_grid_with_its_points_and_statistics() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(dir.path(), &format!("{CENTRE}{WIDE}"));
+    let o = calc(&[path.to_str().unwrap(), "--json", "--per-light"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    assert_eq!(v["pass"], serde_json::json!(true));
+    let grids = v["grids"].as_array().unwrap();
+    assert_eq!(grids.len(), 2);
+    for g in grids {
+        for key in [
+            "name",
+            "origin",
+            "u",
+            "v",
+            "normal",
+            "spacing",
+            "nx",
+            "ny",
+            "points",
+            "e_avg",
+            "e_min",
+            "e_max",
+            "u0",
+            "ud",
+            "maintenance_factor",
+            "pass",
+            "lights",
+        ] {
+            assert!(g.get(key).is_some(), "grid {} lacks {key}", g["name"]);
+        }
+        assert_eq!(g["normal"], serde_json::json!([0.0, 1.0, 0.0]));
+        let points = g["points"].as_array().unwrap();
+        let n = g["nx"].as_u64().unwrap() * g["ny"].as_u64().unwrap();
+        assert_eq!(points.len() as u64, n);
+        let lux: Vec<f64> = points
+            .iter()
+            .map(|p| {
+                let p = p.as_array().unwrap();
+                assert_eq!(p.len(), 4);
+                num(&p[3])
+            })
+            .collect();
+        // The statistics from the points themselves.
+        let avg = lux.iter().sum::<f64>() / lux.len() as f64;
+        let min = lux.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = lux.iter().copied().fold(0.0, f64::max);
+        assert!((num(&g["e_avg"]) - avg).abs() < 1e-9 * avg);
+        assert_eq!(num(&g["e_min"]), min);
+        assert_eq!(num(&g["e_max"]), max);
+        assert!((num(&g["u0"]) - min / avg).abs() < 1e-12);
+        assert!((num(&g["ud"]) - min / max).abs() < 1e-12);
+        // The switched-off light has no share; the other has all of it.
+        let lights = g["lights"].as_array().unwrap();
+        assert_eq!(lights[0]["name"], "iso");
+        assert!((num(&lights[0]["share"]) - 1.0).abs() < 1e-12);
+        assert_eq!(num(&lights[1]["e_avg"]), 0.0);
+    }
+    let centre = &grids[0];
+    assert_eq!(centre["name"], "centre");
+    let first: Vec<f64> = centre["points"][0]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(num)
+        .collect();
+    assert_eq!(first[..3], [0.0, 0.0, 0.0]);
+    // 1000 cd at 2 m straight above: 250 lx, maintained 0.8 × 250 = 200 lx.
+    assert!(
+        (num(&centre["e_avg"]) - 200.0).abs() < 0.2,
+        "{}",
+        centre["e_avg"]
+    );
+    assert_eq!(num(&centre["maintenance_factor"]), 0.8);
+    assert_eq!(centre["pass"], serde_json::json!(true));
+    let wide = &grids[1];
+    assert_eq!(
+        (wide["nx"].as_u64(), wide["ny"].as_u64()),
+        (Some(3), Some(3))
+    );
+    assert_eq!(num(&wide["spacing"]), 2.0);
+    assert!(wide["pass"].is_null(), "no requirements: {}", wide["pass"]);
+    // The corner point (−2, 0, 2): d² = 12, cos ε = 2/√12, E = 1000 · 2 / 12^1.5 = 48.11 lx.
+    assert!(
+        (num(&wide["points"][0][3]) - 48.11).abs() < 0.1,
+        "{}",
+        wide["points"][0]
+    );
+}
+
+#[test]
+fn check_exits_3_when_a_requirement_fails_and_the_report_says_fail() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(dir.path(), &format!("{CENTRE}{STRICT}"));
+    let p = path.to_str().unwrap();
+    let o = calc(&[p, "--check"]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let report = String::from_utf8_lossy(&o.stdout);
+    assert!(report.contains("Direct light only"), "{report}");
+    let strict = report.split("strict:").nth(1).expect("the strict grid");
+    assert!(strict.contains("FAIL"), "{report}");
+    assert!(
+        report.split("strict:").next().unwrap().contains("PASS"),
+        "{report}"
+    );
+    // Without --check the same scene is a successful run.
+    assert_eq!(calc(&[p]).status.code(), Some(0));
+    // With every requirement met, --check is 0.
+    let ok = scene(dir.path(), CENTRE);
+    assert_eq!(
+        calc(&[ok.to_str().unwrap(), "--check"]).status.code(),
+        Some(0)
+    );
+}
+
+#[test]
+fn csv_writes_one_file_per_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(dir.path(), &format!("{CENTRE}{WIDE}"));
+    let out = dir.path().join("csv");
+    let o = calc(&[path.to_str().unwrap(), "--csv", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["centre.csv", "wide-floor.csv"]);
+    let wide = std::fs::read_to_string(out.join("wide-floor.csv")).unwrap();
+    let rows: Vec<&str> = wide.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows[0], "i,j,x,y,z,lux");
+    assert_eq!(rows.len(), 1 + 9);
+    // The middle point is under the light: 250 lx.
+    let middle: Vec<f64> = rows[5].split(',').map(|c| c.parse().unwrap()).collect();
+    assert_eq!(middle[..5], [1.0, 1.0, 0.0, 0.0, 0.0]);
+    assert!((middle[5] - 250.0).abs() < 0.25, "{}", rows[5]);
+}
+
+#[test]
+fn bad_grids_and_scenes_without_grids_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(
+        dir.path(),
+        "[[grid]]\nheight = 0.0\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\nspacing = -1\n",
+    );
+    let o = calc(&[path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    // The grid starts on line 21 of the scene file; spacing is its fifth line.
+    assert!(
+        stderr(&o).contains("room.toml:25:11: grid[0].spacing:"),
+        "{}",
+        stderr(&o)
+    );
+    let none = scene(dir.path(), "");
+    let o = calc(&[none.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no [[grid]] tables"), "{}", stderr(&o));
+}
