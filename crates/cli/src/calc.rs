@@ -79,12 +79,14 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
              \"Calculation surfaces\")"
         )));
     }
+    let load_seconds = started.elapsed().as_secs_f64();
+    let started = Instant::now();
     let occluder = Occluder::new(&scene.mesh);
     let results: Vec<GridResult> = grids
         .iter()
         .map(|g| compute(&scene, &occluder, g))
         .collect();
-    let seconds = started.elapsed().as_secs_f64();
+    let compute_seconds = started.elapsed().as_secs_f64();
     let all_pass = results.iter().all(|r| r.pass != Some(false));
 
     let mut written = Vec::new();
@@ -100,28 +102,21 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         }
     }
 
+    let report = Report {
+        file: &file_name,
+        scene: &scene,
+        triangles: occluder.triangle_count(),
+        grids: &grids,
+        results: &results,
+        per_light: args.per_light,
+    };
     let text = if args.json {
-        let mut s = serde_json::to_string_pretty(&report_json(
-            &file_name,
-            &scene,
-            &occluder,
-            &grids,
-            &results,
-            args.per_light,
-        ))
-        .map_err(|e| Failure::Failed(format!("cannot write JSON: {e}")))?;
+        let mut s = serde_json::to_string_pretty(&report.json())
+            .map_err(|e| Failure::Failed(format!("cannot write JSON: {e}")))?;
         s.push('\n');
         s
     } else {
-        report_text(
-            &file_name,
-            &scene,
-            &occluder,
-            &grids,
-            &results,
-            args.per_light,
-            seconds,
-        )
+        report.text(load_seconds, compute_seconds)
     };
     Ok(Outcome {
         text,
@@ -202,125 +197,129 @@ fn per_light_json(scene: &Scene, r: &GridResult) -> Value {
         .collect()
 }
 
-fn report_json(
-    file: &str,
-    scene: &Scene,
-    occluder: &Occluder,
-    grids: &[Grid],
-    results: &[GridResult],
+/// Everything one report shows.
+struct Report<'a> {
+    file: &'a str,
+    scene: &'a Scene,
+    triangles: usize,
+    grids: &'a [Grid],
+    results: &'a [GridResult],
     per_light: bool,
-) -> Value {
-    let grids: Vec<Value> = grids
-        .iter()
-        .zip(results)
-        .map(|(g, r)| {
-            let points: Vec<[f64; 4]> = r
-                .points
-                .iter()
-                .zip(&r.lux)
-                .map(|(p, &e)| [p[0], p[1], p[2], e])
-                .collect();
-            let mut o = json!({
-                "name": g.name,
-                "origin": g.origin,
-                "u": g.u,
-                "v": g.v,
-                "normal": g.normal,
-                "spacing": g.spacing,
-                "border": g.border,
-                "nx": g.nx,
-                "ny": g.ny,
-                "maintenance_factor": g.maintenance_factor,
-                "required_lux": g.required_lux,
-                "required_u0": g.required_u0,
-                "e_avg": r.stats.e_avg,
-                "e_min": r.stats.e_min,
-                "e_max": r.stats.e_max,
-                "u0": r.stats.u0,
-                "ud": r.stats.ud,
-                "pass": r.pass,
-                "points": points,
-            });
-            if per_light {
-                o["lights"] = per_light_json(scene, r);
-            }
-            o
-        })
-        .collect();
-    let any = results.iter().any(|r| r.pass.is_some());
-    json!({
-        "scene": file,
-        "method": "direct illuminance point by point, exact ray-cast occlusion; no interreflections; values maintained (MF × E)",
-        "lights": scene.lights.len(),
-        "lights_on": scene.lights.iter().filter(|l| l.enabled).count(),
-        "triangles": occluder.triangle_count(),
-        "pass": any.then(|| results.iter().all(|r| r.pass != Some(false))),
-        "grids": grids,
-    })
 }
 
-fn report_text(
-    file: &str,
-    scene: &Scene,
-    occluder: &Occluder,
-    grids: &[Grid],
-    results: &[GridResult],
-    per_light: bool,
-    seconds: f64,
-) -> String {
-    let on = scene.lights.iter().filter(|l| l.enabled).count();
-    let mut s = format!(
-        "{file}: {} grid{}, {} light{} ({on} on), {} triangles, {:.2} s\n\
-         Direct light only (no interreflections); values maintained (MF × E).\n",
-        grids.len(),
-        if grids.len() == 1 { "" } else { "s" },
-        scene.lights.len(),
-        if scene.lights.len() == 1 { "" } else { "s" },
-        occluder.triangle_count(),
-        seconds,
-    );
-    for (g, r) in grids.iter().zip(results) {
-        let st = &r.stats;
-        let ratio = |u: Option<f64>| u.map_or("-".to_string(), |u| format!("{:.2}", round(u, 2)));
-        let _ = writeln!(
-            s,
-            "\n{}: {} × {} = {} points, spacing {:.3} m, border {} m, MF {}",
-            g.name,
-            g.nx,
-            g.ny,
-            g.nx * g.ny,
-            g.spacing,
-            g.border,
-            g.maintenance_factor
-        );
-        let req_lux = g
-            .required_lux
-            .map_or(String::new(), |x| format!("   required ≥ {x} lx"));
-        let req_u0 = g
-            .required_u0
-            .map_or(String::new(), |x| format!("   required ≥ {x}"));
-        let _ = writeln!(s, "  Ē     {:>9.1} lx{req_lux}", st.e_avg);
-        let _ = writeln!(s, "  Emin  {:>9.1} lx", st.e_min);
-        let _ = writeln!(s, "  Emax  {:>9.1} lx", st.e_max);
-        let _ = writeln!(s, "  U0    {:>9}{req_u0}", ratio(st.u0));
-        let _ = writeln!(s, "  Ud    {:>9}", ratio(st.ud));
-        if per_light {
-            for (l, &e) in scene.lights.iter().zip(&r.per_light_avg) {
-                let share = if st.e_avg > 0.0 {
-                    format!("{:5.1} %", 100.0 * e / st.e_avg)
-                } else {
-                    "    - ".to_string()
-                };
-                let off = if l.enabled { "" } else { "  (off)" };
-                let _ = writeln!(s, "    {:<20} {:>9.1} lx  {share}{off}", l.name, e);
-            }
-        }
-        let verdict = match r.pass {
-            None => "no requirements",
-            Some(true) => "PASS",
-            Some(false) => "FAIL",
-        };
-        let _ = writeln!(s, "  {verdict}");
+impl Report<'_> {
+    fn json(&self) -> Value {
+        let (scene, results, per_light) = (self.scene, self.results, self.per_light);
+        let grids: Vec<Value> = self
+            .grids
+            .iter()
+            .zip(results)
+            .map(|(g, r)| {
+                let points: Vec<[f64; 4]> = r
+                    .points
+                    .iter()
+                    .zip(&r.lux)
+                    .map(|(p, &e)| [p[0], p[1], p[2], e])
+                    .collect();
+                let mut o = json!({
+                    "name": g.name,
+                    "origin": g.origin,
+                    "u": g.u,
+                    "v": g.v,
+                    "normal": g.normal,
+                    "spacing": g.spacing,
+                    "border": g.border,
+                    "nx": g.nx,
+                    "ny": g.ny,
+                    "maintenance_factor": g.maintenance_factor,
+                    "required_lux": g.required_lux,
+                    "required_u0": g.required_u0,
+                    "e_avg": r.stats.e_avg,
+                    "e_min": r.stats.e_min,
+                    "e_max": r.stats.e_max,
+                    "u0": r.stats.u0,
+                    "ud": r.stats.ud,
+                    "pass": r.pass,
+                    "points": points,
+                });
+                if per_light {
+                    o["lights"] = per_light_json(scene, r);
+                }
+                o
+            })
+            .collect();
+        let any = results.iter().any(|r| r.pass.is_some());
+        json!({
+            "scene": self.file,
+            "method": "direct illuminance point by point, exact ray-cast occlusion; no interreflections; values maintained (MF × E)",
+            "lights": scene.lights.len(),
+            "lights_on": scene.lights.iter().filter(|l| l.enabled).count(),
+            "triangles": self.triangles,
+            "pass": any.then(|| results.iter().all(|r| r.pass != Some(false))),
+            "grids": grids,
+        })
     }
-    s
+
+    fn text(&self, load_seconds: f64, compute_seconds: f64) -> String {
+        let (scene, grids, results, per_light) =
+            (self.scene, self.grids, self.results, self.per_light);
+        let on = scene.lights.iter().filter(|l| l.enabled).count();
+        let mut s = format!(
+            "{}: {} grid{}, {} light{} ({on} on), {} triangles; loaded in {load_seconds:.2} s, \
+         computed in {:.1} ms\n\
+         Direct light only (no interreflections); values maintained (MF × E).\n",
+            self.file,
+            grids.len(),
+            if grids.len() == 1 { "" } else { "s" },
+            scene.lights.len(),
+            if scene.lights.len() == 1 { "" } else { "s" },
+            self.triangles,
+            1e3 * compute_seconds,
+        );
+        for (g, r) in grids.iter().zip(results) {
+            let st = &r.stats;
+            let ratio =
+                |u: Option<f64>| u.map_or("-".to_string(), |u| format!("{:.2}", round(u, 2)));
+            let _ = writeln!(
+                s,
+                "\n{}: {} × {} = {} points, spacing {:.3} m, border {} m, MF {}",
+                g.name,
+                g.nx,
+                g.ny,
+                g.nx * g.ny,
+                g.spacing,
+                g.border,
+                g.maintenance_factor
+            );
+            let req_lux = g
+                .required_lux
+                .map_or(String::new(), |x| format!("   required ≥ {x} lx"));
+            let req_u0 = g
+                .required_u0
+                .map_or(String::new(), |x| format!("   required ≥ {x}"));
+            let _ = writeln!(s, "  Ē     {:>9.1} lx{req_lux}", st.e_avg);
+            let _ = writeln!(s, "  Emin  {:>9.1} lx", st.e_min);
+            let _ = writeln!(s, "  Emax  {:>9.1} lx", st.e_max);
+            let _ = writeln!(s, "  U0    {:>9}{req_u0}", ratio(st.u0));
+            let _ = writeln!(s, "  Ud    {:>9}", ratio(st.ud));
+            if per_light {
+                for (l, &e) in scene.lights.iter().zip(&r.per_light_avg) {
+                    let share = if st.e_avg > 0.0 {
+                        format!("{:5.1} %", 100.0 * e / st.e_avg)
+                    } else {
+                        "    - ".to_string()
+                    };
+                    let off = if l.enabled { "" } else { "  (off)" };
+                    let _ = writeln!(s, "    {:<20} {:>9.1} lx  {share}{off}", l.name, e);
+                }
+            }
+            let verdict = match r.pass {
+                None => "no requirements",
+                Some(true) => "PASS",
+                Some(false) => "FAIL",
+            };
+            let _ = writeln!(s, "  {verdict}");
+        }
+        s
+    }
 }
