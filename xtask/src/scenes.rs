@@ -526,8 +526,32 @@ fn living_room_toml() -> String {
             fmt(z),
         );
     }
+    out.push_str(LIVING_ROOM_GRIDS);
     out
 }
+
+/// The calculation surfaces `gonio calc` reports on (the README's example): the dining table's
+/// top and the back wall behind the sofa.
+const LIVING_ROOM_GRIDS: &str = r#"
+[[grid]]
+name = "dining table"
+height = 0.76
+min = [1.2, -0.5]
+max = [2.8, 0.5]
+spacing = "auto"
+maintenance_factor = 0.8
+required_lux = 300
+required_u0 = 0.4
+
+[[grid]]
+name = "back wall"
+origin = [-4.0, 0.0, -2.49]
+u = [8.0, 0.0, 0.0]
+v = [0.0, 2.7, 0.0]
+spacing = 0.25
+border = 0.1
+maintenance_factor = 0.8
+"#;
 
 const TEST_ROOM_TOML: &str = r#"# The preview room: a floor, one back wall and one luminaire aimed down near the wall, so
 # both the floor pattern and the wall scallop of a distribution are visible.
