@@ -419,7 +419,8 @@ usage: cargo xtask bench [--quick] [--criterion] [--out DIR]
   --only-shadows time only shadows (cached vs off, moving lights, map sizes, many lights)
   --no-shadows  skip the shadow rows
   --frames N    timed frames per mode in every measurement
-  --criterion   also run the criterion benches (IES parse MB/s, bake time per texel, scene load)
+  --criterion   also run the criterion benches (IES and EULUMDAT parse MB/s, bake time per texel,
+                scene load)
   --out DIR     where report.md and report.json go (default target/bench)
 ";
 
@@ -800,13 +801,9 @@ fn row_line(what: &str, r: &Row) -> String {
 
 fn load_base_scene(root: &Path) -> Result<Scene> {
     let path = root.join(BASE_SCENE);
-    let dir = path
-        .parent()
-        .context("scene path has no folder")?
-        .to_path_buf();
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let assets = move |p: &Path| std::fs::read(dir.join(p));
+    let assets = gonio_files::FsAssets::beside(&path);
     Scene::load(&text, &path.display().to_string(), &assets)
         .with_context(|| format!("cannot load {}", path.display()))
 }
