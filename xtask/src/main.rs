@@ -7,6 +7,7 @@
 mod bench;
 mod canvas;
 mod demo;
+mod fuzz;
 mod gallery;
 mod ldt_fixtures;
 mod scenes;
@@ -23,6 +24,7 @@ tasks:
   scenes              regenerate the demo scenes under fixtures/scenes/
   bench               time point vs goniometric shading; target/bench/report.{md,json} (--quick, --criterion)
   ldt-fixtures        repaint the LDTs under fixtures/ldt/painted/ and fixtures/ldt/invalid/
+  fuzz [TARGET]       run the fuzz targets of fuzz/ (nightly, cargo-fuzz; --seconds N, default 60 each)
 ";
 
 fn main() {
@@ -44,6 +46,7 @@ fn run() -> Result<()> {
         Some("scenes") => scenes::run(&root, &rest),
         Some("bench") => bench::run(&root, &rest),
         Some("ldt-fixtures") => ldt_fixtures::run(&root, &rest),
+        Some("fuzz") => fuzz::run(&root, &rest),
         Some("-h" | "--help" | "help") | None => {
             print!("{USAGE}");
             Ok(())
