@@ -20,7 +20,9 @@
 
 use glam::DVec3;
 use gonio_ldt::{BakeOptions, Format, Ldt};
-use gonio_render::{FrameSettings, GpuOptions, MemoryAssets, OutputSettings, Renderer, Scene};
+use gonio_render::{MemoryAssets, Scene};
+
+use crate::harness::{LightFrame, TopDown, fixture, floor_obj, floor_point, render, renderer};
 
 /// Type C, 37 × 37 angles, symmetric about the C90–C270 plane only: more light to one side
 /// (C90) than the other, so a mirrored φ or a wrong O cannot pass.
@@ -29,22 +31,7 @@ const IES: &str = "fixtures/ies/valid/corpus/mrdoob+three.js/02a7562c650498ebb30
 const N: u32 = 80;
 
 /// The light hangs 2.4 m up, tilted 20° from straight down towards +X, with O along +Z.
-const SCENE: &str = r#"
-[camera]
-position = [0.0, 4.0, 0.0]
-look_at = [0.0, 0.0, 0.0]
-up = [0.0, 0.0, -1.0]
-fov_y_deg = 110.0
-
-[render]
-width = 80
-height = 80
-exposure_ev = 0
-ldt_size = 512
-
-[[model]]
-path = "floor.obj"
-
+const LIGHT: &str = r#"
 [[light]]
 name = "tilted"
 ldt = "light.exr"
@@ -53,14 +40,9 @@ aim = [0.3420201433256687, -0.9396926207859084, 0.0]
 orient = [0.0, 0.0, 1.0]
 "#;
 
-/// A 40 m square floor at y = 0, facing up.
-const FLOOR: &str =
-    "v -20 0 20\nv 20 0 20\nv 20 0 -20\nv -20 0 -20\nvn 0 1 0\nf 1//1 2//1 3//1 4//1\n";
-
 #[test]
 fn illuminance_on_the_floor_is_the_ies_distribution_over_distance_squared() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let bytes = std::fs::read(root.join(IES)).unwrap();
+    let bytes = fixture(IES);
     let dist = gonio_photometry::Distribution::from_ies(&gonio_photometry::parse(&bytes).unwrap());
     let ldt = Ldt::bake(
         &dist,
@@ -72,38 +54,33 @@ fn illuminance_on_the_floor_is_the_ies_distribution_over_distance_squared() {
     );
     let mut assets = MemoryAssets::new();
     assets
-        .insert("floor.obj", FLOOR)
+        .insert("floor.obj", floor_obj(40.0))
         .insert("light.exr", ldt.encode(Format::Exr).unwrap());
-    let scene = Scene::load(SCENE, "e2e.toml", &assets).unwrap();
+    let toml = TopDown {
+        height: 4.0,
+        fov_deg: 110.0,
+        n: N,
+        render: "ldt_size = 512",
+        models: &["floor.obj"],
+        lights: LIGHT,
+    }
+    .toml();
+    let scene = Scene::load(&toml, "e2e.toml", &assets).unwrap();
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
-    let renderer = Renderer::new(&GpuOptions::default())
-        .expect("a wgpu adapter (install mesa-vulkan-drivers, set WGPU_BACKEND=vulkan)");
-    let gpu = renderer.upload(&scene, 512).unwrap();
-    let img = renderer
-        .render_image(
-            &gpu,
-            &FrameSettings::from_desc(&scene.desc),
-            &OutputSettings::from_render(&scene.desc.render),
-        )
-        .unwrap();
+    let img = render(&renderer(), &scene);
 
     // The light's frame, from the scene as written (not from the loaded light).
     let s = DVec3::new(20f64.to_radians().sin(), -20f64.to_radians().cos(), 0.0);
-    let o = DVec3::Z; // already orthogonal to S
-    let sin_axis = o.cross(s);
+    let frame = LightFrame::new(s, DVec3::Z);
     let position = DVec3::new(-0.4, 2.4, 0.3);
-    let camera = scene.desc.camera;
-    let eye = DVec3::from(camera.position);
 
     let mut rows = Vec::new();
     for j in 0..N {
         for i in 0..N {
-            let ray = DVec3::from(camera.pixel_ray(i, j, N, N));
-            let p = eye - ray * (eye.y / ray.y); // where the ray meets y = 0
+            let p = floor_point(&scene.desc.camera, i, j, N);
             let to_p = p - position;
             let (d2, dir) = (to_p.length_squared(), to_p.normalize());
-            let theta = dir.dot(s).clamp(-1.0, 1.0).acos();
-            let phi = dir.dot(sin_axis).atan2(dir.dot(o));
+            let (theta, phi) = frame.angles(dir);
             let cos_eps = -dir.y; // the floor's normal is +Y
             let want = dist.intensity(theta, phi) * cos_eps / d2;
             rows.push((i, j, f64::from(img.illuminance.get(i, j)[1]), want, phi));

@@ -30,7 +30,9 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use gonio_render::mesh::{Mesh, Vertex};
-use gonio_render::{FrameSettings, GpuScene, LdtStorage, Light, Renderer, Scene, Shading};
+use gonio_render::{
+    ForwardPass, FrameSettings, GpuScene, LdtStorage, Light, Renderer, Scene, Shading,
+};
 use serde::{Deserialize, Serialize};
 
 /// The committed scene every measurement starts from.
@@ -225,11 +227,9 @@ pub struct FormatRow {
     pub keeps_half_percent: bool,
 }
 
-/// Shadows on the paper's workload: what occlusion costs with the maps cached, and what moving
-/// lights costs (their faces rendered again every frame). Every time here spans the whole frame:
-/// the shadow faces rendered (if any), then the forward pass; `physical` shading throughout.
+/// One workload with shadows on and every map cached against shadows off.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ShadowReport {
+pub struct ShadowWorkload {
     /// Triangles drawn (into the image and into every face rendered).
     pub triangles: usize,
     /// Lights, all casting shadows.
@@ -250,6 +250,16 @@ pub struct ShadowReport {
     pub ratio: f64,
     /// Median of shadowed ÷ unshadowed over back-to-back frame pairs.
     pub pair_ratio: f64,
+}
+
+/// Shadows on the paper's workload: what occlusion costs with the maps cached, and what moving
+/// lights costs (their faces rendered again every frame). Every time here spans the whole frame:
+/// the shadow faces rendered (if any), then the forward pass; `physical` shading throughout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShadowReport {
+    /// Shadows on (maps cached) against off.
+    #[serde(flatten)]
+    pub cached: ShadowWorkload,
     /// Median wall time around submit + wait, shadows off, ms.
     pub unshadowed_wall_ms: f64,
     /// Median wall time around submit + wait, shadows on and cached, ms.
@@ -297,26 +307,9 @@ pub struct ShadowSizeRow {
 /// Many lights with shadows: cached against unshadowed, and the first frame (every face).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ShadowLightsRow {
-    /// Lights, all casting shadows.
-    pub lights: usize,
-    /// Triangles drawn.
-    pub triangles: usize,
-    /// Image width.
-    pub width: u32,
-    /// Image height.
-    pub height: u32,
-    /// Side of one face after the scene's default memory budget.
-    pub map_size: u32,
-    /// Timed frames per mode of the cached comparison.
-    pub frames: usize,
-    /// Median frame time with shadows off, ms.
-    pub unshadowed_ms: f64,
-    /// Median frame time with shadows on and every map cached, ms.
-    pub shadowed_ms: f64,
-    /// `shadowed_ms / unshadowed_ms`.
-    pub ratio: f64,
-    /// Median of shadowed ÷ unshadowed over back-to-back frame pairs.
-    pub pair_ratio: f64,
+    /// Shadows on (maps cached, at the size the default memory budget leaves) against off.
+    #[serde(flatten)]
+    pub cached: ShadowWorkload,
     /// Median time of a frame that renders every face (as the first frame does: every light
     /// moved), ms.
     pub first_frame_ms: f64,
@@ -695,32 +688,24 @@ fn shadow_rows(
     )?;
     progress(&first.line("every light moved (first frame) ÷ cached"));
     let many_lights = ShadowLightsRow {
-        lights: uploaded.light_count(),
-        triangles: uploaded.triangle_count(),
-        width: small.0,
-        height: small.1,
-        map_size: uploaded.shadow_map_size(),
-        frames: many_cached.frames,
-        unshadowed_ms: many_cached.ms[0],
-        shadowed_ms: many_cached.ms[1],
-        ratio: many_cached.ms[1] / many_cached.ms[0],
-        pair_ratio: many_cached.pair_ratio,
+        cached: many_cached.workload(
+            uploaded.triangle_count(),
+            uploaded.light_count(),
+            small,
+            uploaded.shadow_map_size(),
+        ),
         first_frame_ms: first.ms[1],
         first_frame_faces: first.faces[1],
         first_frames: first.frames,
     };
 
     Ok(ShadowReport {
-        triangles: paper_scene.mesh.triangle_count(),
-        lights: paper_scene.lights.len(),
-        width: size.0,
-        height: size.1,
-        map_size,
-        frames: cached.frames,
-        unshadowed_ms: cached.ms[0],
-        shadowed_ms: cached.ms[1],
-        ratio: cached.ms[1] / cached.ms[0],
-        pair_ratio: cached.pair_ratio,
+        cached: cached.workload(
+            paper_scene.mesh.triangle_count(),
+            paper_scene.lights.len(),
+            size,
+            map_size,
+        ),
         unshadowed_wall_ms: cached.wall_ms[0],
         shadowed_wall_ms: cached.wall_ms[1],
         move_frames: one.frames,
@@ -776,6 +761,28 @@ struct ShadowPair {
 }
 
 impl ShadowPair {
+    /// Shadows off (mode 0) against on and cached (mode 1), for the report.
+    fn workload(
+        &self,
+        triangles: usize,
+        lights: usize,
+        (width, height): (u32, u32),
+        map_size: u32,
+    ) -> ShadowWorkload {
+        ShadowWorkload {
+            triangles,
+            lights,
+            width,
+            height,
+            map_size,
+            frames: self.frames,
+            unshadowed_ms: self.ms[0],
+            shadowed_ms: self.ms[1],
+            ratio: self.ms[1] / self.ms[0],
+            pair_ratio: self.pair_ratio,
+        }
+    }
+
     fn line(&self, what: &str) -> String {
         format!(
             "{what}: {:.2} ms ({} faces) vs {:.2} ms ({} faces), paired {:.3}",
@@ -1034,14 +1041,17 @@ impl Gpu {
                 .record_shadows(&mut encoder, scene, frame.shading)
                 .context("recording the shadow maps")?;
         }
+        let pass = ForwardPass {
+            scene,
+            views: &self.views,
+            view: 0,
+            shading: frame.shading,
+            shadows: frame.shadows,
+            target,
+        };
         self.renderer.record_forward(
             &mut encoder,
-            scene,
-            &self.views,
-            0,
-            frame.shading,
-            frame.shadows,
-            target,
+            &pass,
             Some(wgpu::RenderPassTimestampWrites {
                 query_set: &timer.set,
                 beginning_of_pass_write_index: (!whole).then_some(0),
@@ -1699,7 +1709,13 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
          again, as while dragging it in the viewer. {} timed frames per mode for the cached row, {} \
          for the others; paired = median over back-to-back frames of the row ÷ the frame it is \
          compared with.\n",
-        sh.triangles, sh.lights, sh.width, sh.height, sh.map_size, sh.frames, sh.move_frames
+        sh.cached.triangles,
+        sh.cached.lights,
+        sh.cached.width,
+        sh.cached.height,
+        sh.cached.map_size,
+        sh.cached.frames,
+        sh.move_frames
     );
     let _ = writeln!(
         s,
@@ -1708,14 +1724,14 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
     let _ = writeln!(
         s,
         "| shadows off | 0 | {} | | | |",
-        ms_fps(sh.unshadowed_ms)
+        ms_fps(sh.cached.unshadowed_ms)
     );
     let _ = writeln!(
         s,
         "| shadows on, maps cached | 0 | {} | shadows off | {:.3} | {:.3} |",
-        ms_fps(sh.shadowed_ms),
-        sh.ratio,
-        sh.pair_ratio
+        ms_fps(sh.cached.shadowed_ms),
+        sh.cached.ratio,
+        sh.cached.pair_ratio
     );
     for (what, ms, faces, pair) in [
         (
@@ -1735,7 +1751,7 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
             s,
             "| {what} | {faces} | {} | maps cached | {:.3} | {pair:.3} |",
             ms_fps(ms),
-            ms / sh.shadowed_ms
+            ms / sh.cached.shadowed_ms
         );
     }
     let _ = writeln!(s);
@@ -1758,29 +1774,38 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
     }
     let m = &sh.many_lights;
     let _ = writeln!(s);
-    let _ = writeln!(s, "### {} lights with shadows\n", m.lights);
+    let _ = writeln!(s, "### {} lights with shadows\n", m.cached.lights);
     let _ = writeln!(
         s,
         "{} triangles at {}×{}, maps {}² (the default size, stepped down to fit the default \
          memory budget); {} timed frames per mode cached, {} samples of the first frame (every \
          light moved, so every face rendered).\n\n\
          | frame | faces rendered | time | ratio to shadows off | paired |\n|---|---:|---:|---:|---:|",
-        m.triangles, m.width, m.height, m.map_size, m.frames, m.first_frames
+        m.cached.triangles,
+        m.cached.width,
+        m.cached.height,
+        m.cached.map_size,
+        m.cached.frames,
+        m.first_frames
     );
-    let _ = writeln!(s, "| shadows off | 0 | {} | | |", ms_fps(m.unshadowed_ms));
+    let _ = writeln!(
+        s,
+        "| shadows off | 0 | {} | | |",
+        ms_fps(m.cached.unshadowed_ms)
+    );
     let _ = writeln!(
         s,
         "| shadows on, maps cached | 0 | {} | {:.3} | {:.3} |",
-        ms_fps(m.shadowed_ms),
-        m.ratio,
-        m.pair_ratio
+        ms_fps(m.cached.shadowed_ms),
+        m.cached.ratio,
+        m.cached.pair_ratio
     );
     let _ = writeln!(
         s,
         "| first frame | {} | {} | {:.1} | |\n",
         m.first_frame_faces,
         ms_fps(m.first_frame_ms),
-        m.first_frame_ms / m.unshadowed_ms
+        m.first_frame_ms / m.cached.unshadowed_ms
     );
 }
 

@@ -25,6 +25,7 @@
 
 use glam::DVec3;
 use gonio_render::Location;
+use gonio_render::scene::SpanCheck;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -126,91 +127,30 @@ struct RawGrid {
     required_u0: Option<Spanned<f64>>,
 }
 
-/// Builds errors that point into the scene text.
-struct Ctx<'a> {
-    file: &'a str,
-    text: &'a str,
-}
+/// Checks values and builds errors that point into the scene text, worded as the scene
+/// parser's.
+type Ctx<'a> = SpanCheck<'a, Error>;
 
-impl Ctx<'_> {
-    fn err(&self, offset: usize, key: impl Into<String>, message: impl Into<String>) -> Error {
-        Error::Grid {
-            file: self.file.to_string(),
-            location: Location::from_offset(self.text, offset),
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-
-    fn number(
-        &self,
-        v: &Spanned<f64>,
-        key: &str,
-        ok: impl Fn(f64) -> bool,
-        expected: &str,
-    ) -> Result<f64, Error> {
-        let x = *v.get_ref();
-        if !x.is_finite() || !ok(x) {
-            return Err(self.err(
-                v.span().start,
-                key,
-                format!("{x} is out of range; expected {expected}"),
-            ));
-        }
-        Ok(x)
-    }
-
-    fn finite<const N: usize>(&self, v: &Spanned<[f64; N]>, key: &str) -> Result<[f64; N], Error> {
-        let a = *v.get_ref();
-        if a.iter().any(|c| !c.is_finite()) {
-            return Err(self.err(v.span().start, key, format!("{a:?} is not finite")));
-        }
-        Ok(a)
-    }
-
-    /// The index of the `[[grid]]` whose header is last before `offset`, for toml's errors.
-    fn grid_at(&self, offset: usize) -> Option<usize> {
-        let mut pos = 0;
-        let mut index = None;
-        for line in self.text.split_inclusive('\n') {
-            if pos > offset {
-                break;
-            }
-            let t = line.trim_start();
-            if t.starts_with('[') {
-                let inner = t.trim_start_matches('[').split(']').next().unwrap_or("");
-                if t.starts_with("[[") && inner.trim() == "grid" {
-                    index = Some(index.map_or(0, |i| i + 1));
-                } else if index.is_some() && !t.starts_with("[[") {
-                    // A plain table after the grids: not inside one any more.
-                    index = index.filter(|_| inner.trim().starts_with("grid."));
-                }
-            }
-            pos += line.len();
-        }
-        index
+fn grid_error(file: String, location: Location, key: String, message: String) -> Error {
+    Error::Grid {
+        file,
+        location,
+        key,
+        message,
     }
 }
 
 /// Reads and validates the `[[grid]]` tables of a scene file (`file` names it in errors). A
 /// scene without grids gives an empty list.
 pub fn parse_grids(text: &str, file: &str) -> Result<Vec<Grid>, Error> {
-    let cx = Ctx { file, text };
+    let cx = Ctx::new(file, text, grid_error);
     let raw: RawFile = toml::from_str(text).map_err(|source| {
         let offset = source.span().map_or(0, |s| s.start);
         let message = source.message().trim().to_string();
-        let table = cx
-            .grid_at(offset)
-            .map_or("(top level)".to_string(), |i| format!("grid[{i}]"));
-        // toml names an unknown field in backticks; make it part of the key.
-        let key = match message.split('`').nth(1) {
-            Some(f) if message.starts_with("unknown field") => format!("{table}.{f}"),
-            _ => table,
-        };
         Error::Toml {
             file: file.to_string(),
             location: Location::from_offset(text, offset),
-            key,
+            key: cx.toml_key(offset, &message),
             message,
             source: Box::new(source),
         }
@@ -417,27 +357,19 @@ fn rectangle(cx: &Ctx, i: usize, g: &RawGrid, start: usize) -> Result<Rect, Erro
     let uu = DVec3::from(cx.finite(u, &key("u"))?);
     let vv = DVec3::from(cx.finite(v, &key("v"))?);
     let area = uu.cross(vv).length();
-    if area <= 1e-9 * (1.0 + uu.length_squared() + vv.length_squared()) {
-        return Err(cx.err(
+    let edges = |why: &str| {
+        let (a, b) = (u.get_ref(), v.get_ref());
+        Err(cx.err(
             v.span().start,
             key("v"),
-            format!(
-                "u = {:?} and v = {:?} span no area (zero or parallel edges)",
-                u.get_ref(),
-                v.get_ref()
-            ),
-        ));
+            format!("u = {a:?} and v = {b:?} {why}"),
+        ))
+    };
+    if area <= 1e-9 * (1.0 + uu.length_squared() + vv.length_squared()) {
+        return edges("span no area (zero or parallel edges)");
     }
     if uu.dot(vv).abs() > 1e-6 * uu.length() * vv.length() {
-        return Err(cx.err(
-            v.span().start,
-            key("v"),
-            format!(
-                "u = {:?} and v = {:?} are not perpendicular; a grid is a rectangle",
-                u.get_ref(),
-                v.get_ref()
-            ),
-        ));
+        return edges("are not perpendicular; a grid is a rectangle");
     }
     Ok(Rect {
         origin,

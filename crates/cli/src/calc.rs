@@ -60,13 +60,7 @@ pub struct Outcome {
 /// Computes every grid of the scene as `args` say; `log` receives warnings.
 pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure> {
     let started = Instant::now();
-    let text = std::fs::read_to_string(&args.scene).map_err(|e| {
-        Failure::BadInput(format!(
-            "{}: cannot read the scene file: {e}",
-            args.scene.display()
-        ))
-    })?;
-    let file_name = args.scene.display().to_string();
+    let (text, file_name) = crate::options::read_scene(&args.scene)?;
     let assets = FsAssets::beside(&args.scene);
     let scene = Scene::load(&text, &file_name, &assets)?;
     for w in &scene.warnings {

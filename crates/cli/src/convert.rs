@@ -108,15 +108,7 @@ impl Outcome {
 
 /// Reads one photometric file (IES or EULUMDAT): its distribution, its file name and the parser's warnings.
 fn load(input: &Path) -> Result<(Distribution, String, Vec<String>), Failure> {
-    let bytes = std::fs::read(input).map_err(|e| {
-        let msg = format!("{}: cannot read: {e}", input.display());
-        match e.kind() {
-            std::io::ErrorKind::NotFound | std::io::ErrorKind::IsADirectory => {
-                Failure::BadInput(msg)
-            }
-            _ => Failure::Failed(msg),
-        }
-    })?;
+    let bytes = crate::options::read_input(input, "the input")?;
     // IES or EULUMDAT, by content: the output is a texture whatever the input's extension.
     let file = gonio_photometry::read(&bytes)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", input.display())))?;

@@ -76,6 +76,34 @@ impl LookArgs {
     }
 }
 
+/// Reads the input file `path` (`what` names it in the message). A missing file or a folder
+/// is bad input (exit 2); any other failure to read is the machine's (exit 1).
+pub fn read_input(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
+    std::fs::read(path).map_err(|e| {
+        let msg = format!("{}: cannot read {what}: {e}", path.display());
+        if matches!(
+            e.kind(),
+            std::io::ErrorKind::NotFound | std::io::ErrorKind::IsADirectory
+        ) {
+            Failure::BadInput(msg)
+        } else {
+            Failure::Failed(msg)
+        }
+    })
+}
+
+/// The scene file's text and the name errors call it by. A scene that cannot be read is bad
+/// input (exit 2).
+pub fn read_scene(path: &Path) -> Result<(String, String), Failure> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Failure::BadInput(format!(
+            "{}: cannot read the scene file: {e}",
+            path.display()
+        ))
+    })?;
+    Ok((text, path.display().to_string()))
+}
+
 /// A failure (exit 1) if `path` exists and `force` is not given, before any work is done.
 pub fn refuse_existing(path: &Path, force: bool) -> Result<(), Failure> {
     if !force && path.exists() {
@@ -145,6 +173,16 @@ pub fn refuse_overwriting_inputs(path: &Path, inputs: &[PathBuf]) -> Result<(), 
 mod tests {
     use super::*;
     use clap::Parser;
+
+    #[test]
+    fn a_missing_file_is_bad_input_and_names_the_file() {
+        let f = read_input(Path::new("/nonexistent/x.ies"), "the file").unwrap_err();
+        assert_eq!(f.exit_code(), 2);
+        assert!(
+            f.message()
+                .starts_with("/nonexistent/x.ies: cannot read the file")
+        );
+    }
 
     #[derive(Parser)]
     struct Cli {

@@ -66,15 +66,7 @@ pub fn run(args: &Args, warn: &mut dyn FnMut(&str)) -> Result<String, Failure> {
             "--lamp-set 0: lamp sets are numbered from 1".into(),
         ));
     }
-    let bytes = std::fs::read(input).map_err(|e| {
-        let msg = format!("{}: cannot read: {e}", input.display());
-        match e.kind() {
-            std::io::ErrorKind::NotFound | std::io::ErrorKind::IsADirectory => {
-                Failure::BadInput(msg)
-            }
-            _ => Failure::Failed(msg),
-        }
-    })?;
+    let bytes = crate::options::read_input(input, "the input")?;
     crate::options::refuse_overwriting_inputs(output, std::slice::from_ref(input))?;
     let bad = |e: gonio_photometry::Error| Failure::BadInput(format!("{}: {e}", input.display()));
     let p = gonio_photometry::read(&bytes).map_err(bad)?;

@@ -77,14 +77,8 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         )));
     }
     let started = Instant::now();
-    let text = std::fs::read_to_string(&args.scene).map_err(|e| {
-        Failure::BadInput(format!(
-            "{}: cannot read the scene file: {e}",
-            args.scene.display()
-        ))
-    })?;
+    let (text, file_name) = crate::options::read_scene(&args.scene)?;
     let assets = FsAssets::beside(&args.scene);
-    let file_name = args.scene.display().to_string();
     let mut desc = gonio_render::parse_scene(&text, &file_name)?;
     if let Some(n) = ldt_size {
         desc.render.ldt_size = n;

@@ -50,16 +50,20 @@ pub enum Shape {
         dash: f64,
     },
     /// A text label.
-    Text {
-        /// Anchor point: the left, centre or right of the baseline, by `anchor`.
-        at: (f64, f64),
-        /// The text.
-        text: String,
-        /// −1 left-aligned, 0 centred, 1 right-aligned.
-        anchor: i8,
-        /// Colour.
-        colour: Rgb,
-    },
+    Text(Label),
+}
+
+/// A text label of a [`Shape::Text`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Label {
+    /// Anchor point: the left, centre or right of the baseline, as `align` says.
+    pub at: (f64, f64),
+    /// The text.
+    pub text: String,
+    /// Where the text runs from the anchor.
+    pub align: Align,
+    /// Colour.
+    pub colour: Rgb,
 }
 
 /// A finished diagram: its size and shapes.
@@ -174,30 +178,30 @@ impl Diagram {
                 }
                 let a = side * f64::from(deg).to_radians();
                 let (x, y) = d.at(a, ring_max * 1.09);
-                let anchor = if deg == 0 || deg == 180 {
-                    0
+                let align = if deg == 0 || deg == 180 {
+                    Align::Centre
                 } else if side > 0.0 {
-                    -1
+                    Align::Left
                 } else {
-                    1
+                    Align::Right
                 };
-                d.shapes.push(Shape::Text {
+                d.shapes.push(Shape::Text(Label {
                     at: (x, y + 5.0),
                     text: format!("{deg}°"),
-                    anchor,
+                    align,
                     colour: LABEL,
-                });
+                }));
             }
         }
         for k in 1..=rings {
             let v = step * f64::from(k);
             let (x, y) = d.at(PI, v);
-            d.shapes.push(Shape::Text {
+            d.shapes.push(Shape::Text(Label {
                 at: (x + 4.0, y + 14.0),
                 text: format!("{} cd", format_cd(v)),
-                anchor: -1,
+                align: Align::Left,
                 colour: LABEL,
-            });
+            }));
         }
         for (points, colour, dash) in [(&c0, C0_COLOUR, 0.0), (&c90, C90_COLOUR, 8.0)] {
             let pts = points.iter().map(|&(a, v)| d.at(a, v)).collect();
@@ -222,25 +226,25 @@ impl Diagram {
                 width: 2.0,
                 dash,
             });
-            d.shapes.push(Shape::Text {
+            d.shapes.push(Shape::Text(Label {
                 at: (x + 48.0, y0),
                 text: label.to_owned(),
-                anchor: -1,
+                align: Align::Left,
                 colour: LABEL,
-            });
+            }));
         }
-        d.shapes.push(Shape::Text {
+        d.shapes.push(Shape::Text(Label {
             at: (sz - 0.04 * sz, y0),
             text: format!("max {} cd", format_cd(max)),
-            anchor: 1,
+            align: Align::Right,
             colour: LABEL,
-        });
-        d.shapes.push(Shape::Text {
+        }));
+        d.shapes.push(Shape::Text(Label {
             at: (sz / 2.0, 0.05 * sz),
             text: title.to_owned(),
-            anchor: 0,
+            align: Align::Centre,
             colour: [0, 0, 0],
-        });
+        }));
         d
     }
 
@@ -294,24 +298,19 @@ impl Diagram {
                         hex(*colour)
                     );
                 }
-                Shape::Text {
-                    at,
-                    text,
-                    anchor,
-                    colour,
-                } => {
-                    let anchor = match anchor {
-                        -1 => "start",
-                        0 => "middle",
-                        _ => "end",
+                Shape::Text(l) => {
+                    let anchor = match l.align {
+                        Align::Left => "start",
+                        Align::Centre => "middle",
+                        Align::Right => "end",
                     };
                     let _ = writeln!(
                         s,
                         r#"<text x="{:.2}" y="{:.2}" text-anchor="{anchor}" fill="{}">{}</text>"#,
-                        at.0,
-                        at.1,
-                        hex(*colour),
-                        xml_escape(text)
+                        l.at.0,
+                        l.at.1,
+                        hex(l.colour),
+                        xml_escape(&l.text)
                     );
                 }
             }
@@ -341,20 +340,10 @@ impl Diagram {
                     width,
                     dash,
                 } => canvas.dashed_polyline(points, *width, [*dash, dash * 0.6], *colour),
-                Shape::Text {
-                    at,
-                    text,
-                    anchor,
-                    colour,
-                } => {
-                    let align = match anchor {
-                        -1 => Align::Left,
-                        0 => Align::Centre,
-                        _ => Align::Right,
-                    };
+                Shape::Text(l) => {
                     let style =
-                        TextStyle::new(PNG_TEXT_SIZE, *colour).anchored(align, VAlign::Baseline);
-                    canvas.text((at.0 as f32, at.1 as f32), text, &style);
+                        TextStyle::new(PNG_TEXT_SIZE, l.colour).anchored(l.align, VAlign::Baseline);
+                    canvas.text((l.at.0 as f32, l.at.1 as f32), &l.text, &style);
                 }
             }
         }
@@ -481,25 +470,25 @@ mod tests {
         };
         let mut labels = 0;
         for shape in &d.shapes {
-            let Shape::Text {
-                at, anchor, text, ..
-            } = shape
+            let Shape::Text(Label {
+                at, align, text, ..
+            }) = shape
             else {
                 continue;
             };
             let (x, y) = (at.0.round() as i64, at.1.round() as i64);
-            let xs = match anchor {
-                -1 => x..x + 12,
-                0 => x - 6..x + 6,
-                _ => x - 12..x,
+            let xs = match align {
+                Align::Left => x..x + 12,
+                Align::Centre => x - 6..x + 6,
+                Align::Right => x - 12..x,
             };
             let found = (y - 10..y).any(|y| xs.clone().any(|x| dark(x, y)));
             assert!(found, "no ink for {text:?} at {at:?}");
             // Nothing on the other side of a left- or right-anchored label's anchor.
-            let beyond = match anchor {
-                -1 => x - 8..x - 1,
-                1 => x + 2..x + 8,
-                _ => 0..0,
+            let beyond = match align {
+                Align::Left => x - 8..x - 1,
+                Align::Right => x + 2..x + 8,
+                Align::Centre => 0..0,
             };
             assert!(
                 !(y - 10..y).any(|y| beyond.clone().any(|x| dark(x, y))),

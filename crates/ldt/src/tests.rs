@@ -12,17 +12,6 @@ fn opts(size: u32) -> BakeOptions {
     }
 }
 
-/// A tiny deterministic generator (xorshift64*), so tests need no extra dependency.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn ramp(n: u32) -> Ldt {
     // R grows with the column, G with the row, B is constant: bilinear reproduces it exactly.
     let texels = (0..n * n)
@@ -74,9 +63,9 @@ fn texels_far_outside_the_disc_stay_black() {
 #[test]
 fn sampler_returns_texels_at_their_centres() {
     let n = 16;
-    let mut rng = Rng(7);
+    let mut rng = fastrand::Rng::with_seed(7);
     let texels: Vec<[f32; 3]> = (0..n * n)
-        .map(|_| [rng.next() as f32, rng.next() as f32, rng.next() as f32])
+        .map(|_| [rng.f32(), rng.f32(), rng.f32()])
         .collect();
     let ldt = Ldt::new(n, texels.clone(), Metadata::default()).unwrap();
     for y in 0..n {
@@ -107,14 +96,18 @@ fn sampler_is_bilinear_with_clamp_to_edge() {
     assert_eq!(ldt.sample_st(f32::NAN, 0.5), [0.0; 3]);
 }
 
-#[test]
-fn sampling_a_bake_reproduces_a_smooth_distribution() {
-    let f = |theta: f64, phi: f64| 300.0 + 200.0 * theta.cos() + 80.0 * theta.sin() * phi.cos();
-    let ldt = Ldt::bake_fn(f, &opts(256));
-    let mut rng = Rng(42);
-    for _ in 0..1000 {
-        let theta = rng.next() * PI * 0.98;
-        let phi = rng.next() * 2.0 * PI - PI;
+/// Samples a bake of `f` at `n` directions from `direction(rng)` and holds each to 0.2 % of `f`.
+fn assert_bake_reproduces(
+    f: impl Fn(f64, f64) -> f64 + Sync,
+    size: u32,
+    seed: u64,
+    n: usize,
+    direction: impl Fn(&mut fastrand::Rng) -> (f64, f64),
+) {
+    let ldt = Ldt::bake_fn(&f, &opts(size));
+    let mut rng = fastrand::Rng::with_seed(seed);
+    for _ in 0..n {
+        let (theta, phi) = direction(&mut rng);
         let got = ldt.intensity_angles(theta, phi);
         let want = f(theta, phi);
         assert!(
@@ -125,22 +118,21 @@ fn sampling_a_bake_reproduces_a_smooth_distribution() {
 }
 
 #[test]
+fn sampling_a_bake_reproduces_a_smooth_distribution() {
+    let f = |theta: f64, phi: f64| 300.0 + 200.0 * theta.cos() + 80.0 * theta.sin() * phi.cos();
+    assert_bake_reproduces(f, 256, 42, 1000, |rng| {
+        (rng.f64() * PI * 0.98, rng.f64() * 2.0 * PI - PI)
+    });
+}
+
+#[test]
 fn the_guard_ring_keeps_the_rim_exact() {
     // Right at θ = 180° a bilinear tap reaches texels outside the disc; they hold the
     // directions beyond the pole, so an uplight's zenith is not blended with black.
     let f = |theta: f64, phi: f64| 500.0 - 200.0 * theta.cos() + 30.0 * theta.sin() * phi.sin();
-    let ldt = Ldt::bake_fn(f, &opts(128));
-    let mut rng = Rng(3);
-    for _ in 0..500 {
-        let theta = PI * (1.0 - 0.01 * rng.next());
-        let phi = 2.0 * PI * rng.next();
-        let got = ldt.intensity_angles(theta, phi);
-        let want = f(theta, phi);
-        assert!(
-            (got / want - 1.0).abs() < 2e-3,
-            "θ {theta} φ {phi}: {got} vs {want}"
-        );
-    }
+    assert_bake_reproduces(f, 128, 3, 500, |rng| {
+        (PI * (1.0 - 0.01 * rng.f64()), 2.0 * PI * rng.f64())
+    });
 }
 
 #[test]

@@ -744,44 +744,33 @@ fn angles(nums: &mut Numbers, table: &mut Table, n: u64, what: &str) -> Result<V
     Ok(out)
 }
 
-/// Vertical angles: ascending and within the type's range.
-fn check_vertical(nums: &Numbers, kind: PhotometricType, v: &[Num]) -> Result<(), Error> {
-    let (min, max) = if kind == PhotometricType::C {
-        (0.0, 180.0)
-    } else {
-        (-90.0, 90.0)
-    };
-    for (k, a) in v.iter().enumerate() {
-        if k > 0 && a.value <= v[k - 1].value {
-            let (line, column) = nums.lc(a.at);
-            // A drop back to where horizontal sweeps start means the header promised more
-            // vertical angles than were written: say so, it is the likely mistake.
-            let sweep_start = [0.0, 90.0, -90.0].contains(&a.value);
-            let ascending_before = v[..k].windows(2).all(|w| w[0].value < w[1].value);
-            if sweep_start && ascending_before && k >= 2 {
-                return Err(Error::VerticalCountMismatch {
-                    line,
-                    column,
-                    expected: v.len(),
-                    found: k,
-                    value: a.value,
-                });
-            }
-            return Err(Error::NotAscending {
+/// Angles ascending and within `min..=max` of the type; `what` names one ("vertical angle").
+/// `explain_drop(k)` may turn angle `k` not ascending into a more telling error.
+fn check_angles(
+    nums: &Numbers,
+    kind: PhotometricType,
+    list: &[Num],
+    what: &str,
+    (min, max): (f64, f64),
+    explain_drop: impl Fn(usize) -> Option<Error>,
+) -> Result<(), Error> {
+    for (k, a) in list.iter().enumerate() {
+        let (line, column) = nums.lc(a.at);
+        if k > 0 && a.value <= list[k - 1].value {
+            return Err(explain_drop(k).unwrap_or(Error::NotAscending {
                 line,
                 column,
-                what: "vertical angles".into(),
+                what: format!("{what}s"),
                 index: k + 1,
                 value: a.value,
-                previous: v[k - 1].value,
-            });
+                previous: list[k - 1].value,
+            }));
         }
         if !(min..=max).contains(&a.value) {
-            let (line, column) = nums.lc(a.at);
             return Err(Error::AngleOutOfRange {
                 line,
                 column,
-                what: "vertical angle".into(),
+                what: what.into(),
                 value: a.value,
                 min,
                 max,
@@ -790,6 +779,32 @@ fn check_vertical(nums: &Numbers, kind: PhotometricType, v: &[Num]) -> Result<()
         }
     }
     Ok(())
+}
+
+/// Vertical angles: ascending and within the type's range.
+fn check_vertical(nums: &Numbers, kind: PhotometricType, v: &[Num]) -> Result<(), Error> {
+    let range = if kind == PhotometricType::C {
+        (0.0, 180.0)
+    } else {
+        (-90.0, 90.0)
+    };
+    check_angles(nums, kind, v, "vertical angle", range, |k| {
+        // A drop back to where horizontal sweeps start means the header promised more
+        // vertical angles than were written: say so, it is the likely mistake.
+        let a = &v[k];
+        let sweep_start = [0.0, 90.0, -90.0].contains(&a.value);
+        let ascending_before = v[..k].windows(2).all(|w| w[0].value < w[1].value);
+        (sweep_start && ascending_before && k >= 2).then(|| {
+            let (line, column) = nums.lc(a.at);
+            Error::VerticalCountMismatch {
+                line,
+                column,
+                expected: v.len(),
+                found: k,
+                value: a.value,
+            }
+        })
+    })
 }
 
 /// How the horizontal angles cover the circle; decided by [`classify_sweep`].
@@ -856,36 +871,12 @@ pub fn classify_sweep(kind: PhotometricType, h: &[f64]) -> Result<Sweep, String>
 
 /// Horizontal angles: ascending, within range, and a sweep the standard defines.
 fn check_horizontal(nums: &Numbers, kind: PhotometricType, h: &[Num]) -> Result<Sweep, Error> {
-    let (min, max) = if kind == PhotometricType::C {
+    let range = if kind == PhotometricType::C {
         (0.0, 360.0)
     } else {
         (-90.0, 90.0)
     };
-    for (k, a) in h.iter().enumerate() {
-        if k > 0 && a.value <= h[k - 1].value {
-            let (line, column) = nums.lc(a.at);
-            return Err(Error::NotAscending {
-                line,
-                column,
-                what: "horizontal angles".into(),
-                index: k + 1,
-                value: a.value,
-                previous: h[k - 1].value,
-            });
-        }
-        if !(min..=max).contains(&a.value) {
-            let (line, column) = nums.lc(a.at);
-            return Err(Error::AngleOutOfRange {
-                line,
-                column,
-                what: "horizontal angle".into(),
-                value: a.value,
-                min,
-                max,
-                kind: kind.letter(),
-            });
-        }
-    }
+    check_angles(nums, kind, h, "horizontal angle", range, |_| None)?;
     let values: Vec<f64> = h.iter().map(|n| n.value).collect();
     classify_sweep(kind, &values).map_err(|expected| {
         let (line, column) = nums.lc(h[0].at);

@@ -65,6 +65,7 @@ pub use image::{HdrImage, RenderedImage};
 pub use load::{BakeCache, Light, Scene, distribution_from_bytes};
 pub use mesh::{Material, Mesh, Vertex};
 pub use output::{encode_exr, encode_png};
+pub use pass::forward::ForwardPass;
 pub use renderer::Renderer;
 pub use scene::{
     DEFAULT_LDT_SIZE, Exposure, LightDesc, LightSource, ModelDesc, RenderSettings, SceneDesc,

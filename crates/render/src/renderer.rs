@@ -14,14 +14,14 @@ use crate::gpu::views::{View, Views};
 use crate::image::{HdrImage, RenderedImage};
 use crate::load::Scene;
 use crate::pass::display::DisplayPass;
-use crate::pass::forward::ForwardPass;
+use crate::pass::forward::{ForwardPass, ForwardPipelines};
 use crate::pass::shadow::ShadowPass;
 use crate::scene::{Exposure, Shading};
 
 /// Owns the GPU and the passes; renders any number of [`GpuScene`]s into [`RenderTarget`]s.
 pub struct Renderer {
     ctx: GpuContext,
-    forward: ForwardPass,
+    forward: ForwardPipelines,
     shadow: ShadowPass,
     display: DisplayPass,
 }
@@ -65,7 +65,7 @@ impl Renderer {
     /// lookup against the real pipelines.
     pub fn from_device_with_forward_shader(gpu: GpuDevice, forward_wgsl: &str) -> Renderer {
         let ctx = GpuContext::new(gpu);
-        let forward = ForwardPass::new(ctx.device(), &ctx.layouts, forward_wgsl);
+        let forward = ForwardPipelines::new(ctx.device(), &ctx.layouts, forward_wgsl);
         let display = DisplayPass::new(ctx.device(), &ctx.layouts, &crate::shaders::display());
         let shadow = ShadowPass::new(ctx.device(), &ctx.layouts, &crate::shaders::shadow_depth());
         Renderer {
@@ -183,47 +183,35 @@ impl Renderer {
             && self
                 .record_shadows(&mut encoder, scene, frame.shading)
                 .is_ok();
-        self.record_forward(
-            &mut encoder,
+        let pass = ForwardPass {
             scene,
-            &scene.views,
-            0,
-            frame.shading,
+            views: &scene.views,
+            view: 0,
+            shading: frame.shading,
             shadows,
             target,
-            None,
-        );
+        };
+        self.record_forward(&mut encoder, &pass, None);
         self.ctx.gpu.queue.submit([encoder.finish()]);
     }
 
-    /// Records the forward pass into `encoder` (the caller submits): `scene` seen from slot
-    /// `view` of `views` (written before with [`Renderer::write_views`]), with shadow lookups
-    /// when `shadows` (after [`Renderer::record_shadows`]), optionally with GPU timestamps at the
-    /// start and end of the pass (for benchmarks). Nothing is written to the GPU here, so any
-    /// number of passes can go into one submission.
-    #[allow(clippy::too_many_arguments)]
+    /// Records the forward pass into `encoder` (the caller submits): what [`ForwardPass`] says,
+    /// with the view slot written before with [`Renderer::write_views`] and, with shadows, after
+    /// [`Renderer::record_shadows`]; optionally with GPU timestamps at the start and end of the
+    /// pass (for benchmarks). Nothing is written to the GPU here, so any number of passes can go
+    /// into one submission.
     pub fn record_forward(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        scene: &GpuScene,
-        views: &Views,
-        view: usize,
-        shading: Shading,
-        shadows: bool,
-        target: &RenderTarget,
+        pass: &ForwardPass<'_>,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        debug_assert!(views.has(view), "view slot {view} out of range");
-        self.forward.record(
-            encoder,
-            scene,
-            views,
-            view,
-            shading,
-            shadows,
-            target,
-            timestamp_writes,
+        debug_assert!(
+            pass.views.has(pass.view),
+            "view slot {} out of range",
+            pass.view
         );
+        self.forward.record(encoder, pass, timestamp_writes);
     }
 
     /// Draws `target` through the display pass into `view` (of `format`, the same size as the

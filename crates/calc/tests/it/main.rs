@@ -6,7 +6,6 @@ use gonio_render::{MemoryAssets, Scene};
 
 mod grids;
 mod illuminance;
-mod renderer;
 mod stats;
 
 /// An IES file of a light that gives `cd` candela in every direction.

@@ -10,6 +10,7 @@ use gonio_photometry::eulumdat::ROOM_INDICES;
 use gonio_photometry::{Distribution, EulumdatFile, Summary};
 use serde_json::{Value, json};
 
+use super::output::{Table, angle_range as range, beam_rows, flux_rows, opt};
 use crate::Failure;
 
 /// Everything the report shows about one EULUMDAT file.
@@ -152,36 +153,24 @@ pub fn to_json(r: &Report) -> Value {
     v
 }
 
-fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
-    v.map(f).unwrap_or_else(|| "—".to_owned())
-}
-
 /// The readable table printed without `--json`.
 pub fn to_table(r: &Report) -> String {
-    use std::fmt::Write;
     let f = r.file;
     let s = &r.summary;
     let set = &f.lamp_sets[r.lamp_set];
     let (lorl, dff) = computed(r);
-    let mut out = String::new();
-    let mut row = |k: &str, v: String| {
-        let _ = writeln!(out, "{k:<22}{v}");
-    };
-    let range = |a: &[f64]| match (a.first(), a.last()) {
-        (Some(x), Some(y)) => format!("{x}°–{y}°"),
-        _ => String::new(),
-    };
-    row("file", r.path.display().to_string());
-    row("format", "EULUMDAT".into());
-    row("company", f.company.clone());
-    row("luminaire", f.luminaire_name.clone());
-    row("luminaire number", f.luminaire_number.clone());
-    row("photometric type", "C".into());
-    row(
+    let mut out = Table::new(22);
+    out.row("file", r.path.display().to_string());
+    out.row("format", "EULUMDAT");
+    out.row("company", f.company.clone());
+    out.row("luminaire", f.luminaire_name.clone());
+    out.row("luminaire number", f.luminaire_number.clone());
+    out.row("photometric type", "C");
+    out.row(
         "symmetry",
         format!("Isym {}: {}", f.symmetry.isym(), f.symmetry.describe()),
     );
-    row(
+    out.row(
         "angles",
         format!(
             "{} γ ({}) × {} C-planes ({})",
@@ -191,7 +180,7 @@ pub fn to_table(r: &Report) -> String {
             range(&f.c_angles)
         ),
     );
-    row(
+    out.row(
         "lamps",
         format!(
             "set {} of {}: {} × {}, {} lm{}",
@@ -207,17 +196,10 @@ pub fn to_table(r: &Report) -> String {
             }
         ),
     );
-    row("conversion factor", format!("{}", f.conversion_factor));
-    row("total flux", format!("{:.1} lm", s.total_flux_lm));
-    row(
-        "max candela",
-        format!(
-            "{:.1} cd at θ {:.1}°, φ {:.1}°",
-            s.max_candela, s.max_direction_deg.0, s.max_direction_deg.1
-        ),
-    );
-    row("nadir candela", format!("{:.1} cd", s.nadir_candela));
-    row(
+    out.row("conversion factor", format!("{}", f.conversion_factor));
+    flux_rows(&mut out, s);
+    out.row("nadir candela", format!("{:.1} cd", s.nadir_candela));
+    out.row(
         "downward flux",
         format!(
             "{} (stated DFF {} %)",
@@ -225,7 +207,7 @@ pub fn to_table(r: &Report) -> String {
             f.dff_percent
         ),
     );
-    row(
+    out.row(
         "LORL",
         format!(
             "{} (stated {} %)",
@@ -233,38 +215,18 @@ pub fn to_table(r: &Report) -> String {
             f.lorl_percent
         ),
     );
-    row("LOR", opt(s.lor, |l| format!("{:.1} %", 100.0 * l)));
-    row(
-        "beam angle (50 %)",
-        format!(
-            "C0–C180 {:.1}°, C90–C270 {:.1}°",
-            s.beam_angle_deg.c0_c180, s.beam_angle_deg.c90_c270
-        ),
-    );
-    row(
-        "field angle (10 %)",
-        format!(
-            "C0–C180 {:.1}°, C90–C270 {:.1}°",
-            s.field_angle_deg.c0_c180, s.field_angle_deg.c90_c270
-        ),
-    );
-    row("input watts", opt(s.input_watts, |w| format!("{w} W")));
-    row(
-        "efficacy",
-        opt(s.efficacy_lm_per_w, |e| format!("{e:.1} lm/W")),
-    );
-    row(
+    beam_rows(&mut out, s);
+    out.row(
         "luminous area",
         format!(
             "{} × {} mm (length × width; width 0: round)",
             f.luminous_area_mm[0], f.luminous_area_mm[1]
         ),
     );
-    out.push_str("lamp sets\n");
+    out.push("lamp sets\n");
     for (k, l) in f.lamp_sets.iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "  {}{} {} × {}, {} lm, {}, {}, {} W",
+        out.push(&format!(
+            "  {}{} {} × {}, {} lm, {}, {}, {} W\n",
             k + 1,
             if k == r.lamp_set { "*" } else { " " },
             l.count,
@@ -273,24 +235,23 @@ pub fn to_table(r: &Report) -> String {
             l.colour,
             l.colour_rendering,
             l.watts
-        );
+        ));
     }
-    out.push_str("direct ratios\n");
-    let _ = writeln!(
-        out,
-        "  {}",
+    out.push("direct ratios\n");
+    out.push(&format!(
+        "  {}\n",
         ROOM_INDICES
             .iter()
             .zip(f.direct_ratios)
             .map(|(k, d)| format!("k {k}: {d}"))
             .collect::<Vec<_>>()
             .join(", ")
-    );
+    ));
     if !f.warnings.is_empty() {
-        out.push_str("warnings\n");
+        out.push("warnings\n");
         for w in &f.warnings {
-            let _ = writeln!(out, "  {w}");
+            out.push(&format!("  {w}\n"));
         }
     }
-    out
+    out.into_string()
 }

@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use gonio_photometry::{Distribution, IesFile, Summary, Tilt, TiltData};
 use serde_json::{Map, Value, json};
 
-use super::output::{Table, read};
+use super::output::{Table, angle_range as range, beam_rows, flux_rows, opt};
 use crate::Failure;
+use crate::options::read_input as read;
 
 /// Everything `info` reports about one file.
 pub struct Report {
@@ -116,25 +117,16 @@ pub fn to_json(r: &Report) -> Value {
     })
 }
 
-fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
-    v.map(f).unwrap_or_else(|| "—".to_owned())
-}
-
 /// The readable table printed without `--json`.
 pub fn to_table(r: &Report) -> String {
     let f = &r.file;
     let s = &r.summary;
     let mut out = Table::new(22);
-    let mut row = |k: &str, v: String| out.row(k, v);
-    let range = |a: &[f64]| match (a.first(), a.last()) {
-        (Some(x), Some(y)) => format!("{x}°–{y}°"),
-        _ => String::new(),
-    };
-    row("file", r.path.display().to_string());
-    row("format", "IES".to_owned());
-    row("version", f.version.as_str().to_owned());
-    row("photometric type", f.photometric_type.letter().to_string());
-    row(
+    out.row("file", r.path.display().to_string());
+    out.row("format", "IES");
+    out.row("version", f.version.as_str());
+    out.row("photometric type", f.photometric_type.letter().to_string());
+    out.row(
         "angles",
         format!(
             "{} vertical ({}) × {} horizontal ({})",
@@ -144,7 +136,7 @@ pub fn to_table(r: &Report) -> String {
             range(&f.horizontal_angles)
         ),
     );
-    row(
+    out.row(
         "tilt",
         match (&f.tilt, &r.tilt_file) {
             (Tilt::None, _) => "none".to_owned(),
@@ -153,7 +145,7 @@ pub fn to_table(r: &Report) -> String {
             (Tilt::File(n), None) => format!("file {n}"),
         },
     );
-    row(
+    out.row(
         "lamps",
         if f.is_absolute() {
             format!("{} (absolute photometry)", f.lamp_count)
@@ -166,7 +158,7 @@ pub fn to_table(r: &Report) -> String {
             )
         },
     );
-    row(
+    out.row(
         "factors",
         format!(
             "candela multiplier {}, ballast factor {}{}",
@@ -177,46 +169,20 @@ pub fn to_table(r: &Report) -> String {
                 .unwrap_or_default()
         ),
     );
-    row("total flux", format!("{:.1} lm", s.total_flux_lm));
-    row(
-        "max candela",
-        format!(
-            "{:.1} cd at θ {:.1}°, φ {:.1}°",
-            s.max_candela, s.max_direction_deg.0, s.max_direction_deg.1
-        ),
-    );
+    flux_rows(&mut out, s);
     // For a floodlight (types A/B) θ = 0 is the beam axis, not the nadir.
     let axis = if f.photometric_type == gonio_photometry::PhotometricType::C {
         "nadir candela"
     } else {
         "axis candela"
     };
-    row(axis, format!("{:.1} cd", s.nadir_candela));
-    row(
+    out.row(axis, format!("{:.1} cd", s.nadir_candela));
+    out.row(
         "downward flux",
         opt(s.downward_flux_fraction, |d| format!("{:.1} %", 100.0 * d)),
     );
-    row("LOR", opt(s.lor, |l| format!("{:.1} %", 100.0 * l)));
-    row(
-        "beam angle (50 %)",
-        format!(
-            "C0–C180 {:.1}°, C90–C270 {:.1}°",
-            s.beam_angle_deg.c0_c180, s.beam_angle_deg.c90_c270
-        ),
-    );
-    row(
-        "field angle (10 %)",
-        format!(
-            "C0–C180 {:.1}°, C90–C270 {:.1}°",
-            s.field_angle_deg.c0_c180, s.field_angle_deg.c90_c270
-        ),
-    );
-    row("input watts", opt(s.input_watts, |w| format!("{w} W")));
-    row(
-        "efficacy",
-        opt(s.efficacy_lm_per_w, |e| format!("{e:.1} lm/W")),
-    );
-    row(
+    beam_rows(&mut out, s);
+    out.row(
         "luminous opening",
         format!(
             "{:.3} × {:.3} × {:.3} m (width × length × height)",

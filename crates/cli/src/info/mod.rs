@@ -64,7 +64,7 @@ fn kind(path: &std::path::Path, bytes: &[u8]) -> Kind {
 
 /// Run `gonio info`: the text to print on stdout, or the failure.
 pub fn run(args: &Args) -> Result<String, Failure> {
-    let bytes = output::read(&args.file, "the file")?;
+    let bytes = crate::options::read_input(&args.file, "the file")?;
     match kind(&args.file, &bytes) {
         Kind::Ldt(format) => ldt::describe(&args.file, &bytes, format, args.json),
         Kind::Eulumdat => {

@@ -1,27 +1,10 @@
-//! What every `gonio info` report shares: reading the input with the exit code its failure
-//! deserves, an aligned two-column table, and pretty JSON ending in a newline.
+//! What every `gonio info` report shares: an aligned two-column table, the rows IES and
+//! EULUMDAT reports compute alike, and pretty JSON ending in a newline.
 
-use std::path::Path;
-
+use gonio_photometry::Summary;
 use serde_json::Value;
 
 use crate::Failure;
-
-/// Reads `path` (`what` names it in the message). A missing file or a folder is bad input
-/// (exit 2); any other failure to read is the machine's (exit 1).
-pub fn read(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
-    std::fs::read(path).map_err(|e| {
-        let msg = format!("{}: cannot read {what}: {e}", path.display());
-        if matches!(
-            e.kind(),
-            std::io::ErrorKind::NotFound | std::io::ErrorKind::IsADirectory
-        ) {
-            Failure::BadInput(msg)
-        } else {
-            Failure::Failed(msg)
-        }
-    })
-}
 
 /// `v` as pretty-printed JSON and a final newline.
 pub fn json_text(v: &Value) -> Result<String, Failure> {
@@ -68,6 +51,46 @@ impl Table {
     }
 }
 
+/// `v` formatted by `f`, or a dash where the file does not say.
+pub fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map(f).unwrap_or_else(|| "—".to_owned())
+}
+
+/// `first°–last°` of an angle list (empty for an empty list).
+pub fn angle_range(a: &[f64]) -> String {
+    match (a.first(), a.last()) {
+        (Some(x), Some(y)) => format!("{x}°–{y}°"),
+        _ => String::new(),
+    }
+}
+
+/// The flux rows every photometric file's table starts its computed part with.
+pub fn flux_rows(t: &mut Table, s: &Summary) {
+    t.row("total flux", format!("{:.1} lm", s.total_flux_lm));
+    t.row(
+        "max candela",
+        format!(
+            "{:.1} cd at θ {:.1}°, φ {:.1}°",
+            s.max_candela, s.max_direction_deg.0, s.max_direction_deg.1
+        ),
+    );
+}
+
+/// The rows from LOR to efficacy, computed alike for IES and EULUMDAT.
+pub fn beam_rows(t: &mut Table, s: &Summary) {
+    t.row("LOR", opt(s.lor, |l| format!("{:.1} %", 100.0 * l)));
+    let angles = |a: &gonio_photometry::PlanePair| {
+        format!("C0–C180 {:.1}°, C90–C270 {:.1}°", a.c0_c180, a.c90_c270)
+    };
+    t.row("beam angle (50 %)", angles(&s.beam_angle_deg));
+    t.row("field angle (10 %)", angles(&s.field_angle_deg));
+    t.row("input watts", opt(s.input_watts, |w| format!("{w} W")));
+    t.row(
+        "efficacy",
+        opt(s.efficacy_lm_per_w, |e| format!("{e:.1} lm/W")),
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,16 +108,6 @@ mod tests {
         assert_eq!(
             json_text(&serde_json::json!({"a": 1})).unwrap(),
             "{\n  \"a\": 1\n}\n"
-        );
-    }
-
-    #[test]
-    fn a_missing_file_is_bad_input_and_names_the_file() {
-        let f = read(Path::new("/nonexistent/x.ies"), "the file").unwrap_err();
-        assert_eq!(f.exit_code(), 2);
-        assert!(
-            f.message()
-                .starts_with("/nonexistent/x.ies: cannot read the file")
         );
     }
 }

@@ -8,7 +8,7 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-use crate::{gonio, repo, stderr};
+use crate::{file_names, gonio, repo, stderr};
 
 fn fixtures() -> PathBuf {
     repo().join("fixtures")
@@ -158,10 +158,7 @@ fn convert_goes_both_ways_by_the_output_extension() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert_ne!(std::fs::read(&ldt).unwrap(), before);
     // No temporary files are left behind.
-    let names: Vec<_> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let names = file_names(dir.path());
     assert_eq!(names.len(), 2, "{names:?}");
 }
 

@@ -6,7 +6,7 @@ use std::process::{Command, Output};
 
 use gonio_ldt::{Format, Ldt};
 
-use crate::{repo as root, stderr};
+use crate::{file_names, repo as root, stderr};
 
 const DOWNLIGHT: &str =
     "fixtures/ies/valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies";
@@ -98,10 +98,7 @@ fn existing_output_is_kept_without_force_and_replaced_with_it() {
     .unwrap();
     assert_eq!(ldt.size(), 64);
     // No temporary files are left behind.
-    let names: Vec<_> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let names = file_names(dir.path());
     assert_eq!(names.len(), 2, "{names:?}");
 }
 

@@ -18,6 +18,19 @@ fn gonio(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// Renders the floor fixture with `extra` arguments into a PNG, which must succeed, and reads
+/// the picture back.
+fn render_floor(extra: &[&str]) -> image::RgbImage {
+    let out = tempfile::tempdir().unwrap();
+    let png = out.path().join("floor.png");
+    let scene = fixtures().join("valid/floor.toml");
+    let mut args = vec![scene.to_str().unwrap(), "-o", png.to_str().unwrap()];
+    args.extend(extra);
+    let o = gonio(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    image::open(&png).unwrap().into_rgb8()
+}
+
 #[test]
 fn renders_png_and_both_exrs_atomically() {
     let out = tempfile::tempdir().unwrap();
@@ -61,22 +74,9 @@ fn renders_png_and_both_exrs_atomically() {
 
 #[test]
 fn width_alone_keeps_the_aspect_ratio_and_lights_can_be_switched_off() {
-    let out = tempfile::tempdir().unwrap();
-    let png = out.path().join("dark.png");
-    let scene = fixtures().join("valid/floor.toml");
-    let o = gonio(&[
-        scene.to_str().unwrap(),
-        "-o",
-        png.to_str().unwrap(),
-        "--width",
-        "32",
-        "--light",
-        "spot=off",
-        "--light",
-        "warm=off",
+    let img = render_floor(&[
+        "--width", "32", "--light", "spot=off", "--light", "warm=off",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let img = image::open(&png).unwrap().into_rgb8();
     assert_eq!(img.dimensions(), (32, 24));
     assert!(
         img.pixels().all(|p| p.0 == [0, 0, 0]),
@@ -86,19 +86,7 @@ fn width_alone_keeps_the_aspect_ratio_and_lights_can_be_switched_off() {
 
 #[test]
 fn false_colour_draws_a_legend() {
-    let out = tempfile::tempdir().unwrap();
-    let png = out.path().join("fc.png");
-    let scene = fixtures().join("valid/floor.toml");
-    let o = gonio(&[
-        scene.to_str().unwrap(),
-        "-o",
-        png.to_str().unwrap(),
-        "--false-colour",
-        "--width",
-        "160",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let img = image::open(&png).unwrap().into_rgb8();
+    let img = render_floor(&["--false-colour", "--width", "160"]);
     // The legend's white label text sits at the top right. It is antialiased, so count light
     // pixels: no band colour is light in all three channels, and the panel behind is dark.
     let (w, _) = img.dimensions();

@@ -10,7 +10,7 @@ use std::process::{Child, Command, Output, Stdio};
 use std::sync::mpsc::{Receiver, channel};
 use std::time::{Duration, Instant};
 
-use crate::repo;
+use crate::{copy_of_fixture_scene, file_names, repo};
 
 /// An X display for the test: `$DISPLAY`, or a private Xvfb stopped on drop.
 struct XDisplay {
@@ -427,16 +427,7 @@ fn xdotool(x: &XDisplay, args: &[&str]) -> String {
 #[test]
 fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
     let x = XDisplay::get();
-    let dir = tempfile::tempdir().unwrap();
-    let room = repo().join("fixtures/scenes/test-room");
-    for f in [
-        "test-room.toml",
-        "test-room.obj",
-        "test-room.mtl",
-        "downlight.ies",
-    ] {
-        std::fs::copy(room.join(f), dir.path().join(f)).unwrap();
-    }
+    let dir = copy_of_fixture_scene("test-room");
     let scene = dir.path().join("test-room.toml");
     let original = std::fs::read(&scene).unwrap();
     let shot = dir.path().join("shot.png");
@@ -468,9 +459,8 @@ fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
     xdotool(&x, &["windowfocus", "--sync", &id]);
     xdotool(&x, &["key", "--clearmodifiers", "F12"]);
     let line = wait_for_line(&log, "wrote ");
-    let files: Vec<String> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+    let files: Vec<String> = file_names(dir.path())
+        .into_iter()
         .filter(|n| n.starts_with("test-room-"))
         .collect();
     let png = files

@@ -39,17 +39,6 @@ fn ies_files() -> Vec<PathBuf> {
 /// value itself: a relative error of a near-zero intensity says nothing about the bake.
 const FLOOR: f64 = 1e-3;
 
-/// xorshift64*: deterministic directions without a dependency.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Whether the photometry varies by more than 3 % (of the local value, or of `FLOOR` of the
 /// peak where the value is tiny) within two texels of (θ, φ): there bilinear filtering of texel means
 /// cannot be held to 1.5 %, so such directions are not sampled.
@@ -78,12 +67,12 @@ fn check(path: &Path, dist: &Distribution, ldt: &Ldt, what: &str) -> usize {
     let name = format!("{} ({what})", path.display());
     let peak = dist.max_candela();
     let n = ldt.size();
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = fastrand::Rng::with_seed(0x9e37_79b9_7f4a_7c15);
     let mut compared = 0;
     for _ in 0..1000 {
         // Uniform on the sphere.
-        let theta = (1.0 - 2.0 * rng.next()).clamp(-1.0, 1.0).acos();
-        let phi = 2.0 * PI * rng.next();
+        let theta = (1.0 - 2.0 * rng.f64()).clamp(-1.0, 1.0).acos();
+        let phi = 2.0 * PI * rng.f64();
         if steep(dist, theta, phi, n, peak) {
             continue;
         }

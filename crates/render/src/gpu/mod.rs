@@ -25,5 +25,5 @@ pub use device::{GpuDevice, GpuOptions, backends_from_env, create_instance};
 pub use ldt_array::{LDT_FORMAT, LDT_FORMAT_MONO, LdtStorage, cos_reach};
 pub use lights::GpuLight;
 pub use scene::GpuScene;
-pub use target::{HDR_FORMAT, LDR_FORMAT, RenderTarget};
+pub use target::{HDR_FORMAT, LDR_FORMAT, RenderTarget, clear_pass};
 pub use views::{View, Views};

@@ -145,22 +145,7 @@ impl DisplayPass {
                 bindings::view(BINDING_DISPLAY_ILLUMINANCE, &target.lux_view),
             ],
         });
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("display"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = crate::gpu::clear_pass(encoder, view, "display");
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(GROUP_DISPLAY, &bind, &[]);
         pass.draw(0..3, 0..1);

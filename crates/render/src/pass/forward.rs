@@ -10,8 +10,25 @@ use crate::gpu::views::Views;
 use crate::mesh::Vertex;
 use crate::scene::Shading;
 
+/// One forward pass: what is drawn, from which view, how, and into what.
+#[derive(Clone, Copy)]
+pub struct ForwardPass<'a> {
+    /// The uploaded scene.
+    pub scene: &'a GpuScene,
+    /// The views, written before the pass is recorded.
+    pub views: &'a Views,
+    /// The slot of `views` to see the scene from.
+    pub view: usize,
+    /// Which shading model.
+    pub shading: Shading,
+    /// Whether lights look up their shadow maps (recorded before, in the same encoder).
+    pub shadows: bool,
+    /// Where the luminance and illuminance go.
+    pub target: &'a RenderTarget,
+}
+
 /// The forward pass's pipelines: per shading mode, without and with shadow lookups.
-pub(crate) struct ForwardPass {
+pub(crate) struct ForwardPipelines {
     physical: [wgpu::RenderPipeline; 2],
     paper: [wgpu::RenderPipeline; 2],
     point: [wgpu::RenderPipeline; 2],
@@ -26,10 +43,10 @@ fn shading_constant(shading: Shading) -> f64 {
     }
 }
 
-impl ForwardPass {
+impl ForwardPipelines {
     /// Builds the pipelines from `wgsl`, the composed forward shader (or a variant of it with
     /// the same bindings, entry points and `SHADING` constant).
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, wgsl: &str) -> ForwardPass {
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, wgsl: &str) -> ForwardPipelines {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("forward.wgsl"),
             source: wgpu::ShaderSource::Wgsl(wgsl.into()),
@@ -87,7 +104,7 @@ impl ForwardPass {
             })
         };
         let both = |shading| [make(shading, false), make(shading, true)];
-        ForwardPass {
+        ForwardPipelines {
             physical: both(Shading::Physical),
             paper: both(Shading::Paper),
             point: both(Shading::Point),
@@ -103,20 +120,22 @@ impl ForwardPass {
         &pair[usize::from(shadows)]
     }
 
-    /// Records the pass: `scene` seen from slot `view` of `views` (written before), into
-    /// `target`, optionally with GPU timestamps at its start and end.
-    #[allow(clippy::too_many_arguments)]
+    /// Records the pass as `p` says into `encoder`, optionally with GPU timestamps at its start
+    /// and end.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        scene: &GpuScene,
-        views: &Views,
-        view: usize,
-        shading: Shading,
-        shadows: bool,
-        target: &RenderTarget,
+        p: &ForwardPass<'_>,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let ForwardPass {
+            scene,
+            views,
+            view,
+            shading,
+            shadows,
+            target,
+        } = *p;
         let clear = |view| {
             Some(wgpu::RenderPassColorAttachment {
                 view,

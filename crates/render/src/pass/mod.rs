@@ -2,5 +2,5 @@
 //! recorded first), the forward (lit) pass and the display pass, all into one encoder.
 
 pub(crate) mod display;
-pub(crate) mod forward;
+pub mod forward;
 pub(crate) mod shadow;

@@ -42,10 +42,12 @@
 //! shadows = true                # optional: false = this light is not occluded
 //! ```
 
+mod check;
 mod parse;
 #[cfg(test)]
 mod tests;
 
+pub use check::{MakeError, SpanCheck};
 pub use parse::parse_scene;
 
 use crate::camera::Camera;

@@ -4,6 +4,7 @@
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::check::SpanCheck;
 use super::*;
 use crate::camera::Camera;
 use crate::colour::{CCT_MAX_K, CCT_MIN_K};
@@ -78,32 +79,22 @@ struct RawLight {
     shadows: Option<bool>,
 }
 
-/// Builds errors that point into the scene text.
-struct Ctx<'a> {
-    file: &'a str,
-    text: &'a str,
+/// Checks values and builds errors that point into the scene text.
+type Ctx<'a> = SpanCheck<'a, Error>;
+
+fn scene_error(file: String, location: Location, key: String, message: String) -> Error {
+    Error::Scene {
+        file,
+        location,
+        key,
+        message,
+    }
 }
 
+/// The scene's own checks on top of the shared ones.
 impl Ctx<'_> {
-    fn err(&self, offset: usize, key: impl Into<String>, message: impl Into<String>) -> Error {
-        Error::Scene {
-            file: self.file.to_string(),
-            location: Location::from_offset(self.text, offset),
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-
-    fn vector(&self, v: &Spanned<[f64; 3]>, key: &str) -> Result<[f64; 3], Error> {
-        let a = *v.get_ref();
-        if a.iter().any(|c| !c.is_finite()) {
-            return Err(self.err(v.span().start, key, format!("{a:?} is not a finite vector")));
-        }
-        Ok(a)
-    }
-
     fn direction(&self, v: &Spanned<[f64; 3]>, key: &str) -> Result<[f64; 3], Error> {
-        let a = self.vector(v, key)?;
+        let a = self.finite(v, key)?;
         let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         if len < 1e-9 {
             return Err(self.err(
@@ -113,24 +104,6 @@ impl Ctx<'_> {
             ));
         }
         Ok(a.map(|c| c / len))
-    }
-
-    fn number(
-        &self,
-        v: &Spanned<f64>,
-        key: &str,
-        ok: impl Fn(f64) -> bool,
-        expected: &str,
-    ) -> Result<f64, Error> {
-        let x = *v.get_ref();
-        if !x.is_finite() || !ok(x) {
-            return Err(self.err(
-                v.span().start,
-                key,
-                format!("{x} is out of range; expected {expected}"),
-            ));
-        }
-        Ok(x)
     }
 
     fn integer(&self, v: &Spanned<i64>, key: &str, lo: i64, hi: i64) -> Result<u32, Error> {
@@ -144,65 +117,21 @@ impl Ctx<'_> {
         }
         Ok(x as u32)
     }
-
-    /// The `[table]` or `[[array]]` (with its index) that contains byte `offset`, for naming the key
-    /// of errors that toml reports without one.
-    fn table_at(&self, offset: usize) -> String {
-        let mut current = String::new();
-        let mut counts: Vec<(String, usize)> = Vec::new();
-        let mut pos = 0;
-        for line in self.text.split_inclusive('\n') {
-            if pos > offset {
-                break;
-            }
-            let t = line.trim();
-            if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
-                let name = name.trim().to_string();
-                let n = match counts.iter_mut().find(|(k, _)| *k == name) {
-                    Some((_, n)) => {
-                        *n += 1;
-                        *n
-                    }
-                    None => {
-                        counts.push((name.clone(), 0));
-                        0
-                    }
-                };
-                current = format!("{name}[{n}]");
-            } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.split(']').next()) {
-                current = name.trim().to_string();
-            }
-            pos += line.len();
-        }
-        current
-    }
 }
 
 /// Parses and validates a scene file. `file` is only used in error messages.
 pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
-    let cx = Ctx { file, text };
+    let cx = Ctx::new(file, text, scene_error);
     let raw: RawScene = toml::from_str(text).map_err(|e| {
         let offset = e.span().map_or(0, |s| s.start);
         let message = e.message().trim().to_string();
-        let table = cx.table_at(offset);
-        // toml names an unknown or missing field in backticks; make it part of the key.
-        let field = message
-            .split('`')
-            .nth(1)
-            .filter(|_| message.contains("field"));
-        let key = match (table.is_empty(), field) {
-            (false, Some(f)) if message.starts_with("unknown") => format!("{table}.{f}"),
-            (true, Some(f)) if message.starts_with("unknown") => f.to_string(),
-            (false, _) => table,
-            (true, _) => "(top level)".to_string(),
-        };
-        cx.err(offset, key, message)
+        cx.err(offset, cx.toml_key(offset, &message), message)
     })?;
 
     let camera = {
         let c = &raw.camera;
-        let position = cx.vector(&c.position, "camera.position")?;
-        let look_at = cx.vector(&c.look_at, "camera.look_at")?;
+        let position = cx.finite(&c.position, "camera.position")?;
+        let look_at = cx.finite(&c.look_at, "camera.look_at")?;
         let up = match &c.up {
             Some(u) => cx.direction(u, "camera.up")?,
             None => [0.0, 1.0, 0.0],
@@ -309,7 +238,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
         let mut transform = Transform::default();
         if let Some(t) = &m.transform {
             if let Some(v) = &t.translate {
-                transform.translate = cx.vector(v, &key("transform.translate"))?;
+                transform.translate = cx.finite(v, &key("transform.translate"))?;
             }
             if let Some(r) = &t.rotate_y_deg {
                 transform.rotate_y = cx
@@ -381,7 +310,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
                 ));
             }
         };
-        let position = cx.vector(&l.position, &key("position"))?;
+        let position = cx.finite(&l.position, &key("position"))?;
         let aim = cx.direction(&l.aim, &key("aim"))?;
         let orient = match &l.orient {
             Some(o) => {

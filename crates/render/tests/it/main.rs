@@ -4,7 +4,6 @@
 
 mod common;
 mod golden;
-mod ies_floor;
 mod ldt_storage;
 mod photometric;
 mod scene_files;

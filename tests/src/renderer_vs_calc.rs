@@ -2,84 +2,44 @@
 //! floor partly shaded by a slab, against the exact point-by-point calculation at the floor
 //! points the pixels see. Each is an independent method for the other.
 
-use std::path::Path;
-
 use glam::DVec3;
 use gonio_calc::{Occluder, point_illuminance};
-use gonio_render::*;
+use gonio_render::{MemoryAssets, Scene};
 
-use crate::{quad_obj, rel};
+use crate::harness::{TopDown, fixture, floor_obj, pixel_ray, quad_obj, rel, render, renderer};
+use crate::ies_floor::LIGHT;
 
 const IES: &str = "fixtures/ies/valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies";
 const N: u32 = 96;
-
-const SCENE: &str = r#"
-[camera]
-position = [0.0, 3.0, 0.0]
-look_at = [0.0, 0.0, 0.0]
-up = [0.0, 0.0, -1.0]
-fov_y_deg = 100.0
-
-[render]
-width = 96
-height = 96
-exposure_ev = 0
-shadows = true
-
-[[model]]
-path = "floor.obj"
-
-[[model]]
-path = "slab.obj"
-
-[[light]]
-name = "down"
-ies = "downlight.ies"
-position = [0.3, 2.5, -0.2]
-aim = [0.0, -1.0, 0.0]
-orient = [1.0, 0.0, 1.0]
-"#;
 
 /// The slab: x from −2 to 0, z from −1 to 1, at y = 1.2.
 const SLAB: ([f64; 3], [f64; 3], [f64; 3]) = ([-2.0, 1.2, 1.0], [2.0, 0.0, 0.0], [0.0, 0.0, -2.0]);
 
 #[test]
 fn the_renderers_lux_matches_the_calculation_at_the_same_floor_points() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let ies = std::fs::read(root.join(IES)).unwrap();
     let mut assets = MemoryAssets::new();
     assets
-        .insert(
-            "floor.obj",
-            quad_obj([-10.0, 0.0, 10.0], [20.0, 0.0, 0.0], [0.0, 0.0, -20.0]),
-        )
+        .insert("floor.obj", floor_obj(20.0))
         .insert("slab.obj", quad_obj(SLAB.0, SLAB.1, SLAB.2))
-        .insert("downlight.ies", ies);
-    let scene = Scene::load(SCENE, "floor.toml", &assets).unwrap();
-    let backends = std::env::var_os("WGPU_BACKEND")
-        .is_none()
-        .then_some(wgpu::Backends::VULKAN);
-    let r = Renderer::new(&GpuOptions {
-        backends,
-        ..Default::default()
-    })
-    .expect("a wgpu adapter (install mesa-vulkan-drivers)");
-    let gpu = r.upload(&scene, scene.desc.render.ldt_size).unwrap();
-    let img = r
-        .render_image(
-            &gpu,
-            &FrameSettings::from_desc(&scene.desc),
-            &OutputSettings::from_render(&scene.desc.render),
-        )
-        .unwrap();
+        .insert("downlight.ies", fixture(IES));
+    // The downlight over the floor of `ies_floor`, with a slab between them and shadows on.
+    let toml = TopDown {
+        height: 3.0,
+        fov_deg: 100.0,
+        n: N,
+        render: "shadows = true",
+        models: &["floor.obj", "slab.obj"],
+        lights: LIGHT,
+    }
+    .toml();
+    let scene = Scene::load(&toml, "floor.toml", &assets).unwrap();
+    let img = render(&renderer(), &scene);
 
     let occluder = Occluder::new(&scene.mesh);
-    let cam = scene.desc.camera;
-    let c = DVec3::from(cam.position);
     let mut pairs = Vec::new();
     for j in 0..N {
         for i in 0..N {
-            let d = DVec3::from(cam.pixel_ray(i, j, N, N));
+            let (c, d) = pixel_ray(&scene.desc.camera, i, j, N);
             // Pixels that see the slab rather than the floor are left out.
             let t_slab = (SLAB.0[1] - c.y) / d.y;
             let s = c + t_slab * d;
