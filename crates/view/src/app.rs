@@ -24,6 +24,8 @@ use winit::window::{Window, WindowId};
 
 use crate::camera::{CameraController, Pose};
 use crate::error::Error;
+use crate::grid_view::GridsPanel;
+use crate::grids::GridWorker;
 use crate::polar::polar_curves;
 use crate::session;
 use crate::state::{LayerPlan, SourceRef, ViewState};
@@ -100,6 +102,8 @@ pub struct Report {
 enum UserEvent {
     /// The watched file changed.
     FileChanged,
+    /// The grid worker finished a computation.
+    GridsComputed,
 }
 
 struct Gfx {
@@ -136,6 +140,10 @@ struct App {
     close_warned: bool,
     backup_written: bool,
     animating: bool,
+    /// The calculation grids' worker (scenes with `[[grid]]` tables only).
+    grids: Option<GridWorker>,
+    /// An LDT changed since the grids were last asked for.
+    grid_ldts_stale: bool,
 }
 
 /// Opens the window and runs until it is closed (or `--frames` are drawn).
@@ -143,9 +151,11 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
     // Load everything before the window opens, so bad input fails fast and clearly (and without
     // needing a display).
     let waker: Arc<OnceLock<EventLoopProxy<UserEvent>>> = Arc::new(OnceLock::new());
+    let mut grids = Vec::new();
     let (scene, watched, title, can_save) = match &launch {
         Launch::Scene(path) => {
-            let (scene, _text) = session::load_scene(path, options.ldt_size)?;
+            let (scene, text) = session::load_scene(path, options.ldt_size)?;
+            grids = gonio_calc::parse_grids(&text, &path.display().to_string())?;
             (scene, None, path.display().to_string(), true)
         }
         Launch::Preview(path) => {
@@ -239,7 +249,21 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         can_save,
         viewport: None,
         aspect: size.0 as f32 / size.1 as f32,
+        grids: GridsPanel {
+            grids: grids.clone(),
+            show: true,
+            ..Default::default()
+        },
     };
+    // The grids are computed off the UI thread from the start; each result wakes the loop.
+    let grid_worker = (!grids.is_empty()).then(|| {
+        let wake = proxy.clone();
+        let mut w = GridWorker::start(&scene, grids, move || {
+            let _ = wake.send_event(UserEvent::GridsComputed);
+        });
+        w.request(model.state.render_lights(), None);
+        w
+    });
     let frame = FrameSettings::from_desc(&scene.desc);
     let mut app = App {
         ldt_size: scene.desc.render.ldt_size,
@@ -262,6 +286,8 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         close_warned: false,
         backup_written: false,
         animating: false,
+        grids: grid_worker,
+        grid_ldts_stale: false,
     };
     event_loop.run_app(&mut app).map_err(|e| Error::Window {
         what: "the event loop failed",
@@ -439,6 +465,21 @@ impl App {
         }
     }
 
+    /// Takes in the grid worker's newest results for the panel and the overlay (the 3D frame
+    /// does not change: the overlay is drawn by egui).
+    fn take_grids(&mut self) {
+        let Some(w) = &mut self.grids else { return };
+        if w.poll()
+            && let Some(c) = w.latest()
+        {
+            let p = &mut self.model.grids;
+            p.results = Some(c.results.clone());
+            p.compute_ms = c.compute_time.as_secs_f64() * 1e3;
+            p.latency_ms = c.latency.as_secs_f64() * 1e3;
+        }
+        self.model.grids.pending = w.pending();
+    }
+
     /// Puts `ldt` into texture-array layer `layer` (growing the array for a new layer).
     fn install_ldt(&mut self, layer: usize, ldt: Ldt) {
         self.model
@@ -446,6 +487,7 @@ impl App {
             .resize_with(layer + 1, || polar_curves(&ldt));
         self.model.polar[layer] = polar_curves(&ldt);
         let grow = layer >= self.ldts.len();
+        self.grid_ldts_stale = true;
         if grow {
             self.ldts.push(ldt);
         } else {
@@ -656,24 +698,26 @@ impl App {
             g.view = Some((tex, view));
             self.need_3d = true;
         }
-        if self.model.state.take_dirty().lights {
+        let lights_changed = self.model.state.take_dirty().lights;
+        if lights_changed {
             g.gpu
                 .set_lights(&g.renderer, &self.model.state.render_lights())?;
             self.need_3d = true;
+        }
+        if let Some(w) = &mut self.grids
+            && (lights_changed || self.grid_ldts_stale)
+        {
+            let ldts = std::mem::take(&mut self.grid_ldts_stale).then(|| self.ldts.clone());
+            w.request(self.model.state.render_lights(), ldts);
+            self.model.grids.pending = true;
         }
         if self.options.frames.is_some() {
             self.need_3d = true;
         }
         if self.need_3d {
             let t0 = Instant::now();
-            let pose = self.model.camera.pose();
             self.frame = FrameSettings {
-                camera: gonio_render::Camera {
-                    position: pose.position,
-                    look_at: pose.look_at,
-                    up: pose.up,
-                    fov_y: pose.fov_y,
-                },
+                camera: self.model.camera.camera(),
                 shading: self.model.look.shading,
                 ambient_cd_m2: self.ambient,
                 shadows: self.model.look.shadows,
@@ -746,23 +790,7 @@ impl App {
             .egui
             .update_buffers(device, queue, &mut encoder, &jobs, &screen);
         {
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &surface_view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
+            let mut pass = gonio_render::gpu::clear_pass(&mut encoder, &surface_view, "egui")
                 .forget_lifetime();
             g.egui.render(&mut pass, &jobs, &screen);
         }
@@ -812,12 +840,11 @@ impl ApplicationHandler<UserEvent> for App {
 
     fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: UserEvent) {
         match event {
-            UserEvent::FileChanged => {
-                self.poll_watch();
-                if let Some(g) = &self.gfx {
-                    g.window.request_redraw();
-                }
-            }
+            UserEvent::FileChanged => self.poll_watch(),
+            UserEvent::GridsComputed => self.take_grids(),
+        }
+        if let Some(g) = &self.gfx {
+            g.window.request_redraw();
         }
     }
 

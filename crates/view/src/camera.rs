@@ -111,6 +111,17 @@ impl CameraController {
         }
     }
 
+    /// The pose as the renderer's camera.
+    pub fn camera(&self) -> gonio_render::Camera {
+        let pose = self.pose();
+        gonio_render::Camera {
+            position: pose.position,
+            look_at: pose.look_at,
+            up: pose.up,
+            fov_y: pose.fov_y,
+        }
+    }
+
     /// The eye position.
     pub fn eye(&self) -> DVec3 {
         self.target - direction(self.yaw, self.pitch) * self.distance

@@ -49,6 +49,9 @@ pub enum Error {
     /// Loading or rendering the scene failed, or a distribution file is not valid.
     #[error(transparent)]
     Render(#[from] gonio_render::Error),
+    /// A `[[grid]]` calculation surface of the scene is not valid.
+    #[error(transparent)]
+    Grid(#[from] gonio_calc::Error),
     /// The window or its surface could not be created.
     #[error("window: {what}: {source}")]
     Window {
@@ -68,7 +71,7 @@ impl Error {
     /// The CLI maps these to exit codes 2 and 1.
     pub fn is_bad_input(&self) -> bool {
         match self {
-            Error::Edit(_) | Error::Read { .. } => true,
+            Error::Edit(_) | Error::Read { .. } | Error::Grid(_) => true,
             Error::Render(e) => e.is_bad_input(),
             _ => false,
         }

@@ -10,12 +10,16 @@
 //! - [`watch`]: a file watched with notify, debounced, keeping the last good value on a bad save.
 //! - [`polar`]: the luminaire's polar diagram (C0–C180, C90–C270) for the panel.
 //! - [`camera`]: orbit and fly navigation producing the renderer's camera model.
+//! - [`grids`]: the scene's calculation grids, computed by gonio-calc on a worker thread;
+//!   [`grid_view`]: their figures in the panel and their false colour over the 3D view.
 //! - [`session`]: loading a scene, or the built-in test room for a previewed file.
 //! - [`ui`]: the egui panel; [`app`]: the window, the frame loop and gonio-render's pipeline.
 
 pub mod app;
 pub mod camera;
 pub mod error;
+pub mod grid_view;
+pub mod grids;
 pub mod polar;
 pub mod session;
 pub mod state;

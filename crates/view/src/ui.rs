@@ -9,6 +9,7 @@ use gonio_render::false_colour::{Scale, format_lux};
 use gonio_render::{Exposure, Shading, ToneCurve};
 
 use crate::camera::{CameraController, FlyKeys, NavMode};
+use crate::grid_view::{self, GridsPanel};
 use crate::polar::PolarCurves;
 use crate::state::{CCT_SLIDER_K, Edit, LightEdit, ViewState};
 
@@ -84,6 +85,8 @@ pub struct Model {
     pub viewport: Option<egui::TextureId>,
     /// Width / height of the scene's render settings.
     pub aspect: f32,
+    /// The calculation grids and their latest figures.
+    pub grids: GridsPanel,
 }
 
 /// The largest rectangle of aspect ratio `aspect` (width / height) centred in `area`.
@@ -292,6 +295,7 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
                 Color32::WHITE,
             );
         }
+        grid_view::overlay(ui.painter(), rect, &m.camera.camera(), &m.grids);
         // Camera: left drag rotates, right or middle drag pans, the wheel zooms.
         let rad_per_point = 0.005;
         if response.dragged_by(egui::PointerButton::Primary) {
@@ -456,6 +460,8 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
             .text("WASD m/s"),
     );
     ui.small("drag: rotate · right/middle drag: pan · wheel: zoom · WASD QE: fly · R: reset");
+
+    grid_view::panel(ui, &mut m.grids);
 
     ui.separator();
     ui.horizontal(|ui| {

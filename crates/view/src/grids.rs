@@ -1,0 +1,299 @@
+//! The scene's calculation grids in the viewer: gonio-calc's exact point-by-point direct
+//! illuminance, computed on a worker thread whenever a light changes, so that the panel's
+//! Ē / Emin / U0 and PASS/FAIL and the false-colour points in the 3D view follow the user's
+//! edits without ever stalling the frame loop.
+//!
+//! The worker owns its copy of what the calculation reads (the lights, the LDTs, the occluder
+//! built once from the static geometry). Requests carry a generation number; when several
+//! arrive while one is being computed, only the newest is computed next (dragging a slider
+//! sends one per frame, and only the last position matters). The user sees results that are
+//! at most one computation old, and a "computing" mark while newer ones are pending.
+
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use gonio_calc::{Grid, GridResult, Occluder, compute};
+use gonio_render::ldt::Ldt;
+use gonio_render::{Light, Mesh, Scene};
+
+/// What the worker is asked to compute.
+struct Request {
+    generation: u64,
+    lights: Vec<Light>,
+    /// The LDTs, when they changed since the last request.
+    ldts: Option<Vec<Ldt>>,
+    sent: Instant,
+}
+
+/// One finished computation of every grid.
+#[derive(Debug, Clone)]
+pub struct Computed {
+    /// The request's generation.
+    pub generation: u64,
+    /// Per grid, in the scene file's order.
+    pub results: Vec<GridResult>,
+    /// From the request to the results: what the user waits after an edit.
+    pub latency: Duration,
+    /// The computation alone.
+    pub compute_time: Duration,
+}
+
+/// The grids and the thread that computes them.
+pub struct GridWorker {
+    grids: Arc<Vec<Grid>>,
+    tx: Option<Sender<Request>>,
+    done: Arc<Mutex<Option<Computed>>>,
+    thread: Option<JoinHandle<()>>,
+    generation: u64,
+    latest: Option<Computed>,
+}
+
+impl GridWorker {
+    /// Starts the worker for `grids` of `scene` (its geometry, LDTs and lights as loaded; the
+    /// occluder is built on the worker, not here). `wake` is called from the worker after each
+    /// computation, to make the frame loop look at [`GridWorker::poll`]. Nothing is computed
+    /// until the first [`GridWorker::request`].
+    pub fn start(scene: &Scene, grids: Vec<Grid>, wake: impl Fn() + Send + 'static) -> GridWorker {
+        let grids = Arc::new(grids);
+        let done = Arc::new(Mutex::new(None));
+        let (tx, rx) = channel();
+        // The worker's scene: no render description is read by the calculation, and the
+        // geometry is only needed for the occluder, so the mesh goes there and not into it.
+        let mut own = Scene {
+            desc: scene.desc.clone(),
+            mesh: Mesh::new(),
+            ldts: scene.ldts.clone(),
+            lights: scene.lights.clone(),
+            warnings: Vec::new(),
+        };
+        let mesh = scene.mesh.clone();
+        let (g, d) = (grids.clone(), done.clone());
+        let thread = std::thread::Builder::new()
+            .name("gonio-calc".into())
+            .spawn(move || {
+                let occluder = Occluder::new(&mesh);
+                drop(mesh);
+                serve(&rx, &mut own, &occluder, &g, &d, &wake);
+            })
+            .ok();
+        GridWorker {
+            grids,
+            tx: thread.as_ref().map(|_| tx),
+            done,
+            thread,
+            generation: 0,
+            latest: None,
+        }
+    }
+
+    /// The grids, in the scene file's order.
+    pub fn grids(&self) -> &[Grid] {
+        &self.grids
+    }
+
+    /// Asks for the grids under `lights` (and `ldts`, when they changed). Returns at once.
+    pub fn request(&mut self, lights: Vec<Light>, ldts: Option<Vec<Ldt>>) {
+        self.generation += 1;
+        if let Some(tx) = &self.tx {
+            let _ = tx.send(Request {
+                generation: self.generation,
+                lights,
+                ldts,
+                sent: Instant::now(),
+            });
+        }
+    }
+
+    /// Takes in a finished computation; true when there was a new one.
+    pub fn poll(&mut self) -> bool {
+        let new = self.done.lock().ok().and_then(|mut d| d.take());
+        match new {
+            Some(c)
+                if self
+                    .latest
+                    .as_ref()
+                    .is_none_or(|l| c.generation > l.generation) =>
+            {
+                self.latest = Some(c);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The newest results taken in by [`GridWorker::poll`].
+    pub fn latest(&self) -> Option<&Computed> {
+        self.latest.as_ref()
+    }
+
+    /// Whether a request newer than [`GridWorker::latest`] is still being computed.
+    pub fn pending(&self) -> bool {
+        self.tx.is_some() && self.latest.as_ref().map_or(0, |c| c.generation) < self.generation
+    }
+
+    /// Blocks until the newest request is computed (or `timeout` passes); true when it was.
+    /// For tests and scripted runs; the frame loop polls instead.
+    pub fn wait(&mut self, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        loop {
+            self.poll();
+            if !self.pending() {
+                return true;
+            }
+            if Instant::now() >= end {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+}
+
+impl Drop for GridWorker {
+    fn drop(&mut self) {
+        // Closing the channel ends the worker after its current computation.
+        self.tx = None;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// The worker's loop: the newest request, computed, published, until the channel closes.
+fn serve(
+    rx: &Receiver<Request>,
+    scene: &mut Scene,
+    occluder: &Occluder,
+    grids: &[Grid],
+    done: &Mutex<Option<Computed>>,
+    wake: &dyn Fn(),
+) {
+    while let Ok(mut req) = rx.recv() {
+        // Skip to the newest request, keeping the newest LDTs any of the skipped ones carried.
+        while let Ok(next) = rx.try_recv() {
+            let ldts = next.ldts.or(req.ldts.take());
+            req = Request { ldts, ..next };
+        }
+        if let Some(ldts) = req.ldts.take() {
+            scene.ldts = ldts;
+        }
+        scene.lights = req.lights;
+        let started = Instant::now();
+        let results = grids.iter().map(|g| compute(scene, occluder, g)).collect();
+        let computed = Computed {
+            generation: req.generation,
+            results,
+            latency: req.sent.elapsed(),
+            compute_time: started.elapsed(),
+        };
+        if let Ok(mut d) = done.lock() {
+            *d = Some(computed);
+        }
+        wake();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gonio_calc::parse_grids;
+    use gonio_render::MemoryAssets;
+
+    /// A 4 m square floor at y = 0 and one isotropic 1,000 cd light 2 m above its centre, with
+    /// a 3 × 3 grid on the floor.
+    const SCENE: &str = r#"
+[camera]
+position = [0.0, 5.0, 5.0]
+look_at = [0.0, 0.0, 0.0]
+
+[[model]]
+path = "floor.obj"
+
+[[light]]
+name = "bulb"
+ies = "iso.ies"
+position = [0.0, 2.0, 0.0]
+aim = [0.0, -1.0, 0.0]
+
+[[grid]]
+name = "floor"
+height = 0.0
+min = [-1.5, -1.5]
+max = [1.5, 1.5]
+spacing = 1.0
+"#;
+
+    fn scene() -> (Scene, Vec<Grid>) {
+        let mut assets = MemoryAssets::new();
+        assets
+            .insert(
+                "floor.obj",
+                "v -2 0 2\nv 2 0 2\nv 2 0 -2\nv -2 0 -2\nf 1 2 3 4\n",
+            )
+            .insert(
+                "iso.ies",
+                "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 1 1 2 0 0 0\n1 1 0\n0 90 180\n0\n\
+                 1000 1000 1000\n",
+            );
+        let scene = Scene::load(SCENE, "s.toml", &assets).unwrap();
+        let grids = parse_grids(SCENE, "s.toml").unwrap();
+        (scene, grids)
+    }
+
+    #[test]
+    fn the_worker_computes_what_the_calculation_gives_for_the_lights_it_was_sent() {
+        let (scene, grids) = scene();
+        let mut w = GridWorker::start(&scene, grids, || {});
+        assert!(
+            w.latest().is_none() && !w.pending(),
+            "nothing before a request"
+        );
+        w.request(scene.lights.clone(), None);
+        assert!(w.wait(Duration::from_secs(30)));
+        let c = w.latest().unwrap();
+        // The centre point is under the light: E = 1000 cd / (2 m)² = 250 lx, by hand.
+        let r = &c.results[0];
+        assert_eq!(r.lux.len(), 9);
+        assert!((r.lux[4] - 250.0).abs() < 0.5, "{}", r.lux[4]);
+        // A corner point (±1, ±1): d² = 6, cos ε = 2/√6 → E = 1000 · 2 / 6^1.5.
+        let corner = 1000.0 * 2.0 / 6f64.powf(1.5);
+        assert!((r.lux[0] - corner).abs() < 0.05 * corner, "{}", r.lux[0]);
+
+        // Dimmed to half and moved: the worker computes the lights it was sent, not the scene's.
+        let mut lights = scene.lights.clone();
+        lights[0].intensity = 0.5;
+        lights[0].position = [0.0, 1.0, 0.0];
+        w.request(lights.clone(), None);
+        assert!(w.wait(Duration::from_secs(30)));
+        let r = &w.latest().unwrap().results[0];
+        assert!(
+            (r.lux[4] - 500.0).abs() < 1.0,
+            "0.5 · 1000 / 1² = 500 lx: {}",
+            r.lux[4]
+        );
+        // Off: every point dark.
+        lights[0].enabled = false;
+        w.request(lights, None);
+        assert!(w.wait(Duration::from_secs(30)));
+        assert!(w.latest().unwrap().results[0].lux.iter().all(|&e| e == 0.0));
+    }
+
+    #[test]
+    fn a_burst_of_requests_ends_on_the_newest() {
+        let (scene, grids) = scene();
+        let mut w = GridWorker::start(&scene, grids, || {});
+        let mut lights = scene.lights.clone();
+        for k in 1..=50 {
+            lights[0].intensity = f64::from(k) / 50.0;
+            w.request(lights.clone(), None);
+        }
+        assert!(w.wait(Duration::from_secs(30)));
+        let c = w.latest().unwrap();
+        assert_eq!(c.generation, 50);
+        assert!(
+            (c.results[0].lux[4] - 250.0).abs() < 0.5,
+            "the last intensity (1.0) counts"
+        );
+    }
+}
