@@ -39,6 +39,10 @@ fn max_len(target: &str) -> usize {
     }
 }
 
+/// No AddressSanitizer: the libraries are safe Rust (`unsafe_code = "forbid"`), and without it
+/// every execution is several times faster on a small CPU budget.
+const SANITIZER: [&str; 2] = ["--sanitizer", "none"];
+
 /// Seconds one input may take before libFuzzer calls it a hang and saves it.
 const HANG_SECONDS: u64 = 10;
 
@@ -179,20 +183,23 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         let artifacts = fuzz.join("artifacts").join(target);
         std::fs::create_dir_all(&artifacts)?;
         let before = listing(&artifacts)?;
+        // Built apart from the run, so that the seconds logged are fuzzing, not compiling.
+        let built = Command::new("cargo")
+            .current_dir(&fuzz)
+            .args(["+nightly", "fuzz", "build"])
+            .args(SANITIZER)
+            .arg(target)
+            .status()
+            .with_context(|| format!("cannot start `cargo +nightly fuzz build {target}`"))?;
+        if !built.success() {
+            bail!("`cargo +nightly fuzz build {target}` failed");
+        }
         let started = Instant::now();
         let out = Command::new("cargo")
             .current_dir(&fuzz)
-            // No AddressSanitizer: the libraries are safe Rust (`unsafe_code = "forbid"`), and
-            // without it every execution is several times faster on this CPU budget.
-            .args([
-                "+nightly",
-                "fuzz",
-                "run",
-                "--sanitizer",
-                "none",
-                target,
-                "--",
-            ])
+            .args(["+nightly", "fuzz", "run"])
+            .args(SANITIZER)
+            .args([target, "--"])
             .arg(format!("-max_total_time={seconds}"))
             .arg(format!("-max_len={}", max_len(target)))
             .arg(format!("-timeout={HANG_SECONDS}"))
