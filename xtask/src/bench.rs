@@ -151,18 +151,14 @@ impl Config {
             fixed_triangles: 0,
             fixed_ldt_size: 32,
             fixed_lights: 2,
-            variants: true,
-            only_lookup: false,
-            only_paper: false,
-            shadows: true,
-            only_shadows: false,
             shadow_frames: 2,
             shadow_move_frames: 1,
             shadow_map_size: 32,
             shadow_sizes: vec![16, 32],
             shadow_many_lights: 3,
             shadow_many_frames: 1,
-            shadow_first_frames: 1,
+            // What is run (every part, every variant) is the full run's.
+            ..Config::full()
         }
     }
 }

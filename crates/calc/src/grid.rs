@@ -297,6 +297,19 @@ fn rectangle(cx: &Ctx, i: usize, g: &RawGrid, start: usize) -> Result<Rect, Erro
     let key = |k: &str| format!("grid[{i}].{k}");
     let plane = [g.height.is_some(), g.min.is_some(), g.max.is_some()];
     let general = [g.origin.is_some(), g.u.is_some(), g.v.is_some()];
+    // The first of `keys` not `given`, named in an error about the whole table.
+    let missing = |keys: [&str; 3], given: [bool; 3], why: &str| {
+        let k = keys
+            .iter()
+            .zip(given)
+            .find(|(_, g)| !g)
+            .map_or(keys[0], |(k, _)| *k);
+        cx.err(
+            start,
+            format!("grid[{i}]"),
+            format!("missing key {k}: {why}"),
+        )
+    };
     if plane.contains(&true) && general.contains(&true) {
         let at = g.origin.as_ref().map_or(start, |o| o.span().start);
         return Err(cx.err(
@@ -307,15 +320,10 @@ fn rectangle(cx: &Ctx, i: usize, g: &RawGrid, start: usize) -> Result<Rect, Erro
     }
     if plane.contains(&true) {
         let (Some(h), Some(lo), Some(hi)) = (&g.height, &g.min, &g.max) else {
-            let k = ["height", "min", "max"]
-                .iter()
-                .zip(plane)
-                .find(|(_, given)| !given)
-                .map_or("height", |(k, _)| *k);
-            return Err(cx.err(
-                start,
-                format!("grid[{i}]"),
-                format!("missing key {k}: a horizontal plane needs height, min and max"),
+            return Err(missing(
+                ["height", "min", "max"],
+                plane,
+                "a horizontal plane needs height, min and max",
             ));
         };
         let y = cx.number(h, &key("height"), |_| true, "metres")?;
@@ -339,18 +347,10 @@ fn rectangle(cx: &Ctx, i: usize, g: &RawGrid, start: usize) -> Result<Rect, Erro
         });
     }
     let (Some(o), Some(u), Some(v)) = (&g.origin, &g.u, &g.v) else {
-        let k = ["origin", "u", "v"]
-            .iter()
-            .zip(general)
-            .find(|(_, given)| !given)
-            .map_or("origin", |(k, _)| *k);
-        return Err(cx.err(
-            start,
-            format!("grid[{i}]"),
-            format!(
-                "missing key {k}: a grid is height/min/max (a horizontal plane) or \
-                 origin/u/v (a rectangle)"
-            ),
+        return Err(missing(
+            ["origin", "u", "v"],
+            general,
+            "a grid is height/min/max (a horizontal plane) or origin/u/v (a rectangle)",
         ));
     };
     let origin = DVec3::from(cx.finite(o, &key("origin"))?);

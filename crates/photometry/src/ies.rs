@@ -622,25 +622,12 @@ struct PhotometricLine {
 fn photometric_line(nums: &mut Numbers) -> Result<PhotometricLine, Error> {
     let lamps = nums.next("the number of lamps")?;
     let lamp_count = nums.whole(lamps, "the number of lamps")?;
-    let lamp_count = u32::try_from(lamp_count).map_err(|_| {
-        let (line, column) = nums.lc(lamps.at);
-        Error::NegativeFactor {
-            line,
-            column,
-            what: "number of lamps".into(),
-            value: lamps.value,
-        }
-    })?;
+    let lamp_count =
+        u32::try_from(lamp_count).map_err(|_| negative(nums, &lamps, "number of lamps"))?;
     let lumens_per_lamp = nums.next("the lumens per lamp")?.value;
     let m = nums.next("the candela multiplier")?;
     if m.value < 0.0 {
-        let (line, column) = nums.lc(m.at);
-        return Err(Error::NegativeFactor {
-            line,
-            column,
-            what: "candela multiplier".into(),
-            value: m.value,
-        });
+        return Err(negative(nums, &m, "candela multiplier"));
     }
     let (nv, nv_at) = nums.count("the number of vertical angles")?;
     let (nh, _) = nums.count("the number of horizontal angles")?;
@@ -690,17 +677,22 @@ fn photometric_line(nums: &mut Numbers) -> Result<PhotometricLine, Error> {
     })
 }
 
+/// The error for a factor `n` (named `what`) that must not be negative.
+fn negative(nums: &Numbers, n: &Num, what: &str) -> Error {
+    let (line, column) = nums.lc(n.at);
+    Error::NegativeFactor {
+        line,
+        column,
+        what: what.into(),
+        value: n.value,
+    }
+}
+
 /// `ballast = ballast_factor middle input_watts`
 fn ballast_line(nums: &mut Numbers) -> Result<(f64, f64, f64), Error> {
     let b = nums.next("the ballast factor")?;
     if b.value < 0.0 {
-        let (line, column) = nums.lc(b.at);
-        return Err(Error::NegativeFactor {
-            line,
-            column,
-            what: "ballast factor".into(),
-            value: b.value,
-        });
+        return Err(negative(nums, &b, "ballast factor"));
     }
     let middle = nums.next("the ballast-lamp photometric factor (or file generation type)")?;
     let watts = nums.next("the input watts")?;
