@@ -254,6 +254,24 @@ pub enum Error {
         vertical: f64,
     },
 
+    /// An intensity times the file's factors is too large for the candela values and their
+    /// flux to be real numbers (each number alone was finite).
+    #[error(
+        "line {line}, column {column}: intensity {value} × {factor} ({what}) is too large: the candela values and their flux would overflow"
+    )]
+    IntensityTooLarge {
+        /// 1-based line of the largest intensity.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The largest intensity as written.
+        value: f64,
+        /// The product of the factors it is multiplied by.
+        factor: f64,
+        /// What those factors are, e.g. "the candela multiplier × the ballast factors".
+        what: String,
+    },
+
     /// `TILT=INCLUDE` (or a tilt file) with a lamp-to-luminaire geometry other than 1, 2 or 3.
     #[error(
         "line {line}, column {column}: unknown lamp-to-luminaire geometry {value} in the tilt data: expected 1, 2 or 3"

@@ -39,7 +39,7 @@
 //! every error names line and column.
 
 use crate::Error;
-use crate::ies::{In, Warning, bom, line, line_col, number, shorten, text};
+use crate::ies::{In, Warning, bom, line, line_col, number, scaled_fits, shorten, text};
 
 /// The symmetry indicator Isym: which C-planes the file stores.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -639,6 +639,7 @@ impl<'a> Parser_<'a> {
         };
         let plane_angles = file.stored_plane_angles();
         let mut intensities = Vec::with_capacity(planes * ng);
+        let mut largest: Option<(f64, usize)> = None;
         for (p, &ca) in plane_angles.iter().enumerate() {
             for (k, &ga) in file.gamma_angles.iter().enumerate() {
                 let what = || {
@@ -659,10 +660,34 @@ impl<'a> Parser_<'a> {
                         gamma: ga,
                     });
                 }
+                if largest.is_none_or(|(l, _)| v > l) {
+                    largest = Some((v, at));
+                }
                 intensities.push(v);
             }
         }
         file.intensities = intensities;
+        // Every number was finite, but cd/klm × a lamp set's klm × the conversion factor need
+        // not be: check the set that gives the largest candela values.
+        if let (Some((v, at)), Some((k, set))) = (
+            largest,
+            file.lamp_sets
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.flux_lm.total_cmp(&b.1.flux_lm)),
+        ) {
+            let factor = set.flux_lm / 1000.0 * file.conversion_factor;
+            if !scaled_fits(v, factor) {
+                let (line, column) = line_col(self.src, at);
+                return Err(Error::IntensityTooLarge {
+                    line,
+                    column,
+                    value: v,
+                    factor,
+                    what: format!("lamp set {}'s flux / 1000 × the conversion factor", k + 1),
+                });
+            }
+        }
         self.trailer(&mut table, symmetry, mc, ng)?;
         file.warnings = self.warnings;
         Ok(file)

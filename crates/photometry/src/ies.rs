@@ -282,6 +282,12 @@ pub(crate) fn utf16(bytes: &[u8]) -> Option<String> {
     )
 }
 
+/// Whether `value × factor` and a flux of up to 4π sr of it (× 2 for the rounding of partial
+/// sums) are finite: what a [`crate::Distribution`] computes from a file's largest intensity.
+pub(crate) fn scaled_fits(value: f64, factor: f64) -> bool {
+    factor.is_finite() && (value * factor * 8.0 * std::f64::consts::PI).is_finite()
+}
+
 /// Parse the contents of a separate tilt file (what `TILT=<file>` names): geometry, count,
 /// angles and factors.
 pub fn parse_tilt(bytes: &[u8]) -> Result<TiltData, Error> {
@@ -1030,6 +1036,7 @@ impl<'a> Parser_<'a> {
         let vertical_angles: Vec<f64> = v.iter().map(|n| n.value).collect();
         let horizontal_angles: Vec<f64> = h.iter().map(|n| n.value).collect();
         let mut candela = Vec::with_capacity((nv * nh) as usize);
+        let mut largest: Option<Num> = None;
         for (hi, &ha) in horizontal_angles.iter().enumerate() {
             for (vi, &va) in vertical_angles.iter().enumerate() {
                 let what = || {
@@ -1050,13 +1057,16 @@ impl<'a> Parser_<'a> {
                         vertical: va,
                     });
                 }
+                if largest.is_none_or(|l| c.value > l.value) {
+                    largest = Some(c);
+                }
                 candela.push(c.value);
             }
         }
 
         self.trailer(&mut nums);
 
-        Ok(IesFile {
+        let file = IesFile {
             version,
             keywords,
             text: free_text,
@@ -1076,7 +1086,22 @@ impl<'a> Parser_<'a> {
             horizontal_angles,
             candela,
             warnings: self.warnings,
-        })
+        };
+        // Every number was finite, but their products need not be.
+        let factor = file.intensity_factor();
+        if let Some(c) = largest
+            && !scaled_fits(c.value, factor)
+        {
+            let (line, column) = nums.lc(c.at);
+            return Err(Error::IntensityTooLarge {
+                line,
+                column,
+                value: c.value,
+                factor,
+                what: "the candela multiplier × the ballast factors".into(),
+            });
+        }
+        Ok(file)
     }
 
     /// `trailer = separator* ["END"] separator*`; anything else is a warning, not an error.

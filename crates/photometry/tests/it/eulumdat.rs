@@ -404,6 +404,21 @@ fn check_invalid(name: &str, e: &Error) {
             matches!(e, Error::NotPhotometry { .. }),
             "this is a PNG image",
         ),
+        // 1e10 cd/klm × 1e300 lm / 1000 × conversion factor 2: each number finite, their
+        // product not (without the check the fuzz targets' finite-flux invariant fails).
+        "intensity-too-large.ldt" => (
+            matches!(
+                e,
+                Error::IntensityTooLarge {
+                    line: 47,
+                    column: 1,
+                    value: 1e10,
+                    factor: 2e297,
+                    ..
+                }
+            ),
+            "lamp set 1's flux / 1000 × the conversion factor",
+        ),
         other => panic!("invalid fixture {other} has no expectation in tests/it/eulumdat.rs"),
     };
     assert!(ok, "{name}: wrong error: {e:?}");

@@ -240,6 +240,18 @@ fn check_invalid(name: &str, e: &Error) {
         ),
         "number-too-large.ies" => matches!(e, Error::NotFinite { .. }),
         "tilt-bad-geometry.ies" => matches!(e, Error::UnknownTiltGeometry { .. }),
+        // Each number finite, their product not: without the check the `ies` fuzz target's
+        // invariants (finite intensities and flux) fail on it.
+        "intensity-too-large.ies" => matches!(
+            e,
+            Error::IntensityTooLarge {
+                line: 8,
+                column: 4,
+                value: 1e300,
+                factor: 1e10,
+                ..
+            }
+        ),
         other => panic!("invalid fixture {other} has no expectation in tests/it/fixtures.rs"),
     };
     assert!(ok, "{name}: wrong error: {e:?}");
