@@ -135,7 +135,16 @@ impl Mesh {
         let loader = |p: &Path| {
             let path = sibling(obj_path, p);
             match assets.read(&path) {
-                Ok(bytes) => tobj::load_mtl_buf(&mut Cursor::new(bytes)),
+                Ok(bytes) => match short_colour_line(&bytes) {
+                    Some((line, key)) => {
+                        mtl_errors.borrow_mut().push(format!(
+                            "{}: line {line}: `{key}` needs three numbers (r g b); using the default material",
+                            assets.display(&path)
+                        ));
+                        Err(tobj::LoadError::MaterialParseError)
+                    }
+                    None => tobj::load_mtl_buf(&mut Cursor::new(bytes)),
+                },
                 Err(e) => {
                     mtl_errors.borrow_mut().push(format!(
                         "{}: cannot read material library: {e}",
@@ -233,6 +242,23 @@ impl Mesh {
         }
         Ok(warnings)
     }
+}
+
+/// The first line (1-based) of an MTL file whose `Ka`, `Kd`, `Ks` or `Ke` has fewer than three
+/// values, and that key. tobj 4.0.5 panics on such a line (it unwraps the conversion of the
+/// values it read into `[f32; 3]`), so the loader refuses the library before tobj reads it.
+/// Only lines tobj would reach are looked at: it stops at the first line that is not UTF-8.
+fn short_colour_line(mtl: &[u8]) -> Option<(usize, &str)> {
+    for (i, raw) in mtl.split(|&b| b == b'\n').enumerate() {
+        let line = std::str::from_utf8(raw).ok()?;
+        let mut words = line.split_whitespace();
+        if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next()
+            && words.take(3).count() < 3
+        {
+            return Some((i + 1, key));
+        }
+    }
+    None
 }
 
 #[cfg(test)]

@@ -1,4 +1,5 @@
-//! The scene-file fixtures: every file in `fixtures/scene-files/valid/` loads; every file in
+//! The scene-file fixtures: every file in `fixtures/scene-files/valid/` loads (with the one
+//! warning its first line announces, if it announces one: `# expect warning: TEXT`); every file in
 //! `fixtures/scene-files/invalid/` fails with an error naming the file, the line and the key that
 //! its first line announces (`# expect: line N, key K`).
 
@@ -39,7 +40,22 @@ fn valid_scene_files_load() {
             "{}",
             path.display()
         );
-        assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+        // A scene that loads despite a broken file it names says so in its first line
+        // (`# expect warning: TEXT`); every other valid scene loads without warnings.
+        let text = std::fs::read_to_string(&path).unwrap();
+        match text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect warning: "))
+        {
+            Some(want) => assert!(
+                scene.warnings.len() == 1 && scene.warnings[0].contains(want),
+                "{}: expected one warning containing `{want}`, got {:?}",
+                path.display(),
+                scene.warnings
+            ),
+            None => assert!(scene.warnings.is_empty(), "{:?}", scene.warnings),
+        }
     }
 }
 
