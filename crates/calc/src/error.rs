@@ -35,4 +35,16 @@ pub enum Error {
         #[source]
         source: Box<toml::de::Error>,
     },
+    /// A grid's picture could not be made: values that do not fit the grid, or the PNG
+    /// encoder failed.
+    #[error("{grid}: cannot draw the plot: {message}")]
+    Plot {
+        /// The grid's name.
+        grid: String,
+        /// What went wrong.
+        message: String,
+        /// The encoder's error, where there is one.
+        #[source]
+        source: Option<Box<gonio_render::Error>>,
+    },
 }

@@ -6,6 +6,8 @@
 //!   shadow rays.
 //! - [`compute`]: point-by-point direct illuminance at the grid's cell centres from every
 //!   enabled light, maintained (× MF), with [`Stats`] (Ē, Emin, Emax, U0, Ud) and PASS/FAIL.
+//! - [`plot::plot`]: a computed grid as a picture (PNG and SVG): false colour, labelled isolux
+//!   lines, the values, the luminaires and the statistics.
 //!
 //! Direct light only: no interreflections and no ambient term, on the CPU and independent of
 //! the renderer's shadow maps, so each checks the other.
@@ -27,6 +29,7 @@ mod compute;
 mod error;
 mod grid;
 mod occlusion;
+pub mod plot;
 mod stats;
 
 pub use compute::{GridResult, RAY_OFFSET_M, compute, point_illuminance};

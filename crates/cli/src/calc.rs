@@ -3,13 +3,15 @@
 //! Reads the scene and its `[[grid]]` tables, computes the direct illuminance point by point
 //! with `gonio-calc` (exact shadow rays, on the CPU) and reports, per grid, the points and
 //! spacing, Ē, Emin, Emax, U0, Ud, the maintenance factor and PASS/FAIL against the
-//! requirements, as text or one JSON object; optionally one CSV per grid. Values are
-//! maintained (MF × E) and direct only: no interreflections.
+//! requirements, as text or one JSON object; optionally one CSV and one picture (PNG and SVG,
+//! drawn by `gonio_calc::plot`) per grid. Values are maintained (MF × E) and direct only: no
+//! interreflections.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use gonio_calc::plot::{LightMark, PlotOptions, plot};
 use gonio_calc::{Grid, GridResult, Occluder, compute, parse_grids};
 use gonio_files::FsAssets;
 use gonio_render::Scene;
@@ -34,6 +36,11 @@ pub struct Args {
     /// Write one CSV per grid (x, y, z, maintained lux) into this folder.
     #[arg(long, value_name = "DIR")]
     pub csv: Option<PathBuf>,
+    /// Write a picture of every grid into this folder, as PNG and SVG: the values in false
+    /// colour with labelled isolux lines, the values at the points (when few enough), the
+    /// luminaires and the statistics.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
     /// Exit with code 3 when any grid fails a requirement.
     #[arg(long)]
     pub check: bool,
@@ -53,7 +60,7 @@ pub struct Outcome {
     pub text: String,
     /// False when some grid failed a requirement (grids without requirements pass).
     pub all_pass: bool,
-    /// The CSV files written.
+    /// The CSV and plot files written.
     pub written: Vec<PathBuf>,
 }
 
@@ -94,12 +101,20 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         std::fs::create_dir_all(dir).map_err(|e| {
             Failure::Failed(format!("{}: cannot create the folder: {e}", dir.display()))
         })?;
-        for (name, (g, r)) in csv_names(&grids).iter().zip(grids.iter().zip(&results)) {
-            let path = dir.join(name);
+        for (stem, (g, r)) in file_stems(&grids).iter().zip(grids.iter().zip(&results)) {
+            let path = dir.join(format!("{stem}.csv"));
             gonio_files::write_atomic(&path, csv(g, r).as_bytes())
                 .map_err(|e| Failure::Failed(e.to_string()))?;
             written.push(path);
         }
+    }
+    if let Some(dir) = &args.plot {
+        let mut inputs = assets.files_read();
+        inputs.push(args.scene.clone());
+        written.extend(write_plots(dir, &scene, &grids, &results, &inputs)?);
+    }
+    for path in &written {
+        log(format!("wrote {}", path.display()));
     }
 
     let report = Report {
@@ -125,8 +140,39 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     })
 }
 
-/// File names for the grids' CSVs: the name made safe for any file system, unique.
-fn csv_names(grids: &[Grid]) -> Vec<String> {
+/// Draws every grid and writes `STEM.png` and `STEM.svg` into `dir` (the CSVs' stems); checks
+/// every path against `inputs` before anything is written, so no input is ever replaced.
+fn write_plots(
+    dir: &std::path::Path,
+    scene: &Scene,
+    grids: &[Grid],
+    results: &[GridResult],
+    inputs: &[PathBuf],
+) -> Result<Vec<PathBuf>, Failure> {
+    let marks = LightMark::of_scene(scene);
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    for (stem, (g, r)) in file_stems(grids).iter().zip(grids.iter().zip(results)) {
+        let p = plot(g, r, &marks, &PlotOptions::default())
+            .map_err(|e| Failure::Failed(e.to_string()))?;
+        files.push((dir.join(format!("{stem}.png")), p.png));
+        files.push((dir.join(format!("{stem}.svg")), p.svg.into_bytes()));
+    }
+    for (path, _) in &files {
+        crate::options::refuse_overwriting_inputs(path, inputs)?;
+    }
+    std::fs::create_dir_all(dir).map_err(|e| {
+        Failure::Failed(format!("{}: cannot create the folder: {e}", dir.display()))
+    })?;
+    let mut written = Vec::new();
+    for (path, bytes) in files {
+        gonio_files::write_atomic(&path, &bytes).map_err(|e| Failure::Failed(e.to_string()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// File stems for the grids' CSVs and plots: the name made safe for any file system, unique.
+fn file_stems(grids: &[Grid]) -> Vec<String> {
     let mut names: Vec<String> = Vec::new();
     for g in grids {
         let slug: String = g
@@ -146,10 +192,10 @@ fn csv_names(grids: &[Grid]) -> Vec<String> {
         } else {
             slug
         };
-        let mut name = format!("{slug}.csv");
+        let mut name = slug.clone();
         let mut n = 2;
         while names.contains(&name) {
-            name = format!("{slug}-{n}.csv");
+            name = format!("{slug}-{n}");
             n += 1;
         }
         names.push(name);

@@ -84,6 +84,24 @@ fn srgb_to_linear(c: u8) -> f32 {
 impl FalseColour {
     /// The scale for a frame: the top edge from `max_lux` or the frame's brightest pixel.
     pub fn scale_for(&self, illuminance: &HdrImage) -> Scale {
+        let brightest = || {
+            illuminance
+                .pixels
+                .iter()
+                .filter(|p| p[3] > 0.0)
+                .map(|p| crate::colour::luminance([p[0] as f64, p[1] as f64, p[2] as f64]))
+                .fold(0.0f64, f64::max)
+        };
+        self.scale_with_top(brightest)
+    }
+
+    /// The scale for values whose largest is `max` lux (a calculation grid's): the top edge from
+    /// `max_lux` or `max` rounded up to 1-2-5.
+    pub fn scale_for_max(&self, max: f64) -> Scale {
+        self.scale_with_top(|| max)
+    }
+
+    fn scale_with_top(&self, max: impl FnOnce() -> f64) -> Scale {
         let bands = self.bands.clamp(1, 16);
         let step = if self.log2_step.is_finite() && self.log2_step > 0.0 {
             self.log2_step
@@ -93,15 +111,7 @@ impl FalseColour {
         let max = self
             .max_lux
             .filter(|m| m.is_finite() && *m > 0.0)
-            .unwrap_or_else(|| {
-                let m = illuminance
-                    .pixels
-                    .iter()
-                    .filter(|p| p[3] > 0.0)
-                    .map(|p| crate::colour::luminance([p[0] as f64, p[1] as f64, p[2] as f64]))
-                    .fold(0.0f64, f64::max);
-                nice_ceil(m)
-            });
+            .unwrap_or_else(|| nice_ceil(max()));
         Scale {
             min_lux: max / 2f64.powf(bands as f64 * step),
             log2_step: step,

@@ -1,11 +1,13 @@
 //! gonio-calc's integration tests, one binary: grid parsing and the spacing rule, the
-//! illuminance against hand computation and against the photometry, occlusion, statistics.
+//! illuminance against hand computation and against the photometry, occlusion, statistics,
+//! and the grid plot.
 
 use gonio_calc::{Grid, Occluder, compute, parse_grids};
 use gonio_render::{MemoryAssets, Scene};
 
 mod grids;
 mod illuminance;
+mod plot;
 mod renderer;
 mod stats;
 

@@ -214,3 +214,92 @@ fn bad_grids_and_scenes_without_grids_are_bad_input() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("no [[grid]] tables"), "{}", stderr(&o));
 }
+
+#[test]
+fn plot_writes_a_png_and_an_svg_per_grid_and_lists_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(dir.path(), &format!("{CENTRE}{WIDE}"));
+    let out = dir.path().join("plots");
+    let o = calc(&[path.to_str().unwrap(), "--plot", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "centre.png",
+            "centre.svg",
+            "wide-floor.png",
+            "wide-floor.svg"
+        ]
+    );
+    // Each file is listed as written.
+    for name in &names {
+        let line = format!("wrote {}", out.join(name).display());
+        assert!(
+            stderr(&o).contains(&line),
+            "{line} missing in {}",
+            stderr(&o)
+        );
+    }
+    // The 3 × 3 floor: a picture with its name and its statistics (Ē of nine points of which
+    // the middle one is 250 lx), and the light "iso" marked in the middle.
+    let png = image::open(out.join("wide-floor.png")).expect("a PNG");
+    assert!(
+        png.width() > 720 && png.height() > 720,
+        "{:?}",
+        (png.width(), png.height())
+    );
+    let svg = std::fs::read_to_string(out.join("wide-floor.svg")).unwrap();
+    assert!(svg.starts_with("<svg"), "{svg}");
+    assert!(
+        svg.contains(">wide floor: 3 × 3 = 9 points, spacing 2.000 m"),
+        "{svg}"
+    );
+    assert!(svg.contains(">iso</text>"), "the light is not named: {svg}");
+    assert!(
+        svg.contains(">250</text>"),
+        "the middle value is not printed: {svg}"
+    );
+    // The report on stdout is unchanged by --plot.
+    assert!(String::from_utf8_lossy(&o.stdout).contains("wide floor: 3 × 3 = 9 points"));
+}
+
+#[test]
+fn plot_into_an_unwritable_folder_fails_and_never_replaces_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(dir.path(), CENTRE);
+    // A file where the folder should be: exit 1, naming it.
+    let blocker = dir.path().join("not-a-folder");
+    std::fs::write(&blocker, "x").unwrap();
+    let o = calc(&[path.to_str().unwrap(), "--plot", blocker.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("{}: cannot create the folder", blocker.display())),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read_to_string(&blocker).unwrap(), "x");
+
+    // A scene file called centre.svg plotted into its own folder would be replaced by the
+    // picture of its grid "centre": refused before anything is written.
+    let named = dir.path().join("centre.svg");
+    std::fs::copy(&path, &named).unwrap();
+    let before = std::fs::read(&named).unwrap();
+    let o = calc(&[
+        named.to_str().unwrap(),
+        "--plot",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite the input"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(&named).unwrap(), before);
+    assert!(!dir.path().join("centre.png").exists());
+}
