@@ -20,6 +20,16 @@ struct Material {
     ns: f32,
 }
 
+/// A material with a specular lobe, as the tables below list them.
+const fn glossy(name: &'static str, kd: [f32; 3], ks: f32, ns: f32) -> Material {
+    Material { name, kd, ks, ns }
+}
+
+/// A purely diffuse material (paint, wool): no specular lobe.
+const fn matte(name: &'static str, kd: [f32; 3]) -> Material {
+    glossy(name, kd, 0.0, 1.0)
+}
+
 /// A triangle mesh being assembled: flat-shaded quads grouped by object and material.
 #[derive(Default)]
 struct Mesh {
@@ -82,6 +92,37 @@ impl Mesh {
                 face.reverse();
             }
             self.quad(face);
+        }
+    }
+
+    /// A horizontal rectangle at height `y` over `x` × `z` (each low to high), facing up (a
+    /// floor) or down (a ceiling).
+    fn horizontal(&mut self, y: f32, [x0, x1]: [f32; 2], [z0, z1]: [f32; 2], up: bool) {
+        if up {
+            self.quad([[x0, y, z1], [x1, y, z1], [x1, y, z0], [x0, y, z0]]);
+        } else {
+            self.quad([[x0, y, z0], [x1, y, z0], [x1, y, z1], [x0, y, z1]]);
+        }
+    }
+
+    /// A wall standing on y = 0, `height` high, along the floor line from `from` to `to` (x, z).
+    /// It faces the right-hand side of that walk seen from above (normal (−dz, 0, dx)), so a room
+    /// walked round clockwise on the plan (north, −Z, up) gets inward-facing walls.
+    fn wall(&mut self, from: [f32; 2], to: [f32; 2], height: f32) {
+        let ([xa, za], [xb, zb]) = (from, to);
+        self.quad([
+            [xa, 0.0, za],
+            [xb, 0.0, zb],
+            [xb, height, zb],
+            [xa, height, za],
+        ]);
+    }
+
+    /// Four legs from the floor to `height`, each `side` square, with their −X/−Z corners at
+    /// `corners` (x, z).
+    fn legs(&mut self, corners: [(f32, f32); 4], side: f32, height: f32) {
+        for (x, z) in corners {
+            self.block([x, 0.0, z], [x + side, height, z + side]);
         }
     }
 
@@ -155,173 +196,107 @@ fn to_mtl(materials: &[Material]) -> String {
     out
 }
 
-/// A ceiling luminaire of the living room: name and position of the light centre.
-struct Luminaire {
+/// A light of a demo scene, as its `[[light]]` table says (every one uses the downlight, O = +X,
+/// intensity 1, enabled).
+struct Light {
     name: &'static str,
     position: [f32; 3],
+    aim: [f32; 3],
+    cct_k: Option<u32>,
 }
 
 const CEILING: f32 = 2.7;
 /// Light centres sit just below the ceiling, under the housings.
 const LIGHT_Y: f32 = 2.62;
 
+/// A warm-white downlight of the living room under the ceiling at (x, z), aimed straight down.
+const fn ceiling_light(name: &'static str, x: f32, z: f32) -> Light {
+    Light {
+        name,
+        position: [x, LIGHT_Y, z],
+        aim: [0.0, -1.0, 0.0],
+        cct_k: Some(3000),
+    }
+}
+
+/// A neutral-white spot of the showroom, aimed at the car.
+const fn showroom_light(name: &'static str, position: [f32; 3], aim: [f32; 3]) -> Light {
+    Light {
+        name,
+        position,
+        aim,
+        cct_k: Some(4000),
+    }
+}
+
 /// The four luminaires over the sofa (left to right as the camera sees them) and the four over
 /// the dining table. Fig. 7 switches these groups, so their names are part of the demo's contract.
-const LIVING_ROOM_LIGHTS: [Luminaire; 8] = [
-    Luminaire {
-        name: "sofa-1",
-        position: [-2.9, LIGHT_Y, -1.7],
-    },
-    Luminaire {
-        name: "sofa-2",
-        position: [-2.3, LIGHT_Y, -1.7],
-    },
-    Luminaire {
-        name: "sofa-3",
-        position: [-1.7, LIGHT_Y, -1.7],
-    },
-    Luminaire {
-        name: "sofa-4",
-        position: [-1.1, LIGHT_Y, -1.7],
-    },
-    Luminaire {
-        name: "table-1",
-        position: [1.7, LIGHT_Y, -0.3],
-    },
-    Luminaire {
-        name: "table-2",
-        position: [2.3, LIGHT_Y, -0.3],
-    },
-    Luminaire {
-        name: "table-3",
-        position: [1.7, LIGHT_Y, 0.3],
-    },
-    Luminaire {
-        name: "table-4",
-        position: [2.3, LIGHT_Y, 0.3],
-    },
+const LIVING_ROOM_LIGHTS: [Light; 8] = [
+    ceiling_light("sofa-1", -2.9, -1.7),
+    ceiling_light("sofa-2", -2.3, -1.7),
+    ceiling_light("sofa-3", -1.7, -1.7),
+    ceiling_light("sofa-4", -1.1, -1.7),
+    ceiling_light("table-1", 1.7, -0.3),
+    ceiling_light("table-2", 2.3, -0.3),
+    ceiling_light("table-3", 1.7, 0.3),
+    ceiling_light("table-4", 2.3, 0.3),
 ];
 
-fn living_room() -> (Mesh, Vec<Material>) {
-    let materials = vec![
-        Material {
-            name: "floor_oak",
-            kd: [0.46, 0.33, 0.22],
-            ks: 0.04,
-            ns: 60.0,
-        },
-        Material {
-            name: "wall_paint",
-            kd: [0.78, 0.77, 0.74],
-            ks: 0.0,
-            ns: 1.0,
-        },
-        Material {
-            name: "ceiling_paint",
-            kd: [0.85, 0.85, 0.85],
-            ks: 0.0,
-            ns: 1.0,
-        },
-        Material {
-            name: "rug_wool",
-            kd: [0.55, 0.5, 0.42],
-            ks: 0.0,
-            ns: 1.0,
-        },
-        Material {
-            name: "sofa_fabric",
-            kd: [0.18, 0.28, 0.45],
-            ks: 0.01,
-            ns: 8.0,
-        },
-        Material {
-            name: "cushion_fabric",
-            kd: [0.72, 0.55, 0.25],
-            ks: 0.01,
-            ns: 8.0,
-        },
-        Material {
-            name: "walnut",
-            kd: [0.3, 0.18, 0.1],
-            ks: 0.06,
-            ns: 80.0,
-        },
-        Material {
-            name: "chair_ash",
-            kd: [0.58, 0.45, 0.3],
-            ks: 0.04,
-            ns: 40.0,
-        },
-        Material {
-            name: "shelf_white",
-            kd: [0.82, 0.82, 0.8],
-            ks: 0.03,
-            ns: 30.0,
-        },
-        Material {
-            name: "book_red",
-            kd: [0.55, 0.1, 0.08],
-            ks: 0.02,
-            ns: 20.0,
-        },
-        Material {
-            name: "book_green",
-            kd: [0.12, 0.38, 0.2],
-            ks: 0.02,
-            ns: 20.0,
-        },
-        Material {
-            name: "book_cream",
-            kd: [0.8, 0.74, 0.58],
-            ks: 0.02,
-            ns: 20.0,
-        },
-        Material {
-            name: "luminaire_white",
-            kd: [0.9, 0.9, 0.9],
-            ks: 0.2,
-            ns: 200.0,
-        },
-    ];
+const TEST_ROOM_LIGHTS: [Light; 1] = [Light {
+    name: "luminaire",
+    position: [0.0, 2.4, -1.1],
+    aim: [0.0, -1.0, 0.0],
+    cct_k: None,
+}];
+
+const SHOWROOM_LIGHTS: [Light; 4] = [
+    showroom_light("front-left", [-3.0, 4.5, 2.5], [0.6, -1.0, -0.5]),
+    showroom_light("front-right", [3.0, 4.5, 2.5], [-0.6, -1.0, -0.5]),
+    showroom_light("back-left", [-3.0, 4.5, -2.5], [0.6, -1.0, 0.5]),
+    showroom_light("back-right", [3.0, 4.5, -2.5], [-0.6, -1.0, 0.5]),
+];
+
+const LIVING_ROOM_MATERIALS: [Material; 13] = [
+    glossy("floor_oak", [0.46, 0.33, 0.22], 0.04, 60.0),
+    matte("wall_paint", [0.78, 0.77, 0.74]),
+    matte("ceiling_paint", [0.85, 0.85, 0.85]),
+    matte("rug_wool", [0.55, 0.5, 0.42]),
+    glossy("sofa_fabric", [0.18, 0.28, 0.45], 0.01, 8.0),
+    glossy("cushion_fabric", [0.72, 0.55, 0.25], 0.01, 8.0),
+    glossy("walnut", [0.3, 0.18, 0.1], 0.06, 80.0),
+    glossy("chair_ash", [0.58, 0.45, 0.3], 0.04, 40.0),
+    glossy("shelf_white", [0.82, 0.82, 0.8], 0.03, 30.0),
+    glossy("book_red", [0.55, 0.1, 0.08], 0.02, 20.0),
+    glossy("book_green", [0.12, 0.38, 0.2], 0.02, 20.0),
+    glossy("book_cream", [0.8, 0.74, 0.58], 0.02, 20.0),
+    glossy("luminaire_white", [0.9, 0.9, 0.9], 0.2, 200.0),
+];
+
+const TEST_ROOM_MATERIALS: [Material; 2] = [
+    matte("floor_grey", [0.5, 0.5, 0.5]),
+    matte("wall_white", [0.8, 0.8, 0.8]),
+];
+
+const SHOWROOM_MATERIALS: [Material; 2] = [
+    glossy("showroom_floor", [0.35, 0.35, 0.37], 0.25, 300.0),
+    matte("showroom_wall", [0.7, 0.7, 0.72]),
+];
+
+fn living_room() -> Mesh {
     let mut m = Mesh::default();
 
     // The shell: 8 m × 5 m, 2.7 m high, faces inwards. Split into named parts so that a
     // renderer's per-object statistics and a person reading the OBJ both see what is what.
     let (x0, x1, z0, z1) = (-4.0, 4.0, -2.5, 2.5);
     m.object("floor", "floor_oak");
-    m.quad([[x0, 0.0, z1], [x1, 0.0, z1], [x1, 0.0, z0], [x0, 0.0, z0]]);
+    m.horizontal(0.0, [x0, x1], [z0, z1], true);
     m.object("ceiling", "ceiling_paint");
-    m.quad([
-        [x0, CEILING, z0],
-        [x1, CEILING, z0],
-        [x1, CEILING, z1],
-        [x0, CEILING, z1],
-    ]);
+    m.horizontal(CEILING, [x0, x1], [z0, z1], false);
     m.object("walls", "wall_paint");
-    m.quad([
-        [x0, 0.0, z0],
-        [x1, 0.0, z0],
-        [x1, CEILING, z0],
-        [x0, CEILING, z0],
-    ]); // back, faces +Z
-    m.quad([
-        [x1, 0.0, z1],
-        [x0, 0.0, z1],
-        [x0, CEILING, z1],
-        [x1, CEILING, z1],
-    ]); // front, faces -Z
-    m.quad([
-        [x0, 0.0, z1],
-        [x0, 0.0, z0],
-        [x0, CEILING, z0],
-        [x0, CEILING, z1],
-    ]); // left, faces +X
-    m.quad([
-        [x1, 0.0, z0],
-        [x1, 0.0, z1],
-        [x1, CEILING, z1],
-        [x1, CEILING, z0],
-    ]); // right, faces -X
+    m.wall([x0, z0], [x1, z0], CEILING); // back, faces +Z
+    m.wall([x1, z1], [x0, z1], CEILING); // front, faces -Z
+    m.wall([x0, z1], [x0, z0], CEILING); // left, faces +X
+    m.wall([x1, z0], [x1, z1], CEILING); // right, faces -X
 
     m.object("rug", "rug_wool");
     m.block([-3.4, 0.0, -2.1], [-0.6, 0.02, 0.1]);
@@ -341,21 +316,19 @@ fn living_room() -> (Mesh, Vec<Material>) {
     // Coffee table in front of the sofa.
     m.object("coffee_table", "walnut");
     m.block([-2.5, 0.36, -1.15], [-1.5, 0.41, -0.55]);
-    for (x, z) in [
+    let coffee_legs = [
         (-2.46, -1.11),
         (-1.58, -1.11),
         (-2.46, -0.63),
         (-1.58, -0.63),
-    ] {
-        m.block([x, 0.0, z], [x + 0.04, 0.36, z + 0.04]);
-    }
+    ];
+    m.legs(coffee_legs, 0.04, 0.36);
 
     // Dining table with six chairs, on the right.
     m.object("dining_table", "walnut");
     m.block([1.2, 0.72, -0.5], [2.8, 0.76, 0.5]);
-    for (x, z) in [(1.26, -0.44), (2.68, -0.44), (1.26, 0.38), (2.68, 0.38)] {
-        m.block([x, 0.0, z], [x + 0.06, 0.72, z + 0.06]);
-    }
+    let dining_legs = [(1.26, -0.44), (2.68, -0.44), (1.26, 0.38), (2.68, 0.38)];
+    m.legs(dining_legs, 0.06, 0.72);
     m.object("chairs", "chair_ash");
     // (centre x, centre z, direction the sitter faces as (dx, dz)).
     let chairs = [
@@ -404,7 +377,7 @@ fn living_room() -> (Mesh, Vec<Material>) {
             &[3],
         );
     }
-    (m, materials)
+    m
 }
 
 /// A chair centred at (cx, cz) whose sitter faces (dx, dz): seat, four legs and a backrest.
@@ -424,110 +397,124 @@ fn chair(m: &mut Mesh, cx: f32, cz: f32, dx: f32, dz: f32) {
     m.block([bx - ex, 0.47, bz - ez], [bx + ex, 0.92, bz + ez]);
 }
 
-fn test_room() -> (Mesh, Vec<Material>) {
-    let materials = vec![
-        Material {
-            name: "floor_grey",
-            kd: [0.5, 0.5, 0.5],
-            ks: 0.0,
-            ns: 1.0,
-        },
-        Material {
-            name: "wall_white",
-            kd: [0.8, 0.8, 0.8],
-            ks: 0.0,
-            ns: 1.0,
-        },
-    ];
+/// A floor facing up over `x` × `z` and a wall `height` high along its back (−Z) edge, facing
+/// the floor: the stage of the test room and the showroom.
+fn floor_and_back_wall(
+    x: [f32; 2],
+    z: [f32; 2],
+    height: f32,
+    floor: &'static str,
+    wall: &'static str,
+) -> Mesh {
     let mut m = Mesh::default();
-    m.object("floor", "floor_grey");
-    m.quad([
-        [-3.0, 0.0, 2.0],
-        [3.0, 0.0, 2.0],
-        [3.0, 0.0, -1.5],
-        [-3.0, 0.0, -1.5],
-    ]);
-    m.object("back_wall", "wall_white");
-    m.quad([
-        [-3.0, 0.0, -1.5],
-        [3.0, 0.0, -1.5],
-        [3.0, 3.0, -1.5],
-        [-3.0, 3.0, -1.5],
-    ]);
-    (m, materials)
+    m.object("floor", floor);
+    m.horizontal(0.0, x, z, true);
+    m.object("back_wall", wall);
+    m.wall([x[0], z[0]], [x[1], z[0]], height);
+    m
 }
 
-fn showroom_floor() -> (Mesh, Vec<Material>) {
-    let materials = vec![
-        Material {
-            name: "showroom_floor",
-            kd: [0.35, 0.35, 0.37],
-            ks: 0.25,
-            ns: 300.0,
-        },
-        Material {
-            name: "showroom_wall",
-            kd: [0.7, 0.7, 0.72],
-            ks: 0.0,
-            ns: 1.0,
-        },
-    ];
-    let mut m = Mesh::default();
-    m.object("floor", "showroom_floor");
-    m.quad([
-        [-6.0, 0.0, 6.0],
-        [6.0, 0.0, 6.0],
-        [6.0, 0.0, -4.0],
-        [-6.0, 0.0, -4.0],
-    ]);
-    m.object("back_wall", "showroom_wall");
-    m.quad([
-        [-6.0, 0.0, -4.0],
-        [6.0, 0.0, -4.0],
-        [6.0, 4.0, -4.0],
-        [-6.0, 4.0, -4.0],
-    ]);
-    (m, materials)
+fn test_room() -> Mesh {
+    floor_and_back_wall([-3.0, 3.0], [-1.5, 2.0], 3.0, "floor_grey", "wall_white")
 }
 
-const LIVING_ROOM_TOML_HEAD: &str = r#"# The living room of the paper's Fig. 4, 6 and 7: eight ceiling luminaires, four over the sofa
-# (sofa-1 … sofa-4, left to right as the camera sees them) and four over the dining table.
-# Generated by `cargo xtask scenes`; edit the generator, not this file.
+fn showroom_floor() -> Mesh {
+    floor_and_back_wall(
+        [-6.0, 6.0],
+        [-4.0, 6.0],
+        4.0,
+        "showroom_floor",
+        "showroom_wall",
+    )
+}
 
-[camera]
-position = [0.0, 1.7, 2.4]
-look_at = [0.2, 0.8, -1.2]
-up = [0.0, 1.0, 0.0]
-fov_y_deg = 60.0
+/// A scene file's camera, as `[camera]` says it (up is always +Y).
+struct CameraToml {
+    position: [f32; 3],
+    look_at: [f32; 3],
+    fov_y_deg: f32,
+}
 
-[render]
-width = 1280
-height = 720
-exposure_ev = "auto"
-ambient_cd_m2 = 0.5
-shading = "physical"
+/// One demo scene: the folder `fixtures/scenes/NAME` with `NAME.obj`, `NAME.mtl`, the scene file
+/// `NAME.toml` (written by [`DemoScene::toml`] in the one layout they share), the downlight, and
+/// any files copied from the corpus.
+struct DemoScene {
+    name: &'static str,
+    /// The OBJ's first comment line.
+    obj_header: &'static str,
+    mesh: fn() -> Mesh,
+    materials: &'static [Material],
+    /// The scene file's comment lines at the top, before the generator's own note.
+    about: &'static str,
+    camera: CameraToml,
+    /// `[render]` width and height in pixels (exposure is always auto, shading physical).
+    size: [u32; 2],
+    ambient_cd_m2: f32,
+    /// `[[model]]`s after `NAME.obj`: a path and its `transform` inline table.
+    more_models: &'static [(&'static str, &'static str)],
+    lights: &'static [Light],
+    /// Tables written after the lights as they are (the living room's grids).
+    tail: &'static str,
+    /// A corpus folder whose files are copied beside the scene, and what the summary calls them.
+    copies: Option<(&'static str, &'static [&'static str], &'static str)>,
+}
 
-[[model]]
-path = "living-room.obj"
-"#;
+/// A TOML float as the scene files write it: always with a point (`1.0`, `-0.6`).
+fn toml_f(x: f32) -> String {
+    format!("{x:?}")
+}
 
-fn living_room_toml() -> String {
-    let mut out = String::from(LIVING_ROOM_TOML_HEAD);
-    for l in &LIVING_ROOM_LIGHTS {
-        let [x, y, z] = l.position;
+fn toml_vec(v: [f32; 3]) -> String {
+    format!("[{}, {}, {}]", toml_f(v[0]), toml_f(v[1]), toml_f(v[2]))
+}
+
+impl DemoScene {
+    /// The scene file's text.
+    fn toml(&self) -> String {
+        let mut out = String::new();
+        for line in self.about.lines() {
+            let _ = writeln!(out, "# {line}");
+        }
+        out.push_str("# Generated by `cargo xtask scenes`; edit the generator, not this file.\n");
+        let c = &self.camera;
         let _ = write!(
             out,
-            "\n[[light]]\nname = \"{}\"\nies = \"downlight.ies\"\nposition = [{}, {}, {}]\n\
-             aim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\nintensity = 1.0\ncct_k = 3000\n\
-             enabled = true\n",
-            l.name,
-            fmt(x),
-            fmt(y),
-            fmt(z),
+            "\n[camera]\nposition = {}\nlook_at = {}\nup = [0.0, 1.0, 0.0]\nfov_y_deg = {}\n",
+            toml_vec(c.position),
+            toml_vec(c.look_at),
+            toml_f(c.fov_y_deg)
         );
+        let _ = write!(
+            out,
+            "\n[render]\nwidth = {}\nheight = {}\nexposure_ev = \"auto\"\nambient_cd_m2 = {}\n\
+             shading = \"physical\"\n",
+            self.size[0],
+            self.size[1],
+            toml_f(self.ambient_cd_m2)
+        );
+        let _ = write!(out, "\n[[model]]\npath = \"{}.obj\"\n", self.name);
+        for (path, transform) in self.more_models {
+            let _ = write!(
+                out,
+                "\n[[model]]\npath = \"{path}\"\ntransform = {transform}\n"
+            );
+        }
+        for l in self.lights {
+            let _ = write!(
+                out,
+                "\n[[light]]\nname = \"{}\"\nies = \"downlight.ies\"\nposition = {}\naim = {}\n\
+                 orient = [1.0, 0.0, 0.0]\nintensity = 1.0\n",
+                l.name,
+                toml_vec(l.position),
+                toml_vec(l.aim)
+            );
+            if let Some(k) = l.cct_k {
+                let _ = writeln!(out, "cct_k = {k}");
+            }
+            out.push_str("enabled = true\n");
+        }
+        out + self.tail
     }
-    out.push_str(LIVING_ROOM_GRIDS);
-    out
 }
 
 /// The calculation surfaces `gonio calc` reports on (the README's example): the dining table's
@@ -553,100 +540,73 @@ border = 0.1
 maintenance_factor = 0.8
 "#;
 
-const TEST_ROOM_TOML: &str = r#"# The preview room: a floor, one back wall and one luminaire aimed down near the wall, so
-# both the floor pattern and the wall scallop of a distribution are visible.
-# Generated by `cargo xtask scenes`; edit the generator, not this file.
-
-[camera]
-position = [0.0, 1.6, 3.2]
-look_at = [0.0, 0.9, -1.0]
-up = [0.0, 1.0, 0.0]
-fov_y_deg = 55.0
-
-[render]
-width = 960
-height = 720
-exposure_ev = "auto"
-ambient_cd_m2 = 0.2
-shading = "physical"
-
-[[model]]
-path = "test-room.obj"
-
-[[light]]
-name = "luminaire"
-ies = "downlight.ies"
-position = [0.0, 2.4, -1.1]
-aim = [0.0, -1.0, 0.0]
-orient = [1.0, 0.0, 0.0]
-intensity = 1.0
-enabled = true
-"#;
-
-const SHOWROOM_TOML: &str = r#"# The car showroom of the paper: the Kenney sedan (CC0, see License.txt) on a glossy floor
-# under four luminaires.
-# Generated by `cargo xtask scenes`; edit the generator, not this file.
-
-[camera]
-position = [6.0, 3.0, 6.6]
-look_at = [0.0, 0.7, 0.0]
-up = [0.0, 1.0, 0.0]
-fov_y_deg = 45.0
-
-[render]
-width = 1280
-height = 720
-exposure_ev = "auto"
-ambient_cd_m2 = 0.3
-shading = "physical"
-
-[[model]]
-path = "showroom.obj"
-
-[[model]]
-path = "sedan.obj"
-transform = { translate = [0.0, 0.0, 0.0], rotate_y_deg = 30.0, scale = 1.6 }
-
-[[light]]
-name = "front-left"
-ies = "downlight.ies"
-position = [-3.0, 4.5, 2.5]
-aim = [0.6, -1.0, -0.5]
-orient = [1.0, 0.0, 0.0]
-intensity = 1.0
-cct_k = 4000
-enabled = true
-
-[[light]]
-name = "front-right"
-ies = "downlight.ies"
-position = [3.0, 4.5, 2.5]
-aim = [-0.6, -1.0, -0.5]
-orient = [1.0, 0.0, 0.0]
-intensity = 1.0
-cct_k = 4000
-enabled = true
-
-[[light]]
-name = "back-left"
-ies = "downlight.ies"
-position = [-3.0, 4.5, -2.5]
-aim = [0.6, -1.0, 0.5]
-orient = [1.0, 0.0, 0.0]
-intensity = 1.0
-cct_k = 4000
-enabled = true
-
-[[light]]
-name = "back-right"
-ies = "downlight.ies"
-position = [3.0, 4.5, -2.5]
-aim = [-0.6, -1.0, 0.5]
-orient = [1.0, 0.0, 0.0]
-intensity = 1.0
-cct_k = 4000
-enabled = true
-"#;
+const SCENES: [DemoScene; 3] = [
+    DemoScene {
+        name: "living-room",
+        obj_header: "The living room of the paper's figures, generated by `cargo xtask scenes`.",
+        mesh: living_room,
+        materials: &LIVING_ROOM_MATERIALS,
+        about: "The living room of the paper's Fig. 4, 6 and 7: eight ceiling luminaires, four over \
+                the sofa\n(sofa-1 … sofa-4, left to right as the camera sees them) and four over \
+                the dining table.",
+        camera: CameraToml {
+            position: [0.0, 1.7, 2.4],
+            look_at: [0.2, 0.8, -1.2],
+            fov_y_deg: 60.0,
+        },
+        size: [1280, 720],
+        ambient_cd_m2: 0.5,
+        more_models: &[],
+        lights: &LIVING_ROOM_LIGHTS,
+        tail: LIVING_ROOM_GRIDS,
+        copies: None,
+    },
+    DemoScene {
+        name: "test-room",
+        obj_header: "The preview test room, generated by `cargo xtask scenes`.",
+        mesh: test_room,
+        materials: &TEST_ROOM_MATERIALS,
+        about: "The preview room: a floor, one back wall and one luminaire aimed down near the \
+                wall, so\nboth the floor pattern and the wall scallop of a distribution are visible.",
+        camera: CameraToml {
+            position: [0.0, 1.6, 3.2],
+            look_at: [0.0, 0.9, -1.0],
+            fov_y_deg: 55.0,
+        },
+        size: [960, 720],
+        ambient_cd_m2: 0.2,
+        more_models: &[],
+        lights: &TEST_ROOM_LIGHTS,
+        tail: "",
+        copies: None,
+    },
+    DemoScene {
+        name: "showroom",
+        obj_header: "The showroom floor and wall, generated by `cargo xtask scenes`.",
+        mesh: showroom_floor,
+        materials: &SHOWROOM_MATERIALS,
+        about: "The car showroom of the paper: the Kenney sedan (CC0, see License.txt) on a \
+                glossy floor\nunder four luminaires.",
+        camera: CameraToml {
+            position: [6.0, 3.0, 6.6],
+            look_at: [0.0, 0.7, 0.0],
+            fov_y_deg: 45.0,
+        },
+        size: [1280, 720],
+        ambient_cd_m2: 0.3,
+        more_models: &[(
+            "sedan.obj",
+            "{ translate = [0.0, 0.0, 0.0], rotate_y_deg = 30.0, scale = 1.6 }",
+        )],
+        lights: &SHOWROOM_LIGHTS,
+        tail: "",
+        copies: Some((
+            "obj/kenney_car_kit_sedan",
+            &["sedan.obj", "sedan.mtl", "License.txt"],
+            " + the Kenney sedan",
+        )),
+    },
+];
 
 /// The luminaire every demo scene uses by default: BEGA 50899.2K3, an LED downlight of 1221 lm
 /// (copied byte for byte from the corpus; see fixtures/scenes/SOURCES.md).
@@ -670,69 +630,43 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
 /// Writes every scene into `out` (one folder per scene), copying the downlight and the Kenney
 /// sedan from the shared `corpus`; returns one summary line per scene.
 pub fn generate(corpus: &Path, out: &Path) -> Result<Vec<String>> {
-    let downlight = fs::read(corpus.join(DOWNLIGHT)).with_context(|| {
-        format!(
-            "cannot read the corpus file {} (the shared corpus must sit beside the checkout)",
-            corpus.join(DOWNLIGHT).display()
-        )
-    })?;
-    let folder = |name: &str| -> Result<std::path::PathBuf> {
+    let read = |path: &Path| {
+        fs::read(path).with_context(|| {
+            format!(
+                "cannot read the corpus file {} (the shared corpus must sit beside the checkout)",
+                path.display()
+            )
+        })
+    };
+    let downlight = read(&corpus.join(DOWNLIGHT))?;
+    let mut summary = Vec::new();
+    for scene in &SCENES {
+        let name = scene.name;
         let dir = out.join(name);
         fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        Ok(dir)
-    };
-    let mut summary = Vec::new();
-
-    let (mesh, materials) = living_room();
-    let dir = folder("living-room")?;
-    let header = "The living room of the paper's figures, generated by `cargo xtask scenes`.";
-    write(
-        &dir.join("living-room.obj"),
-        mesh.to_obj("living-room.mtl", header).as_bytes(),
-    )?;
-    write(&dir.join("living-room.mtl"), to_mtl(&materials).as_bytes())?;
-    write(&dir.join("living-room.toml"), living_room_toml().as_bytes())?;
-    write(&dir.join("downlight.ies"), &downlight)?;
-    summary.push(format!(
-        "living-room: {} triangles, 8 lights",
-        mesh.triangle_count()
-    ));
-
-    let (mesh, materials) = test_room();
-    let dir = folder("test-room")?;
-    let header = "The preview test room, generated by `cargo xtask scenes`.";
-    write(
-        &dir.join("test-room.obj"),
-        mesh.to_obj("test-room.mtl", header).as_bytes(),
-    )?;
-    write(&dir.join("test-room.mtl"), to_mtl(&materials).as_bytes())?;
-    write(&dir.join("test-room.toml"), TEST_ROOM_TOML.as_bytes())?;
-    write(&dir.join("downlight.ies"), &downlight)?;
-    summary.push(format!(
-        "test-room: {} triangles, 1 light",
-        mesh.triangle_count()
-    ));
-
-    let (mesh, materials) = showroom_floor();
-    let dir = folder("showroom")?;
-    let header = "The showroom floor and wall, generated by `cargo xtask scenes`.";
-    write(
-        &dir.join("showroom.obj"),
-        mesh.to_obj("showroom.mtl", header).as_bytes(),
-    )?;
-    write(&dir.join("showroom.mtl"), to_mtl(&materials).as_bytes())?;
-    write(&dir.join("showroom.toml"), SHOWROOM_TOML.as_bytes())?;
-    write(&dir.join("downlight.ies"), &downlight)?;
-    let kenney = corpus.join("obj/kenney_car_kit_sedan");
-    for name in ["sedan.obj", "sedan.mtl", "License.txt"] {
-        let bytes = fs::read(kenney.join(name))
-            .with_context(|| format!("cannot read {}", kenney.join(name).display()))?;
-        write(&dir.join(name), &bytes)?;
+        let mesh = (scene.mesh)();
+        let obj = mesh.to_obj(&format!("{name}.mtl"), scene.obj_header);
+        write(&dir.join(format!("{name}.obj")), obj.as_bytes())?;
+        write(
+            &dir.join(format!("{name}.mtl")),
+            to_mtl(scene.materials).as_bytes(),
+        )?;
+        write(&dir.join(format!("{name}.toml")), scene.toml().as_bytes())?;
+        write(&dir.join("downlight.ies"), &downlight)?;
+        let mut also = "";
+        if let Some((folder, files, what)) = scene.copies {
+            for file in files {
+                write(&dir.join(file), &read(&corpus.join(folder).join(file))?)?;
+            }
+            also = what;
+        }
+        let lights = scene.lights.len();
+        summary.push(format!(
+            "{name}: {} triangles{also}, {lights} light{}",
+            mesh.triangle_count(),
+            if lights == 1 { "" } else { "s" }
+        ));
     }
-    summary.push(format!(
-        "showroom: {} triangles + the Kenney sedan, 4 lights",
-        mesh.triangle_count()
-    ));
     Ok(summary)
 }
 
@@ -793,7 +727,7 @@ mod tests {
     /// Every quad's stored normal must agree with its winding, or lighting and culling break.
     #[test]
     fn normals_follow_winding_and_are_unit() {
-        let (mesh, _) = living_room();
+        let mesh = living_room();
         for object in &mesh.objects {
             for (n, q) in &object.quads {
                 let normal = mesh.normals[*n];
@@ -820,7 +754,7 @@ mod tests {
     /// The room shell must face inwards: the floor up, the ceiling down.
     #[test]
     fn shell_faces_inwards() {
-        let (mesh, _) = living_room();
+        let mesh = living_room();
         let find = |name: &str| mesh.objects.iter().find(|o| o.name == name).unwrap();
         let floor = mesh.normals[find("floor").quads[0].0];
         let ceiling = mesh.normals[find("ceiling").quads[0].0];
@@ -849,7 +783,11 @@ mod tests {
             assert!(y < CEILING && y > 2.0, "{}", l.name);
             assert!(x.abs() < 4.0 && z.abs() < 2.5, "{}", l.name);
         }
-        let toml = living_room_toml();
+        let toml = SCENES
+            .iter()
+            .find(|s| s.name == "living-room")
+            .unwrap()
+            .toml();
         assert_eq!(toml.matches("[[light]]").count(), 8);
     }
 }
