@@ -1,39 +1,10 @@
-//! What the end-to-end tests share: the repository's fixtures, a renderer on the CI adapter, a
-//! scene seen from straight above, one frame rendered as the scene says, and the floor point
-//! each pixel sees from the documented camera model (not from the renderer).
-
-use std::path::PathBuf;
+//! What the end-to-end tests share beyond gonio-testkit: a scene seen from straight above,
+//! written as a scene file, one frame rendered as the scene says, and each pixel's ray from the
+//! documented camera model (not from the renderer).
 
 use glam::DVec3;
-use gonio_render::{
-    Camera, FrameSettings, GpuOptions, OutputSettings, RenderedImage, Renderer, Scene,
-};
-
-/// A file of the repository, such as `fixtures/ies/valid/…`.
-pub fn fixture(path: &str) -> Vec<u8> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    std::fs::read(root.join(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-/// A renderer on the adapter CI uses: `WGPU_BACKEND` if set, else Vulkan (lavapipe).
-pub fn renderer() -> Renderer {
-    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
-    Renderer::new(&GpuOptions {
-        backends: Some(backends),
-        ..Default::default()
-    })
-    .expect("a wgpu adapter (install mesa-vulkan-drivers, set WGPU_BACKEND=vulkan)")
-}
-
-/// An OBJ quad with corners `a`, `a + u`, `a + u + v`, `a + v` (its normal is u × v).
-pub fn quad_obj(a: [f64; 3], u: [f64; 3], v: [f64; 3]) -> String {
-    let p = |s: f64, t: f64| [0, 1, 2].map(|k| a[k] + s * u[k] + t * v[k]);
-    let mut text = String::new();
-    for c in [p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)] {
-        text += &format!("v {} {} {}\n", c[0], c[1], c[2]);
-    }
-    text + "f 1 2 3 4\n"
-}
+use gonio_render::{Camera, FrameSettings, OutputSettings, RenderedImage, Renderer, Scene};
+use gonio_testkit::quad_obj;
 
 /// A floor at y = 0 facing up, `side` metres square about the origin.
 pub fn floor_obj(side: f64) -> String {
@@ -53,8 +24,44 @@ pub struct TopDown<'a> {
     pub render: &'a str,
     /// The OBJ files, one `[[model]]` each.
     pub models: &'a [&'a str],
-    /// The `[[light]]` tables, as TOML.
-    pub lights: &'a str,
+    /// The lights, one `[[light]]` table each.
+    pub lights: &'a [LightToml<'a>],
+}
+
+/// A `[[light]]` table: what the scene file says about a light, so that a test can take the
+/// light's geometry from the same values the file was written from.
+pub struct LightToml<'a> {
+    /// Its name.
+    pub name: &'a str,
+    /// The key naming its distribution (`ies`, `ldt`) and the file.
+    pub source: (&'a str, &'a str),
+    /// Position (m).
+    pub position: [f64; 3],
+    /// Aim S, as written (the scene file normalises it).
+    pub aim: [f64; 3],
+    /// Orientation O, as written (made orthogonal to S on loading).
+    pub orient: [f64; 3],
+}
+
+impl LightToml<'_> {
+    /// The table's text.
+    pub fn toml(&self) -> String {
+        let v = |v: [f64; 3]| format!("[{:?}, {:?}, {:?}]", v[0], v[1], v[2]);
+        format!(
+            "[[light]]\nname = \"{}\"\n{} = \"{}\"\nposition = {}\naim = {}\norient = {}\n\n",
+            self.name,
+            self.source.0,
+            self.source.1,
+            v(self.position),
+            v(self.aim),
+            v(self.orient)
+        )
+    }
+
+    /// Its frame, from the aim and orientation as written.
+    pub fn frame(&self) -> LightFrame {
+        LightFrame::new(DVec3::from(self.aim), DVec3::from(self.orient))
+    }
 }
 
 impl TopDown<'_> {
@@ -71,7 +78,10 @@ impl TopDown<'_> {
         for m in self.models {
             t += &format!("[[model]]\npath = \"{m}\"\n\n");
         }
-        t + self.lights
+        for l in self.lights {
+            t += &l.toml();
+        }
+        t
     }
 }
 
@@ -93,12 +103,6 @@ pub fn pixel_ray(camera: &Camera, i: u32, j: u32, n: u32) -> (DVec3, DVec3) {
         DVec3::from(camera.position),
         DVec3::from(camera.pixel_ray(i, j, n, n)),
     )
-}
-
-/// Where pixel (i, j)'s ray meets the floor y = 0.
-pub fn floor_point(camera: &Camera, i: u32, j: u32, n: u32) -> DVec3 {
-    let (eye, d) = pixel_ray(camera, i, j, n);
-    eye - d * (eye.y / d.y)
 }
 
 /// A light's frame from its aim S and orientation O as written: φ is measured from O
@@ -126,9 +130,4 @@ impl LightFrame {
         let theta = dir.dot(self.s).clamp(-1.0, 1.0).acos();
         (theta, dir.dot(self.w).atan2(dir.dot(self.o)))
     }
-}
-
-/// Relative difference |a − b| / |b|.
-pub fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }

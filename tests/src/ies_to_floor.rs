@@ -22,7 +22,9 @@ use glam::DVec3;
 use gonio_ldt::{BakeOptions, Format, Ldt};
 use gonio_render::{MemoryAssets, Scene};
 
-use crate::harness::{LightFrame, TopDown, fixture, floor_obj, floor_point, render, renderer};
+use gonio_testkit::{assert_close_where_lit, fixture, floor_hits, lux_samples, renderer};
+
+use crate::harness::{LightToml, TopDown, floor_obj, render};
 
 /// Type C, 37 × 37 angles, symmetric about the C90–C270 plane only: more light to one side
 /// (C90) than the other, so a mirrored φ or a wrong O cannot pass.
@@ -31,14 +33,16 @@ const IES: &str = "fixtures/ies/valid/corpus/mrdoob+three.js/02a7562c650498ebb30
 const N: u32 = 80;
 
 /// The light hangs 2.4 m up, tilted 20° from straight down towards +X, with O along +Z.
-const LIGHT: &str = r#"
-[[light]]
-name = "tilted"
-ldt = "light.exr"
-position = [-0.4, 2.4, 0.3]
-aim = [0.3420201433256687, -0.9396926207859084, 0.0]
-orient = [0.0, 0.0, 1.0]
-"#;
+fn light() -> LightToml<'static> {
+    let tilt = 20f64.to_radians();
+    LightToml {
+        name: "tilted",
+        source: ("ldt", "light.exr"),
+        position: [-0.4, 2.4, 0.3],
+        aim: [tilt.sin(), -tilt.cos(), 0.0],
+        orient: [0.0, 0.0, 1.0],
+    }
+}
 
 #[test]
 fn illuminance_on_the_floor_is_the_ies_distribution_over_distance_squared() {
@@ -62,7 +66,7 @@ fn illuminance_on_the_floor_is_the_ies_distribution_over_distance_squared() {
         n: N,
         render: "ldt_size = 512",
         models: &["floor.obj"],
-        lights: LIGHT,
+        lights: &[light()],
     }
     .toml();
     let scene = Scene::load(&toml, "e2e.toml", &assets).unwrap();
@@ -70,51 +74,41 @@ fn illuminance_on_the_floor_is_the_ies_distribution_over_distance_squared() {
     let img = render(&renderer(), &scene);
 
     // The light's frame, from the scene as written (not from the loaded light).
-    let s = DVec3::new(20f64.to_radians().sin(), -20f64.to_radians().cos(), 0.0);
-    let frame = LightFrame::new(s, DVec3::Z);
-    let position = DVec3::new(-0.4, 2.4, 0.3);
+    let frame = light().frame();
+    let position = DVec3::from(light().position);
 
-    let mut rows = Vec::new();
-    for j in 0..N {
-        for i in 0..N {
-            let p = floor_point(&scene.desc.camera, i, j, N);
-            let to_p = p - position;
-            let (d2, dir) = (to_p.length_squared(), to_p.normalize());
-            let (theta, phi) = frame.angles(dir);
-            let cos_eps = -dir.y; // the floor's normal is +Y
-            let want = dist.intensity(theta, phi) * cos_eps / d2;
-            rows.push((i, j, f64::from(img.illuminance.get(i, j)[1]), want, phi));
-        }
-    }
-    let max = rows.iter().map(|r| r.3).fold(0.0, f64::max);
+    let hits = || floor_hits(&scene.desc.camera, N, position);
+    let samples = lux_samples(&img, hits(), |h| {
+        let (theta, phi) = frame.angles(h.dir);
+        [dist.intensity(theta, phi) * h.cos_eps / h.d2]
+    });
+    // Each pixel's φ, for the asymmetry check at the end.
+    let phis: Vec<f64> = hits().map(|h| frame.angles(h.dir).1).collect();
+    let compared = assert_close_where_lit(&samples, 0.05, [("photometry", 0.02)]);
+    let max = compared.max;
     assert!(max > 1.0, "the floor is lit (max {max} lx)");
-    let mut checked = 0;
-    for &(i, j, got, want, _) in &rows {
-        if want >= 0.05 * max {
-            checked += 1;
-            assert!(
-                (got - want).abs() <= 0.02 * want,
-                "pixel ({i}, {j}): GPU {got:.3} lx, photometry {want:.3} lx"
-            );
-        } else {
-            // Dark stays dark: nothing lights what the photometry leaves (nearly) unlit.
-            assert!(
-                got <= 0.05 * max + 0.02 * max,
-                "pixel ({i}, {j}): GPU {got:.3} lx where the photometry gives {want:.3} lx"
-            );
-        }
-    }
     assert!(
-        checked >= 400,
-        "only {checked} pixels lit enough to compare"
+        compared.checked >= 400,
+        "only {} pixels lit enough to compare",
+        compared.checked
     );
+    // Dark stays dark: nothing lights what the photometry leaves (nearly) unlit.
+    for s in samples.iter().filter(|s| s.want[0] < 0.05 * max) {
+        let ((i, j), got, want) = (s.pixel, s.gpu, s.want[0]);
+        assert!(
+            got <= 0.05 * max + 0.02 * max,
+            "pixel ({i}, {j}): GPU {got:.3} lx where the photometry gives {want:.3} lx"
+        );
+    }
 
     // The test means something only if the luminaire is asymmetric in φ here: the side towards
     // C90 (φ ≈ +90°) is lit differently from the side towards C270.
     let side = |sign: f64| -> f64 {
-        rows.iter()
-            .filter(|r| (r.4 - sign * std::f64::consts::FRAC_PI_2).abs() < 0.3)
-            .map(|r| r.3)
+        samples
+            .iter()
+            .zip(&phis)
+            .filter(|(_, phi)| (*phi - sign * std::f64::consts::FRAC_PI_2).abs() < 0.3)
+            .map(|(s, _)| s.want[0])
             .sum()
     };
     let (c90, c270) = (side(1.0), side(-1.0));

@@ -6,7 +6,9 @@ use glam::DVec3;
 use gonio_calc::{Occluder, point_illuminance};
 use gonio_render::{MemoryAssets, Scene};
 
-use crate::harness::{TopDown, fixture, floor_obj, pixel_ray, quad_obj, rel, render, renderer};
+use gonio_testkit::{fixture, quad_obj, rel, renderer};
+
+use crate::harness::{TopDown, floor_obj, pixel_ray, render};
 use crate::ies_floor::LIGHT;
 
 const IES: &str = "fixtures/ies/valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies";
@@ -29,7 +31,7 @@ fn the_renderers_lux_matches_the_calculation_at_the_same_floor_points() {
         n: N,
         render: "shadows = true",
         models: &["floor.obj", "slab.obj"],
-        lights: LIGHT,
+        lights: &[LIGHT],
     }
     .toml();
     let scene = Scene::load(&toml, "floor.toml", &assets).unwrap();

@@ -13,8 +13,8 @@ use gonio_ldt::diagram::Diagram;
 use gonio_ldt::{BakeOptions, Ldt};
 use gonio_photometry::Distribution;
 use gonio_render::{
-    Camera, Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, OutputSettings, Renderer,
-    Scene, Shading,
+    Camera, Exposure, FalseColour, FrameSettings, GpuOptions, GpuScene, Light, OutputSettings,
+    Renderer, Scene, Shading,
 };
 use image::{Rgb, RgbImage};
 
@@ -413,34 +413,59 @@ impl Demo {
         scene.lights[0].cct_k = Some(6000.0);
         gpu.set_lights(&self.renderer, &scene.lights)?;
         let ev = self.meter(&scene, &gpu, Shading::Physical)?;
-        let mut panels = Vec::new();
-        let mut shots = Vec::new();
-        for cct in [2850.0, 6000.0, 7000.0] {
-            scene.lights[0].cct_k = Some(cct);
-            gpu.set_lights(&self.renderer, &scene.lights)?;
-            let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
-            panels.push(labelled(&shot.image, &format!("{cct:.0} K")));
-            shots.push(shot);
-        }
-        let image = grid(
-            &panels,
+        self.light_states(
+            scene,
+            gpu,
+            ev,
+            [2850.0, 6000.0, 7000.0],
+            |lights, cct| {
+                lights[0].cct_k = Some(cct);
+                format!("{cct:.0} K")
+            },
             3,
-            8,
             "Fig. 5: one LDT at three colour temperatures",
-        );
-        let refs: Vec<&Shot> = shots.iter().collect();
-        Ok(Figure {
-            image,
-            panels: shots.iter().map(|s| s.image.clone()).collect(),
-            gallery: Entry {
+            Entry {
                 file: "fig5-colour-temperature.png".into(),
                 title: "Fig. 5 — colour temperature".into(),
                 caption: "The test room's luminaire at 2850 K, 6000 K and 7000 K: Planck's law integrated \
                           against the CIE 1931 observer, scaled to Y = 1 so the candela stays the same; \
                           no chromatic adaptation, so warm light looks warm."
                     .into(),
-                facts: scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene)),
+                facts: Vec::new(),
             },
+        )
+    }
+
+    /// A figure of one scene at one exposure `ev` under several light states, a panel each:
+    /// `apply` sets a state's lights and names its panel. `gallery`'s facts are the scene's.
+    // Figs. 5 and 7 differ in every one of these; bundling them would only rename them.
+    #[allow(clippy::too_many_arguments)]
+    fn light_states<T>(
+        &self,
+        mut scene: Scene,
+        mut gpu: GpuScene,
+        ev: f64,
+        states: impl IntoIterator<Item = T>,
+        mut apply: impl FnMut(&mut [Light], T) -> String,
+        columns: u32,
+        heading: &str,
+        gallery: Entry,
+    ) -> Result<Figure> {
+        let mut panels = Vec::new();
+        let mut shots = Vec::new();
+        for state in states {
+            let label = apply(&mut scene.lights, state);
+            gpu.set_lights(&self.renderer, &scene.lights)?;
+            let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
+            panels.push(labelled(&shot.image, &label));
+            shots.push(shot);
+        }
+        let refs: Vec<&Shot> = shots.iter().collect();
+        let facts = scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene));
+        Ok(Figure {
+            image: grid(&panels, columns, 8, heading),
+            panels: shots.iter().map(|s| s.image.clone()).collect(),
+            gallery: Entry { facts, ..gallery },
         })
     }
 
@@ -516,8 +541,8 @@ impl Demo {
     }
 
     fn fig7(&self) -> Result<Figure> {
-        let mut scene = self.load_scene("living-room/living-room.toml")?;
-        let mut gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
+        let scene = self.load_scene("living-room/living-room.toml")?;
+        let gpu = self.upload(&scene, scene.desc.render.ldt_size)?;
         let ev = self.meter(&scene, &gpu, Shading::Physical)?;
         let states: [(&str, LightFilter); 4] = [
             ("all on", &|_| true),
@@ -525,31 +550,28 @@ impl Demo {
             ("table lights off", &|n| !n.starts_with("table")),
             ("rightmost sofa light off", &|n| n != "sofa-4"),
         ];
-        let mut panels = Vec::new();
-        let mut shots = Vec::new();
-        for (label, on) in states {
-            for l in &mut scene.lights {
-                l.enabled = on(&l.name);
-            }
-            gpu.set_lights(&self.renderer, &scene.lights)?;
-            let shot = self.shot(&scene, &gpu, Shading::Physical, Exposure::Ev100(ev), None)?;
-            panels.push(labelled(&shot.image, label));
-            shots.push(shot);
-        }
-        let image = grid(&panels, 2, 8, "Fig. 7: switching luminaires, same exposure");
-        let refs: Vec<&Shot> = shots.iter().collect();
-        Ok(Figure {
-            image,
-            panels: shots.iter().map(|s| s.image.clone()).collect(),
-            gallery: Entry {
+        self.light_states(
+            scene,
+            gpu,
+            ev,
+            states,
+            |lights, (label, on)| {
+                for l in lights {
+                    l.enabled = on(&l.name);
+                }
+                label.to_string()
+            },
+            2,
+            "Fig. 7: switching luminaires, same exposure",
+            Entry {
                 file: "fig7-switching.png".into(),
                 title: "Fig. 7 — switching".into(),
                 caption: "All eight luminaires on; the four over the sofa off; the four over the table off; \
                           only the rightmost sofa light off. Switching rewrites only the light buffer."
                     .into(),
-                facts: scene_facts(&scene, &gpu, &refs, ev, self.panel_size(&scene)),
+                facts: Vec::new(),
             },
-        })
+        )
     }
 
     fn fig8(&self) -> Result<Figure> {

@@ -124,15 +124,7 @@ pub fn write_with(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn names(dir: &Path) -> Vec<String> {
-        let mut v: Vec<String> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
+    use gonio_testkit::file_names;
 
     #[test]
     fn an_atomic_replace_leaves_the_new_bytes_and_no_temporary() {
@@ -142,7 +134,7 @@ mod tests {
         write_atomic(&p, b"new").unwrap();
         assert_eq!(fs::read_to_string(&p).unwrap(), "new");
         write_atomic(&dir.path().join("b.png"), b"png").unwrap();
-        assert_eq!(names(dir.path()), ["a.toml", "b.png"]);
+        assert_eq!(file_names(dir.path()), ["a.toml", "b.png"]);
     }
 
     #[cfg(unix)]
@@ -170,7 +162,7 @@ mod tests {
         assert!(matches!(&e, Error::Exists { path } if path == &p), "{e:?}");
         assert_eq!(e.to_string(), format!("{}: already exists", p.display()));
         assert_eq!(fs::read(&p).unwrap(), b"first");
-        assert_eq!(names(dir.path()), ["out.hdr"]);
+        assert_eq!(file_names(dir.path()), ["out.hdr"]);
     }
 
     #[test]
@@ -184,7 +176,7 @@ mod tests {
         })
         .unwrap_err();
         assert_eq!(fs::read_to_string(&p).unwrap(), "the good scene");
-        assert_eq!(names(dir.path()), ["scene.toml"]);
+        assert_eq!(file_names(dir.path()), ["scene.toml"]);
         // The message names the file first, and the cause is kept.
         let text = e.to_string();
         assert!(

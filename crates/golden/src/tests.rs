@@ -2,6 +2,7 @@
 //! different picture fails and leaves the two diagnostic files, the same picture passes.
 
 use super::*;
+use gonio_testkit::file_names;
 
 /// A horizontal grey ramp with a red square: enough structure for FLIP to see a change.
 fn picture(w: u32, h: u32) -> RgbImage {
@@ -15,13 +16,14 @@ fn picture(w: u32, h: u32) -> RgbImage {
     })
 }
 
-fn files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
+/// A scratch folder holding `name`, the test picture (64 × 48) saved as a reference: the folder,
+/// the reference's path and the picture.
+fn saved_reference(name: &str) -> (tempfile::TempDir, PathBuf, RgbImage) {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = dir.path().join(name);
+    let img = picture(64, 48);
+    img.save(&reference).unwrap();
+    (dir, reference, img)
 }
 
 #[test]
@@ -41,7 +43,7 @@ fn a_missing_reference_fails_and_writes_nothing() {
         text.contains("reference.png") && text.contains("UPDATE_GOLDEN=1"),
         "{text}"
     );
-    assert_eq!(files(dir.path()), Vec::<String>::new());
+    assert_eq!(file_names(dir.path()), Vec::<String>::new());
 }
 
 #[test]
@@ -60,15 +62,12 @@ fn updating_writes_the_missing_reference_and_says_so() {
     assert_eq!(image::open(&reference).unwrap().into_rgb8(), img);
     let again = Golden::new(&reference).update(false).check(&img).unwrap();
     assert_eq!(again, Outcome::Matched { mean: 0.0 });
-    assert_eq!(files(&dir.path().join("sub")), ["reference.png"]);
+    assert_eq!(file_names(&dir.path().join("sub")), ["reference.png"]);
 }
 
 #[test]
 fn the_same_picture_passes_and_a_barely_different_one_too() {
-    let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("room.png");
-    let img = picture(64, 48);
-    img.save(&reference).unwrap();
+    let (dir, reference, img) = saved_reference("room.png");
     let golden = Golden::new(&reference).update(false);
     assert_eq!(golden.check(&img).unwrap(), Outcome::Matched { mean: 0.0 });
     // One grey level on one pixel is noise, not a change: the tolerance is not zero.
@@ -78,15 +77,12 @@ fn the_same_picture_passes_and_a_barely_different_one_too() {
         panic!("a one-level change must pass")
     };
     assert!(mean > 0.0 && mean < 1e-3, "{mean}");
-    assert_eq!(files(dir.path()), ["room.png"]);
+    assert_eq!(file_names(dir.path()), ["room.png"]);
 }
 
 #[test]
 fn a_different_picture_fails_and_leaves_actual_and_difference_beside_the_reference() {
-    let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("reference.png");
-    let want = picture(64, 48);
-    want.save(&reference).unwrap();
+    let (dir, reference, want) = saved_reference("reference.png");
     // The ramp reversed: the same histogram, a different picture.
     let got = image::imageops::flip_horizontal(&want);
     let e = Golden::new(&reference)
@@ -121,9 +117,7 @@ fn a_different_picture_fails_and_leaves_actual_and_difference_beside_the_referen
 
 #[test]
 fn diagnostics_go_into_the_folder_asked_for() {
-    let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("car.png");
-    picture(64, 48).save(&reference).unwrap();
+    let (dir, reference, _) = saved_reference("car.png");
     let out = dir.path().join("failures");
     let e = Golden::new(&reference)
         .update(false)
@@ -131,14 +125,12 @@ fn diagnostics_go_into_the_folder_asked_for() {
         .check(&RgbImage::new(64, 48))
         .unwrap_err();
     assert!(matches!(e, Error::Mismatch { .. }), "{e:?}");
-    assert_eq!(files(&out), ["car-actual.png", "car-difference.png"]);
+    assert_eq!(file_names(&out), ["car-actual.png", "car-difference.png"]);
 }
 
 #[test]
 fn a_picture_of_another_size_fails_naming_both_sizes() {
-    let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("reference.png");
-    picture(64, 48).save(&reference).unwrap();
+    let (dir, reference, _) = saved_reference("reference.png");
     let e = Golden::new(&reference)
         .update(false)
         .check(&picture(32, 48))
@@ -150,13 +142,11 @@ fn a_picture_of_another_size_fails_naming_both_sizes() {
 
 #[test]
 fn updating_replaces_a_differing_reference_but_leaves_a_matching_one_alone() {
-    let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("reference.png");
-    picture(64, 48).save(&reference).unwrap();
+    let (dir, reference, img) = saved_reference("reference.png");
     let before = std::fs::metadata(&reference).unwrap().modified().unwrap();
     let golden = Golden::new(&reference).update(true);
     assert!(matches!(
-        golden.check(&picture(64, 48)).unwrap(),
+        golden.check(&img).unwrap(),
         Outcome::Matched { .. }
     ));
     assert_eq!(
@@ -170,7 +160,7 @@ fn updating_replaces_a_differing_reference_but_leaves_a_matching_one_alone() {
     ));
     assert_eq!(image::open(&reference).unwrap().into_rgb8(), black);
     // No diagnostics: nothing failed.
-    assert_eq!(files(dir.path()), ["reference.png"]);
+    assert_eq!(file_names(dir.path()), ["reference.png"]);
 }
 
 #[test]
@@ -184,7 +174,7 @@ fn two_pictures_made_in_the_test_are_kept_with_the_expected_one_on_failure() {
     let b = image::imageops::flip_horizontal(&a);
     assert!(compare_images("swapped", &b, &a, 0.05, dir.path()).is_err());
     assert_eq!(
-        files(dir.path()),
+        file_names(dir.path()),
         [
             "swapped-actual.png",
             "swapped-difference.png",

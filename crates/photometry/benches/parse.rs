@@ -7,85 +7,70 @@
 #![allow(missing_docs)]
 
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
-fn files(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
-    for e in std::fs::read_dir(dir).expect("a fixtures corpus folder") {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            files(&p, ext, out);
-        } else if p.extension().is_some_and(|x| x == ext) {
-            out.push(p);
-        }
-    }
+/// The bytes of every `.EXT` file of `fixtures/KIND/valid/corpus`, in path order.
+fn corpus(kind: &str, ext: &str) -> Vec<Vec<u8>> {
+    let dir = gonio_testkit::repo()
+        .join("fixtures")
+        .join(kind)
+        .join("valid/corpus");
+    gonio_testkit::files_with(&dir, ext)
+        .iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .collect()
 }
 
-fn corpus(kind: &str, ext: &str) -> Vec<Vec<u8>> {
-    let mut paths = Vec::new();
-    files(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../fixtures")
-            .join(kind)
-            .join("valid/corpus"),
-        ext,
-        &mut paths,
-    );
-    paths.sort();
-    paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
+/// One group: every file of `files` through each job, as bytes per second of the whole corpus.
+fn group(c: &mut Criterion, name: &str, files: &[Vec<u8>], jobs: &[(&str, fn(&[u8]))]) {
+    let bytes: usize = files.iter().map(Vec::len).sum();
+    let mut g = c.benchmark_group(name);
+    g.throughput(Throughput::Bytes(bytes as u64));
+    for (job, run) in jobs {
+        g.bench_function(*job, |b| {
+            b.iter(|| {
+                for f in files {
+                    run(black_box(f));
+                }
+            })
+        });
+    }
+    g.finish();
 }
 
 fn bench(c: &mut Criterion) {
-    let ies = corpus("ies", "ies");
-    let bytes: usize = ies.iter().map(Vec::len).sum();
-    let mut g = c.benchmark_group("corpus");
-    g.throughput(Throughput::Bytes(bytes as u64));
-    g.bench_function("parse", |b| {
-        b.iter(|| {
-            for f in &ies {
-                black_box(gonio_photometry::parse(black_box(f)).unwrap());
-            }
-        })
-    });
-    g.bench_function("parse+distribution+flux", |b| {
-        b.iter(|| {
-            for f in &ies {
-                let file = gonio_photometry::parse(black_box(f)).unwrap();
-                black_box(gonio_photometry::Distribution::from_ies(&file).flux());
-            }
-        })
-    });
-    g.finish();
-
-    let ldt = corpus("eulumdat", "ldt");
-    let bytes: usize = ldt.iter().map(Vec::len).sum();
-    let mut g = c.benchmark_group("eulumdat");
-    g.throughput(Throughput::Bytes(bytes as u64));
-    g.bench_function("parse", |b| {
-        b.iter(|| {
-            for f in &ldt {
-                black_box(gonio_photometry::eulumdat::parse(black_box(f)).unwrap());
-            }
-        })
-    });
-    g.bench_function("read (sniff+parse)", |b| {
-        b.iter(|| {
-            for f in &ldt {
-                black_box(gonio_photometry::read(black_box(f)).unwrap());
-            }
-        })
-    });
-    g.bench_function("parse+distribution+flux", |b| {
-        b.iter(|| {
-            for f in &ldt {
-                let file = gonio_photometry::eulumdat::parse(black_box(f)).unwrap();
-                let d = gonio_photometry::Distribution::from_eulumdat(&file, 0).unwrap();
+    use gonio_photometry::{Distribution, eulumdat, parse, read};
+    group(
+        c,
+        "corpus",
+        &corpus("ies", "ies"),
+        &[
+            ("parse", |f| {
+                black_box(parse(f).unwrap());
+            }),
+            ("parse+distribution+flux", |f| {
+                black_box(Distribution::from_ies(&parse(f).unwrap()).flux());
+            }),
+        ],
+    );
+    group(
+        c,
+        "eulumdat",
+        &corpus("eulumdat", "ldt"),
+        &[
+            ("parse", |f| {
+                black_box(eulumdat::parse(f).unwrap());
+            }),
+            ("read (sniff+parse)", |f| {
+                black_box(read(f).unwrap());
+            }),
+            ("parse+distribution+flux", |f| {
+                let d = Distribution::from_eulumdat(&eulumdat::parse(f).unwrap(), 0).unwrap();
                 black_box(d.flux());
-            }
-        })
-    });
-    g.finish();
+            }),
+        ],
+    );
 }
 
 criterion_group!(benches, bench);

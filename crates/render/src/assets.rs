@@ -92,22 +92,20 @@ mod tests {
 
     #[test]
     fn siblings_resolve_against_the_referring_file() {
-        assert_eq!(
-            sibling(Path::new("models/room.obj"), Path::new("room.mtl")),
-            PathBuf::from("models/room.mtl")
-        );
-        assert_eq!(
-            sibling(Path::new("a/b/c.obj"), Path::new("../m/./x.mtl")),
-            PathBuf::from("a/m/x.mtl")
-        );
-        assert_eq!(
-            sibling(Path::new("c.obj"), Path::new("../x.mtl")),
-            PathBuf::from("../x.mtl")
-        );
-        assert_eq!(
-            sibling(Path::new("c.obj"), Path::new("/abs/x.mtl")),
-            PathBuf::from("/abs/x.mtl")
-        );
+        // (the referring file, the name it gives, where that file is)
+        let cases = [
+            ("models/room.obj", "room.mtl", "models/room.mtl"),
+            ("a/b/c.obj", "../m/./x.mtl", "a/m/x.mtl"),
+            ("c.obj", "../x.mtl", "../x.mtl"),
+            ("c.obj", "/abs/x.mtl", "/abs/x.mtl"),
+        ];
+        for (from, name, want) in cases {
+            assert_eq!(
+                sibling(Path::new(from), Path::new(name)),
+                PathBuf::from(want),
+                "{name} named in {from}"
+            );
+        }
     }
 
     #[test]

@@ -243,6 +243,13 @@ mod tests {
     const QUAD: &str =
         "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 -1\nv 0 0 -1\nusemtl red\nf 1 2 3 4\n";
 
+    /// `obj` loaded from `path` untransformed into a new mesh, and what loading said.
+    fn load(obj: &[u8], path: &str, assets: &MemoryAssets) -> (Mesh, Result<Vec<String>, Error>) {
+        let mut mesh = Mesh::new();
+        let result = mesh.add_obj(obj, Path::new(path), &Transform::default(), assets);
+        (mesh, result)
+    }
+
     #[test]
     fn a_quad_becomes_two_flat_triangles_with_its_material() {
         let mut assets = MemoryAssets::new();
@@ -250,15 +257,8 @@ mod tests {
             "models/m.mtl",
             b"newmtl red\nKd 0.9 0.1 0.1\nKs 0.2 0.2 0.2\nNs 40\n".to_vec(),
         );
-        let mut mesh = Mesh::new();
-        let w = mesh
-            .add_obj(
-                QUAD.as_bytes(),
-                Path::new("models/q.obj"),
-                &Transform::default(),
-                &assets,
-            )
-            .unwrap();
+        let (mesh, w) = load(QUAD.as_bytes(), "models/q.obj", &assets);
+        let w = w.unwrap();
         assert!(w.is_empty(), "{w:?}");
         assert_eq!(mesh.triangle_count(), 2);
         // Counter-clockwise seen from +Y: the normal points up.
@@ -270,15 +270,8 @@ mod tests {
 
     #[test]
     fn a_missing_mtl_is_a_warning_not_an_error() {
-        let mut mesh = Mesh::new();
-        let w = mesh
-            .add_obj(
-                QUAD.as_bytes(),
-                Path::new("q.obj"),
-                &Transform::default(),
-                &MemoryAssets::new(),
-            )
-            .unwrap();
+        let (mesh, w) = load(QUAD.as_bytes(), "q.obj", &MemoryAssets::new());
+        let w = w.unwrap();
         assert_eq!(w.len(), 1);
         assert!(w[0].contains("m.mtl"), "{w:?}");
         assert_eq!(mesh.vertices[0].material, 0);
@@ -302,15 +295,8 @@ mod tests {
 
     #[test]
     fn broken_obj_is_an_error_naming_the_file() {
-        let mut mesh = Mesh::new();
-        let err = mesh
-            .add_obj(
-                b"v 0 0 0\nf 1 2 3\n",
-                Path::new("bad.obj"),
-                &Transform::default(),
-                &MemoryAssets::new(),
-            )
-            .unwrap_err();
+        let (_, result) = load(b"v 0 0 0\nf 1 2 3\n", "bad.obj", &MemoryAssets::new());
+        let err = result.unwrap_err();
         assert!(err.to_string().contains("bad.obj"), "{err}");
     }
 }

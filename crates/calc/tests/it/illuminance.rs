@@ -1,12 +1,11 @@
 //! Direct illuminance against hand computation (E = I · cos ε / d²), against the photometric
 //! file itself, and with exact occlusion.
 
-use std::path::Path;
-
 use glam::DVec3;
 use gonio_render::MemoryAssets;
+use gonio_testkit::{quad_obj, rel};
 
-use crate::{isotropic_ies, quad_obj, rel, run};
+use crate::{isotropic_ies, run};
 
 const CAMERA: &str = "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\n";
 
@@ -151,12 +150,7 @@ fn a_real_downlight_matches_its_photometric_file() {
     // sampler: the same 2 % the renderer's GPU test allows wherever E ≥ 5 % of its maximum.
     const IES: &str =
         "fixtures/ies/valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies";
-    let ies = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../..")
-            .join(IES),
-    )
-    .unwrap();
+    let ies = gonio_testkit::fixture(IES);
     let mut assets = floor_assets();
     assets.insert("down.ies", ies.clone());
     let scene = format!(

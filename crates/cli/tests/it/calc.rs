@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::Output;
 
-use crate::stderr;
+use crate::{file_names, stderr};
 
 const IES: &str =
     "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 1 1 2 0 0 0\n1 1 0\n0 90 180\n0\n1000 1000 1000\n";
@@ -178,12 +178,7 @@ fn csv_writes_one_file_per_grid() {
     let out = dir.path().join("csv");
     let o = calc(&[path.to_str().unwrap(), "--csv", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let mut names: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["centre.csv", "wide-floor.csv"]);
+    assert_eq!(file_names(&out), ["centre.csv", "wide-floor.csv"]);
     let wide = std::fs::read_to_string(out.join("wide-floor.csv")).unwrap();
     let rows: Vec<&str> = wide.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows[0], "i,j,x,y,z,lux");

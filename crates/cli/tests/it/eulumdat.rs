@@ -162,53 +162,37 @@ fn convert_goes_both_ways_by_the_output_extension() {
     assert_eq!(names.len(), 2, "{names:?}");
 }
 
+/// `gonio convert INPUT -o OUTPUT EXTRA…` must exit 2 saying `needle` on stderr.
+fn assert_convert_refuses(input: &Path, output: &Path, extra: &[&str], needle: &str) {
+    let mut args = vec![
+        "convert",
+        input.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    let out = gonio(&args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+    assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+}
+
 #[test]
 fn convert_refuses_bad_input_with_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let src = dir.path().join("in.ldt");
     std::fs::copy(ldt_fixture("isym2.ldt"), &src).unwrap();
-    let s = src.to_str().unwrap();
     // The input itself, even with --force.
-    let out = gonio(&["convert", s, "-o", s, "--force"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("refusing to overwrite the input"));
+    assert_convert_refuses(&src, &src, &["--force"], "refusing to overwrite the input");
     // An output extension that names neither format.
-    let out = gonio(&[
-        "convert",
-        s,
-        "-o",
-        dir.path().join("x.hdr").to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("must end in .ies"),
-        "{}",
-        stderr(&out)
-    );
+    let hdr = dir.path().join("x.hdr");
+    assert_convert_refuses(&src, &hdr, &[], "must end in .ies");
     // A type B IES file has no EULUMDAT form.
     let b = fixtures().join("ies/valid/type-b.ies");
-    let out = gonio(&[
-        "convert",
-        b.to_str().unwrap(),
-        "-o",
-        dir.path().join("b.ldt").to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("type B"), "{}", stderr(&out));
+    assert_convert_refuses(&b, &dir.path().join("b.ldt"), &[], "type B");
     // A broken input names file, line and column.
     let bad = fixtures().join("eulumdat/invalid/negative-intensity.ldt");
-    let out = gonio(&[
-        "convert",
-        bad.to_str().unwrap(),
-        "-o",
-        dir.path().join("n.ies").to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("negative-intensity.ldt: line 54, column 1"),
-        "{}",
-        stderr(&out)
-    );
+    let needle = "negative-intensity.ldt: line 54, column 1";
+    assert_convert_refuses(&bad, &dir.path().join("n.ies"), &[], needle);
     assert!(!dir.path().join("n.ies").exists());
 }
 

@@ -6,7 +6,7 @@
 //! its binaries are (`CARGO_BIN_EXE_gonio`), which keeps `cargo test --workspace` on a clean
 //! clone working without guessing target directories.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 mod calc;
@@ -17,10 +17,7 @@ mod ldt_info;
 mod render;
 mod view;
 
-/// The repository root.
-pub fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+pub use gonio_testkit::{file_names, repo};
 
 /// The `gonio` binary, on the CI adapter (lavapipe unless `WGPU_BACKEND` says otherwise).
 pub fn gonio_command() -> Command {
@@ -49,16 +46,6 @@ pub fn info_json(path: &Path) -> serde_json::Value {
 /// What a finished command wrote on stderr.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// The names of the files in `dir` (no temporary file may be left among them).
-pub fn file_names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 /// A scratch copy of every file of `fixtures/scenes/NAME`, for tests that write beside a scene.

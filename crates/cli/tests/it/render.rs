@@ -1,6 +1,6 @@
 //! `gonio render` end to end: the real binary on the scene-file fixtures.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use crate::stderr;
@@ -18,16 +18,21 @@ fn gonio(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// `gonio render SCENE -o PNG EXTRA…`, which must succeed; what it said on stderr.
+fn render_ok(scene: &Path, png: &Path, extra: &[&str]) -> String {
+    let mut args = vec![scene.to_str().unwrap(), "-o", png.to_str().unwrap()];
+    args.extend(extra);
+    let o = gonio(&args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    stderr(&o)
+}
+
 /// Renders the floor fixture with `extra` arguments into a PNG, which must succeed, and reads
 /// the picture back.
 fn render_floor(extra: &[&str]) -> image::RgbImage {
     let out = tempfile::tempdir().unwrap();
     let png = out.path().join("floor.png");
-    let scene = fixtures().join("valid/floor.toml");
-    let mut args = vec![scene.to_str().unwrap(), "-o", png.to_str().unwrap()];
-    args.extend(extra);
-    let o = gonio(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
+    render_ok(&fixtures().join("valid/floor.toml"), &png, extra);
     image::open(&png).unwrap().into_rgb8()
 }
 
@@ -38,21 +43,20 @@ fn renders_png_and_both_exrs_atomically() {
     let hdr = out.path().join("floor.exr");
     let lux = out.path().join("lux.exr");
     let scene = fixtures().join("valid/floor.toml");
-    let o = gonio(&[
-        scene.to_str().unwrap(),
-        "-o",
-        png.to_str().unwrap(),
-        "--hdr",
-        hdr.to_str().unwrap(),
-        "--illuminance",
-        lux.to_str().unwrap(),
-        "--verbose",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let said = render_ok(
+        &scene,
+        &png,
+        &[
+            "--hdr",
+            hdr.to_str().unwrap(),
+            "--illuminance",
+            lux.to_str().unwrap(),
+            "--verbose",
+        ],
+    );
     assert!(
-        stderr(&o).contains("adapter: "),
-        "--verbose names the adapter: {}",
-        stderr(&o)
+        said.contains("adapter: "),
+        "--verbose names the adapter: {said}"
     );
     let img = image::open(&png).unwrap().into_rgb8();
     assert_eq!(img.dimensions(), (64, 48));
@@ -246,18 +250,9 @@ fn no_shadows_lets_light_through_the_table_and_verbose_reports_the_maps() {
     let (on, off) = (out.path().join("on.exr"), out.path().join("off.exr"));
     let png = out.path().join("x.png");
     for (lux, extra) in [(&on, None), (&off, Some("--no-shadows"))] {
-        let mut args = vec![
-            scene.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
-            "--illuminance",
-            lux.to_str().unwrap(),
-            "--verbose",
-        ];
+        let mut args = vec!["--illuminance", lux.to_str().unwrap(), "--verbose"];
         args.extend(extra);
-        let o = gonio(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let said = stderr(&o);
+        let said = render_ok(&scene, &png, &args);
         if extra.is_none() {
             assert!(
                 said.contains("shadows: 2 of 2 lights") && said.contains("stepped down from 1024²"),

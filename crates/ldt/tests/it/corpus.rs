@@ -13,26 +13,7 @@ use gonio_ldt::{BakeOptions, Format, Ldt};
 use gonio_photometry::Distribution;
 
 fn ies_files() -> Vec<PathBuf> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("ies"))
-            {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/ies/valid"),
-        &mut out,
-    );
-    out.sort();
-    out
+    gonio_testkit::files_with(&gonio_testkit::repo().join("fixtures/ies/valid"), "ies")
 }
 
 /// Below this fraction of the peak, "1.5 %" is taken of this fraction of the peak instead of the

@@ -131,18 +131,17 @@ fn test_ldt() -> Ldt {
     Ldt::new(64, texels, Metadata::default()).unwrap()
 }
 
-#[test]
-fn imagemagick_reads_our_hdr_within_rgbe_precision() {
+/// The test LDT written as `format` and read by ImageMagick: every channel of every texel within
+/// `tolerance(texel as written, channel)` of what we wrote.
+fn assert_imagemagick_reads(format: Format, tolerance: impl Fn([f32; 3], usize) -> f32) {
     let dir = tempfile::tempdir().unwrap();
     let ldt = test_ldt();
-    let theirs = through_imagemagick(dir.path(), &ldt, Format::Hdr);
+    let theirs = through_imagemagick(dir.path(), &ldt, format);
     for (k, (a, b)) in ldt.texels().iter().zip(&theirs).enumerate() {
-        let unit = a[0].max(a[1]).max(a[2]) / 128.0;
         for c in 0..3 {
-            // Our writer rounds to within half an RGBE unit; Q16 adds 1/65535.
             assert!(
-                (a[c] - b[c]).abs() <= 0.5 * unit + 2e-5,
-                "texel {k} ch {c}: wrote {}, ImageMagick read {}",
+                (a[c] - b[c]).abs() <= tolerance(*a, c),
+                "{format:?} texel {k} ch {c}: wrote {}, ImageMagick read {}",
                 a[c],
                 b[c]
             );
@@ -151,20 +150,17 @@ fn imagemagick_reads_our_hdr_within_rgbe_precision() {
 }
 
 #[test]
+fn imagemagick_reads_our_hdr_within_rgbe_precision() {
+    // Our writer rounds to within half an RGBE unit (of the texel's largest channel, 1/128 of
+    // it); Q16 adds 1/65535.
+    assert_imagemagick_reads(Format::Hdr, |a, _| {
+        0.5 * a[0].max(a[1]).max(a[2]) / 128.0 + 2e-5
+    });
+}
+
+#[test]
 fn imagemagick_reads_our_exr_to_the_same_values() {
-    let dir = tempfile::tempdir().unwrap();
-    let ldt = test_ldt();
-    let theirs = through_imagemagick(dir.path(), &ldt, Format::Exr);
-    for (k, (a, b)) in ldt.texels().iter().zip(&theirs).enumerate() {
-        for c in 0..3 {
-            // We write float; ImageMagick 6 reads OpenEXR through the half-float RGBA interface
-            // (11-bit mantissa, rounded) and then quantises to Q16: both far inside RGBE precision.
-            assert!(
-                (a[c] - b[c]).abs() <= a[c] / 2048.0 + 2e-5,
-                "texel {k} ch {c}: wrote {}, ImageMagick read {}",
-                a[c],
-                b[c]
-            );
-        }
-    }
+    // We write float; ImageMagick 6 reads OpenEXR through the half-float RGBA interface (11-bit
+    // mantissa, rounded) and then quantises to Q16: both far inside RGBE precision.
+    assert_imagemagick_reads(Format::Exr, |a, c| a[c] / 2048.0 + 2e-5);
 }

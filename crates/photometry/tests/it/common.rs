@@ -23,23 +23,7 @@ pub fn ldt_files(dir: &Path) -> Vec<PathBuf> {
     files_with(dir, "ldt")
 }
 
-/// Every file with extension `ext` under `dir`, recursively, sorted.
-pub fn files_with(dir: &Path, ext: &str) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
-            let p = entry.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext)) {
-                out.push(p);
-            }
-        }
-    }
-    out.sort();
-    out
-}
+pub use gonio_testkit::files_with;
 
 /// An LM-63-2002 type C file with the given angles (degrees) and `f(h, v)` candela.
 pub fn type_c(vertical: &[f64], horizontal: &[f64], f: impl Fn(f64, f64) -> f64) -> String {

@@ -5,11 +5,19 @@
 #![allow(clippy::print_stderr)] // the test reports the worst flux difference it saw
 
 use crate::common::*;
-use gonio_photometry::{Distribution, Error, PhotometricType, parse};
+use gonio_photometry::{Distribution, Error, IesFile, PhotometricType, parse};
+use gonio_testkit::fixture;
 
-fn read(rel: &str) -> Vec<u8> {
-    let p = fixtures().join(rel);
-    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+/// The corpus file `fixtures/ies/REL`, which must parse.
+fn valid(rel: &str) -> IesFile {
+    let bytes = fixture(&format!("fixtures/ies/{rel}"));
+    parse(&bytes).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+/// The corpus file `fixtures/ies/REL`, which must fail: its error.
+fn invalid(rel: &str) -> Error {
+    let bytes = fixture(&format!("fixtures/ies/{rel}"));
+    parse(&bytes).expect_err(rel)
 }
 
 #[test]
@@ -27,10 +35,7 @@ fn every_valid_corpus_file_parses() {
 
 #[test]
 fn mdl_format_error_names_the_broken_token() {
-    let e = parse(&read(
-        "invalid/corpus/NVIDIA+MDL-SDK/test_file_format_error.ies",
-    ))
-    .unwrap_err();
+    let e = invalid("invalid/corpus/NVIDIA+MDL-SDK/test_file_format_error.ies");
     match &e {
         Error::ExpectedNumber {
             line: 3,
@@ -50,11 +55,7 @@ fn mdl_format_error_names_the_broken_token() {
 #[test]
 fn appleseed_4_is_truncated() {
     // 73 × 30 table, 73 + 30 + 2190 = 2293 numbers after the ballast line, 2220 present.
-    match parse(&read(
-        "invalid/corpus/appleseedhq+appleseed/test_iesparser_4.ies",
-    ))
-    .unwrap_err()
-    {
+    match invalid("invalid/corpus/appleseedhq+appleseed/test_iesparser_4.ies") {
         Error::Truncated {
             expected: 2293,
             found: 2220,
@@ -66,10 +67,7 @@ fn appleseed_4_is_truncated() {
 
 #[test]
 fn appleseed_5_lateral_sweep_from_1_degree_fails() {
-    let e = parse(&read(
-        "invalid/corpus/appleseedhq+appleseed/test_iesparser_5.ies",
-    ))
-    .unwrap_err();
+    let e = invalid("invalid/corpus/appleseedhq+appleseed/test_iesparser_5.ies");
     match &e {
         Error::UnsupportedSweep { first, last, .. } => assert_eq!((*first, *last), (1.0, 90.0)),
         other => panic!("{other:?}"),
@@ -77,57 +75,70 @@ fn appleseed_5_lateral_sweep_from_1_degree_fails() {
     assert!(e.to_string().contains("start at 0°"), "{e}");
 }
 
+/// The first and last angle of a sweep.
+fn span(angles: &[f64]) -> (f64, f64) {
+    (angles[0], angles[angles.len() - 1])
+}
+
+/// Entries of the file as written that appleseed's test asserts: `(index, degrees)` of the
+/// vertical and horizontal angles, `((h, v), candela)` of the table.
+fn assert_entries(
+    f: &IesFile,
+    vertical: &[(usize, f64)],
+    horizontal: &[(usize, f64)],
+    candela: &[((usize, usize), f64)],
+) {
+    for &(i, deg) in vertical {
+        assert_eq!(f.vertical_angles[i], deg, "vertical angle {i}");
+    }
+    for &(i, deg) in horizontal {
+        assert_eq!(f.horizontal_angles[i], deg, "horizontal angle {i}");
+    }
+    for &((h, v), cd) in candela {
+        assert_eq!(f.candela_at(h, v), cd, "candela at h {h}, v {v}");
+    }
+}
+
 #[test]
 fn appleseed_1_asserted_values() {
-    let f = parse(&read(
-        "valid/corpus/appleseedhq+appleseed/test_iesparser_1.ies",
-    ))
-    .unwrap();
+    let f = valid("valid/corpus/appleseedhq+appleseed/test_iesparser_1.ies");
     assert_eq!(f.photometric_type, PhotometricType::C);
     // "SymmetricHalvesX": horizontal angles 0..180.
-    assert_eq!(
-        (f.horizontal_angles[0], *f.horizontal_angles.last().unwrap()),
-        (0.0, 180.0)
-    );
+    assert_eq!(span(&f.horizontal_angles), (0.0, 180.0));
     assert_eq!(f.keyword("TEST"), Some("LTL29483P14"));
     assert_eq!(f.input_watts, 170.0);
     assert_eq!(f.candela_multiplier, 0.184397039525045);
-    assert_eq!(f.vertical_angles.len(), 73);
-    assert_eq!(f.vertical_angles[3], 7.5);
-    assert_eq!(f.horizontal_angles.len(), 73);
-    assert_eq!(f.horizontal_angles[41], 102.5);
-    assert_eq!(f.horizontal_angles[71], 177.5);
-    assert_eq!(f.horizontal_angles[72], 180.0);
-    assert_eq!(f.candela_at(0, 0), 4086.0);
-    assert_eq!(f.candela_at(72, 72), 0.0);
+    assert_eq!(
+        (f.vertical_angles.len(), f.horizontal_angles.len()),
+        (73, 73)
+    );
+    assert_entries(
+        &f,
+        &[(3, 7.5)],
+        &[(41, 102.5), (71, 177.5), (72, 180.0)],
+        &[((0, 0), 4086.0), ((72, 72), 0.0)],
+    );
 }
 
 #[test]
 fn appleseed_2_asserted_values() {
-    let f = parse(&read(
-        "valid/corpus/appleseedhq+appleseed/test_iesparser_2.ies",
-    ))
-    .unwrap();
+    let f = valid("valid/corpus/appleseedhq+appleseed/test_iesparser_2.ies");
     assert_eq!(f.photometric_type, PhotometricType::B);
-    assert_eq!(
-        (f.horizontal_angles[0], *f.horizontal_angles.last().unwrap()),
-        (0.0, 90.0)
-    );
+    assert_eq!(span(&f.horizontal_angles), (0.0, 90.0));
     assert_eq!(f.keyword("DISTRIBUTION"), Some("6 X 6"));
     assert_eq!(f.keyword("_LAMPPOSITION"), Some("0 , 0"));
     assert_eq!(f.candela_multiplier, 1.0);
-    assert_eq!(f.vertical_angles[22], 0.0);
-    assert_eq!(f.horizontal_angles[2], 3.0);
-    assert_eq!(f.candela_at(0, 3), 80.0);
-    assert_eq!(f.candela_at(22, 44), 1.0);
+    assert_entries(
+        &f,
+        &[(22, 0.0)],
+        &[(2, 3.0)],
+        &[((0, 3), 80.0), ((22, 44), 1.0)],
+    );
 }
 
 #[test]
 fn appleseed_3_parses() {
-    let f = parse(&read(
-        "valid/corpus/appleseedhq+appleseed/test_iesparser_3.ies",
-    ))
-    .unwrap();
+    let f = valid("valid/corpus/appleseedhq+appleseed/test_iesparser_3.ies");
     assert_eq!(
         (f.vertical_angles.len(), f.horizontal_angles.len()),
         (73, 30)
@@ -136,10 +147,7 @@ fn appleseed_3_parses() {
 
 #[test]
 fn lidrs_annex_example_keeps_tilt_and_more() {
-    let f = parse(&read(
-        "valid/corpus/sammorrell+lidrs/iesna2002_example_typec.ies",
-    ))
-    .unwrap();
+    let f = valid("valid/corpus/sammorrell+lidrs/iesna2002_example_typec.ies");
     assert_eq!(f.version, gonio_photometry::Version::Lm63_2002);
     assert_eq!(
         f.keyword("OTHER"),
@@ -165,10 +173,7 @@ fn lidrs_annex_example_keeps_tilt_and_more() {
 
 #[test]
 fn feet_are_converted_to_metres() {
-    let f = parse(&read(
-        "valid/corpus/dlippok+photometric-viewer/imperial_units.ies",
-    ))
-    .unwrap();
+    let f = valid("valid/corpus/dlippok+photometric-viewer/imperial_units.ies");
     assert_eq!(f.units, gonio_photometry::Units::Feet);
     // Header: width 0.12 ft, length 0.34 ft, height 0.56 ft.
     assert!((f.width_m - 0.12 * 0.3048).abs() < 1e-12);
@@ -178,10 +183,7 @@ fn feet_are_converted_to_metres() {
 #[test]
 fn open_sweep_is_repaired_with_a_warning() {
     // 0..345 in 15° steps, no closing 360° plane.
-    let f = parse(&read(
-        "valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies",
-    ))
-    .unwrap();
+    let f = valid("valid/corpus/mrdoob+three.js/06b4cfdc8805709e767b5e2e904be8ad.ies");
     assert!(
         f.warnings.iter().any(|w| w.message.contains("345")),
         "{:?}",

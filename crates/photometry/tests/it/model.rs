@@ -3,14 +3,11 @@
 
 use crate::common::*;
 use gonio_photometry::{Distribution, Summary, parse};
+use gonio_testkit::rel;
 use std::f64::consts::PI;
 
 fn dist(text: &str) -> Distribution {
     Distribution::from_ies(&parse(text.as_bytes()).unwrap())
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 #[test]
@@ -167,46 +164,27 @@ fn factors_file(header: &str, multiplier: f64, ballast: &str) -> String {
 #[test]
 fn factors_follow_the_edition() {
     let sphere = 4.0 * PI * 100.0;
-    let flux = |s: &str| dist(s).flux();
-    // Multiplier × ballast factor everywhere.
-    assert!(
-        rel(
-            flux(&factors_file("IESNA:LM-63-2002", 2.0, "0.5 1 0")),
-            sphere
-        ) < 1e-12
-    );
-    assert!(
-        rel(
-            flux(&factors_file("IESNA:LM-63-2002", 3.0, "1 1 0")),
-            3.0 * sphere
-        ) < 1e-12
-    );
-    // The middle number: a factor in 1986/1991, future use in 1995/2002, file generation type in 2019.
-    assert!(rel(flux(&factors_file("IESNA91", 1.0, "1 0.8 0")), 0.8 * sphere) < 1e-12);
-    assert!(
-        rel(
-            flux(&factors_file("free text, 1986", 1.0, "1 0.8 0")),
-            0.8 * sphere
-        ) < 1e-12
-    );
-    assert!(
-        rel(
-            flux(&factors_file("IESNA:LM-63-1995", 1.0, "1 0.8 0")),
-            sphere
-        ) < 1e-12
-    );
-    assert!(
-        rel(
-            flux(&factors_file("IESNA:LM-63-2002", 1.0, "1 0.8 0")),
-            sphere
-        ) < 1e-12
-    );
-    assert!(
-        rel(
-            flux(&factors_file("IES:LM-63-2019", 1.0, "1 1.10001 0")),
-            sphere
-        ) < 1e-12
-    );
+    // (version line, candela multiplier, ballast line, expected flux ÷ that of 100 cd all round)
+    let cases = [
+        // Multiplier × ballast factor everywhere.
+        ("IESNA:LM-63-2002", 2.0, "0.5 1 0", 1.0),
+        ("IESNA:LM-63-2002", 3.0, "1 1 0", 3.0),
+        // The middle number: a factor in 1986/1991, future use in 1995/2002, file generation
+        // type in 2019.
+        ("IESNA91", 1.0, "1 0.8 0", 0.8),
+        ("free text, 1986", 1.0, "1 0.8 0", 0.8),
+        ("IESNA:LM-63-1995", 1.0, "1 0.8 0", 1.0),
+        ("IESNA:LM-63-2002", 1.0, "1 0.8 0", 1.0),
+        ("IES:LM-63-2019", 1.0, "1 1.10001 0", 1.0),
+    ];
+    for (header, multiplier, ballast, factor) in cases {
+        let flux = dist(&factors_file(header, multiplier, ballast)).flux();
+        assert!(
+            rel(flux, factor * sphere) < 1e-12,
+            "{header}, multiplier {multiplier}, ballast line `{ballast}`: {flux} lm, want \
+             {factor} × {sphere}"
+        );
+    }
 }
 
 #[test]

@@ -1,22 +1,16 @@
-//! Helpers shared by the GPU tests: a renderer on the CI adapter, synthetic scenes, and an
-//! independent baker for analytic distributions.
+//! Helpers shared by the GPU tests: synthetic scenes and an independent baker for analytic
+//! distributions; the renderer on the CI adapter and the comparisons come from gonio-testkit.
 
 use gonio_render::Camera;
 use gonio_render::ldt::{Ldt, Metadata};
 use gonio_render::mesh::{Material, Mesh, Vertex};
 use gonio_render::scene::{RenderSettings, SceneDesc};
-use gonio_render::{FrameSettings, GpuOptions, Light, Renderer, Scene, Shading};
+use gonio_render::{FrameSettings, Light, Scene, Shading};
+pub use gonio_testkit::{
+    assert_close_where_lit, fixture, floor_hits, floor_point, lux_samples, rel, renderer,
+    renderer_with,
+};
 use std::f64::consts::PI;
-
-/// A renderer on the adapter CI uses: `WGPU_BACKEND` if set, else Vulkan (lavapipe).
-pub fn renderer() -> Renderer {
-    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
-    Renderer::new(&GpuOptions {
-        backends: Some(backends),
-        ..Default::default()
-    })
-    .expect("a wgpu adapter (install mesa-vulkan-drivers)")
-}
 
 /// Adds an axis-aligned rectangle to `mesh` with corners `a`, `a + u`, `a + u + v`, `a + v`.
 pub fn quad(mesh: &mut Mesh, a: [f32; 3], u: [f32; 3], v: [f32; 3], material: Material) {
@@ -44,6 +38,17 @@ pub fn white_matte() -> Material {
         ks: [0.0; 3],
         _pad: 0.0,
     }
+}
+
+/// A white wall in the plane x = `x`, 10 m wide (z from −5 to 5), `height` m high, facing +X.
+pub fn wall_at_x(mesh: &mut Mesh, x: f32, height: f32) {
+    quad(
+        mesh,
+        [x, 0.0, 5.0],
+        [0.0, 0.0, -10.0],
+        [0.0, height, 0.0],
+        white_matte(),
+    );
 }
 
 /// A 20 m × 20 m floor at y = 0 facing up.
@@ -145,19 +150,6 @@ pub fn bake(n: u32, candela_scale: f64, f: impl Fn(f64, f64) -> f64) -> Ldt {
         },
     )
     .unwrap()
-}
-
-/// The floor point (y = 0) seen through the centre of pixel (i, j), rebuilt from the camera model.
-pub fn floor_point(camera: &Camera, i: u32, j: u32, w: u32, h: u32) -> [f64; 3] {
-    let d = camera.pixel_ray(i, j, w, h);
-    let c = camera.position;
-    let t = -c[1] / d[1];
-    [c[0] + t * d[0], 0.0, c[2] + t * d[2]]
-}
-
-/// Relative error |a − b| / |b|.
-pub fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 /// A fixed-exposure output of `n × n` pixels.

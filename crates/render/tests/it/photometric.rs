@@ -36,42 +36,25 @@ fn illuminance_matches_the_cpu_sampler_and_the_analytic_distribution() {
     let s = scene(floor(), vec![ldt.clone()], vec![light.clone()], cam, N);
     let img = render(&r, &s, Shading::Physical);
     let (aim, orient) = (light.aim, light.orient);
-    let mut max_e = 0.0f64;
-    let mut samples = Vec::new();
-    for j in 0..N {
-        for i in 0..N {
-            let p = floor_point(&cam, i, j, N, N);
-            let to_p = DVec3::from(p) - DVec3::from(light.position);
-            let d2 = to_p.length_squared();
-            let dir = to_p.normalize();
-            let cos_eps = (-dir).dot(DVec3::Y);
-            let cpu = ldt.intensity(dir.into(), aim, orient) * cos_eps / d2;
-            // The analytic value: θ from S = −Y, φ from O = +X towards O × S = −Z.
-            let theta = dir.dot(DVec3::NEG_Y).clamp(-1.0, 1.0).acos();
-            let phi = dir.dot(DVec3::NEG_Z).atan2(dir.dot(DVec3::X));
-            let exact = candela * lobe(theta, phi) * cos_eps / d2;
-            let gpu = img.illuminance.get(i, j)[1] as f64;
-            max_e = max_e.max(exact);
-            samples.push((i, j, gpu, cpu, exact));
-        }
-    }
-    let mut checked = 0;
-    for &(i, j, gpu, cpu, exact) in &samples {
-        if exact >= 0.05 * max_e {
-            checked += 1;
-            assert!(
-                rel(gpu, cpu) <= 0.005,
-                "pixel ({i}, {j}): GPU {gpu:.3} lx, CPU LDT sampler {cpu:.3} lx"
-            );
-            assert!(
-                rel(gpu, exact) <= 0.02,
-                "pixel ({i}, {j}): GPU {gpu:.3} lx, analytic {exact:.3} lx"
-            );
-        }
-    }
+    let hits = floor_hits(&cam, N, DVec3::from(light.position));
+    let samples = lux_samples(&img, hits, |h| {
+        let dir = h.dir;
+        let cpu = ldt.intensity(dir.into(), aim, orient) * h.cos_eps / h.d2;
+        // The analytic value: θ from S = −Y, φ from O = +X towards O × S = −Z.
+        let theta = dir.dot(DVec3::NEG_Y).clamp(-1.0, 1.0).acos();
+        let phi = dir.dot(DVec3::NEG_Z).atan2(dir.dot(DVec3::X));
+        let exact = candela * lobe(theta, phi) * h.cos_eps / h.d2;
+        [exact, cpu]
+    });
+    let compared = assert_close_where_lit(
+        &samples,
+        0.05,
+        [("analytic", 0.02), ("CPU LDT sampler", 0.005)],
+    );
     assert!(
-        checked >= 50,
-        "only {checked} pixels above 5 % of the maximum"
+        compared.checked >= 50,
+        "only {} pixels above 5 % of the maximum",
+        compared.checked
     );
     // The lobe throws towards O = +X: the right half of the image is brighter.
     assert!(img.illuminance.get(C + 15, C)[1] > 1.5 * img.illuminance.get(C - 15, C)[1]);
@@ -146,13 +129,7 @@ fn aiming_at_a_wall_lights_the_wall_not_the_floor() {
         |t, _| if t < 30f64.to_radians() { 1.0 } else { 0.0 },
     );
     let mut mesh = floor();
-    quad(
-        &mut mesh,
-        [2.0, 0.0, 5.0],
-        [0.0, 0.0, -10.0],
-        [0.0, 4.0, 0.0],
-        white_matte(),
-    );
+    wall_at_x(&mut mesh, 2.0, 4.0);
     let mut light = downlight("a", [0.0, 1.5, 0.0], 3000.0);
     light.aim = [1.0, 0.0, 0.0];
     light.orient = [0.0, 0.0, 1.0];
@@ -316,7 +293,7 @@ fn point_mode_ignores_the_ldt_and_paper_mode_follows_eq_1() {
     // Isotropic 1000 cd: E = 1000 · cos ε / d² everywhere, whatever the LDT says.
     let cam = s.desc.camera;
     for (i, j) in [(C, C), (C - 20, C), (C + 20, C + 7)] {
-        let p = DVec3::from(floor_point(&cam, i, j, N, N)) - DVec3::new(0.0, 2.0, 0.0);
+        let p = floor_point(&cam, i, j, N, N) - DVec3::new(0.0, 2.0, 0.0);
         let want = 1000.0 * (-p.normalize()).y / p.length_squared();
         assert!(rel(point.illuminance.get(i, j)[1] as f64, want) < 0.005);
     }
@@ -420,7 +397,7 @@ fn a_light_without_an_ldt_is_isotropic_next_to_one_with_an_ldt() {
     let mut checked = 0;
     for j in (0..N).step_by(7) {
         for i in (0..N).step_by(7) {
-            let p = DVec3::from(floor_point(&cam, i, j, N, N));
+            let p = floor_point(&cam, i, j, N, N);
             let d = (p - DVec3::new(0.0, h, 0.0)).length();
             let want = candela * h / d.powi(3);
             let gpu = img.illuminance.get(i, j)[1] as f64;

@@ -5,7 +5,6 @@ use crate::common::*;
 use glam::DVec3;
 use gonio_render::ldt::Ldt;
 use gonio_render::*;
-use std::path::Path;
 
 /// An asymmetric luminaire (bilateral about the 90°–270° plane, front and back differ).
 const IES: &str = "fixtures/ies/valid/corpus/mrdoob+three.js/02a7562c650498ebb301153dbbf59207.ies";
@@ -129,20 +128,16 @@ fn shadows_of_a_table_and_a_box_match_a_cpu_ray_cast() {
 #[test]
 fn the_face_array_fallback_matches_the_ray_cast_too() {
     // As on an adapter without cube-map arrays: six 2D layers per light, faces chosen in WGSL.
-    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
-    let r = Renderer::new(&GpuOptions {
-        backends: Some(backends),
+    let r = renderer_with(GpuOptions {
         shadow_face_array: true,
         ..Default::default()
-    })
-    .unwrap();
+    });
     assert!(!r.gpu().cube_array_shadows);
     table_and_box_against_the_ray_cast(&r);
 }
 
 fn table_and_box_against_the_ray_cast(r: &Renderer) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let bytes = std::fs::read(root.join(IES)).unwrap();
+    let bytes = fixture(IES);
     let dist = gonio_photometry::Distribution::from_ies(&gonio_photometry::parse(&bytes).unwrap());
     let mut mesh = floor();
     // A table top (a thin slab) and a tall box beside it.
@@ -205,8 +200,7 @@ fn table_and_box_against_the_ray_cast(r: &Renderer) {
 
 #[test]
 fn a_bare_floor_renders_the_same_with_shadows_on_and_off() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let bytes = std::fs::read(root.join(IES)).unwrap();
+    let bytes = fixture(IES);
     let ldt = gonio_render::ldt::bake_ies(&bytes, "a.ies", 256).unwrap();
     let light = downlight("a", [0.3, 2.5, -0.2], ldt.meta.candela_scale);
     let scene = scene(floor(), vec![ldt], vec![light], top_camera(3.0, 120.0), 128);
@@ -281,14 +275,7 @@ fn the_shadow_of_a_small_cube_starts_at_its_base() {
 #[test]
 fn a_light_behind_a_wall_does_not_light_the_far_side() {
     let mut mesh = floor();
-    // A wall at x = 0, 3 m high, 10 m wide.
-    quad(
-        &mut mesh,
-        [0.0, 0.0, 5.0],
-        [0.0, 0.0, -10.0],
-        [0.0, 3.0, 0.0],
-        white_matte(),
-    );
+    wall_at_x(&mut mesh, 0.0, 3.0);
     let ones = Ldt::new(16, vec![[1.0; 3]; 256], Default::default()).unwrap();
     let light = downlight("a", [-1.0, 2.0, 0.0], 1000.0);
     let scene = scene(mesh, vec![ones], vec![light], top_camera(2.5, 100.0), 96);
@@ -317,8 +304,7 @@ fn a_light_behind_a_wall_does_not_light_the_far_side() {
 
 #[test]
 fn shadow_maps_are_rendered_again_only_when_a_light_moves() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let bytes = std::fs::read(root.join(IES)).unwrap();
+    let bytes = fixture(IES);
     let ies = gonio_render::ldt::bake_ies(&bytes, "a.ies", 64).unwrap();
     let ones = Ldt::new(16, vec![[1.0; 3]; 256], Default::default()).unwrap();
     let mut mesh = floor();

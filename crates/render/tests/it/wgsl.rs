@@ -4,7 +4,6 @@
 //! before it define, as `gonio_render::shaders` documents).
 
 use gonio_render::shaders;
-use std::path::Path;
 
 fn validate(name: &str, source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source)
@@ -66,13 +65,8 @@ fn each_module_needs_only_the_modules_before_it() {
 
 #[test]
 fn every_file_in_shaders_is_composed() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders");
-    let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".wgsl"))
-        .collect();
-    on_disk.sort();
+    let mut on_disk = gonio_testkit::file_names(&gonio_testkit::repo().join("shaders"));
+    on_disk.retain(|n| n.ends_with(".wgsl"));
     let mut composed: Vec<String> = shaders::FORWARD_MODULES
         .iter()
         .chain(&shaders::FORWARD_FACE_ARRAY_MODULES)
