@@ -450,7 +450,7 @@ impl Demo {
         ev: f64,
         states: impl IntoIterator<Item = T>,
         mut apply: impl FnMut(&mut [Light], T) -> String,
-        columns: u32,
+        columns: usize,
         heading: &str,
         gallery: Entry,
     ) -> Result<Figure> {

@@ -22,8 +22,11 @@ fn corpus(kind: &str, ext: &str) -> Vec<Vec<u8>> {
         .collect()
 }
 
+/// A named job run on each file's bytes.
+type Job<'a> = (&'a str, fn(&[u8]));
+
 /// One group: every file of `files` through each job, as bytes per second of the whole corpus.
-fn group(c: &mut Criterion, name: &str, files: &[Vec<u8>], jobs: &[(&str, fn(&[u8]))]) {
+fn group(c: &mut Criterion, name: &str, files: &[Vec<u8>], jobs: &[Job]) {
     let bytes: usize = files.iter().map(Vec::len).sum();
     let mut g = c.benchmark_group(name);
     g.throughput(Throughput::Bytes(bytes as u64));

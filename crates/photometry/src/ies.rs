@@ -207,7 +207,7 @@ impl IesFile {
         if v >= nv {
             return 0.0;
         }
-        self.candela.get(h * nv + v).map(|c| c + 1.0).unwrap_or(0.0)
+        self.candela.get(h * nv + v).copied().unwrap_or(0.0)
     }
 
     /// True when lumens per lamp is −1: candela values are absolute, there is no lamp flux.
