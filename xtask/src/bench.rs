@@ -35,6 +35,8 @@ use gonio_render::{
 };
 use serde::{Deserialize, Serialize};
 
+use crate::calc_bench::{CalcCase, CalcRow, calc_rows};
+
 /// The committed scene every measurement starts from.
 const BASE_SCENE: &str = "fixtures/scenes/living-room/living-room.toml";
 
@@ -93,6 +95,12 @@ pub struct Config {
     pub shadow_many_frames: usize,
     /// Samples of the many-lights first frame (every face rendered).
     pub shadow_first_frames: usize,
+    /// Time the calculation grids (gonio-calc) too.
+    pub calc: bool,
+    /// Time only the calculation grids (`--only-calc`).
+    pub only_calc: bool,
+    /// The calculation rows.
+    pub calc_cases: Vec<CalcCase>,
 }
 
 impl Config {
@@ -132,6 +140,22 @@ impl Config {
             shadow_many_lights: 256,
             shadow_many_frames: 4,
             shadow_first_frames: 1,
+            calc: true,
+            only_calc: false,
+            calc_cases: vec![
+                CalcCase {
+                    cells: (40, 25),
+                    lights: 8,
+                    runs: 30,
+                    goal_ms: 20.0,
+                },
+                CalcCase {
+                    cells: (100, 100),
+                    lights: 256,
+                    runs: 3,
+                    goal_ms: 2000.0,
+                },
+            ],
         }
     }
 
@@ -157,6 +181,12 @@ impl Config {
             shadow_sizes: vec![16, 32],
             shadow_many_lights: 3,
             shadow_many_frames: 1,
+            calc_cases: vec![CalcCase {
+                cells: (10, 10),
+                lights: 3,
+                runs: 2,
+                goal_ms: 20.0,
+            }],
             // What is run (every part, every variant) is the full run's.
             ..Config::full()
         }
@@ -342,6 +372,9 @@ pub struct Report {
     /// Shadows (absent in reports from before shadows, and with `--only-paper`, `--only-lookup`).
     #[serde(default)]
     pub shadows: Option<ShadowReport>,
+    /// The calculation grids (empty in reports from before them and in partial runs).
+    #[serde(default)]
+    pub calc: Vec<CalcRow>,
     /// Seconds the whole run took.
     pub elapsed_s: f64,
 }
@@ -359,6 +392,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
             "--only-lookup" => config.only_lookup = true,
             "--only-paper" => config.only_paper = true,
             "--only-shadows" => config.only_shadows = true,
+            "--only-calc" => config.only_calc = true,
             "--no-shadows" => config.shadows = false,
             "--frames" => {
                 let n: usize = it
@@ -406,6 +440,7 @@ usage: cargo xtask bench [--quick] [--criterion] [--out DIR]
   --only-lookup time only the lookup variants (for shader work)
   --only-paper  time only the paper's experiment (the headline ratio)
   --only-shadows time only shadows (cached vs off, moving lights, map sizes, many lights)
+  --only-calc    time only the calculation grids (gonio-calc, exact shadow rays)
   --no-shadows  skip the shadow rows
   --frames N    timed frames per mode in every measurement
   --criterion   also run the criterion benches (IES and EULUMDAT parse MB/s, bake time per texel,
@@ -447,7 +482,10 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     let paper_scene = with_triangles(&base, config.paper_triangles);
     // A report of the paper's row, the lookup log or the shadows only (`--only-paper`,
     // `--only-lookup`, `--only-shadows`).
-    let partial = |paper: Row, lookup: Vec<VariantRow>, shadows: Option<ShadowReport>| Report {
+    let partial = |paper: Row,
+                   lookup: Vec<VariantRow>,
+                   shadows: Option<ShadowReport>,
+                   calc: Vec<CalcRow>| Report {
         adapter: adapter.clone(),
         backend: format!("{:?}", gpu.renderer.adapter_info().backend),
         timing: gpu.timing_name().into(),
@@ -459,6 +497,7 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         lookup,
         formats: vec![],
         shadows,
+        calc,
         elapsed_s: started.elapsed().as_secs_f64(),
     };
     let not_measured = Row {
@@ -477,11 +516,15 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     };
     if config.only_lookup {
         let lookup = lookup_variants(&paper_scene, config, progress)?;
-        return Ok(partial(not_measured, lookup, None));
+        return Ok(partial(not_measured, lookup, None, vec![]));
     }
     if config.only_shadows {
         let shadows = shadow_rows(&gpu, &base, &paper_scene, config, progress)?;
-        return Ok(partial(not_measured, vec![], Some(shadows)));
+        return Ok(partial(not_measured, vec![], Some(shadows), vec![]));
+    }
+    if config.only_calc {
+        let calc = calc_rows(&base, &config.calc_cases, progress)?;
+        return Ok(partial(not_measured, vec![], None, calc));
     }
     let (w, h) = config.paper_size;
     progress(&format!(
@@ -502,7 +545,7 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
     };
     progress(&row_line("paper", &paper));
     if config.only_paper {
-        return Ok(partial(paper, vec![], None));
+        return Ok(partial(paper, vec![], None, vec![]));
     }
 
     let size = config.scaling_size;
@@ -548,6 +591,12 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         None
     };
 
+    let calc = if config.calc {
+        calc_rows(&base, &config.calc_cases, progress)?
+    } else {
+        Vec::new()
+    };
+
     let lookup = if config.variants {
         lookup_variants(&paper_scene, config, progress)?
     } else {
@@ -574,6 +623,7 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         lookup,
         formats,
         shadows,
+        calc,
         elapsed_s: started.elapsed().as_secs_f64(),
     })
 }
@@ -1503,7 +1553,7 @@ fn rgb9e5(v: f32) -> f32 {
     (v / denom + 0.5).floor() * denom
 }
 
-fn median(v: &mut [f64]) -> f64 {
+pub fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n == 0 {
@@ -1621,6 +1671,7 @@ pub fn markdown(r: &Report) -> String {
     if let Some(sh) = &r.shadows {
         shadow_markdown(&mut s, sh);
     }
+    crate::calc_bench::markdown(&mut s, &r.calc);
     if !r.lookup.is_empty() {
         let _ = writeln!(
             s,
@@ -2100,11 +2151,19 @@ mod tests {
         let formats = json["formats"].as_array().unwrap();
         assert!(formats.iter().any(|f| f["format"] == "R16Float"));
         check_shadows(&json["shadows"], &config);
+        // The calculation row: the grid asked for, under the lights asked for, lit.
+        let calc = json["calc"].as_array().unwrap();
+        assert_eq!(calc.len(), 1);
+        assert_eq!(calc[0]["points"], 100);
+        assert_eq!(calc[0]["lights"], 3);
+        assert!(calc[0]["e_avg"].as_f64().unwrap() > 0.0);
+        assert!(calc[0]["median_ms"].as_f64().unwrap() > 0.0);
         let md = markdown(&report);
         assert!(
             md.contains("## Lights") && md.contains("## Triangles") && md.contains("## LDT size")
         );
         assert!(md.contains("## Shadows") && md.contains("### Shadow-map size"));
+        assert!(md.contains("## Calculation grids"));
         // The JSON round-trips into the same report.
         let back: Report = serde_json::from_value(json).unwrap();
         assert_eq!(back, report);

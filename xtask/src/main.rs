@@ -5,6 +5,7 @@
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 mod bench;
+mod calc_bench;
 mod canvas;
 mod demo;
 mod fuzz;

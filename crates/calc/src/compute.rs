@@ -12,7 +12,7 @@ use gonio_render::{Light, Scene};
 use rayon::prelude::*;
 
 use crate::grid::Grid;
-use crate::occlusion::Occluder;
+use crate::occlusion::{Occluder, RayCache};
 use crate::stats::Stats;
 
 /// How far above the surface shadow rays start (and how far short of the luminaire they
@@ -45,34 +45,74 @@ pub fn point_illuminance(
     p: DVec3,
     normal: DVec3,
 ) -> f64 {
-    if !light.enabled {
-        return 0.0;
+    Source::of(scene, light).illuminance(occluder, &mut RayCache::new(1), 0, p, normal)
+}
+
+/// A light as the calculation needs it, worked out once per grid rather than per point.
+struct Source<'a> {
+    light: &'a Light,
+    ldt: Option<&'a gonio_render::ldt::Ldt>,
+    pos: DVec3,
+    frame: ([f64; 3], [f64; 3]),
+}
+
+impl<'a> Source<'a> {
+    fn of(scene: &'a Scene, light: &'a Light) -> Source<'a> {
+        let (s, o, _) = light.frame();
+        Source {
+            light,
+            ldt: light.ldt.and_then(|i| scene.ldts.get(i)),
+            pos: DVec3::from(light.position),
+            frame: (s, o),
+        }
     }
-    let pos = DVec3::from(light.position);
-    let to_light = pos - p;
-    let d2 = to_light.length_squared();
-    if d2 < 1e-12 {
-        return 0.0;
+
+    /// [`point_illuminance`], with light `slot` of `cache` for the shadow ray.
+    fn illuminance(
+        &self,
+        occluder: &Occluder,
+        cache: &mut RayCache,
+        slot: usize,
+        p: DVec3,
+        normal: DVec3,
+    ) -> f64 {
+        let light = self.light;
+        if !light.enabled {
+            return 0.0;
+        }
+        let to_light = self.pos - p;
+        let d2 = to_light.length_squared();
+        if d2 < 1e-12 {
+            return 0.0;
+        }
+        let d = d2.sqrt();
+        let cos_eps = normal.dot(to_light) / d;
+        if cos_eps <= 0.0 {
+            return 0.0;
+        }
+        let (s, o) = self.frame;
+        let y = match self.ldt {
+            Some(ldt) => f64::from(luminance(ldt.sample((-to_light).into(), s, o))),
+            // An isotropic light: the LDT value is 1 in every direction.
+            None => 1.0,
+        };
+        let intensity = light.candela_scale * light.intensity * y;
+        if intensity <= 0.0 {
+            return 0.0;
+        }
+        if light.shadows
+            && occluder.blocked_cached(
+                cache,
+                slot,
+                p + RAY_OFFSET_M * normal,
+                self.pos,
+                RAY_OFFSET_M,
+            )
+        {
+            return 0.0;
+        }
+        intensity * cos_eps / d2
     }
-    let d = d2.sqrt();
-    let cos_eps = normal.dot(to_light) / d;
-    if cos_eps <= 0.0 {
-        return 0.0;
-    }
-    let (s, o, _) = light.frame();
-    let y = match light.ldt.and_then(|i| scene.ldts.get(i)) {
-        Some(ldt) => f64::from(luminance(ldt.sample((-to_light).into(), s, o))),
-        // An isotropic light: the LDT value is 1 in every direction.
-        None => 1.0,
-    };
-    let intensity = light.candela_scale * light.intensity * y;
-    if intensity <= 0.0 {
-        return 0.0;
-    }
-    if light.shadows && occluder.blocked(p + RAY_OFFSET_M * normal, pos, RAY_OFFSET_M) {
-        return 0.0;
-    }
-    intensity * cos_eps / d2
 }
 
 /// Computes `grid` under every enabled light of `scene`, in parallel over the points.
@@ -85,15 +125,21 @@ pub fn compute(scene: &Scene, occluder: &Occluder, grid: &Grid) -> GridResult {
     let normal = DVec3::from(grid.normal);
     let mf = grid.maintenance_factor;
     let n_lights = scene.lights.len();
+    let sources: Vec<Source> = scene.lights.iter().map(|l| Source::of(scene, l)).collect();
+    // Neighbouring points go to the same thread in order, so each thread's ray cache sees
+    // coherent shadows.
     let per_point: Vec<Vec<f64>> = points
         .par_iter()
-        .map(|&p| {
-            scene
-                .lights
-                .iter()
-                .map(|l| mf * point_illuminance(scene, occluder, l, DVec3::from(p), normal))
-                .collect()
-        })
+        .map_init(
+            || RayCache::new(n_lights),
+            |cache, &p| {
+                sources
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| mf * s.illuminance(occluder, cache, k, DVec3::from(p), normal))
+                    .collect()
+            },
+        )
         .collect();
     let lux: Vec<f64> = per_point.iter().map(|v| v.iter().sum()).collect();
     let count = points.len().max(1) as f64;

@@ -35,5 +35,5 @@ mod stats;
 pub use compute::{GridResult, RAY_OFFSET_M, compute, point_illuminance};
 pub use error::Error;
 pub use grid::{Grid, MAX_AUTO_SPACING, MAX_POINTS, auto_spacing, parse_grids};
-pub use occlusion::Occluder;
+pub use occlusion::{Occluder, RayCache};
 pub use stats::Stats;

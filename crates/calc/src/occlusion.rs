@@ -1,37 +1,57 @@
 //! Exact occlusion: shadow rays against every triangle of the scene, through a BVH.
 //!
-//! The `bvh` crate only narrows the candidates (triangles whose padded boxes the ray crosses);
-//! the hit test itself is our own double-sided Möller–Trumbore in f64, because the crate's
-//! culls back faces and a wall blocks light from either side.
+//! The `bvh` crate builds the hierarchy (SAH); it is then flattened into our own nodes (both
+//! children's boxes in f32 beside each other, leaves marked in the child reference) and
+//! traversed by our own loop, because a shadow ray is a segment: the crate's iterator visits
+//! every box along the infinite ray (beyond the luminaire: the ceiling, the roof; beyond the
+//! point: the floor), which for an unblocked ray, the common case, is most of the scene. Boxes
+//! are tested against the segment only, in f32 (the boxes are grown by [`PAD`], far more than
+//! the rounding), and the hit test is our own double-sided Möller–Trumbore in f64, because the
+//! crate's culls back faces and a wall blocks light from either side.
+//!
+//! A [`RayCache`] remembers, per light, the triangle that blocked its last ray and tries it
+//! first: neighbouring points in a shadow are mostly blocked by the same triangle, so a ray in
+//! the umbra often costs one triangle test. The cache only reorders the search; the answer is
+//! the same with or without it.
 
 use bvh::aabb::{Aabb, Bounded};
 use bvh::bounding_hierarchy::BHShape;
-use bvh::bvh::Bvh;
-use bvh::ray::Ray;
-use glam::DVec3;
+use bvh::bvh::{Bvh, BvhNode};
+use glam::{DVec3, Vec3};
 use gonio_render::Mesh;
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 
 /// How far the boxes are grown, metres: an axis-aligned triangle has a flat box, which an f32
 /// slab test could miss by rounding.
 const PAD: f32 = 1e-4;
 
+/// A child reference with this bit set is a triangle index, else an inner node's.
+const LEAF: u32 = 1 << 31;
+
+/// No triangle remembered.
+const NONE: u32 = u32::MAX;
+
 struct Triangle {
     a: DVec3,
-    b: DVec3,
-    c: DVec3,
+    e1: DVec3,
+    e2: DVec3,
+}
+
+/// The BVH builder's view of a triangle.
+struct Shape {
+    lo: Vec3,
+    hi: Vec3,
     node: usize,
 }
 
-impl Bounded<f32, 3> for Triangle {
+impl Bounded<f32, 3> for Shape {
     fn aabb(&self) -> Aabb<f32, 3> {
-        let lo = self.a.min(self.b).min(self.c).as_vec3() - PAD;
-        let hi = self.a.max(self.b).max(self.c).as_vec3() + PAD;
+        let (lo, hi) = (self.lo - PAD, self.hi + PAD);
         Aabb::with_bounds(Point3::new(lo.x, lo.y, lo.z), Point3::new(hi.x, hi.y, hi.z))
     }
 }
 
-impl BHShape<f32, 3> for Triangle {
+impl BHShape<f32, 3> for Shape {
     fn set_bh_node_index(&mut self, index: usize) {
         self.node = index;
     }
@@ -40,11 +60,18 @@ impl BHShape<f32, 3> for Triangle {
     }
 }
 
+/// An inner node: its two children's boxes and references.
+struct Inner {
+    lo: [Vec3; 2],
+    hi: [Vec3; 2],
+    child: [u32; 2],
+}
+
 impl Triangle {
     /// The distance along `dir` (unit) from `o` at which the ray meets the triangle, from
     /// either side; `None` when it misses or runs in the triangle's plane.
     fn hit(&self, o: DVec3, dir: DVec3) -> Option<f64> {
-        let (e1, e2) = (self.b - self.a, self.c - self.a);
+        let (e1, e2) = (self.e1, self.e2);
         let p = dir.cross(e2);
         let det = e1.dot(p);
         if det.abs() < 1e-14 {
@@ -68,25 +95,69 @@ impl Triangle {
 /// Every triangle of a scene, ready for shadow rays.
 pub struct Occluder {
     triangles: Vec<Triangle>,
-    bvh: Option<Bvh<f32, 3>>,
+    nodes: Vec<Inner>,
+    /// Where traversal starts: an inner node, a lone triangle (`LEAF` set), or `NONE`.
+    root: u32,
+}
+
+/// One thread's scratch for shadow rays: the traversal stack and, per light slot, the triangle
+/// that blocked that light's last ray (see the module's documentation).
+pub struct RayCache {
+    stack: Vec<u32>,
+    last: Vec<u32>,
+}
+
+impl RayCache {
+    /// A cache for `slots` lights.
+    pub fn new(slots: usize) -> RayCache {
+        RayCache {
+            stack: Vec::with_capacity(64),
+            last: vec![NONE; slots],
+        }
+    }
 }
 
 impl Occluder {
     /// Builds the BVH over the mesh's triangles (an empty mesh occludes nothing).
     pub fn new(mesh: &Mesh) -> Occluder {
         let vertex = |i: u32| DVec3::from(mesh.vertices[i as usize].position.map(f64::from));
-        let mut triangles: Vec<Triangle> = mesh
+        let triangles: Vec<Triangle> = mesh
             .indices
             .chunks_exact(3)
-            .map(|t| Triangle {
-                a: vertex(t[0]),
-                b: vertex(t[1]),
-                c: vertex(t[2]),
-                node: 0,
+            .map(|t| {
+                let (a, b, c) = (vertex(t[0]), vertex(t[1]), vertex(t[2]));
+                Triangle {
+                    a,
+                    e1: b - a,
+                    e2: c - a,
+                }
             })
             .collect();
-        let bvh = (!triangles.is_empty()).then(|| Bvh::build(&mut triangles));
-        Occluder { triangles, bvh }
+        let mut shapes: Vec<Shape> = triangles
+            .iter()
+            .map(|t| {
+                let (b, c) = (t.a + t.e1, t.a + t.e2);
+                Shape {
+                    lo: t.a.min(b).min(c).as_vec3(),
+                    hi: t.a.max(b).max(c).as_vec3(),
+                    node: 0,
+                }
+            })
+            .collect();
+        if shapes.is_empty() {
+            return Occluder {
+                triangles,
+                nodes: Vec::new(),
+                root: NONE,
+            };
+        }
+        let bvh = Bvh::build(&mut shapes);
+        let (nodes, root) = flatten(&bvh);
+        Occluder {
+            triangles,
+            nodes,
+            root,
+        }
     }
 
     /// Number of triangles.
@@ -97,19 +168,112 @@ impl Occluder {
     /// Whether any triangle lies on the open segment from `from` to `to`, leaving out the last
     /// `end_gap` metres before `to` (a luminaire sits on or in its own ceiling or housing).
     pub fn blocked(&self, from: DVec3, to: DVec3, end_gap: f64) -> bool {
-        let Some(bvh) = &self.bvh else {
+        self.blocked_cached(&mut RayCache::new(1), 0, from, to, end_gap)
+    }
+
+    /// [`Occluder::blocked`], trying first the triangle that blocked the last ray of light
+    /// `slot` in `cache` (`slot` must be below the cache's size).
+    pub fn blocked_cached(
+        &self,
+        cache: &mut RayCache,
+        slot: usize,
+        from: DVec3,
+        to: DVec3,
+        end_gap: f64,
+    ) -> bool {
+        if self.root == NONE {
             return false;
-        };
+        }
         let d = to - from;
         let len = d.length();
         if len <= end_gap {
             return false;
         }
         let dir = d / len;
-        let (o, r) = (from.as_vec3(), dir.as_vec3());
-        let ray = Ray::new(Point3::new(o.x, o.y, o.z), Vector3::new(r.x, r.y, r.z));
         let far = len - end_gap;
-        bvh.traverse_iterator(&ray, &self.triangles)
-            .any(|t| t.hit(from, dir).is_some_and(|s| s > 0.0 && s < far))
+        let hits = |t: u32| {
+            self.triangles[t as usize]
+                .hit(from, dir)
+                .is_some_and(|s| s > 0.0 && s < far)
+        };
+        let last = cache.last.get(slot).copied().unwrap_or(NONE);
+        if last != NONE && hits(last) {
+            return true;
+        }
+        // 1/dir with ±∞ for an axis the ray does not move along; a 0 · ∞ = NaN in the slab
+        // test (the ray runs exactly in a box's face) is ignored by min/max. Such a ray may
+        // miss that box, and can: every triangle lies PAD inside each box that holds it.
+        let o = from.as_vec3();
+        let inv = (DVec3::ONE / dir).as_vec3();
+        let far32 = far as f32;
+        let stack = &mut cache.stack;
+        stack.clear();
+        stack.push(self.root);
+        while let Some(r) = stack.pop() {
+            if r & LEAF != 0 {
+                let t = r & !LEAF;
+                if t != last && hits(t) {
+                    if let Some(l) = cache.last.get_mut(slot) {
+                        *l = t;
+                    }
+                    return true;
+                }
+                continue;
+            }
+            let n = &self.nodes[r as usize];
+            for k in 0..2 {
+                if crosses(n.lo[k], n.hi[k], o, inv, far32) {
+                    stack.push(n.child[k]);
+                }
+            }
+        }
+        false
     }
+}
+
+/// The crate's nodes as [`Inner`]s, and the root's reference.
+fn flatten(bvh: &Bvh<f32, 3>) -> (Vec<Inner>, u32) {
+    let vec = |p: &Point3<f32>| Vec3::new(p.x, p.y, p.z);
+    // Inner nodes keep their order; `inner[i]` is node i's index among them.
+    let mut inner = vec![NONE; bvh.nodes.len()];
+    let mut count = 0;
+    for (i, n) in bvh.nodes.iter().enumerate() {
+        if matches!(n, BvhNode::Node { .. }) {
+            inner[i] = count;
+            count += 1;
+        }
+    }
+    let reference = |i: usize| match &bvh.nodes[i] {
+        BvhNode::Leaf { shape_index, .. } => *shape_index as u32 | LEAF,
+        BvhNode::Node { .. } => inner[i],
+    };
+    let nodes = bvh
+        .nodes
+        .iter()
+        .filter_map(|n| match n {
+            BvhNode::Leaf { .. } => None,
+            BvhNode::Node {
+                child_l_index,
+                child_l_aabb,
+                child_r_index,
+                child_r_aabb,
+                ..
+            } => Some(Inner {
+                lo: [vec(&child_l_aabb.min), vec(&child_r_aabb.min)],
+                hi: [vec(&child_l_aabb.max), vec(&child_r_aabb.max)],
+                child: [reference(*child_l_index), reference(*child_r_index)],
+            }),
+        })
+        .collect();
+    (nodes, reference(0))
+}
+
+/// Whether the segment from `o` along the direction whose reciprocal is `inv`, for distances 0
+/// to `far`, meets the box from `lo` to `hi` (slab test).
+fn crosses(lo: Vec3, hi: Vec3, o: Vec3, inv: Vec3, far: f32) -> bool {
+    let t1 = (lo - o) * inv;
+    let t2 = (hi - o) * inv;
+    let near = t1.min(t2).max_element().max(0.0);
+    let exit = t1.max(t2).min_element().min(far);
+    near <= exit
 }

@@ -7,6 +7,7 @@ use gonio_render::{MemoryAssets, Scene};
 
 mod grids;
 mod illuminance;
+mod occlusion;
 mod plot;
 mod stats;
 

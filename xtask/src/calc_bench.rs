@@ -1,0 +1,169 @@
+//! The calculation rows of `cargo xtask bench`: gonio-calc's point-by-point direct illuminance
+//! with exact shadow rays, on the living room (the paper's scene, before tessellation), for a
+//! grid of a given number of points under a given number of lights.
+//!
+//! Each row times `gonio_calc::compute` alone (the occluder, built once per scene, is timed
+//! apart), over several runs, on every core rayon finds. The goals are the calculation issue's:
+//! 1,000 points × 8 lights within 20 ms (what the viewer recomputes after each edit) and
+//! 10,000 points × 256 lights within 2 s, on two cores.
+
+use std::time::Instant;
+
+use anyhow::{Result, ensure};
+use gonio_calc::{Grid, Occluder, compute};
+use gonio_render::{Location, Scene};
+use serde::{Deserialize, Serialize};
+
+use crate::bench::light_grid;
+
+/// One timed calculation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CalcRow {
+    /// Grid points.
+    pub points: usize,
+    /// Lights, all enabled and occluded.
+    pub lights: usize,
+    /// Triangles the shadow rays are tested against.
+    pub triangles: usize,
+    /// Threads available to rayon.
+    pub threads: usize,
+    /// Timed runs.
+    pub runs: usize,
+    /// Median time of one computation of the grid, ms.
+    pub median_ms: f64,
+    /// Fastest run, ms.
+    pub min_ms: f64,
+    /// Building the occluder (the BVH over every triangle, once per scene), ms.
+    pub occluder_ms: f64,
+    /// The goal for this row, ms.
+    pub goal_ms: f64,
+    /// The grid's average, lux (so a run that computes nothing cannot pass unnoticed).
+    pub e_avg: f64,
+}
+
+/// What one row computes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CalcCase {
+    /// Points along x and z.
+    pub cells: (usize, usize),
+    /// Lights: the scene's own when it has that many, else a grid of copies under the ceiling.
+    pub lights: usize,
+    /// Timed runs.
+    pub runs: usize,
+    /// The goal, ms.
+    pub goal_ms: f64,
+}
+
+/// A work plane 0.8 m above the floor, 0.3 m in from the walls of `scene`'s bounding box, with
+/// exactly `nx × nz` points.
+fn work_plane(scene: &Scene, (nx, nz): (usize, usize)) -> Grid {
+    let (lo, hi) = scene.mesh.bounds().unwrap_or(([-1.0; 3], [1.0; 3]));
+    let inset = 0.3;
+    let (x0, x1) = (f64::from(lo[0]) + inset, f64::from(hi[0]) - inset);
+    let (z0, z1) = (f64::from(lo[2]) + inset, f64::from(hi[2]) - inset);
+    let y = f64::from(lo[1]) + 0.8;
+    let (u, v) = ([x1 - x0, 0.0, 0.0], [0.0, 0.0, z0 - z1]);
+    Grid {
+        name: format!("work plane {nx}×{nz}"),
+        origin: [x0, y, z1],
+        u,
+        v,
+        normal: [0.0, 1.0, 0.0],
+        spacing: ((x1 - x0) / nx as f64).max((z1 - z0) / nz as f64),
+        nx,
+        ny: nz,
+        border: 0.0,
+        maintenance_factor: 1.0,
+        required_lux: None,
+        required_u0: None,
+        location: Location { line: 1, column: 1 },
+    }
+}
+
+/// Times every case on `base`.
+pub fn calc_rows(
+    base: &Scene,
+    cases: &[CalcCase],
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<CalcRow>> {
+    let started = Instant::now();
+    let occluder = Occluder::new(&base.mesh);
+    let occluder_ms = started.elapsed().as_secs_f64() * 1e3;
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut rows = Vec::new();
+    for case in cases {
+        let mut scene = base.clone();
+        if case.lights != scene.lights.len() {
+            scene.lights = light_grid(base, case.lights);
+        }
+        for l in &mut scene.lights {
+            l.enabled = true;
+            l.shadows = true;
+        }
+        let grid = work_plane(&scene, case.cells);
+        let mut ms = Vec::new();
+        let mut e_avg = 0.0;
+        for _ in 0..case.runs.max(1) {
+            let t = Instant::now();
+            let r = compute(&scene, &occluder, &grid);
+            ms.push(t.elapsed().as_secs_f64() * 1e3);
+            e_avg = r.stats.e_avg;
+        }
+        ensure!(
+            e_avg > 0.0,
+            "the work plane is dark: the calculation measured nothing"
+        );
+        let min_ms = ms.iter().copied().fold(f64::INFINITY, f64::min);
+        let row = CalcRow {
+            points: grid.nx * grid.ny,
+            lights: scene.lights.len(),
+            triangles: occluder.triangle_count(),
+            threads,
+            runs: ms.len(),
+            median_ms: crate::bench::median(&mut ms),
+            min_ms,
+            occluder_ms,
+            goal_ms: case.goal_ms,
+            e_avg,
+        };
+        progress(&format!(
+            "calc: {} points × {} lights, {} triangles: {:.2} ms median (goal {} ms), Ē {:.0} lx",
+            row.points, row.lights, row.triangles, row.median_ms, row.goal_ms, row.e_avg
+        ));
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The calculation table of `report.md`.
+pub fn markdown(s: &mut String, rows: &[CalcRow]) {
+    use std::fmt::Write as _;
+    let Some(first) = rows.first() else { return };
+    let _ = writeln!(
+        s,
+        "## Calculation grids\n\n`gonio_calc::compute` on a work plane 0.8 m over the living room's \
+         floor, exact shadow rays against {} triangles, on {} threads; the occluder (BVH) is built \
+         once in {:.0} ms and not counted. Median of the runs; the goals are for two cores.\n\n\
+         | points | lights | runs | median | fastest | goal | Ē |\n|---:|---:|---:|---:|---:|---:|---:|",
+        first.triangles, first.threads, first.occluder_ms
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.1} ms | {:.1} ms | {} ms {} | {:.0} lx |",
+            r.points,
+            r.lights,
+            r.runs,
+            r.median_ms,
+            r.min_ms,
+            r.goal_ms,
+            if r.median_ms <= r.goal_ms {
+                "met"
+            } else {
+                "missed"
+            },
+            r.e_avg
+        );
+    }
+    let _ = writeln!(s);
+}
