@@ -112,6 +112,9 @@ fn run(launch: Launch, common: &Common, log: &mut dyn FnMut(String)) -> Result<(
         for p in &report.written {
             log(format!("wrote {}", p.display()));
         }
+        for line in &report.grids {
+            log(line.clone());
+        }
     }
     Ok(())
 }

@@ -95,6 +95,9 @@ pub struct Report {
     pub frames: u64,
     /// Files written (screenshots, saved scene).
     pub written: Vec<PathBuf>,
+    /// The calculation grids' figures when the viewer closed, one line per grid (the newest
+    /// results; with `--frames`, the viewer waits for the computation of the lights it ends on).
+    pub grids: Vec<String>,
 }
 
 /// Events from other threads.
@@ -144,6 +147,8 @@ struct App {
     grids: Option<GridWorker>,
     /// An LDT changed since the grids were last asked for.
     grid_ldts_stale: bool,
+    /// The global shadow switch the GPU's lights were last written with.
+    gpu_shadows: bool,
 }
 
 /// Opens the window and runs until it is closed (or `--frames` are drawn).
@@ -288,6 +293,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         animating: false,
         grids: grid_worker,
         grid_ldts_stale: false,
+        gpu_shadows: false,
     };
     event_loop.run_app(&mut app).map_err(|e| Error::Window {
         what: "the event loop failed",
@@ -298,6 +304,26 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         return Err(e);
     }
     app.report.frames = app.frames_drawn;
+    let p = &app.model.grids;
+    if let Some(results) = &p.results {
+        app.report.grids = p
+            .grids
+            .iter()
+            .zip(results)
+            .map(|(g, r)| {
+                let verdict = match r.pass {
+                    Some(true) => " PASS",
+                    Some(false) => " FAIL",
+                    None => "",
+                };
+                format!(
+                    "grid {}: {}{verdict}",
+                    g.name,
+                    crate::grid_view::summary(g, r)
+                )
+            })
+            .collect();
+    }
     Ok(app.report)
 }
 
@@ -378,7 +404,8 @@ impl App {
             .take()
             .ok_or(Error::NotReady("the scene was already uploaded"))?;
         let mut gpu = renderer.upload(&scene, self.ldt_size)?;
-        gpu.set_lights(&renderer, &self.model.state.render_lights())?;
+        gpu.set_lights(&renderer, &gpu_lights(&self.model))?;
+        self.gpu_shadows = self.model.look.shadows;
         self.model.state.take_dirty();
         self.model.adapter = renderer.adapter_summary();
         self.report.adapter = self.model.adapter.clone();
@@ -699,9 +726,9 @@ impl App {
             self.need_3d = true;
         }
         let lights_changed = self.model.state.take_dirty().lights;
-        if lights_changed {
-            g.gpu
-                .set_lights(&g.renderer, &self.model.state.render_lights())?;
+        if lights_changed || self.gpu_shadows != self.model.look.shadows {
+            g.gpu.set_lights(&g.renderer, &gpu_lights(&self.model))?;
+            self.gpu_shadows = self.model.look.shadows;
             self.need_3d = true;
         }
         if let Some(w) = &mut self.grids
@@ -815,6 +842,11 @@ impl App {
                 if let Some(p) = self.options.screenshot.clone() {
                     self.screenshot(&p, None)?;
                 }
+                // A scripted run reports the figures of the lights it ends on.
+                if let Some(w) = &mut self.grids {
+                    w.wait(Duration::from_secs(120));
+                }
+                self.take_grids();
                 event_loop.exit();
             } else if let Some(g) = &self.gfx {
                 g.window.request_redraw();
@@ -947,4 +979,15 @@ fn ldt_image(ctx: &egui::Context, ldt: &Ldt) -> egui::TextureHandle {
     }
     let image = egui::ColorImage::new([m, m], pixels);
     ctx.load_texture("ldt", image, egui::TextureOptions::LINEAR)
+}
+
+/// The lights as the GPU gets them: with shadows switched off for the whole view no light
+/// needs a shadow map (so a scene of thousands of lights fits), and switching them on writes
+/// the lights again, which renders each shadowed light's map once.
+fn gpu_lights(model: &Model) -> Vec<gonio_render::Light> {
+    let mut lights = model.state.render_lights();
+    for l in &mut lights {
+        l.shadows &= model.look.shadows;
+    }
+    lights
 }

@@ -36,11 +36,7 @@ const FAIL: Color32 = Color32::from_rgb(255, 110, 90);
 pub fn summary(grid: &Grid, r: &GridResult) -> String {
     let s = &r.stats;
     let u0 = s.u0.map_or("—".to_string(), |u| format!("{u:.2}"));
-    let mut line = format!(
-        "Ē {} lx · Emin {} lx · U0 {u0}",
-        format_lux(s.e_avg),
-        format_lux(s.e_min)
-    );
+    let mut line = format!("Ē {:.1} lx · Emin {:.1} lx · U0 {u0}", s.e_avg, s.e_min);
     let mut req = Vec::new();
     if let Some(e) = grid.required_lux {
         req.push(format!("Ē ≥ {}", format_lux(e)));

@@ -146,6 +146,31 @@ fn view_renders_the_living_room_like_gonio_render() {
     );
     assert!(brightest(&b) > 150, "the reference is lit");
     assert_matches(&a, &b, "living-room-view", 0.05);
+
+    // The viewer computed the scene's calculation grids (on its worker thread) to the figures
+    // `gonio calc` prints for the same scene.
+    let calc = run(gonio(&x).arg("calc").arg(&scene).arg("--json"));
+    let calc: serde_json::Value = serde_json::from_slice(&calc.stdout).unwrap();
+    let grids = calc["grids"].as_array().unwrap();
+    assert!(!grids.is_empty());
+    for g in grids {
+        let name = g["name"].as_str().unwrap();
+        let line = log
+            .lines()
+            .find(|l| l.contains(&format!("grid {name}: ")))
+            .unwrap_or_else(|| panic!("no figures for grid {name} in: {log}"));
+        let value = |key: &str| -> f64 {
+            let rest = line.split(key).nth(1).unwrap().trim_start();
+            rest.split(' ').next().unwrap().parse().unwrap()
+        };
+        for (key, json) in [("Ē ", "e_avg"), ("Emin ", "e_min")] {
+            let want = g[json].as_f64().unwrap();
+            assert!(
+                (value(key) - want).abs() <= 0.05 + 1e-9 * want,
+                "{name}: viewer {line:?}, gonio calc {json} = {want}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -366,6 +391,85 @@ fn preview_reloads_on_save_and_keeps_the_last_good_ldt_on_garbage() {
         &want_washer,
         "the LDT after the bad save",
     );
+}
+
+#[test]
+fn preview_survives_200_saves_in_10_s_a_delete_and_a_recreate() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let painted = repo().join("fixtures/ldt/painted");
+    let spot = std::fs::read(painted.join("narrow-spot.exr")).unwrap();
+    let washer = gonio_ldt::Ldt::decode(
+        &std::fs::read(painted.join("wall-washer.hdr")).unwrap(),
+        gonio_ldt::Format::Hdr,
+    )
+    .unwrap()
+    .encode(gonio_ldt::Format::Exr)
+    .unwrap();
+    let (spot_exr, washer_exr) = (dir.path().join("spot.exr"), dir.path().join("washer.exr"));
+    std::fs::write(&spot_exr, &spot).unwrap();
+    std::fs::write(&washer_exr, &washer).unwrap();
+    let want_spot = render_test_room(&x, dir.path(), &spot_exr, &dir.path().join("ref-spot.png"));
+    let want_washer = render_test_room(
+        &x,
+        dir.path(),
+        &washer_exr,
+        &dir.path().join("ref-washer.png"),
+    );
+
+    let watched = dir.path().join("painting.exr");
+    std::fs::write(&watched, &washer).unwrap();
+    let shot = dir.path().join("shot.png");
+    let mut child = spawn(
+        gonio(&x)
+            .arg("preview")
+            .arg(&watched)
+            .args(["--no-ui", "--width", "160", "--screenshot"])
+            .arg(&shot),
+    );
+    let _log = lines(&mut child.0);
+    wait_for_match(&mut child.0, &shot, &want_washer, "the first LDT");
+
+    // 200 saves in 10 s, in place, alternating, some of them cut short (as a save caught half
+    // way); the last one is the spot, whole.
+    for k in 0..200 {
+        let bytes = if k % 2 == 0 { &washer } else { &spot };
+        let bytes = if k % 7 == 3 && k < 199 {
+            &bytes[..bytes.len() / 2]
+        } else {
+            &bytes[..]
+        };
+        std::fs::write(&watched, bytes).unwrap();
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(
+        child.0.try_wait().unwrap().is_none(),
+        "still running after the storm"
+    );
+    wait_for_match(
+        &mut child.0,
+        &shot,
+        &want_spot,
+        "the last save of the storm",
+    );
+
+    // Deleted: the preview keeps running on what it has.
+    std::fs::remove_file(&watched).unwrap();
+    std::thread::sleep(Duration::from_secs(2));
+    assert!(
+        child.0.try_wait().unwrap().is_none(),
+        "still running after a delete"
+    );
+    wait_for_match(
+        &mut child.0,
+        &shot,
+        &want_spot,
+        "the last good LDT after the delete",
+    );
+
+    // Re-created: the new file shows.
+    std::fs::write(&watched, &washer).unwrap();
+    wait_for_match(&mut child.0, &shot, &want_washer, "the re-created file");
 }
 
 #[test]
