@@ -76,6 +76,11 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
         let st = ldt_st(p);
         let t = textureSampleLevel(ldts, ldt_sampler, st, l.layer, 0.0);
         intensity *= select(t.rgb, t.rrr, scene.mono != 0u);
+        // Inside the reach but where the distribution is dark (beside a spot's beam): nothing
+        // to shade, and no shadow lookup to pay for.
+        if all(intensity == vec3<f32>(0.0)) {
+            return out;
+        }
     }
     if SHADOWS != 0u && cube >= 0 {
         intensity *= visibility(cube, l.position, world, n, ndl);

@@ -149,6 +149,24 @@ pub enum Error {
         #[source]
         source: Box<dyn std::error::Error + Send + Sync>,
     },
+    /// The GPU ran out of memory while running submitted work.
+    #[error(
+        "the GPU ran out of memory: render a smaller image, or lower `[render] shadow_map_size` \
+         or the number of shadowed lights ({source})"
+    )]
+    GpuOutOfMemory {
+        /// wgpu's report.
+        #[source]
+        source: wgpu::Error,
+    },
+    /// The GPU device was lost (driver reset, GPU removed, or destroyed).
+    #[error("the GPU device was lost ({reason:?}): {message}")]
+    DeviceLost {
+        /// wgpu's reason.
+        reason: wgpu::DeviceLostReason,
+        /// The driver's message.
+        message: String,
+    },
     /// An argument given by the caller (not a file) is out of range.
     #[error("invalid {what}: {message}")]
     Invalid {

@@ -126,6 +126,13 @@ impl Mesh {
         assets: &dyn AssetReader,
     ) -> Result<Vec<String>, Error> {
         let mut warnings = Vec::new();
+        if let Some(bad) = bad_vertex(obj_bytes, transform) {
+            return Err(Error::Obj {
+                file: assets.display(obj_path),
+                message: bad,
+                source: None,
+            });
+        }
         let opts = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
@@ -204,8 +211,21 @@ impl Mesh {
                     source: None,
                 });
             }
+            // A zero (or not-a-number) normal would make the shader's normalize() NaN over
+            // the whole triangle: such a model gets face normals instead.
             let has_normals = mesh.normals.len() == mesh.positions.len();
-            if has_normals {
+            let usable = mesh
+                .normals
+                .chunks_exact(3)
+                .all(|n| n.iter().all(|c| c.is_finite()) && n.iter().any(|&c| c != 0.0));
+            if has_normals && !usable {
+                warnings.push(format!(
+                    "{}: object `{}` has zero or invalid vertex normals; using face normals",
+                    assets.display(obj_path),
+                    model.name
+                ));
+            }
+            if has_normals && usable {
                 let first = self.vertices.len() as u32;
                 for i in 0..vertex_count {
                     let n = &mesh.normals[3 * i..3 * i + 3];
@@ -242,6 +262,54 @@ impl Mesh {
         }
         Ok(warnings)
     }
+}
+
+/// Farthest a vertex may lie from the origin along any axis, metres (after the model's
+/// transform). f32 positions there still resolve about 8 mm; beyond it shading, shadow maps and
+/// the camera's clipping planes lose precision, and a coordinate like 1e30 overflows them.
+pub const MAX_COORDINATE_M: f64 = 1e5;
+
+/// The first `v` line of an OBJ file with a coordinate that is not a number, infinite, or
+/// (after `transform`) beyond [`MAX_COORDINATE_M`], as an error message naming line and column.
+/// tobj would read such values silently and the renderer turn them into NaN pixels.
+fn bad_vertex(obj: &[u8], transform: &Transform) -> Option<String> {
+    'lines: for (i, raw) in obj.split(|&b| b == b'\n').enumerate() {
+        let Ok(line) = std::str::from_utf8(raw) else {
+            continue;
+        };
+        let rest = match line.trim_start().strip_prefix('v') {
+            Some(r) if r.starts_with([' ', '\t']) => r,
+            _ => continue,
+        };
+        let mut xyz = [0.0f64; 3];
+        let mut words = rest.split_whitespace();
+        for c in &mut xyz {
+            // A missing or malformed number is tobj's to report.
+            let Some(w) = words.next() else {
+                continue 'lines;
+            };
+            let Ok(v) = w.parse::<f64>() else {
+                continue 'lines;
+            };
+            if !v.is_finite() {
+                let column = w.as_ptr() as usize - line.as_ptr() as usize + 1;
+                return Some(format!(
+                    "line {}, column {column}: vertex coordinate `{w}` is not a finite number",
+                    i + 1
+                ));
+            }
+            *c = v;
+        }
+        let p = transform.point(xyz);
+        if let Some(c) = p.iter().find(|c| c.abs() > MAX_COORDINATE_M) {
+            return Some(format!(
+                "line {}: vertex at {c:e} m (after the model's transform) is farther than \
+                 {MAX_COORDINATE_M:e} m from the origin; scale the model or move it nearer",
+                i + 1
+            ));
+        }
+    }
+    None
 }
 
 /// The first line (1-based) of an MTL file whose `Ka`, `Kd`, `Ks` or `Ke` has fewer than three
@@ -324,5 +392,66 @@ mod tests {
         let (_, result) = load(b"v 0 0 0\nf 1 2 3\n", "bad.obj", &MemoryAssets::new());
         let err = result.unwrap_err();
         assert!(err.to_string().contains("bad.obj"), "{err}");
+    }
+
+    #[test]
+    fn not_a_number_or_huge_coordinates_are_errors_naming_the_line() {
+        let cases = [
+            ("v 0 0 0\nv 1 nan 0\nv 0 0 1\nf 1 2 3\n", "line 2, column 5"),
+            (
+                "v 0 0 0\nv 1 0 0\n v 0 0 inf\nf 1 2 3\n",
+                "line 3, column 8",
+            ),
+            (
+                "v 0 0 0\nv 1e30 0 0\nv 0 0 1\nf 1 2 3\n",
+                "line 2: vertex at 1e30 m",
+            ),
+            (
+                "# far\nv 0 0 0\nv 0 0 0\nv 0 -2e5 0\nf 1 2 3\n",
+                "line 4: vertex at -2e5 m",
+            ),
+        ];
+        for (obj, want) in cases {
+            // (tobj splits on whitespace, so " v …" is a vertex line too.)
+            let (mesh, result) = load(obj.as_bytes(), "far.obj", &MemoryAssets::new());
+            let err = result.unwrap_err().to_string();
+            assert!(
+                err.contains("far.obj") && err.contains(want),
+                "{obj:?}: {err}"
+            );
+            assert!(mesh.vertices.is_empty());
+        }
+        // Within the limit (and the limit applies after the model's scale): loads.
+        let (_, ok) = load(
+            b"v 0 0 0\nv 99999 0 0\nv 0 0 1\nf 1 2 3\n",
+            "near.obj",
+            &MemoryAssets::new(),
+        );
+        ok.unwrap();
+        let mut mesh = Mesh::new();
+        let mm = Transform {
+            scale: 0.001,
+            ..Transform::default()
+        };
+        mesh.add_obj(
+            b"v 0 0 0\nv 9e7 0 0\nv 0 0 1\nf 1 2 3\n",
+            Path::new("mm.obj"),
+            &mm,
+            &MemoryAssets::new(),
+        )
+        .unwrap();
+    }
+
+    #[test]
+    fn zero_vertex_normals_fall_back_to_face_normals() {
+        let obj = b"v 0 0 0\nv 1 0 0\nv 1 0 -1\nvn 0 0 0\nf 1//1 2//1 3//1\n";
+        let (mesh, w) = load(obj, "flat.obj", &MemoryAssets::new());
+        let w = w.unwrap();
+        assert!(w.iter().any(|w| w.contains("face normals")), "{w:?}");
+        assert!(
+            mesh.vertices.iter().all(|v| v.normal == [0.0, 1.0, 0.0]),
+            "{:?}",
+            mesh.vertices
+        );
     }
 }

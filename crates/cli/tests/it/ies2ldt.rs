@@ -253,3 +253,69 @@ fn batch_shows_a_progress_bar_only_on_a_terminal() {
     assert!(shown.contains("[00:") && shown.contains("/3"), "{shown}");
     assert!(shown.contains("converted 3, failed 0"), "{shown}");
 }
+
+#[cfg(unix)]
+#[test]
+fn a_batch_killed_part_way_leaves_each_output_complete_or_absent() {
+    let dir = scratch();
+    let lights = dir.path().join("lights");
+    std::fs::create_dir(&lights).unwrap();
+    let n = 400;
+    for k in 0..n {
+        std::fs::copy(root().join(DOWNLIGHT), lights.join(format!("l{k:03}.ies"))).unwrap();
+    }
+    let out = dir.path().join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ies2ldt"))
+        .current_dir(dir.path())
+        .args([
+            "lights",
+            "--out-dir",
+            "out",
+            "--format",
+            "exr",
+            "--size",
+            "256",
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let written = |out: &Path| {
+        std::fs::read_dir(out).map_or(0, |d| {
+            d.filter(|e| {
+                let name = e.as_ref().unwrap().file_name();
+                name.to_string_lossy().ends_with(".exr")
+            })
+            .count()
+        })
+    };
+    // Kill it (SIGKILL: no handler runs) once it is well under way.
+    let started = std::time::Instant::now();
+    while written(&out) < 8 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the batch ended before it could be killed"
+        );
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "no output after 2 minutes"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let mut complete = 0;
+    for name in file_names(&out) {
+        let path = out.join(&name);
+        if name.starts_with('.') {
+            // An atomic write's temporary file, which no one could remove; never an output's
+            // name.
+            assert!(name.ends_with(".tmp"), "{name}");
+            continue;
+        }
+        let ldt = Ldt::decode(&std::fs::read(&path).unwrap(), Format::Exr)
+            .unwrap_or_else(|e| panic!("{name} is damaged: {e}"));
+        assert_eq!(ldt.size(), 256, "{name}");
+        complete += 1;
+    }
+    assert!(complete >= 8 && complete < n, "{complete} of {n} written");
+}

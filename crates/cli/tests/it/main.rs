@@ -14,6 +14,7 @@ mod eulumdat;
 mod ies2ldt;
 mod info;
 mod ldt_info;
+mod limits;
 mod render;
 mod view;
 

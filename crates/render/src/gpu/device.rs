@@ -9,6 +9,13 @@
 //!   adapters (see [`crate::LdtStorage::Auto`]);
 //! - `TIMESTAMP_QUERY` only when [`GpuOptions::timestamps`] asks for it and the adapter has it
 //!   (the benchmarks time passes with it).
+//!
+//! It also installs the device's error and lost callbacks. wgpu's default for an error that no
+//! call returns (a validation error, running out of GPU memory, a lost device) is to panic,
+//! which would abort a render or the viewer; here the first such failure is kept and returned
+//! as an [`Error`] by the next [`GpuDevice::wait_idle`], which every read-back goes through.
+
+use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::error::Error;
 
@@ -40,6 +47,17 @@ pub struct GpuDevice {
     /// Whether shadow maps are a depth cube-map array (the adapter has them and the fallback was
     /// not asked for); else a 2D array of faces.
     pub cube_array_shadows: bool,
+    /// The first failure wgpu reported through the callbacks, until [`GpuDevice::check`] takes it.
+    failure: Arc<Mutex<Option<Error>>>,
+}
+
+/// Keeps `e` in `slot` unless an earlier failure is there (the first one is the cause; what
+/// follows it is mostly wgpu reporting invalid objects made from it).
+fn keep_first(slot: &Mutex<Option<Error>>, e: Error) {
+    let mut slot = slot.lock().unwrap_or_else(PoisonError::into_inner);
+    if slot.is_none() {
+        *slot = Some(e);
+    }
 }
 
 /// The backends selected by `WGPU_BACKEND` (e.g. `vulkan`, `gl`), or all.
@@ -98,6 +116,19 @@ impl GpuDevice {
             })
             .await
             .map_err(|source| Error::Device { source })?;
+        let failure: Arc<Mutex<Option<Error>>> = Arc::default();
+        let slot = failure.clone();
+        device.on_uncaptured_error(Arc::new(move |e| {
+            let e = match e {
+                wgpu::Error::OutOfMemory { .. } => Error::GpuOutOfMemory { source: e },
+                _ => Error::gpu("running the submitted work", e),
+            };
+            keep_first(&slot, e);
+        }));
+        let slot = failure.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            keep_first(&slot, Error::DeviceLost { reason, message });
+        });
         let cube_array_shadows = !options.shadow_face_array
             && adapter
                 .get_downlevel_capabilities()
@@ -109,7 +140,19 @@ impl GpuDevice {
             device,
             queue,
             cube_array_shadows,
+            failure,
         })
+    }
+
+    /// The first failure wgpu reported since the last check (a validation error, out of
+    /// memory, the device lost), as an error; `Ok` when there was none.
+    pub fn check(&self) -> Result<(), Error> {
+        let taken = self
+            .failure
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take();
+        taken.map_or(Ok(()), Err)
     }
 
     /// Whether the device was opened with timestamp queries.
@@ -140,11 +183,16 @@ impl GpuDevice {
         )
     }
 
-    /// Blocks until the GPU has finished all submitted work.
+    /// Blocks until the GPU has finished all submitted work, then returns what failed on the
+    /// way ([`GpuDevice::check`]).
     pub fn wait_idle(&self) -> Result<(), Error> {
-        self.device
+        let polled = self
+            .device
             .poll(wgpu::PollType::wait_indefinitely())
             .map(|_| ())
-            .map_err(|e| Error::gpu("waiting for the GPU", e))
+            .map_err(|e| Error::gpu("waiting for the GPU", e));
+        // The callbacks' account names the cause; the poll's error is a consequence.
+        self.check()?;
+        polled
     }
 }

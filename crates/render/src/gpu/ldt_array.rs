@@ -184,6 +184,11 @@ fn write_layer(
     reach
 }
 
+/// GPU memory the LDT array may take, bytes. A larger array is refused before anything is
+/// allocated: a software adapter would take it from the machine's memory, and a driver may
+/// lose the device over it rather than fail the allocation.
+pub const LDT_BUDGET_BYTES: u64 = 2 << 30;
+
 fn create_texture(
     gpu: &GpuDevice,
     ldts: &[Ldt],
@@ -213,6 +218,20 @@ fn create_texture(
     }
     let format = storage.format(ldts, gpu);
     let side = size + u32::from(format == wgpu::TextureFormat::Rgba32Float);
+    let texel_bytes = format.block_copy_size(None).map_or(16, u64::from);
+    let bytes = u64::from(side) * u64::from(side) * u64::from(layers) * texel_bytes;
+    if bytes > LDT_BUDGET_BYTES {
+        return Err(Error::Invalid {
+            what: "LDT array".into(),
+            message: format!(
+                "{} LDTs of {size}² texels need {} MiB of GPU memory, over the budget of {} MiB: \
+                 lower `[render] ldt_size` (or --ldt-size), or let lights share LDTs",
+                layers - 1,
+                bytes >> 20,
+                LDT_BUDGET_BYTES >> 20
+            ),
+        });
+    }
     let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("ldt array"),
         size: wgpu::Extent3d {

@@ -88,7 +88,13 @@ impl GpuScene {
             size: r.shadow_map_size,
             budget_bytes: u64::from(r.shadow_budget_mb) << 20,
         };
-        let shadows = ShadowMaps::new(ctx, settings, &shadowed(&scene.lights))?;
+        // A scene rendered without shadows gets no maps: 4,096 lights need no 24,576 layers.
+        // (The viewer turns them on later through set_lights, with each light's flag.)
+        let shadowed: Vec<bool> = shadowed(&scene.lights)
+            .into_iter()
+            .map(|s| s && r.shadows)
+            .collect();
+        let shadows = ShadowMaps::new(ctx, settings, &shadowed)?;
         let packed = lights::pack(&scene.lights, &ldts.reach, shadows.cubes());
         let lights = LightBuffer::new(device, packed);
         let params = device.create_buffer(&wgpu::BufferDescriptor {

@@ -149,3 +149,32 @@ fn skipping_lights_beyond_their_reach_changes_nothing() {
     }
     assert!(outside > 100, "pixels beyond the beam's reach: {outside}");
 }
+
+#[test]
+fn an_ldt_array_over_the_memory_budget_is_refused_before_allocation() {
+    // 40 small LDTs, asked for at 4096² each: 40 × 4096² texels × 4–16 bytes is 2.7–10.7 GB,
+    // over the 2 GiB budget. Refused with what to change, and nothing allocated (the machine
+    // running this test would not have that much to give).
+    let ldts = vec![bake(16, 1.0, beam); 40];
+    let lights = (0..40)
+        .map(|k| {
+            let mut l = downlight(&format!("l{k}"), [0.1 * k as f64, 2.0, 0.0], 100.0);
+            l.ldt = Some(k);
+            l
+        })
+        .collect();
+    let s = scene(floor(), ldts, lights, top_camera(3.0, 110.0), 16);
+    let r = renderer();
+    let e = r.upload(&s, 4096).err().expect("refused");
+    let text = e.to_string();
+    assert!(e.is_bad_input(), "{e:?}");
+    assert!(
+        text.contains("40 LDTs of 4096²") && text.contains("ldt_size") && text.contains("budget"),
+        "{text}"
+    );
+    r.gpu().wait_idle().unwrap();
+    // The same lights at a size that fits upload and render.
+    let g = r.upload(&s, 64).unwrap();
+    r.render_image(&g, &frame(&s, Shading::Physical), &out(16))
+        .unwrap();
+}

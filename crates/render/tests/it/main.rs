@@ -3,6 +3,7 @@
 //! GPU tests run on whatever adapter `WGPU_BACKEND` selects (lavapipe in CI); `wgsl` needs none.
 
 mod common;
+mod device;
 mod golden;
 mod ldt_storage;
 mod photometric;
