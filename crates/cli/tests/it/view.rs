@@ -305,6 +305,20 @@ fn spawn(cmd: &mut Command) -> KillOnDrop {
     )
 }
 
+/// Starts `gonio preview WATCHED` without the panel at 160 px wide, writing a screenshot of
+/// every frame to `shot`; and its stderr lines.
+fn preview(x: &XDisplay, watched: &Path, shot: &Path) -> (KillOnDrop, Receiver<String>) {
+    let mut child = spawn(
+        gonio(x)
+            .arg("preview")
+            .arg(watched)
+            .args(["--no-ui", "--width", "160", "--screenshot"])
+            .arg(shot),
+    );
+    let log = lines(&mut child.0);
+    (child, log)
+}
+
 impl Drop for KillOnDrop {
     fn drop(&mut self) {
         let _ = self.0.kill();
@@ -338,14 +352,7 @@ fn preview_reloads_on_save_and_keeps_the_last_good_ldt_on_garbage() {
 
     std::fs::copy(&spot, &watched).unwrap();
     let shot = dir.path().join("shot.png");
-    let mut child = spawn(
-        gonio(&x)
-            .arg("preview")
-            .arg(&watched)
-            .args(["--no-ui", "--width", "160", "--screenshot"])
-            .arg(&shot),
-    );
-    let log = lines(&mut child.0);
+    let (mut child, log) = preview(&x, &watched, &shot);
     wait_for_match(&mut child.0, &shot, &want_spot, "the first LDT");
 
     // An atomic save, as editors do: a temporary file renamed over the watched one.
@@ -420,14 +427,7 @@ fn preview_survives_200_saves_in_10_s_a_delete_and_a_recreate() {
     let watched = dir.path().join("painting.exr");
     std::fs::write(&watched, &washer).unwrap();
     let shot = dir.path().join("shot.png");
-    let mut child = spawn(
-        gonio(&x)
-            .arg("preview")
-            .arg(&watched)
-            .args(["--no-ui", "--width", "160", "--screenshot"])
-            .arg(&shot),
-    );
-    let _log = lines(&mut child.0);
+    let (mut child, _log) = preview(&x, &watched, &shot);
     wait_for_match(&mut child.0, &shot, &want_washer, "the first LDT");
 
     // 200 saves in 10 s, in place, alternating, some of them cut short (as a save caught half
