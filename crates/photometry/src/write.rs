@@ -131,16 +131,24 @@ fn meta(p: &Photometry, lamp_set: usize) -> Result<Meta, Error> {
 }
 
 /// The expanded type C grid: the planes in [0°, 360°) and, when it differs from C0, C360.
-struct Grid<'a> {
-    dist: &'a Distribution,
+///
+/// A grid with no plane at C0 (a 90–270° IES sweep whose mirrored angles miss 0°, such as
+/// 90 135 140 225 270 → 40 … 400°) is rotated into [0°, 360°) and given a C0 plane
+/// interpolated linearly between its neighbours. The distribution interpolates linearly
+/// across C-planes and its zonal flux is the trapezoid rule across them, so the added plane
+/// changes neither an intensity nor the flux; without it the writers would have to list
+/// angles past 360° (which EULUMDAT forbids) or refuse a valid file.
+struct Grid {
     /// Plane angles, from C0, ascending, without the closing C360 plane.
     h: Vec<f64>,
+    /// Candela per plane (the rows of `h`) and, last, the closing C360 plane.
+    rows: Vec<Vec<f64>>,
     /// Whether the C360 row differs from C0 (then it is kept as a plane of its own).
     distinct_360: bool,
 }
 
-impl<'a> Grid<'a> {
-    fn new(dist: &'a Distribution, format: &str) -> Result<Grid<'a>, Error> {
+impl Grid {
+    fn new(dist: &Distribution, format: &str) -> Result<Grid, Error> {
         let not = |reason: String| Error::NotRepresentable {
             format: format.to_owned(),
             reason,
@@ -161,12 +169,51 @@ impl<'a> Grid<'a> {
             ));
         }
         let n = h.len() - 1;
-        let distinct_360 = row(dist, n) != row(dist, 0);
+        let mut rows: Vec<Vec<f64>> = (0..=n).map(|i| row(dist, i)).collect();
+        let distinct_360 = rows[n] != rows[0];
+        if first == 0.0 {
+            return Ok(Grid {
+                h: h[..n].to_vec(),
+                rows,
+                distinct_360,
+            });
+        }
+        if distinct_360 {
+            return Err(not(format!(
+                "the C-planes start at C{first} and the plane closing the circle differs from it"
+            )));
+        }
+        // Rotate into [0°, 360°): the sweep covers [first, first + 360°), so taken mod 360°
+        // its angles fall once, at the plane that comes first.
+        let k = (1..n)
+            .find(|&i| h[i].rem_euclid(360.0) < h[i - 1].rem_euclid(360.0))
+            .unwrap_or(0);
+        let mut angles: Vec<f64> = (0..n).map(|i| h[(k + i) % n].rem_euclid(360.0)).collect();
+        rows.pop();
+        rows.rotate_left(k);
+        if angles[0] != 0.0 {
+            // C0 lies between the last plane (as a negative angle) and the first.
+            let (a, b) = (angles[n - 1] - 360.0, angles[0]);
+            let t = -a / (b - a);
+            let c0: Vec<f64> = rows[n - 1]
+                .iter()
+                .zip(&rows[0])
+                .map(|(&x, &y)| (1.0 - t) * x + t * y)
+                .collect();
+            angles.insert(0, 0.0);
+            rows.insert(0, c0);
+        }
+        rows.push(rows[0].clone());
         Ok(Grid {
-            dist,
-            h: h[..n].to_vec(),
-            distinct_360,
+            h: angles,
+            rows,
+            distinct_360: false,
         })
+    }
+
+    /// Angle of plane `i`, 360° for the closing plane.
+    fn angle(&self, i: usize) -> f64 {
+        self.h.get(i).copied().unwrap_or(360.0)
     }
 
     /// Index of the plane at `a` degrees (mod 360°).
@@ -183,7 +230,7 @@ impl<'a> Grid<'a> {
     }
 
     fn rotational(&self) -> bool {
-        !self.distinct_360 && (1..self.h.len()).all(|i| row(self.dist, i) == row(self.dist, 0))
+        !self.distinct_360 && self.rows.iter().all(|r| *r == self.rows[0])
     }
 
     /// Every plane's mirror image about the plane through `axis` degrees exists and holds
@@ -192,7 +239,7 @@ impl<'a> Grid<'a> {
         !self.distinct_360
             && (0..self.h.len()).all(|i| {
                 self.find(2.0 * axis - self.h[i])
-                    .is_some_and(|j| row(self.dist, i) == row(self.dist, j))
+                    .is_some_and(|j| self.rows[i] == self.rows[j])
             })
     }
 
@@ -231,26 +278,19 @@ pub fn to_ies(p: &Photometry, lamp_set: usize) -> Result<String, Error> {
     let dist = p.distribution_with(lamp_set)?;
     let m = meta(p, lamp_set)?;
     let kind = dist.photometric_type();
-    // The horizontal planes to store, as grid indices.
-    let planes: Vec<usize> = if kind == PhotometricType::C {
+    // The horizontal planes to store: angle and candela per vertical angle.
+    let planes: Vec<(f64, Vec<f64>)> = if kind == PhotometricType::C {
         let g = Grid::new(&dist, "IES LM-63-2019")?;
-        if !g.angle_is(0, 0.0) {
-            return Err(Error::NotRepresentable {
-                format: "IES LM-63-2019".into(),
-                reason: format!("the C-planes start at C{}, not at C0", g.h[0]),
-            });
-        }
         let upto = |max: f64| -> Vec<usize> { (0..g.h.len()).filter(|&i| g.h[i] <= max).collect() };
-        if g.rotational() {
+        let stored = if g.rotational() {
             vec![0]
-        } else if g.angle_is(0, 0.0)
-            && g.find(90.0).is_some()
+        } else if g.find(90.0).is_some()
             && g.find(180.0).is_some()
             && g.mirror(0.0)
             && g.mirror(90.0)
         {
             upto(90.0)
-        } else if g.angle_is(0, 0.0) && g.find(180.0).is_some() && g.mirror(0.0) {
+        } else if g.find(180.0).is_some() && g.mirror(0.0) {
             upto(180.0)
         } else if g.find(90.0).is_some() && g.find(270.0).is_some() && g.mirror(90.0) {
             (0..g.h.len())
@@ -259,11 +299,15 @@ pub fn to_ies(p: &Photometry, lamp_set: usize) -> Result<String, Error> {
         } else {
             // The full circle, closing plane included (LM-63 sweeps end at 360°).
             (0..=g.h.len()).collect()
-        }
+        };
+        stored
+            .into_iter()
+            .map(|i| (g.angle(i), g.rows[i].clone()))
+            .collect()
     } else {
-        (0..dist.horizontal_angles_deg().len()).collect()
+        let h = dist.horizontal_angles_deg();
+        (0..h.len()).map(|i| (h[i], row(&dist, i))).collect()
     };
-    let h_all = dist.horizontal_angles_deg();
     let v = dist.vertical_angles_deg();
 
     let mut s = String::new();
@@ -360,11 +404,11 @@ pub fn to_ies(p: &Photometry, lamp_set: usize) -> Result<String, Error> {
     for l in wrap(&mut v.iter().map(|&a| exact(a))) {
         line(&l);
     }
-    for l in wrap(&mut planes.iter().map(|&i| exact(h_all[i]))) {
+    for l in wrap(&mut planes.iter().map(|(a, _)| exact(*a))) {
         line(&l);
     }
-    for &i in &planes {
-        for l in wrap(&mut (0..v.len()).map(|k| sig7(dist.grid_candela(i, k)))) {
+    for (_, candela) in &planes {
+        for l in wrap(&mut candela.iter().map(|&c| sig7(c))) {
             line(&l);
         }
     }
@@ -532,7 +576,7 @@ pub fn to_eulumdat(p: &Photometry, lamp_set: usize) -> Result<String, Error> {
     let mut body = String::with_capacity(stored.len() * v.len() * 8);
     for &i in &stored {
         for k in 0..v.len() {
-            let _ = write!(body, "{}{EOL}", sig7(dist.grid_candela(i, k) * per_klm));
+            let _ = write!(body, "{}{EOL}", sig7(g.rows[i][k] * per_klm));
         }
     }
     s.push_str(&body);

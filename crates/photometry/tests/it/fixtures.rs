@@ -148,6 +148,15 @@ fn check_valid(name: &str, f: &IesFile) {
             no_warnings();
             expect_flux(base);
         }
+        "sweep-90-270-without-c0.ies" => {
+            // Found by `cargo xtask fuzz ies`: 90 135 140 225 270 mirrored about C270 gives
+            // planes 40 … 320° and no C0. All planes 1000/500/0 cd but C270's 90° value, 2 cd:
+            // the two 45° cells beside C270 in the 45–90° band gain a mean of 2/4 cd each,
+            // 2 · (2/4) · π/4 · (cos 45° − cos 90°) lm over the base. Its first line is a
+            // fuzzer's mutation of a header.
+            warned("is no LM-63 header");
+            expect_flux(base + 2.0 * 0.5 * PI / 4.0 * 0.5f64.sqrt());
+        }
         "sweep-open.ies" => {
             warned("without the closing 360° plane");
             expect_flux(base);
