@@ -3,6 +3,7 @@
 //! The page is self-contained (inline CSS, relative image links, no scripts), so it can be zipped
 //! and mailed with the PNGs, and it says what each figure shows and the numbers behind it.
 
+use gonio_canvas::svg::escape;
 use std::fmt::Write as _;
 
 /// One figure of the gallery.
@@ -15,22 +16,6 @@ pub struct Entry {
     pub caption: String,
     /// The numbers behind it: (name, value) rows, e.g. ("lights", "8").
     pub facts: Vec<(String, String)>,
-}
-
-/// Escapes text for HTML element content and attribute values.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            _ => out.push(c),
-        }
-    }
-    out
 }
 
 /// The whole page for `entries`, with a header line describing the run (adapter, date, …).
@@ -84,11 +69,6 @@ pub fn page(entries: &[Entry], run_facts: &[(String, String)]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn escapes_markup() {
-        assert_eq!(escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
-    }
 
     #[test]
     fn page_links_every_figure_and_shows_its_facts() {

@@ -20,6 +20,7 @@
 //! files or panics on its input.
 
 mod stroke;
+pub mod svg;
 mod text;
 
 pub use stroke::Point;

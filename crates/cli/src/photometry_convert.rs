@@ -58,7 +58,7 @@ fn target_of(path: &Path) -> Result<Target, Failure> {
 
 /// Run `gonio convert`: the line to print on success (what was written), or the failure.
 /// Parser warnings about the input go to `warn`.
-pub fn run(args: &Args, warn: &mut dyn FnMut(&str)) -> Result<String, Failure> {
+pub fn run(args: &Args, warn: &mut dyn FnMut(String)) -> Result<String, Failure> {
     let (input, output) = (&args.input, &args.output);
     let target = target_of(output)?;
     if args.lamp_set == 0 {
@@ -71,7 +71,7 @@ pub fn run(args: &Args, warn: &mut dyn FnMut(&str)) -> Result<String, Failure> {
     let bad = |e: gonio_photometry::Error| Failure::BadInput(format!("{}: {e}", input.display()));
     let p = gonio_photometry::read(&bytes).map_err(bad)?;
     for w in p.warnings() {
-        warn(&format!("{}: warning: {w}", input.display()));
+        warn(format!("{}: warning: {w}", input.display()));
     }
     let set = args.lamp_set - 1;
     let text = match target {

@@ -9,6 +9,7 @@
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
+use gonio_canvas::svg::{self, hex};
 use gonio_canvas::{Align, Canvas, Format, TextStyle, VAlign};
 
 /// A colour, 8-bit sRGB.
@@ -258,7 +259,6 @@ impl Diagram {
     pub fn to_svg(&self) -> String {
         let mut s = String::new();
         let n = self.size;
-        let hex = |c: Rgb| format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
         let _ = writeln!(
             s,
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{n}" height="{n}" viewBox="0 0 {n} {n}" font-family="sans-serif" font-size="13">"#
@@ -282,10 +282,6 @@ impl Diagram {
                     width,
                     dash,
                 } => {
-                    let pts: Vec<String> = points
-                        .iter()
-                        .map(|p| format!("{:.2},{:.2}", p.0, p.1))
-                        .collect();
                     let dash = if *dash > 0.0 {
                         format!(r#" stroke-dasharray="{dash} {}""#, dash * 0.6)
                     } else {
@@ -294,23 +290,19 @@ impl Diagram {
                     let _ = writeln!(
                         s,
                         r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{width}"{dash}/>"#,
-                        pts.join(" "),
+                        svg::points(points),
                         hex(*colour)
                     );
                 }
                 Shape::Text(l) => {
-                    let anchor = match l.align {
-                        Align::Left => "start",
-                        Align::Centre => "middle",
-                        Align::Right => "end",
-                    };
+                    let anchor = svg::anchor(l.align);
                     let _ = writeln!(
                         s,
                         r#"<text x="{:.2}" y="{:.2}" text-anchor="{anchor}" fill="{}">{}</text>"#,
                         l.at.0,
                         l.at.1,
                         hex(l.colour),
-                        xml_escape(&l.text)
+                        svg::escape(&l.text)
                     );
                 }
             }
@@ -364,19 +356,6 @@ impl Diagram {
             .map_err(|e| crate::Error::Png(e.to_string()))?;
         Ok(out)
     }
-}
-
-fn xml_escape(s: &str) -> String {
-    s.chars()
-        .map(|c| match c {
-            '&' => "&amp;".to_owned(),
-            '<' => "&lt;".to_owned(),
-            '>' => "&gt;".to_owned(),
-            '"' => "&quot;".to_owned(),
-            c if c.is_control() => " ".to_owned(),
-            c => c.to_string(),
-        })
-        .collect()
 }
 
 #[cfg(test)]

@@ -22,7 +22,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use crate::camera::{CameraController, Pose};
+use crate::camera::CameraController;
 use crate::error::Error;
 use crate::grid_view::GridsPanel;
 use crate::grids::GridWorker;
@@ -207,13 +207,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
     }
     let r = &scene.desc.render;
     let size = r.size_for(options.width, options.height)?;
-    let c = scene.desc.camera;
-    let camera = CameraController::new(Pose {
-        position: c.position,
-        look_at: c.look_at,
-        up: c.up,
-        fov_y: c.fov_y,
-    });
+    let camera = CameraController::new(scene.desc.camera);
     let files = match &launch {
         Launch::Scene(p) => session::distribution_files(folder_of(p)),
         Launch::Preview(_) => Vec::new(),

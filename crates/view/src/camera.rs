@@ -11,6 +11,7 @@
 //! never becomes parallel to +Y, where the roll would be undefined.
 
 use glam::DVec3;
+use gonio_render::Camera;
 
 /// Largest elevation of the view direction, radians (89°): the view never reaches the pole.
 pub const MAX_PITCH: f64 = 89.0 * std::f64::consts::PI / 180.0;
@@ -26,19 +27,6 @@ pub enum NavMode {
     Fly,
 }
 
-/// A pinhole camera pose in the renderer's model (see `gonio_render::camera`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    /// Eye position, metres.
-    pub position: [f64; 3],
-    /// The point looked at.
-    pub look_at: [f64; 3],
-    /// Up vector (always +Y from the controller, the scene's up before the first move).
-    pub up: [f64; 3],
-    /// Vertical field of view, radians.
-    pub fov_y: f64,
-}
-
 /// Orbit/fly navigation state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CameraController {
@@ -50,7 +38,7 @@ pub struct CameraController {
     pitch: f64,
     fov_y: f64,
     /// The scene's own up vector, used until the camera is first moved.
-    initial: Pose,
+    initial: Camera,
     moved: bool,
 }
 
@@ -72,7 +60,7 @@ pub fn yaw_pitch(d: DVec3) -> (f64, f64) {
 
 impl CameraController {
     /// A controller that starts exactly at `pose` (orbiting around its look-at point).
-    pub fn new(pose: Pose) -> CameraController {
+    pub fn new(pose: Camera) -> CameraController {
         let eye = DVec3::from(pose.position);
         let target = DVec3::from(pose.look_at);
         let offset = target - eye;
@@ -97,28 +85,18 @@ impl CameraController {
         self.mode = mode;
     }
 
-    /// The camera to render with.
-    pub fn pose(&self) -> Pose {
+    /// The camera to render with: the scene's own until the first move, then the controller's
+    /// (up +Y).
+    pub fn camera(&self) -> Camera {
         if !self.moved {
             return self.initial;
         }
         let eye = self.eye();
-        Pose {
+        Camera {
             position: eye.into(),
             look_at: self.target.into(),
             up: [0.0, 1.0, 0.0],
             fov_y: self.fov_y,
-        }
-    }
-
-    /// The pose as the renderer's camera.
-    pub fn camera(&self) -> gonio_render::Camera {
-        let pose = self.pose();
-        gonio_render::Camera {
-            position: pose.position,
-            look_at: pose.look_at,
-            up: pose.up,
-            fov_y: pose.fov_y,
         }
     }
 
@@ -257,8 +235,8 @@ fn wrap_angle(a: f64) -> f64 {
 mod tests {
     use super::*;
 
-    fn pose() -> Pose {
-        Pose {
+    fn pose() -> Camera {
+        Camera {
             position: [0.0, 1.7, 2.4],
             look_at: [0.2, 0.8, -1.2],
             up: [0.0, 1.0, 0.0],
@@ -292,7 +270,7 @@ mod tests {
     #[test]
     fn an_unmoved_controller_renders_the_scene_camera_exactly() {
         let c = CameraController::new(pose());
-        assert_eq!(c.pose(), pose());
+        assert_eq!(c.camera(), pose());
         // Its own parameters reproduce the same eye.
         assert!(close(c.eye(), DVec3::from(pose().position), 1e-12));
     }
@@ -303,7 +281,7 @@ mod tests {
         let d0 = c.distance();
         let e0 = c.eye();
         c.rotate(0.7, 0.2);
-        let p = c.pose();
+        let p = c.camera();
         let eye = DVec3::from(p.position);
         assert!(((eye - c.target()).length() - d0).abs() < 1e-12);
         assert_eq!(p.look_at, pose().look_at);
@@ -328,7 +306,7 @@ mod tests {
         let mut c = CameraController::new(pose());
         c.rotate(0.0, -10.0);
         assert!((c.angles().1 - MAX_PITCH).abs() < 1e-12);
-        let p = c.pose();
+        let p = c.camera();
         let f = (DVec3::from(p.look_at) - DVec3::from(p.position)).normalize();
         assert!(
             f.cross(DVec3::Y).length() > 0.01,
@@ -395,7 +373,7 @@ mod tests {
         );
         c.pan(0.1, 0.1);
         c.reset();
-        assert_eq!(c.pose(), pose());
+        assert_eq!(c.camera(), pose());
         assert_eq!(c.mode, NavMode::Fly);
     }
 

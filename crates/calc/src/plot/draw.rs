@@ -6,6 +6,7 @@
 
 use std::fmt::Write as _;
 
+use gonio_canvas::svg::{self, hex};
 use gonio_canvas::{Align, Canvas, Format, TextStyle, VAlign};
 
 /// A colour, 8-bit sRGB.
@@ -62,21 +63,25 @@ pub enum Shape {
         /// Outline colour and width.
         stroke: Option<(Rgb, f64)>,
     },
-    /// One line of text; `at` is on the baseline, at the left, centre or right by `align`.
-    Text {
-        /// The anchor on the baseline.
-        at: (f64, f64),
-        /// The text.
-        text: String,
-        /// Em size, pixels.
-        size: f32,
-        /// Ink colour.
-        colour: Rgb,
-        /// Horizontal placement.
-        align: Align,
-        /// The SVG class (what the text is: "caption", "value", "isoline-label", …).
-        class: &'static str,
-    },
+    /// One line of text.
+    Text(Label),
+}
+
+/// One line of text; `at` is on the baseline, at the left, centre or right by `align`.
+#[derive(Debug, Clone)]
+pub struct Label {
+    /// The anchor on the baseline.
+    pub at: (f64, f64),
+    /// The text.
+    pub text: String,
+    /// Em size, pixels.
+    pub size: f32,
+    /// Ink colour.
+    pub colour: Rgb,
+    /// Horizontal placement.
+    pub align: Align,
+    /// The SVG class (what the text is: "caption", "value", "isoline-label", …).
+    pub class: &'static str,
 }
 
 /// The finished drawing.
@@ -150,16 +155,10 @@ impl Drawing {
                         canvas.polyline(&circle_points(*c, *r), *width, *colour);
                     }
                 }
-                Shape::Text {
-                    at,
-                    text,
-                    size,
-                    colour,
-                    align,
-                    ..
-                } => {
-                    let style = TextStyle::new(*size, *colour).anchored(*align, VAlign::Baseline);
-                    canvas.text((at.0 as f32, at.1 as f32), text, &style);
+                Shape::Text(t) => {
+                    let style =
+                        TextStyle::new(t.size, t.colour).anchored(t.align, VAlign::Baseline);
+                    canvas.text((t.at.0 as f32, t.at.1 as f32), &t.text, &style);
                 }
             }
         }
@@ -225,15 +224,11 @@ impl Drawing {
                     class,
                     lux,
                 } => {
-                    let pts: Vec<String> = points
-                        .iter()
-                        .map(|p| format!("{:.2},{:.2}", p.0, p.1))
-                        .collect();
                     let data = lux.map_or(String::new(), |l| format!(r#" data-lux="{l}""#));
                     let _ = writeln!(
                         s,
                         r#"<polyline class="{class}"{data} points="{}" fill="none" stroke="{}" stroke-width="{width}" stroke-linejoin="round" stroke-linecap="round"/>"#,
-                        pts.join(" "),
+                        svg::points(points),
                         hex(*colour)
                     );
                 }
@@ -248,26 +243,17 @@ impl Drawing {
                         c.0, c.1
                     );
                 }
-                Shape::Text {
-                    at,
-                    text,
-                    size,
-                    colour,
-                    align,
-                    class,
-                } => {
-                    let anchor = match align {
-                        Align::Left => "start",
-                        Align::Centre => "middle",
-                        Align::Right => "end",
-                    };
+                Shape::Text(t) => {
+                    let anchor = svg::anchor(t.align);
                     let _ = writeln!(
                         s,
-                        r#"<text class="{class}" x="{:.2}" y="{:.2}" font-size="{size}" text-anchor="{anchor}" fill="{}" xml:space="preserve">{}</text>"#,
-                        at.0,
-                        at.1,
-                        hex(*colour),
-                        xml_escape(text)
+                        r#"<text class="{}" x="{:.2}" y="{:.2}" font-size="{}" text-anchor="{anchor}" fill="{}" xml:space="preserve">{}</text>"#,
+                        t.class,
+                        t.at.0,
+                        t.at.1,
+                        t.size,
+                        hex(t.colour),
+                        svg::escape(&t.text)
                     );
                 }
             }
@@ -275,26 +261,6 @@ impl Drawing {
         s.push_str("</svg>\n");
         s
     }
-}
-
-/// `#rrggbb`.
-pub fn hex(c: Rgb) -> String {
-    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
-}
-
-fn xml_escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c if c.is_control() => out.push(' '),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 #[cfg(test)]
@@ -307,14 +273,14 @@ mod tests {
             width: 40,
             height: 30,
             shapes: vec![
-                Shape::Text {
+                Shape::Text(Label {
                     at: (1.0, 10.0),
                     text: "a <b> & \"c\"".into(),
                     size: 12.0,
                     colour: [0, 0, 0],
                     align: Align::Left,
                     class: "caption",
-                },
+                }),
                 Shape::Circle {
                     c: (20.0, 15.0),
                     r: 4.0,

@@ -126,27 +126,54 @@ fn contour_error(grid: &Grid, e: contour::Error) -> Error {
     }
 }
 
-/// Sides of the rectangle, metres.
-fn sides(grid: &Grid) -> (f64, f64) {
-    let len = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    (len(grid.u), len(grid.v))
+/// The values of a grid ready for marching squares: padded, with the builder over them and
+/// the way back from the builder's units to metres along `u` and `v`.
+struct Field {
+    values: Vec<f64>,
+    builder: ContourBuilder,
+    nx: usize,
+    ny: usize,
+    /// Sides of the rectangle, metres.
+    lu: f64,
+    lv: f64,
+}
+
+impl Field {
+    fn new(grid: &Grid, lux: &[f64]) -> Result<Field, Error> {
+        check(grid, lux)?;
+        let (lu, lv) = super::sides(grid);
+        Ok(Field {
+            values: padded(grid, lux),
+            builder: ContourBuilder::new(grid.nx + 2, grid.ny + 2, true),
+            nx: grid.nx,
+            ny: grid.ny,
+            lu,
+            lv,
+        })
+    }
+
+    /// A point in the builder's units, in metres along `u` and `v`.
+    fn metres(&self, x: f64, y: f64) -> [f64; 2] {
+        [
+            self.lu * to_fraction(x, self.nx),
+            self.lv * to_fraction(y, self.ny),
+        ]
+    }
 }
 
 /// The isolux lines of `lux` (one value per point of `grid`, as [`Grid::points`] orders them)
 /// at each of `levels`, in metres along `u` and `v`.
 pub fn isolines(grid: &Grid, lux: &[f64], levels: &[f64]) -> Result<Vec<Isoline>, Error> {
-    check(grid, lux)?;
-    let (nx, ny) = (grid.nx, grid.ny);
-    let (lu, lv) = sides(grid);
-    let values = padded(grid, lux);
-    let lines = ContourBuilder::new(nx + 2, ny + 2, true)
-        .lines(&values, levels)
+    let field = Field::new(grid, lux)?;
+    let lines = field
+        .builder
+        .lines(&field.values, levels)
         .map_err(|e| contour_error(grid, e))?;
-    let (dx, dy) = ((nx + 2) as f64, (ny + 2) as f64);
+    let (dx, dy) = ((grid.nx + 2) as f64, (grid.ny + 2) as f64);
     // The crate's closing stretches run along its outer boundary (0 or dx, 0 or dy); real
     // crossings lie at least half a unit inside it.
     let outside = |x: f64, y: f64| x < 0.25 || x > dx - 0.25 || y < 0.25 || y > dy - 0.25;
-    let map = |x: f64, y: f64| [lu * to_fraction(x, nx), lv * to_fraction(y, ny)];
+    let map = |x: f64, y: f64| field.metres(x, y);
     Ok(lines
         .into_iter()
         .map(|line| {
@@ -199,14 +226,12 @@ pub fn regions_at_least(
     lux: &[f64],
     thresholds: &[f64],
 ) -> Result<Vec<Vec<Vec<[f64; 2]>>>, Error> {
-    check(grid, lux)?;
-    let (nx, ny) = (grid.nx, grid.ny);
-    let (lu, lv) = sides(grid);
-    let values = padded(grid, lux);
-    let contours = ContourBuilder::new(nx + 2, ny + 2, true)
-        .contours(&values, thresholds)
+    let field = Field::new(grid, lux)?;
+    let contours = field
+        .builder
+        .contours(&field.values, thresholds)
         .map_err(|e| contour_error(grid, e))?;
-    let map = |x: f64, y: f64| [lu * to_fraction(x, nx), lv * to_fraction(y, ny)];
+    let map = |x: f64, y: f64| field.metres(x, y);
     Ok(contours
         .iter()
         .map(|c| {

@@ -32,7 +32,7 @@ use crate::compute::GridResult;
 use crate::error::Error;
 use crate::grid::Grid;
 use caption::caption;
-use draw::{Drawing, Rgb, Shape};
+use draw::{Drawing, Label, Rgb, Shape};
 
 pub use caption::format_value;
 
@@ -142,6 +142,7 @@ const MIN_SHORT_PX: f64 = 120.0;
 /// Isolines at least this long get a label each; a level with none gets one on its longest.
 const LABEL_EVERY_PX: f64 = 90.0;
 
+/// Sides of the grid's rectangle, |u| and |v|, metres.
 fn sides(grid: &Grid) -> (f64, f64) {
     let len = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
     (len(grid.u), len(grid.v))
@@ -201,14 +202,14 @@ fn boxed_label(shapes: &mut Vec<Shape>, c: (f64, f64), text: String, class: &'st
         stroke: None,
     });
     let m = measure(&text, LABEL);
-    shapes.push(Shape::Text {
+    shapes.push(Shape::Text(Label {
         at: (c.0, c.1 + f64::from(m.ascent - m.descent) / 2.0),
         text,
         size: LABEL,
         colour: INK,
         align: Align::Centre,
         class,
-    });
+    }));
 }
 
 /// The point at half the length of a polyline, and the length.
@@ -314,14 +315,14 @@ pub fn plot(
     let height = (caption_top + captions.len() as f64 * caption_step + PAD).ceil();
 
     let mut shapes = Vec::new();
-    shapes.push(Shape::Text {
+    shapes.push(Shape::Text(Label {
         at: (PAD, PAD + ascent(TITLE)),
         text: title,
         size: TITLE,
         colour: INK,
         align: Align::Left,
         class: "title",
-    });
+    }));
 
     // The field: every pixel of the PNG, and for the SVG the region at or above each band edge
     // painted over the one below it.
@@ -433,14 +434,14 @@ pub fn plot(
                     (i as f64 + 0.5) / grid.nx as f64 * lu,
                     (j as f64 + 0.5) / grid.ny as f64 * lv,
                 );
-                shapes.push(Shape::Text {
+                shapes.push(Shape::Text(Label {
                     at: (c.0, c.1 + lift),
                     text,
                     size,
                     colour: ink_on(colour_of(&scale, lux[k])),
                     align: Align::Centre,
                     class: "value",
-                });
+                }));
             }
         }
     }
@@ -497,16 +498,16 @@ pub fn plot(
             class: "tick",
             lux: None,
         });
-        shapes.push(Shape::Text {
+        shapes.push(Shape::Text(Label {
             at: (x, y1 + 6.0 + ascent(SMALL)),
             text: tick_label(t),
             size: SMALL,
             colour: INK,
             align: Align::Centre,
             class: "tick",
-        });
+        }));
     }
-    shapes.push(Shape::Text {
+    shapes.push(Shape::Text(Label {
         at: (
             (x0 + x1) / 2.0,
             y1 + 8.0 + line_height(SMALL) + ascent(SMALL),
@@ -516,7 +517,7 @@ pub fn plot(
         colour: INK,
         align: Align::Centre,
         class: "tick",
-    });
+    }));
     let lift = {
         let m = measure("0", SMALL);
         f64::from(m.ascent - m.descent) / 2.0
@@ -530,33 +531,33 @@ pub fn plot(
             class: "tick",
             lux: None,
         });
-        shapes.push(Shape::Text {
+        shapes.push(Shape::Text(Label {
             at: (x0 - 6.0, y + lift),
             text: tick_label(t),
             size: SMALL,
             colour: INK,
             align: Align::Right,
             class: "tick",
-        });
+        }));
     }
-    shapes.push(Shape::Text {
+    shapes.push(Shape::Text(Label {
         at: (x0 - 6.0, y0 - 6.0 - line_height(SMALL) / 2.0 + lift),
         text: "v (m)".into(),
         size: SMALL,
         colour: INK,
         align: Align::Right,
         class: "tick",
-    });
+    }));
 
     // The legend: the renderer's bands, highest at the top, each labelled with its lower edge.
-    shapes.push(Shape::Text {
+    shapes.push(Shape::Text(Label {
         at: (legend_text_x, y0 + row_h / 2.0 + lift),
         text: "lux".into(),
         size: SMALL,
         colour: INK,
         align: Align::Left,
         class: "legend",
-    });
+    }));
     for (r, label) in legend_labels.into_iter().enumerate() {
         let y = y0 + (r as f64 + 1.0) * row_h;
         let slot = if r == bands { 0 } else { bands - r };
@@ -565,25 +566,25 @@ pub fn plot(
             fill: Some((scale.colour_srgb8(slot), 1.0)),
             stroke: None,
         });
-        shapes.push(Shape::Text {
+        shapes.push(Shape::Text(Label {
             at: (legend_text_x, y + row_h / 2.0 + lift),
             text: label,
             size: SMALL,
             colour: INK,
             align: Align::Left,
             class: "legend",
-        });
+        }));
     }
 
     for (k, (text, colour)) in captions.into_iter().enumerate() {
-        shapes.push(Shape::Text {
+        shapes.push(Shape::Text(Label {
             at: (PAD, caption_top + k as f64 * caption_step + ascent(TEXT)),
             text,
             size: TEXT,
             colour,
             align: Align::Left,
             class: "caption",
-        });
+        }));
     }
 
     let drawing = Drawing {

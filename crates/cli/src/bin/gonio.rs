@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::{Failure, calc, info, photometry_convert, render, view};
+use gonio_cli::{calc, info, photometry_convert, render, view};
 
 #[derive(Parser)]
 #[command(
@@ -34,31 +34,25 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    match Cli::parse().command {
-        Command::Info(args) => match info::run(&args) {
-            Ok(text) => {
+    let (name, result) = match Cli::parse().command {
+        Command::Info(args) => (
+            "info",
+            info::run(&args).map(|text| {
                 print!("{text}");
                 ExitCode::SUCCESS
-            }
-            Err(f) => fail("info", &f),
-        },
-        Command::Convert(args) => {
-            match photometry_convert::run(&args, &mut |w| eprintln!("gonio convert: {w}")) {
-                Ok(line) => {
-                    println!("{line}");
-                    ExitCode::SUCCESS
-                }
-                Err(f) => fail("convert", &f),
-            }
-        }
-        Command::Render(args) => {
-            match render::run(&args, &mut |line| eprintln!("gonio render: {line}")) {
-                Ok(_) => ExitCode::SUCCESS,
-                Err(f) => fail("render", &f),
-            }
-        }
-        Command::Calc(args) => match calc::run(&args, &mut |l| eprintln!("gonio calc: {l}")) {
-            Ok(outcome) => {
+            }),
+        ),
+        Command::Convert(args) => (
+            "convert",
+            photometry_convert::run(&args, &mut say("convert")).map(|line| {
+                println!("{line}");
+                ExitCode::SUCCESS
+            }),
+        ),
+        Command::Render(args) => ("render", render::run(&args, &mut say("render")).map(ok)),
+        Command::Calc(args) => (
+            "calc",
+            calc::run(&args, &mut say("calc")).map(|outcome| {
                 print!("{}", outcome.text);
                 if args.check && !outcome.all_pass {
                     eprintln!("gonio calc: a requirement is not met");
@@ -66,24 +60,23 @@ fn main() -> ExitCode {
                 } else {
                     ExitCode::SUCCESS
                 }
-            }
-            Err(f) => fail("calc", &f),
-        },
-        Command::View(args) => match view::view(&args, &mut |l| eprintln!("gonio view: {l}")) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(f) => fail("view", &f),
-        },
-        Command::Preview(args) => {
-            match view::preview(&args, &mut |l| eprintln!("gonio preview: {l}")) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(f) => fail("preview", &f),
-            }
-        }
-    }
+            }),
+        ),
+        Command::View(args) => ("view", view::view(&args, &mut say("view")).map(ok)),
+        Command::Preview(args) => ("preview", view::preview(&args, &mut say("preview")).map(ok)),
+    };
+    result.unwrap_or_else(|f| {
+        eprintln!("gonio {name}: {}", f.message());
+        ExitCode::from(f.exit_code())
+    })
 }
 
-/// Reports a failed subcommand on stderr and gives its exit code.
-fn fail(command: &str, f: &Failure) -> ExitCode {
-    eprintln!("gonio {command}: {}", f.message());
-    ExitCode::from(f.exit_code())
+/// The progress and warning lines of subcommand `name`, on stderr.
+fn say(name: &'static str) -> impl FnMut(String) {
+    move |line| eprintln!("gonio {name}: {line}")
+}
+
+/// Success for a subcommand that prints nothing on stdout.
+fn ok<T>(_: T) -> ExitCode {
+    ExitCode::SUCCESS
 }

@@ -10,7 +10,7 @@ use gonio_photometry::eulumdat::ROOM_INDICES;
 use gonio_photometry::{Distribution, EulumdatFile, Summary};
 use serde_json::{Value, json};
 
-use super::output::{Table, angle_range as range, beam_rows, flux_rows, opt};
+use super::output::{Table, angle_range as range, beam_rows, flux_rows, joined, opt, summary_json};
 use crate::Failure;
 
 /// Everything the report shows about one EULUMDAT file.
@@ -72,12 +72,11 @@ fn computed(r: &Report) -> (Option<f64>, Option<f64>) {
 /// The JSON object `--json` prints: the keys of the IES report, then EULUMDAT's own.
 pub fn to_json(r: &Report) -> Value {
     let f = r.file;
-    let s = &r.summary;
     let set = &f.lamp_sets[r.lamp_set];
     let range = |a: &[f64]| json!([a.first(), a.last()]);
     let (lorl, dff) = computed(r);
     let lamps = set.count.unsigned_abs();
-    let mut v = json!({
+    let head = json!({
         "file": r.path.display().to_string(),
         "format": "EULUMDAT",
         "version": "EULUMDAT",
@@ -86,24 +85,15 @@ pub fn to_json(r: &Report) -> Value {
         "horizontal_angles": f.mc,
         "vertical_range_deg": range(&f.gamma_angles),
         "horizontal_range_deg": range(&f.c_angles),
-        "max_candela": s.max_candela,
-        "max_candela_direction_deg": { "theta": s.max_direction_deg.0, "phi": s.max_direction_deg.1 },
-        "nadir_candela": s.nadir_candela,
-        "total_flux_lm": s.total_flux_lm,
-        "downward_flux_fraction": s.downward_flux_fraction,
+    });
+    let file = json!({
         "lamps": lamps,
         "lumens_per_lamp": (!set.is_absolute() && lamps > 0).then(|| set.flux_lm / lamps as f64),
-        "lamp_lumens": s.lamp_lumens,
         "absolute_photometry": set.is_absolute(),
-        "lor": s.lor,
         "candela_multiplier": f.conversion_factor,
         "ballast_factor": Value::Null,
         "ballast_lamp_factor": Value::Null,
         "file_generation_type": Value::Null,
-        "beam_angle_deg": { "c0_c180": s.beam_angle_deg.c0_c180, "c90_c270": s.beam_angle_deg.c90_c270 },
-        "field_angle_deg": { "c0_c180": s.field_angle_deg.c0_c180, "c90_c270": s.field_angle_deg.c90_c270 },
-        "input_watts": s.input_watts,
-        "efficacy_lm_per_w": s.efficacy_lm_per_w,
         "luminous_opening_m": {
             "width": f.luminous_area_mm[1] / 1000.0,
             "length": f.luminous_area_mm[0] / 1000.0,
@@ -113,7 +103,7 @@ pub fn to_json(r: &Report) -> Value {
         "keywords": {},
         "warnings": f.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
     });
-    // EULUMDAT's own keys (a second object: one macro call this long exceeds its recursion).
+    // EULUMDAT's own keys, after the ones the IES report has too.
     let own = json!({
         "company": f.company,
         "luminaire_name": f.luminaire_name,
@@ -147,10 +137,7 @@ pub fn to_json(r: &Report) -> Value {
             "ratio": d,
         })).collect::<Vec<_>>(),
     });
-    if let (Value::Object(map), Value::Object(more)) = (&mut v, own) {
-        map.extend(more);
-    }
-    v
+    joined([head, summary_json(&r.summary), file, own])
 }
 
 /// The readable table printed without `--json`.

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use gonio_photometry::{Distribution, IesFile, Summary, Tilt, TiltData};
 use serde_json::{Map, Value, json};
 
-use super::output::{Table, angle_range as range, beam_rows, flux_rows, opt};
+use super::output::{Table, angle_range as range, beam_rows, flux_rows, joined, opt, summary_json};
 use crate::Failure;
 use crate::options::read_input as read;
 
@@ -74,7 +74,6 @@ fn tilt_json(r: &Report) -> Value {
 /// The JSON object `--json` prints.
 pub fn to_json(r: &Report) -> Value {
     let f = &r.file;
-    let s = &r.summary;
     let mut keywords = Map::new();
     for k in &f.keywords {
         // The first value of a repeated keyword is the one that counts.
@@ -83,7 +82,7 @@ pub fn to_json(r: &Report) -> Value {
             .or_insert_with(|| Value::String(k.value.clone()));
     }
     let range = |a: &[f64]| json!([a.first(), a.last()]);
-    json!({
+    let head = json!({
         "file": r.path.display().to_string(),
         "format": "IES",
         "version": f.version.as_str(),
@@ -92,29 +91,21 @@ pub fn to_json(r: &Report) -> Value {
         "horizontal_angles": f.horizontal_angles.len(),
         "vertical_range_deg": range(&f.vertical_angles),
         "horizontal_range_deg": range(&f.horizontal_angles),
-        "max_candela": s.max_candela,
-        "max_candela_direction_deg": { "theta": s.max_direction_deg.0, "phi": s.max_direction_deg.1 },
-        "nadir_candela": s.nadir_candela,
-        "total_flux_lm": s.total_flux_lm,
-        "downward_flux_fraction": s.downward_flux_fraction,
+    });
+    let file = json!({
         "lamps": f.lamp_count,
         "lumens_per_lamp": (!f.is_absolute()).then_some(f.lumens_per_lamp),
-        "lamp_lumens": s.lamp_lumens,
         "absolute_photometry": f.is_absolute(),
-        "lor": s.lor,
         "candela_multiplier": f.candela_multiplier,
         "ballast_factor": f.ballast_factor,
         "ballast_lamp_factor": f.ballast_lamp_factor(),
         "file_generation_type": f.file_generation_type(),
-        "beam_angle_deg": { "c0_c180": s.beam_angle_deg.c0_c180, "c90_c270": s.beam_angle_deg.c90_c270 },
-        "field_angle_deg": { "c0_c180": s.field_angle_deg.c0_c180, "c90_c270": s.field_angle_deg.c90_c270 },
-        "input_watts": s.input_watts,
-        "efficacy_lm_per_w": s.efficacy_lm_per_w,
         "luminous_opening_m": { "width": f.width_m, "length": f.length_m, "height": f.height_m },
         "tilt": tilt_json(r),
         "keywords": keywords,
         "warnings": f.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
-    })
+    });
+    joined([head, summary_json(&r.summary), file])
 }
 
 /// The readable table printed without `--json`.

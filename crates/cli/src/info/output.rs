@@ -2,7 +2,7 @@
 //! EULUMDAT reports compute alike, and pretty JSON ending in a newline.
 
 use gonio_photometry::Summary;
-use serde_json::Value;
+use serde_json::{Value, json};
 
 use crate::Failure;
 
@@ -11,6 +11,36 @@ pub fn json_text(v: &Value) -> Result<String, Failure> {
     let mut s = serde_json::to_string_pretty(v).map_err(|e| Failure::Failed(e.to_string()))?;
     s.push('\n');
     Ok(s)
+}
+
+/// The JSON keys both photometric reports compute alike from the distribution's [`Summary`],
+/// in the order both print them.
+pub fn summary_json(s: &Summary) -> Value {
+    json!({
+        "max_candela": s.max_candela,
+        "max_candela_direction_deg": { "theta": s.max_direction_deg.0, "phi": s.max_direction_deg.1 },
+        "nadir_candela": s.nadir_candela,
+        "total_flux_lm": s.total_flux_lm,
+        "downward_flux_fraction": s.downward_flux_fraction,
+        "lamp_lumens": s.lamp_lumens,
+        "lor": s.lor,
+        "beam_angle_deg": { "c0_c180": s.beam_angle_deg.c0_c180, "c90_c270": s.beam_angle_deg.c90_c270 },
+        "field_angle_deg": { "c0_c180": s.field_angle_deg.c0_c180, "c90_c270": s.field_angle_deg.c90_c270 },
+        "input_watts": s.input_watts,
+        "efficacy_lm_per_w": s.efficacy_lm_per_w,
+    })
+}
+
+/// The keys of each JSON object in `parts`, in order, as one object (one `json!` call this
+/// long would exceed the macro's recursion limit, and the parts come from different places).
+pub fn joined(parts: impl IntoIterator<Item = Value>) -> Value {
+    let mut all = serde_json::Map::new();
+    for part in parts {
+        if let Value::Object(map) = part {
+            all.extend(map);
+        }
+    }
+    Value::Object(all)
 }
 
 /// A table of `key value` rows, the values starting in one column.

@@ -1,6 +1,6 @@
 //! `gonio calc` end to end: the real binary on a scene written into a temporary folder.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use crate::{file_names, stderr};
@@ -171,13 +171,19 @@ fn check_exits_3_when_a_requirement_fails_and_the_report_says_fail() {
     );
 }
 
+/// `gonio calc` of the two-grid scene with `flag` naming a new folder in `dir`; it must succeed.
+fn two_grids_into(dir: &Path, flag: &str) -> (PathBuf, Output) {
+    let path = scene(dir, &format!("{CENTRE}{WIDE}"));
+    let out = dir.join(flag.trim_start_matches('-'));
+    let o = calc(&[path.to_str().unwrap(), flag, out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    (out, o)
+}
+
 #[test]
 fn csv_writes_one_file_per_grid() {
     let dir = tempfile::tempdir().unwrap();
-    let path = scene(dir.path(), &format!("{CENTRE}{WIDE}"));
-    let out = dir.path().join("csv");
-    let o = calc(&[path.to_str().unwrap(), "--csv", out.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (out, _) = two_grids_into(dir.path(), "--csv");
     assert_eq!(file_names(&out), ["centre.csv", "wide-floor.csv"]);
     let wide = std::fs::read_to_string(out.join("wide-floor.csv")).unwrap();
     let rows: Vec<&str> = wide.lines().filter(|l| !l.starts_with('#')).collect();
@@ -213,10 +219,7 @@ fn bad_grids_and_scenes_without_grids_are_bad_input() {
 #[test]
 fn plot_writes_a_png_and_an_svg_per_grid_and_lists_them() {
     let dir = tempfile::tempdir().unwrap();
-    let path = scene(dir.path(), &format!("{CENTRE}{WIDE}"));
-    let out = dir.path().join("plots");
-    let o = calc(&[path.to_str().unwrap(), "--plot", out.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (out, o) = two_grids_into(dir.path(), "--plot");
     let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -240,6 +240,8 @@ fn lines(child: &mut Child) -> Receiver<String> {
 
 /// Waits (generously: lavapipe and a busy machine are slow; the test checks outcomes, not
 /// speed) until the running preview's screenshot matches `want`.
+/// Waits until the screenshot matches `want`, failing if the viewer exits first (so a wait
+/// after a storm of saves or a delete also asserts that it is still running).
 fn wait_for_match(child: &mut Child, shot: &Path, want: &image::RgbImage, what: &str) {
     let end = Instant::now() + Duration::from_secs(120);
     let mut last = f32::NAN;
@@ -442,10 +444,6 @@ fn preview_survives_200_saves_in_10_s_a_delete_and_a_recreate() {
         std::fs::write(&watched, bytes).unwrap();
         std::thread::sleep(Duration::from_millis(50));
     }
-    assert!(
-        child.0.try_wait().unwrap().is_none(),
-        "still running after the storm"
-    );
     wait_for_match(
         &mut child.0,
         &shot,
@@ -456,10 +454,6 @@ fn preview_survives_200_saves_in_10_s_a_delete_and_a_recreate() {
     // Deleted: the preview keeps running on what it has.
     std::fs::remove_file(&watched).unwrap();
     std::thread::sleep(Duration::from_secs(2));
-    assert!(
-        child.0.try_wait().unwrap().is_none(),
-        "still running after a delete"
-    );
     wait_for_match(
         &mut child.0,
         &shot,

@@ -71,15 +71,12 @@ pub(crate) struct DisplayPass {
 
 impl DisplayPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, wgsl: &str) -> DisplayPass {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("tonemap.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(wgsl.into()),
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("display"),
-            bind_group_layouts: &[Some(&layouts.display)],
-            immediate_size: 0,
-        });
+        let (module, layout) = super::program(
+            device,
+            "display",
+            wgsl,
+            &[(GROUP_DISPLAY, &layouts.display)],
+        );
         DisplayPass {
             module,
             layout,

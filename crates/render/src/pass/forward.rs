@@ -3,11 +3,11 @@
 //! `SHADING` and `SHADOWS` override constants, so no fragment branches on them (a frame without
 //! shadows runs exactly the unshadowed shader).
 
+use super::{ScenePipeline, program, scene_pipeline};
 use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_SHADOW, GROUP_VIEW, Layouts};
 use crate::gpu::scene::GpuScene;
 use crate::gpu::target::{DEPTH_FORMAT, HDR_FORMAT, RenderTarget};
 use crate::gpu::views::Views;
-use crate::mesh::Vertex;
 use crate::scene::Shading;
 
 /// One forward pass: what is drawn, from which view, how, and into what.
@@ -47,20 +47,17 @@ impl ForwardPipelines {
     /// Builds the pipelines from `wgsl`, the composed forward shader (or a variant of it with
     /// the same bindings, entry points and `SHADING` constant).
     pub fn new(device: &wgpu::Device, layouts: &Layouts, wgsl: &str) -> ForwardPipelines {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("forward.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(wgsl.into()),
-        });
-        let mut groups = [None; 4];
-        groups[GROUP_VIEW as usize] = Some(&layouts.view);
-        groups[GROUP_SCENE as usize] = Some(&layouts.scene);
-        groups[GROUP_LDT as usize] = Some(&layouts.ldt);
-        groups[GROUP_SHADOW as usize] = Some(&layouts.shadow);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("forward"),
-            bind_group_layouts: &groups,
-            immediate_size: 0,
-        });
+        let (module, layout) = program(
+            device,
+            "forward",
+            wgsl,
+            &[
+                (GROUP_VIEW, &layouts.view),
+                (GROUP_SCENE, &layouts.scene),
+                (GROUP_LDT, &layouts.ldt),
+                (GROUP_SHADOW, &layouts.shadow),
+            ],
+        );
         let make = |shading: Shading, shadows: bool| {
             let constants = [
                 ("SHADING", shading_constant(shading)),
@@ -70,38 +67,21 @@ impl ForwardPipelines {
                 constants: &constants,
                 zero_initialize_workgroup_memory: false,
             };
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("forward"),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
+            scene_pipeline(
+                device,
+                ScenePipeline {
+                    label: "forward",
+                    layout: &layout,
                     module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: options.clone(),
-                    buffers: &[Some(Vertex::layout())],
-                },
-                primitive: wgpu::PrimitiveState {
-                    // Surfaces are two-sided (the shader flips the normal towards the camera).
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
+                    vertex_entry: "vs_main",
+                    fragment_entry: "fs_main",
+                    options,
+                    depth_format: DEPTH_FORMAT,
                     // Reversed depth: nearer is larger.
-                    depth_compare: Some(wgpu::CompareFunction::Greater),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: options,
+                    depth_compare: wgpu::CompareFunction::Greater,
                     targets: &[Some(HDR_FORMAT.into()), Some(HDR_FORMAT.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+                },
+            )
         };
         let both = |shading| [make(shading, false), make(shading, true)];
         ForwardPipelines {

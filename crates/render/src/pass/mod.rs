@@ -1,6 +1,88 @@
 //! The render passes, one file each: the shadow-depth pass (faces of the lights' cube maps,
 //! recorded first), the forward (lit) pass and the display pass, all into one encoder.
 
+use crate::mesh::Vertex;
+
 pub(crate) mod display;
 pub mod forward;
 pub(crate) mod shadow;
+
+/// A pass's shader module, from composed `wgsl`, and its pipeline layout with each bind group
+/// layout in its numbered slot (`GROUP_*` of [`bindings`](crate::gpu::bindings)); slots a pass
+/// does not use stay empty.
+pub(crate) fn program(
+    device: &wgpu::Device,
+    label: &str,
+    wgsl: &str,
+    groups: &[(u32, &wgpu::BindGroupLayout)],
+) -> (wgpu::ShaderModule, wgpu::PipelineLayout) {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+    });
+    let slots = groups
+        .iter()
+        .map(|&(g, _)| g as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let mut slotted = vec![None; slots];
+    for &(g, layout) in groups {
+        slotted[g as usize] = Some(layout);
+    }
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &slotted,
+        immediate_size: 0,
+    });
+    (module, layout)
+}
+
+/// What differs between the pipelines that draw the scene's triangles (the forward pass and
+/// the shadow-depth pass); [`scene_pipeline`] fixes the rest.
+pub(crate) struct ScenePipeline<'a> {
+    pub label: &'a str,
+    pub layout: &'a wgpu::PipelineLayout,
+    pub module: &'a wgpu::ShaderModule,
+    pub vertex_entry: &'a str,
+    pub fragment_entry: &'a str,
+    pub options: wgpu::PipelineCompilationOptions<'a>,
+    pub depth_format: wgpu::TextureFormat,
+    pub depth_compare: wgpu::CompareFunction,
+    pub targets: &'a [Option<wgpu::ColorTargetState>],
+}
+
+/// A pipeline over the one vertex layout ([`Vertex::layout`]) that draws triangles from both
+/// sides (surfaces are two-sided: the forward shader flips the normal towards the camera, and
+/// the back of a table top shadows the floor as its front would), writing depth.
+pub(crate) fn scene_pipeline(device: &wgpu::Device, p: ScenePipeline<'_>) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(p.label),
+        layout: Some(p.layout),
+        vertex: wgpu::VertexState {
+            module: p.module,
+            entry_point: Some(p.vertex_entry),
+            compilation_options: p.options.clone(),
+            buffers: &[Some(Vertex::layout())],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: p.depth_format,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(p.depth_compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: p.module,
+            entry_point: Some(p.fragment_entry),
+            compilation_options: p.options,
+            targets: p.targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}

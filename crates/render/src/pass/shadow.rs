@@ -2,11 +2,11 @@
 //! distance from the light over its range (`shaders/shadow_depth.wgsl`). Surfaces are two-sided,
 //! so nothing is culled: the back of a table top shadows the floor as its front would.
 
+use super::{ScenePipeline, program, scene_pipeline};
 use crate::gpu::bindings::{GROUP_VIEW, Layouts};
 use crate::gpu::scene::GpuScene;
 use crate::gpu::shadows::{SHADOW_FORMAT, clear_face};
 use crate::gpu::views::Views;
-use crate::mesh::Vertex;
 
 /// The depth-only pipeline.
 pub(crate) struct ShadowPass {
@@ -15,47 +15,22 @@ pub(crate) struct ShadowPass {
 
 impl ShadowPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, wgsl: &str) -> ShadowPass {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("shadow_depth.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(wgsl.into()),
-        });
-        let mut groups = [None; 1];
-        groups[GROUP_VIEW as usize] = Some(&layouts.view);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("shadow depth"),
-            bind_group_layouts: &groups,
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow depth"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
+        let (module, layout) =
+            program(device, "shadow depth", wgsl, &[(GROUP_VIEW, &layouts.view)]);
+        let pipeline = scene_pipeline(
+            device,
+            ScenePipeline {
+                label: "shadow depth",
+                layout: &layout,
                 module: &module,
-                entry_point: Some("vs_depth"),
-                compilation_options: Default::default(),
-                buffers: &[Some(Vertex::layout())],
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_depth"),
-                compilation_options: Default::default(),
+                vertex_entry: "vs_depth",
+                fragment_entry: "fs_depth",
+                options: Default::default(),
+                depth_format: SHADOW_FORMAT,
+                depth_compare: wgpu::CompareFunction::Less,
                 targets: &[],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+            },
+        );
         ShadowPass { pipeline }
     }
 
