@@ -4,7 +4,9 @@
 //! in degrees exactly as read or mirrored) and store the tightest symmetry that holds exactly
 //! (every mirrored plane bit-identical to its original), so converting a file and back gives
 //! the same grid: EULUMDAT Isym 1, 4, 2, 3 in that order of preference, else Isym 0; IES one
-//! plane, 0–90°, 0–180°, 90–270°, else 0–360°.
+//! plane, 0–90°, 0–180°, 90–270°, else 0–360°. A type C grid with no plane at C0 (a 90–270°
+//! IES sweep whose mirror images miss it) gets one, interpolated as the distribution itself
+//! interpolates, so both formats can list their planes from C0 without changing an intensity.
 //!
 //! Intensities are written with 7 significant digits (a relative error below 5·10⁻⁷) and
 //! angles with the shortest text that reads back to the same number, so a round trip keeps
