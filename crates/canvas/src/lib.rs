@@ -6,6 +6,7 @@
 //! buffer), so callers draw in place without copying. It does what those pictures need and no
 //! more: filled rectangles with opacity, antialiased polylines (solid or dashed), copying one
 //! image into another, and antialiased TrueType text with measuring so labels can be laid out.
+//! The SVG twins of those pictures share the text pieces in [`svg`] (escaping, colours, points).
 //!
 //! Text is rasterised by `ab_glyph` from the **Ubuntu Light** face that the
 //! `epaint_default_fonts` crate ships as bytes (the face egui draws its interface with), so no

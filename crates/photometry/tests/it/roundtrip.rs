@@ -130,42 +130,59 @@ fn absolute_photometry_stays_absolute() {
 /// A 90–270° sweep whose mirrored planes miss C0 (found by fuzzing: the EULUMDAT writer
 /// listed a plane at 400°). Both writers now start at an added C0 plane; the intensity is
 /// compared off the grid too, every 2.5° × 2.5°, since the added plane must not bend the
-/// distribution between the planes either side of it.
+/// distribution between the planes either side of it. The fuzzer's file has equal planes on
+/// both sides of C0, so a second file gives every plane its own values: there C0 lies 45° past
+/// C315 (the mirror of C225) and 40° short of C40 (the mirror of C140), and only the right
+/// weights reproduce the original between them.
 #[test]
 fn a_sweep_without_c0_converts_to_both_formats_unchanged() {
-    let p = fixtures().join("valid/sweep-90-270-without-c0.ies");
-    let original = read(&std::fs::read(&p).unwrap()).unwrap();
-    let a = original.distribution();
-    assert!(
-        !a.horizontal_angles_deg()
-            .iter()
-            .any(|h| h.rem_euclid(360.0) == 0.0),
-        "the fixture no longer lacks a C0 plane"
-    );
-    let eulumdat = to_eulumdat(&original, 0).unwrap();
-    let ies = to_ies(&original, 0).unwrap();
-    let Photometry::Eulumdat(e) = read(eulumdat.as_bytes()).unwrap() else {
-        panic!("not EULUMDAT")
-    };
-    assert_eq!(e.c_angles.first(), Some(&0.0));
-    assert!(e.c_angles.iter().all(|c| (0.0..360.0).contains(c)));
-    for (name, b) in [
-        ("EULUMDAT", Photometry::Eulumdat(e).distribution()),
-        ("IES", read(ies.as_bytes()).unwrap().distribution()),
+    let fuzzed = std::fs::read(fixtures().join("valid/sweep-90-270-without-c0.ies")).unwrap();
+    let distinct = "IESNA:LM-63-2002\r\nTILT=NONE\r\n1 -1 1 3 5 1 2 0 0 0\r\n1 1 10\r\n\
+                    0 45 90\r\n90 135 140 225 270\r\n\
+                    1000 500 0\r\n900 450 10\r\n800 400 20\r\n700 300 30\r\n600 200 40\r\n";
+    for (name, bytes) in [
+        ("fuzzed", &fuzzed[..]),
+        ("distinct planes", distinct.as_bytes()),
     ] {
-        let mut worst: f64 = 0.0;
-        for i in 0..=144 {
-            for k in 0..=36 {
-                let (phi, theta) = (
-                    (2.5 * f64::from(i)).to_radians(),
-                    (2.5 * f64::from(k)).to_radians(),
-                );
-                worst = worst.max((a.intensity(theta, phi) - b.intensity(theta, phi)).abs());
+        let original = read(bytes).unwrap();
+        let a = original.distribution();
+        assert!(
+            !a.horizontal_angles_deg()
+                .iter()
+                .any(|h| h.rem_euclid(360.0) == 0.0),
+            "{name}: the file no longer lacks a C0 plane"
+        );
+        let eulumdat = to_eulumdat(&original, 0).unwrap();
+        let ies = to_ies(&original, 0).unwrap();
+        let Photometry::Eulumdat(e) = read(eulumdat.as_bytes()).unwrap() else {
+            panic!("{name}: not EULUMDAT")
+        };
+        assert_eq!(e.c_angles.first(), Some(&0.0), "{name}");
+        assert!(
+            e.c_angles.iter().all(|c| (0.0..360.0).contains(c)),
+            "{name}"
+        );
+        for (format, b) in [
+            ("EULUMDAT", Photometry::Eulumdat(e).distribution()),
+            ("IES", read(ies.as_bytes()).unwrap().distribution()),
+        ] {
+            let mut worst: f64 = 0.0;
+            for i in 0..=144 {
+                for k in 0..=36 {
+                    let (phi, theta) = (
+                        (2.5 * f64::from(i)).to_radians(),
+                        (2.5 * f64::from(k)).to_radians(),
+                    );
+                    worst = worst.max((a.intensity(theta, phi) - b.intensity(theta, phi)).abs());
+                }
             }
+            // Values are written with 7 significant digits: 1000 cd to within 5·10⁻⁴ cd.
+            assert!(
+                worst <= 1e-3,
+                "{name} as {format}: an intensity differs by {worst} cd"
+            );
+            let flux = (a.flux() - b.flux()).abs() / a.flux();
+            assert!(flux <= 1e-6, "{name} as {format}: flux differs by {flux:e}");
         }
-        // Values are written with 7 significant digits: 1000 cd to within 5·10⁻⁴ cd.
-        assert!(worst <= 1e-3, "{name}: an intensity differs by {worst} cd");
-        let flux = (a.flux() - b.flux()).abs() / a.flux();
-        assert!(flux <= 1e-6, "{name}: flux differs by {flux:e}");
     }
 }
