@@ -25,6 +25,9 @@
 //! the shadow passes itself.
 
 use std::fmt::Write as _;
+
+use crate::markdown::Align::{Left as L, Right as R};
+use crate::markdown::Table;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -1610,27 +1613,40 @@ pub fn markdown(r: &Report) -> String {
     let _ = writeln!(s, "- Run took {:.0} s\n", r.elapsed_s);
     let p = &r.paper;
     let _ = writeln!(s, "## The paper's experiment\n");
-    let _ = writeln!(
-        s,
-        "| | triangles | lights | size | point | goniometric | ratio | paired ratio |\n|---|---:|---:|---|---:|---:|---:|---:|"
+    let mut t = Table::new(
+        &mut s,
+        &[
+            ("", L),
+            ("triangles", R),
+            ("lights", R),
+            ("size", L),
+            ("point", R),
+            ("goniometric", R),
+            ("ratio", R),
+            ("paired ratio", R),
+        ],
     );
-    let _ = writeln!(
-        s,
-        "| paper (ATI Mobility Radeon HD 4670) | 103,379 | 8 | ? | 17.86 ms (56 fps) | 20.00 ms (50 fps) | 1.12 | |"
-    );
-    let _ = writeln!(
-        s,
-        "| gonio ({}) | {} | {} | {}×{} | {} | {} | {:.3} | {:.3} |\n",
-        r.adapter,
-        p.triangles,
-        p.lights,
-        p.width,
-        p.height,
-        ms_fps(p.point_ms),
-        ms_fps(p.goniometric_ms),
-        p.ratio,
-        p.pair_ratio
-    );
+    t.row(&[
+        &"paper (ATI Mobility Radeon HD 4670)",
+        &"103,379",
+        &8,
+        &"?",
+        &"17.86 ms (56 fps)",
+        &"20.00 ms (50 fps)",
+        &"1.12",
+        &"",
+    ]);
+    t.row(&[
+        &format!("gonio ({})", r.adapter),
+        &p.triangles,
+        &p.lights,
+        &format!("{}×{}", p.width, p.height),
+        &ms_fps(p.point_ms),
+        &ms_fps(p.goniometric_ms),
+        &f3(p.ratio),
+        &f3(p.pair_ratio),
+    ]);
+    t.end();
     let _ = writeln!(
         s,
         "{} timed frames per mode after warm-up; LDT {}×{}.\n",
@@ -1649,24 +1665,30 @@ pub fn markdown(r: &Report) -> String {
                 f.width, f.height, f.frames
             );
         }
-        let _ = writeln!(
-            s,
-            "| lights | triangles | LDT | point ms | goniometric ms | ratio | paired ratio |\n|---:|---:|---:|---:|---:|---:|---:|"
+        let mut t = Table::new(
+            &mut s,
+            &[
+                ("lights", R),
+                ("triangles", R),
+                ("LDT", R),
+                ("point ms", R),
+                ("goniometric ms", R),
+                ("ratio", R),
+                ("paired ratio", R),
+            ],
         );
         for row in rows {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {:.2} | {:.2} | {:.3} | {:.3} |",
-                row.lights,
-                row.triangles,
-                row.ldt_size,
-                row.point_ms,
-                row.goniometric_ms,
-                row.ratio,
-                row.pair_ratio
-            );
+            t.row(&[
+                &row.lights,
+                &row.triangles,
+                &row.ldt_size,
+                &f2(row.point_ms),
+                &f2(row.goniometric_ms),
+                &f3(row.ratio),
+                &f3(row.pair_ratio),
+            ]);
         }
-        let _ = writeln!(s);
+        t.end();
     }
     if let Some(sh) = &r.shadows {
         shadow_markdown(&mut s, sh);
@@ -1686,9 +1708,17 @@ pub fn markdown(r: &Report) -> String {
              to the shipped lookup, not steps).\n",
             f.triangles, f.lights, f.ldt_size, f.width, f.height, f.frames
         );
-        let _ = writeln!(
-            s,
-            "| variant | change | point ms | goniometric ms | ratio | paired ratio | goniometric vs previous |\n|---|---|---:|---:|---:|---:|---:|"
+        let mut t = Table::new(
+            &mut s,
+            &[
+                ("variant", L),
+                ("change", L),
+                ("point ms", R),
+                ("goniometric ms", R),
+                ("ratio", R),
+                ("paired ratio", R),
+                ("goniometric vs previous", R),
+            ],
         );
         let mut prev: Option<f64> = None;
         for v in &r.lookup {
@@ -1698,22 +1728,21 @@ pub fn markdown(r: &Report) -> String {
                 }
                 _ => String::new(),
             };
-            let _ = writeln!(
-                s,
-                "| {}{} | {} | {:.2} | {:.2} | {:.3} | {:.3} | {delta} |",
-                v.variant,
-                if v.shipped { " (shipped)" } else { "" },
-                v.change,
-                v.row.point_ms,
-                v.row.goniometric_ms,
-                v.row.ratio,
-                v.row.pair_ratio
-            );
+            let shipped = if v.shipped { " (shipped)" } else { "" };
+            t.row(&[
+                &format!("{}{shipped}", v.variant),
+                &v.change,
+                &f2(v.row.point_ms),
+                &f2(v.row.goniometric_ms),
+                &f3(v.row.ratio),
+                &f3(v.row.pair_ratio),
+                &delta,
+            ]);
             if !v.variant.starts_with("alt") {
                 prev = Some(v.row.goniometric_ms);
             }
         }
-        let _ = writeln!(s);
+        t.end();
     }
     if !r.formats.is_empty() {
         let _ = writeln!(
@@ -1726,21 +1755,24 @@ pub fn markdown(r: &Report) -> String {
             "Largest relative error of the scene's LDT texels of at least 5 % of the maximum (the renderer's \
              tests require 0.5 % there).\n"
         );
-        let _ = writeln!(
-            s,
-            "| format | bytes/texel | max error | keeps 0.5 % |\n|---|---:|---:|---|"
+        let mut t = Table::new(
+            &mut s,
+            &[
+                ("format", L),
+                ("bytes/texel", R),
+                ("max error", R),
+                ("keeps 0.5 %", L),
+            ],
         );
         for f in &r.formats {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {:.3} % | {} |",
-                f.format,
-                f.bytes_per_texel,
-                100.0 * f.max_rel_error,
-                if f.keeps_half_percent { "yes" } else { "no" }
-            );
+            t.row(&[
+                &f.format,
+                &f.bytes_per_texel,
+                &format!("{:.3} %", 100.0 * f.max_rel_error),
+                &if f.keeps_half_percent { "yes" } else { "no" },
+            ]);
         }
-        let _ = writeln!(s);
+        t.end();
     }
     s
 }
@@ -1764,22 +1796,27 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
         sh.cached.frames,
         sh.move_frames
     );
-    let _ = writeln!(
+    let mut t = Table::new(
         s,
-        "| frame | faces rendered | time | compared with | ratio | paired |\n|---|---:|---:|---|---:|---:|"
+        &[
+            ("frame", L),
+            ("faces rendered", R),
+            ("time", R),
+            ("compared with", L),
+            ("ratio", R),
+            ("paired", R),
+        ],
     );
-    let _ = writeln!(
-        s,
-        "| shadows off | 0 | {} | | | |",
-        ms_fps(sh.cached.unshadowed_ms)
-    );
-    let _ = writeln!(
-        s,
-        "| shadows on, maps cached | 0 | {} | shadows off | {:.3} | {:.3} |",
-        ms_fps(sh.cached.shadowed_ms),
-        sh.cached.ratio,
-        sh.cached.pair_ratio
-    );
+    let off = ms_fps(sh.cached.unshadowed_ms);
+    t.row(&[&"shadows off", &0, &off, &"", &"", &""]);
+    t.row(&[
+        &"shadows on, maps cached",
+        &0,
+        &ms_fps(sh.cached.shadowed_ms),
+        &"shadows off",
+        &f3(sh.cached.ratio),
+        &f3(sh.cached.pair_ratio),
+    ]);
     for (what, ms, faces, pair) in [
         (
             "one light moved",
@@ -1794,40 +1831,48 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
             sh.move_all_lights_pair_ratio,
         ),
     ] {
-        let _ = writeln!(
-            s,
-            "| {what} | {faces} | {} | maps cached | {:.3} | {pair:.3} |",
-            ms_fps(ms),
-            ms / sh.cached.shadowed_ms
-        );
+        t.row(&[
+            &what,
+            &faces,
+            &ms_fps(ms),
+            &"maps cached",
+            &f3(ms / sh.cached.shadowed_ms),
+            &f3(pair),
+        ]);
     }
-    let _ = writeln!(s);
+    t.end();
     let _ = writeln!(s, "### Shadow-map size\n");
     let _ = writeln!(
         s,
-        "One light moved per frame against the maps cached, same workload.\n\n\
-         | map | faces rendered | cached | one light moved | paired |\n|---:|---:|---:|---:|---:|"
+        "One light moved per frame against the maps cached, same workload.\n"
+    );
+    let mut t = Table::new(
+        s,
+        &[
+            ("map", R),
+            ("faces rendered", R),
+            ("cached", R),
+            ("one light moved", R),
+            ("paired", R),
+        ],
     );
     for row in &sh.sizes {
-        let _ = writeln!(
-            s,
-            "| {}² | {} | {} | {} | {:.3} |",
-            row.map_size,
-            row.faces,
-            ms_fps(row.cached_ms),
-            ms_fps(row.move_one_light_ms),
-            row.pair_ratio
-        );
+        t.row(&[
+            &format!("{}²", row.map_size),
+            &row.faces,
+            &ms_fps(row.cached_ms),
+            &ms_fps(row.move_one_light_ms),
+            &f3(row.pair_ratio),
+        ]);
     }
+    t.end();
     let m = &sh.many_lights;
-    let _ = writeln!(s);
     let _ = writeln!(s, "### {} lights with shadows\n", m.cached.lights);
     let _ = writeln!(
         s,
         "{} triangles at {}×{}, maps {}² (the default size, stepped down to fit the default \
          memory budget); {} timed frames per mode cached, {} samples of the first frame (every \
-         light moved, so every face rendered).\n\n\
-         | frame | faces rendered | time | ratio to shadows off | paired |\n|---|---:|---:|---:|---:|",
+         light moved, so every face rendered).\n",
         m.cached.triangles,
         m.cached.width,
         m.cached.height,
@@ -1835,25 +1880,48 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
         m.cached.frames,
         m.first_frames
     );
-    let _ = writeln!(
+    let mut t = Table::new(
         s,
-        "| shadows off | 0 | {} | | |",
-        ms_fps(m.cached.unshadowed_ms)
+        &[
+            ("frame", L),
+            ("faces rendered", R),
+            ("time", R),
+            ("ratio to shadows off", R),
+            ("paired", R),
+        ],
     );
-    let _ = writeln!(
-        s,
-        "| shadows on, maps cached | 0 | {} | {:.3} | {:.3} |",
-        ms_fps(m.cached.shadowed_ms),
-        m.cached.ratio,
-        m.cached.pair_ratio
-    );
-    let _ = writeln!(
-        s,
-        "| first frame | {} | {} | {:.1} | |\n",
-        m.first_frame_faces,
-        ms_fps(m.first_frame_ms),
-        m.first_frame_ms / m.cached.unshadowed_ms
-    );
+    t.row(&[
+        &"shadows off",
+        &0,
+        &ms_fps(m.cached.unshadowed_ms),
+        &"",
+        &"",
+    ]);
+    t.row(&[
+        &"shadows on, maps cached",
+        &0,
+        &ms_fps(m.cached.shadowed_ms),
+        &f3(m.cached.ratio),
+        &f3(m.cached.pair_ratio),
+    ]);
+    t.row(&[
+        &"first frame",
+        &m.first_frame_faces,
+        &ms_fps(m.first_frame_ms),
+        &format!("{:.1}", m.first_frame_ms / m.cached.unshadowed_ms),
+        &"",
+    ]);
+    t.end();
+}
+
+/// A figure with two decimals (milliseconds).
+pub fn f2(x: f64) -> String {
+    format!("{x:.2}")
+}
+
+/// A figure with three decimals (ratios).
+pub fn f3(x: f64) -> String {
+    format!("{x:.3}")
 }
 
 fn ms_fps(ms: f64) -> String {

@@ -137,33 +137,44 @@ pub fn calc_rows(
 
 /// The calculation table of `report.md`.
 pub fn markdown(s: &mut String, rows: &[CalcRow]) {
+    use crate::markdown::Align::Right as R;
+    use crate::markdown::Table;
     use std::fmt::Write as _;
     let Some(first) = rows.first() else { return };
     let _ = writeln!(
         s,
         "## Calculation grids\n\n`gonio_calc::compute` on a work plane 0.8 m over the living room's \
          floor, exact shadow rays against {} triangles, on {} threads; the occluder (BVH) is built \
-         once in {:.0} ms and not counted. Median of the runs; the goals are for two cores.\n\n\
-         | points | lights | runs | median | fastest | goal | Ē |\n|---:|---:|---:|---:|---:|---:|---:|",
+         once in {:.0} ms and not counted. Median of the runs; the goals are for two cores.\n",
         first.triangles, first.threads, first.occluder_ms
     );
+    let mut t = Table::new(
+        s,
+        &[
+            ("points", R),
+            ("lights", R),
+            ("runs", R),
+            ("median", R),
+            ("fastest", R),
+            ("goal", R),
+            ("Ē", R),
+        ],
+    );
     for r in rows {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {:.1} ms | {:.1} ms | {} ms {} | {:.0} lx |",
-            r.points,
-            r.lights,
-            r.runs,
-            r.median_ms,
-            r.min_ms,
-            r.goal_ms,
-            if r.median_ms <= r.goal_ms {
-                "met"
-            } else {
-                "missed"
-            },
-            r.e_avg
-        );
+        let met = if r.median_ms <= r.goal_ms {
+            "met"
+        } else {
+            "missed"
+        };
+        t.row(&[
+            &r.points,
+            &r.lights,
+            &r.runs,
+            &format!("{:.1} ms", r.median_ms),
+            &format!("{:.1} ms", r.min_ms),
+            &format!("{} ms {met}", r.goal_ms),
+            &format!("{:.0} lx", r.e_avg),
+        ]);
     }
-    let _ = writeln!(s);
+    t.end();
 }

@@ -11,6 +11,7 @@ mod demo;
 mod fuzz;
 mod gallery;
 mod ldt_fixtures;
+mod markdown;
 mod scenes;
 
 use std::path::PathBuf;
