@@ -534,6 +534,24 @@ impl<'a> Numbers<'a> {
         Ok(n.value as i64)
     }
 
+    /// A number that codes one of `table`'s choices; any other is the error `unknown` builds from
+    /// its line, column and value.
+    fn code<T: Copy>(
+        &mut self,
+        what: &str,
+        table: &[(f64, T)],
+        unknown: fn(usize, usize, f64) -> Error,
+    ) -> Result<T, Error> {
+        let n = self.next(what)?;
+        match table.iter().find(|(code, _)| *code == n.value) {
+            Some(&(_, choice)) => Ok(choice),
+            None => {
+                let (line, column) = self.lc(n.at);
+                Err(unknown(line, column, n.value))
+            }
+        }
+    }
+
     /// A count that must be at least 1 (angle counts, tilt pairs).
     fn count(&mut self, what: &str) -> Result<(u64, Num), Error> {
         let n = self.next(what)?;
@@ -637,33 +655,23 @@ fn photometric_line(nums: &mut Numbers) -> Result<PhotometricLine, Error> {
     }
     let (nv, nv_at) = nums.count("the number of vertical angles")?;
     let (nh, _) = nums.count("the number of horizontal angles")?;
-    let t = nums.next("the photometric type")?;
-    let kind = match t.value {
-        1.0 => PhotometricType::C,
-        2.0 => PhotometricType::B,
-        3.0 => PhotometricType::A,
-        _ => {
-            let (line, column) = nums.lc(t.at);
-            return Err(Error::UnknownPhotometricType {
-                line,
-                column,
-                value: t.value,
-            });
+    use PhotometricType::{A, B, C};
+    let types = [(1.0, C), (2.0, B), (3.0, A)];
+    let kind = nums.code("the photometric type", &types, |line, column, value| {
+        Error::UnknownPhotometricType {
+            line,
+            column,
+            value,
         }
-    };
-    let u = nums.next("the units type")?;
-    let units = match u.value {
-        1.0 => Units::Feet,
-        2.0 => Units::Metres,
-        _ => {
-            let (line, column) = nums.lc(u.at);
-            return Err(Error::UnknownUnitsType {
-                line,
-                column,
-                value: u.value,
-            });
+    })?;
+    let units = [(1.0, Units::Feet), (2.0, Units::Metres)];
+    let units = nums.code("the units type", &units, |line, column, value| {
+        Error::UnknownUnitsType {
+            line,
+            column,
+            value,
         }
-    };
+    })?;
     let to_m = if units == Units::Feet { 0.3048 } else { 1.0 };
     let width = nums.next("the luminous opening width")?.value * to_m;
     let length = nums.next("the luminous opening length")?.value * to_m;
