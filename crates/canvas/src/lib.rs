@@ -20,10 +20,12 @@
 //! "source over" with straight (non-premultiplied) alpha. Nothing here allocates per pixel, reads
 //! files or panics on its input.
 
+mod number;
 mod stroke;
 pub mod svg;
 mod text;
 
+pub use number::significant;
 pub use stroke::Point;
 pub use text::{Align, Rect, TextMetrics, TextStyle, VAlign, has_glyph, layout, measure};
 

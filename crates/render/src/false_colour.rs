@@ -169,14 +169,8 @@ impl Scale {
 pub fn format_lux(v: f64) -> String {
     if v >= 10000.0 {
         format!("{:.0}k", v / 1000.0)
-    } else if v >= 100.0 {
-        format!("{v:.0}")
-    } else if v >= 10.0 {
-        format!("{v:.1}")
-    } else if v >= 1.0 {
-        format!("{v:.2}")
     } else {
-        format!("{v:.3}")
+        gonio_canvas::significant(v, 3)
     }
 }
 

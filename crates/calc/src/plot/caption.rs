@@ -11,12 +11,8 @@ use crate::grid::Grid;
 pub fn format_value(v: f64) -> String {
     if v == 0.0 {
         "0".to_string()
-    } else if v >= 10.0 {
-        format!("{v:.0}")
-    } else if v >= 1.0 {
-        format!("{v:.1}")
     } else {
-        format!("{v:.2}")
+        gonio_canvas::significant(v, 2)
     }
 }
 
