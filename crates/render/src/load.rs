@@ -36,6 +36,23 @@ pub struct Light {
 }
 
 impl Light {
+    /// The light `l` describes, its distribution in LDT layer `ldt` whose own candela scale
+    /// (metadata) is `ldt_candela`: the scene's `candela`, when given, overrides that scale.
+    pub fn from_desc(l: &LightDesc, ldt: usize, ldt_candela: f64) -> Light {
+        Light {
+            name: l.name.clone(),
+            ldt: Some(ldt),
+            position: l.position,
+            aim: l.aim,
+            orient: l.orient,
+            intensity: l.intensity,
+            candela_scale: l.candela.unwrap_or(ldt_candela),
+            cct_k: l.cct_k,
+            enabled: l.enabled,
+            shadows: l.shadows,
+        }
+    }
+
     /// The orthonormal frame (S, O, O × S) used for the LDT lookup. An orientation parallel to the
     /// aim falls back to [`default_orient`] rather than producing NaN on the GPU.
     pub fn frame(&self) -> ([f64; 3], [f64; 3], [f64; 3]) {
@@ -123,11 +140,7 @@ impl Scene {
             let index = match by_path.get(&path) {
                 Some(&k) => k,
                 None => {
-                    let key = match l.source {
-                        LightSource::Ldt(_) => format!("light[{i}].ldt"),
-                        LightSource::Ies(_) => format!("light[{i}].ies"),
-                        LightSource::Photometry(_) => format!("light[{i}].photometry"),
-                    };
+                    let key = format!("light[{i}].{}", l.source.key());
                     let bytes = assets
                         .read(&path)
                         .map_err(|e| missing("file", key.clone(), l.location, &path, e))?;
@@ -145,7 +158,7 @@ impl Scene {
                     ldts.len() - 1
                 }
             };
-            lights.push(light_from_desc(l, index, &ldts[index]));
+            lights.push(Light::from_desc(l, index, ldts[index].meta.candela_scale));
         }
         Ok(Scene {
             desc,
@@ -159,21 +172,6 @@ impl Scene {
     /// The index of the light called `name`.
     pub fn light_index(&self, name: &str) -> Option<usize> {
         self.lights.iter().position(|l| l.name == name)
-    }
-}
-
-fn light_from_desc(l: &LightDesc, ldt: usize, data: &Ldt) -> Light {
-    Light {
-        name: l.name.clone(),
-        ldt: Some(ldt),
-        position: l.position,
-        aim: l.aim,
-        orient: l.orient,
-        intensity: l.intensity,
-        candela_scale: l.candela.unwrap_or(data.meta.candela_scale),
-        cct_k: l.cct_k,
-        enabled: l.enabled,
-        shadows: l.shadows,
     }
 }
 

@@ -15,7 +15,8 @@ use std::time::{Duration, Instant};
 
 use gonio_render::ldt::Ldt;
 use gonio_render::{
-    Display, Exposure, FalseColour, FrameSettings, GpuScene, RenderTarget, Renderer, Scene,
+    Display, Exposure, FalseColour, FrameSettings, GpuScene, LightSource, RenderTarget, Renderer,
+    Scene,
 };
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
@@ -28,7 +29,7 @@ use crate::grid_view::GridsPanel;
 use crate::grids::GridWorker;
 use crate::polar::polar_curves;
 use crate::session;
-use crate::state::{LayerPlan, SourceRef, ViewState};
+use crate::state::{LayerPlan, ViewState};
 use crate::ui::{self, Action, Look, Model, PreviewPanel};
 use crate::watch::{Outcome, WatchedFile};
 use gonio_files::{folder_of, write_atomic};
@@ -199,7 +200,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
     if let Launch::Preview(path) = &launch {
         state.set_source(
             0,
-            SourceRef::from_path(&path.display().to_string()),
+            LightSource::from_path(&path.display().to_string()),
             0,
             scene.ldts[0].meta.candela_scale,
         )?;
@@ -216,7 +217,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         source_text: state
             .lights()
             .iter()
-            .map(|l| l.source.path().to_string())
+            .map(|l| l.desc.source.path().to_string())
             .collect(),
         state,
         camera,
@@ -477,7 +478,7 @@ impl App {
                     p.generation = generation;
                 }
                 self.install_ldt(0, ldt);
-                let src = self.model.state.lights()[0].source.clone();
+                let src = self.model.state.lights()[0].desc.source.clone();
                 let cd = self.ldts[0].meta.candela_scale;
                 let _ = self.model.state.set_source(0, src, 0, cd);
                 self.log(&msg);
@@ -536,7 +537,7 @@ impl App {
             return;
         };
         let full = folder_of(scene_path).join(&path);
-        let src = SourceRef::from_path(&path);
+        let src = LightSource::from_path(&path);
         let plan = self.model.state.plan_layer(i, &src, self.ldts.len());
         let layer = match plan {
             LayerPlan::Reuse(k) => k,
@@ -556,7 +557,7 @@ impl App {
         let cd = self.ldts[layer].meta.candela_scale;
         match self.model.state.set_source(i, src, layer, cd) {
             Ok(()) => self.status(
-                format!("{}: now {path}", self.model.state.lights()[i].name),
+                format!("{}: now {path}", self.model.state.lights()[i].desc.name),
                 false,
             ),
             Err(e) => self.status(e.to_string(), true),

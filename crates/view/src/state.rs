@@ -9,85 +9,30 @@
 //! says so. All of this is plain data and is unit-tested without a window or a GPU.
 
 use glam::DVec3;
-use gonio_render::{CCT_MAX_K, CCT_MIN_K, default_orient, orthogonalise};
+use gonio_render::{CCT_MAX_K, CCT_MIN_K, LightDesc, LightSource, default_orient, orthogonalise};
 
 use crate::error::Error;
 
 /// The colour-temperature range offered by the slider, kelvin (the range of real lamps).
 pub const CCT_SLIDER_K: std::ops::RangeInclusive<f64> = 1800.0..=12000.0;
 
-/// Where a light's distribution comes from, as written in the scene file (relative to it).
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub enum SourceRef {
-    /// `ldt = "…"`: an LDT image.
-    Ldt(String),
-    /// `ies = "…"` (or `photometry = "…"`): a photometric file, IES or EULUMDAT, baked on load.
-    Ies(String),
-}
-
-impl SourceRef {
-    /// The path as written.
-    pub fn path(&self) -> &str {
-        match self {
-            SourceRef::Ldt(p) | SourceRef::Ies(p) => p,
-        }
-    }
-    /// The scene-file key: `ldt` or `ies`.
-    pub fn key(&self) -> &'static str {
-        match self {
-            SourceRef::Ldt(_) => "ldt",
-            SourceRef::Ies(_) => "ies",
-        }
-    }
-    /// The reference for a path, by its extension (`.ies` and EULUMDAT `.ldt` → photometric
-    /// file, anything else → LDT image). Only the scene-file key depends on it: the file
-    /// itself is decoded by content.
-    pub fn from_path(path: &str) -> SourceRef {
-        let is_ies = std::path::Path::new(path)
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("ies") || e.eq_ignore_ascii_case("ldt"));
-        if is_ies {
-            SourceRef::Ies(path.to_string())
-        } else {
-            SourceRef::Ldt(path.to_string())
-        }
-    }
-}
-
-/// One luminaire as the user currently has it.
+/// One luminaire as the user currently has it: the scene file's description of it, edited (what
+/// Ctrl+S writes back), and where its distribution is on the GPU.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LightState {
-    /// Unique name.
-    pub name: String,
-    /// The distribution file.
-    pub source: SourceRef,
+    /// The light as the scene file would say it now: name, source as written (relative to the
+    /// scene file), pose, dimming, candela override, colour and switches.
+    pub desc: LightDesc,
     /// Layer of the GPU LDT texture array that holds the distribution.
     pub layer: usize,
-    /// Photometric centre, metres.
-    pub position: [f64; 3],
-    /// S, the main axis, unit length.
-    pub aim: [f64; 3],
-    /// O, unit length and orthogonal to `aim`.
-    pub orient: [f64; 3],
-    /// Dimming factor, ≥ 0.
-    pub intensity: f64,
-    /// The scene's `candela` override (cd for an LDT value of 1.0), if any.
-    pub candela: Option<f64>,
     /// The LDT's own candela scale (its metadata; 1.0 when absent).
     pub ldt_candela: f64,
-    /// Colour temperature, kelvin; `None` keeps the LDT's own colour.
-    pub cct_k: Option<f64>,
-    /// The light's own switch.
-    pub enabled: bool,
-    /// Whether the scene occludes this light (the scene file's `shadows`).
-    pub shadows: bool,
 }
 
 impl LightState {
     /// Candela of an LDT value of 1.0: the scene's override, else the LDT's metadata.
     pub fn candela_scale(&self) -> f64 {
-        self.candela.unwrap_or(self.ldt_candela)
+        self.desc.candela.unwrap_or(self.ldt_candela)
     }
 }
 
@@ -195,7 +140,7 @@ impl ViewState {
 
     /// Whether light `i` contributes to the picture: its own switch, and solo.
     pub fn is_lit(&self, i: usize) -> bool {
-        self.lights.get(i).is_some_and(|l| l.enabled) && self.solo.is_none_or(|s| s == i)
+        self.lights.get(i).is_some_and(|l| l.desc.enabled) && self.solo.is_none_or(|s| s == i)
     }
 
     /// Returns what changed since the last call and clears it.
@@ -227,7 +172,7 @@ impl ViewState {
             }
             Edit::AllEnabled(on) => {
                 for l in &mut self.lights {
-                    l.enabled = on;
+                    l.desc.enabled = on;
                 }
                 self.solo = None;
                 self.dirty.lights = true;
@@ -235,7 +180,7 @@ impl ViewState {
             Edit::Light(i, e) => {
                 light(i)?;
                 let mut l = self.lights[i].clone();
-                apply_light_edit(&mut l, e)?;
+                apply_light_edit(&mut l.desc, e)?;
                 if l != self.lights[i] {
                     self.lights[i] = l;
                     self.dirty.lights = true;
@@ -250,7 +195,7 @@ impl ViewState {
     pub fn set_source(
         &mut self,
         i: usize,
-        source: SourceRef,
+        source: LightSource,
         layer: usize,
         ldt_candela: f64,
     ) -> Result<(), Error> {
@@ -259,7 +204,7 @@ impl ViewState {
             .lights
             .get_mut(i)
             .ok_or_else(|| Error::Edit(format!("there is no light {i}; the scene has {n}")))?;
-        l.source = source;
+        l.desc.source = source;
         l.layer = layer;
         l.ldt_candela = ldt_candela;
         self.dirty.lights = true;
@@ -269,8 +214,12 @@ impl ViewState {
     /// Where a new distribution for light `i` should go in the texture array: the layer of another
     /// light already using `source`, else its own layer if no other light shares it (overwritten
     /// in place), else a new layer at the end.
-    pub fn plan_layer(&self, i: usize, source: &SourceRef, layer_count: usize) -> LayerPlan {
-        if let Some(other) = self.lights.iter().find(|l| &l.source == source) {
+    pub fn plan_layer(&self, i: usize, source: &LightSource, layer_count: usize) -> LayerPlan {
+        if let Some(other) = self
+            .lights
+            .iter()
+            .find(|l| l.desc.source.path() == source.path())
+        {
             return LayerPlan::Reuse(other.layer);
         }
         let own = self.lights.get(i).map(|l| l.layer);
@@ -297,8 +246,8 @@ impl ViewState {
 }
 
 impl ViewState {
-    /// The state of a loaded scene: its lights, their sources as written, and the LDT layers the
-    /// loader assigned.
+    /// The state of a loaded scene: its lights as the file describes them, and the LDT layers
+    /// the loader assigned.
     pub fn from_scene(scene: &gonio_render::Scene) -> ViewState {
         let lights = scene
             .desc
@@ -308,22 +257,9 @@ impl ViewState {
             .map(|(d, l)| {
                 let layer = l.ldt.unwrap_or(0);
                 LightState {
-                    name: l.name.clone(),
-                    source: match &d.source {
-                        gonio_render::LightSource::Ldt(p) => SourceRef::Ldt(p.clone()),
-                        gonio_render::LightSource::Ies(p)
-                        | gonio_render::LightSource::Photometry(p) => SourceRef::Ies(p.clone()),
-                    },
+                    desc: d.clone(),
                     layer,
-                    position: l.position,
-                    aim: d.aim,
-                    orient: d.orient,
-                    intensity: l.intensity,
-                    candela: d.candela,
                     ldt_candela: scene.ldts.get(layer).map_or(1.0, |x| x.meta.candela_scale),
-                    cct_k: l.cct_k,
-                    enabled: l.enabled,
-                    shadows: l.shadows,
                 }
             })
             .collect();
@@ -336,16 +272,8 @@ impl ViewState {
             .iter()
             .enumerate()
             .map(|(i, l)| gonio_render::Light {
-                name: l.name.clone(),
-                ldt: Some(l.layer),
-                position: l.position,
-                aim: l.aim,
-                orient: l.orient,
-                intensity: l.intensity,
-                candela_scale: l.candela_scale(),
-                cct_k: l.cct_k,
                 enabled: self.is_lit(i),
-                shadows: l.shadows,
+                ..gonio_render::Light::from_desc(&l.desc, l.layer, l.ldt_candela)
             })
             .collect()
     }
@@ -370,7 +298,7 @@ pub enum LayerPlan {
     Append(usize),
 }
 
-fn apply_light_edit(l: &mut LightState, e: LightEdit) -> Result<(), Error> {
+fn apply_light_edit(l: &mut LightDesc, e: LightEdit) -> Result<(), Error> {
     match e {
         LightEdit::Enabled(on) => l.enabled = on,
         LightEdit::Shadows(on) => l.shadows = on,
@@ -429,18 +357,21 @@ pub(crate) mod tests {
 
     pub(crate) fn light(name: &str, layer: usize) -> LightState {
         LightState {
-            name: name.into(),
-            source: SourceRef::Ies("downlight.ies".into()),
+            desc: LightDesc {
+                name: name.into(),
+                source: LightSource::Ies("downlight.ies".into()),
+                position: [0.0, 2.6, 0.0],
+                aim: [0.0, -1.0, 0.0],
+                orient: [1.0, 0.0, 0.0],
+                intensity: 1.0,
+                candela: None,
+                cct_k: Some(3000.0),
+                enabled: true,
+                shadows: true,
+                location: None,
+            },
             layer,
-            position: [0.0, 2.6, 0.0],
-            aim: [0.0, -1.0, 0.0],
-            orient: [1.0, 0.0, 0.0],
-            intensity: 1.0,
-            candela: None,
             ldt_candela: 900.0,
-            cct_k: Some(3000.0),
-            enabled: true,
-            shadows: true,
         }
     }
 
@@ -454,7 +385,7 @@ pub(crate) mod tests {
         assert!(s.take_dirty().lights, "a new state must be uploaded once");
         assert!(!s.take_dirty().lights);
         s.apply(Edit::Light(1, LightEdit::Intensity(0.25))).unwrap();
-        assert_eq!(s.lights()[1].intensity, 0.25);
+        assert_eq!(s.lights()[1].desc.intensity, 0.25);
         assert!(s.take_dirty().lights);
         assert!(s.is_modified());
         // The same value again changes nothing.
@@ -495,14 +426,14 @@ pub(crate) mod tests {
         // Tilt 45° towards +X: O = +X loses its part along S.
         s.apply(Edit::Light(0, LightEdit::Aim([1.0, -1.0, 0.0])))
             .unwrap();
-        let l = &s.lights()[0];
+        let l = &s.lights()[0].desc;
         let h = std::f64::consts::FRAC_1_SQRT_2;
         assert!((DVec3::from(l.aim) - DVec3::new(h, -h, 0.0)).length() < 1e-12);
         assert!((DVec3::from(l.orient) - DVec3::new(h, h, 0.0)).length() < 1e-12);
         // Aim along +X, parallel to nothing left of O: it falls back to the default (+Z).
         s.apply(Edit::Light(1, LightEdit::Aim([2.0, 0.0, 0.0])))
             .unwrap();
-        let l = &s.lights()[1];
+        let l = &s.lights()[1].desc;
         assert_eq!(l.aim, [1.0, 0.0, 0.0]);
         assert!(DVec3::from(l.orient).dot(DVec3::X).abs() < 1e-12);
         assert!((DVec3::from(l.orient).length() - 1.0).abs() < 1e-12);
@@ -540,7 +471,7 @@ pub(crate) mod tests {
     #[test]
     fn layers_are_shared_replaced_or_appended() {
         let mut s = state();
-        let other = SourceRef::Ldt("painted.exr".into());
+        let other = LightSource::Ldt("painted.exr".into());
         // Three lights share layer 0: a new file for one of them needs a new layer.
         assert_eq!(s.plan_layer(0, &other, 1), LayerPlan::Append(1));
         s.set_source(0, other.clone(), 1, 1.0).unwrap();
@@ -548,7 +479,7 @@ pub(crate) mod tests {
         assert_eq!(s.plan_layer(1, &other, 2), LayerPlan::Reuse(1));
         // Light 0 alone uses layer 1: another file for it overwrites that layer.
         assert_eq!(
-            s.plan_layer(0, &SourceRef::Ldt("x.hdr".into()), 2),
+            s.plan_layer(0, &LightSource::Ldt("x.hdr".into()), 2),
             LayerPlan::Replace(1)
         );
         assert_eq!(s.users_of_layer(0), [1, 2]);
@@ -616,7 +547,7 @@ pub(crate) mod tests {
         s.apply(Edit::Light(0, LightEdit::Intensity(0.0))).unwrap();
         assert_eq!(s.gpu_lights()[0].enabled, 0);
         // The layer follows a source swap.
-        s.set_source(1, SourceRef::Ldt("x.exr".into()), 1, 50.0)
+        s.set_source(1, LightSource::Ldt("x.exr".into()), 1, 50.0)
             .unwrap();
         assert_eq!(s.gpu_lights()[1].layer, 1);
     }
@@ -639,22 +570,13 @@ pub(crate) mod tests {
         assets.insert("a.hdr", ldt.encode(gonio_ldt::Format::Hdr).unwrap());
         let scene = gonio_render::Scene::load(text, "s.toml", &assets).unwrap();
         let s = ViewState::from_scene(&scene);
-        assert_eq!(s.lights()[1].name, "light-2");
-        assert_eq!(s.lights()[0].aim, [0.0, -1.0, 0.0]);
-        assert_eq!(s.lights()[0].source, SourceRef::Ldt("a.hdr".into()));
+        assert_eq!(s.lights()[1].desc.name, "light-2");
+        assert_eq!(s.lights()[0].desc.aim, [0.0, -1.0, 0.0]);
+        assert_eq!(s.lights()[0].desc.source, LightSource::Ldt("a.hdr".into()));
         assert_eq!(
             (s.lights()[0].candela_scale(), s.lights()[1].candela_scale()),
             (700.0, 50.0)
         );
         assert_eq!(s.render_lights(), scene.lights);
-    }
-
-    #[test]
-    fn source_kind_follows_the_extension() {
-        assert_eq!(
-            SourceRef::from_path("a/B.IES"),
-            SourceRef::Ies("a/B.IES".into())
-        );
-        assert_eq!(SourceRef::from_path("b.exr").key(), "ldt");
     }
 }

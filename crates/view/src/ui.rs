@@ -500,7 +500,9 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
 }
 
 fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
-    let l = m.state.lights()[i].clone();
+    let state = &m.state.lights()[i];
+    let (candela_scale, layer) = (state.candela_scale(), state.layer);
+    let l = state.desc.clone();
     let lit = m.state.is_lit(i);
     let id = ui.make_persistent_id(("light", i));
     egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, false)
@@ -632,8 +634,8 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
                     }
                 });
             }
-            ui.small(format!("{:.0} cd at LDT 1.0", l.candela_scale()));
-            if let Some(c) = m.polar.get(l.layer) {
+            ui.small(format!("{candela_scale:.0} cd at LDT 1.0"));
+            if let Some(c) = m.polar.get(layer) {
                 polar_plot(ui, c, 160.0);
             }
         });

@@ -14,6 +14,8 @@
 use toml_edit::{Array, DocumentMut, Item, Table, Value};
 
 use crate::error::Error;
+use gonio_render::LightDesc;
+
 use crate::state::LightState;
 
 /// Values are written rounded to this many decimals (micrometres for positions): enough for any
@@ -90,19 +92,19 @@ pub fn write_lights(
             Some(n) => n.to_string(),
             None => format!("light-{}", i + 1),
         };
-        if name != new.name {
+        if name != new.desc.name {
             return Err(changed(&format!(
                 "light {} is now called \"{name}\", not \"{}\"",
                 i + 1,
-                new.name
+                new.desc.name
             )));
         }
-        write_light(table, old, new);
+        write_light(table, &old.desc, &new.desc);
     }
     Ok(doc.to_string())
 }
 
-fn write_light(t: &mut Table, old: &LightState, new: &LightState) {
+fn write_light(t: &mut Table, old: &LightDesc, new: &LightDesc) {
     if new.source != old.source {
         // One source key per light: drop the others (`photometry` is read like `ies`).
         for other in ["ldt", "ies", "photometry"] {
@@ -154,8 +156,8 @@ fn write_light(t: &mut Table, old: &LightState, new: &LightState) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::SourceRef;
     use crate::state::tests::light;
+    use gonio_render::LightSource;
 
     const SCENE: &str = r#"# My living room.
 [camera]
@@ -184,7 +186,7 @@ position = [0.0, 2.6, 0.0]
 
     fn lights() -> Vec<LightState> {
         let mut b = light("b", 0);
-        b.cct_k = None;
+        b.desc.cct_k = None;
         vec![light("a", 0), b]
     }
 
@@ -198,9 +200,9 @@ position = [0.0, 2.6, 0.0]
     fn changed_keys_are_rewritten_in_place_keeping_comments_and_order() {
         let old = lights();
         let mut new = old.clone();
-        new[0].position = [0.5, 2.6, 0.1 + 0.2];
-        new[0].intensity = 0.25;
-        new[0].enabled = false;
+        new[0].desc.position = [0.5, 2.6, 0.1 + 0.2];
+        new[0].desc.intensity = 0.25;
+        new[0].desc.enabled = false;
         let out = write_lights(SCENE, "s.toml", &old, &new).unwrap();
         let want = SCENE
             .replace(
@@ -219,9 +221,9 @@ position = [0.0, 2.6, 0.0]
     fn new_keys_are_appended_and_cleared_ones_removed() {
         let old = lights();
         let mut new = old.clone();
-        new[0].cct_k = None;
-        new[1].cct_k = Some(2700.0);
-        new[1].source = SourceRef::Ldt("painted.exr".into());
+        new[0].desc.cct_k = None;
+        new[1].desc.cct_k = Some(2700.0);
+        new[1].desc.source = LightSource::Ldt("painted.exr".into());
         let out = write_lights(SCENE, "s.toml", &old, &new).unwrap();
         assert!(!out.contains("cct_k = 3000"), "{out}");
         let b = out.split("# The second one.").nth(1).unwrap();
@@ -243,8 +245,8 @@ position = [0.0, 2.6, 0.0]
         let old = lights();
         let mut new = old.clone();
         let h = std::f64::consts::FRAC_1_SQRT_2;
-        new[1].aim = [h, -h, 0.0];
-        new[1].orient = [h, h, 0.0];
+        new[1].desc.aim = [h, -h, 0.0];
+        new[1].desc.orient = [h, h, 0.0];
         let out = write_lights(SCENE, "s.toml", &old, &new).unwrap();
         let doc: DocumentMut = out.parse().unwrap();
         let aim: Vec<f64> = doc["light"][1]["aim"]
@@ -265,7 +267,7 @@ position = [0.0, 2.6, 0.0]
     fn a_file_whose_lights_changed_meanwhile_is_not_overwritten() {
         let old = lights();
         let mut new = old.clone();
-        new[0].intensity = 0.5;
+        new[0].desc.intensity = 0.5;
         let renamed = SCENE.replace("name = \"b\"", "name = \"z\"");
         let err = write_lights(&renamed, "s.toml", &old, &new)
             .unwrap_err()
@@ -286,11 +288,11 @@ position = [0.0, 2.6, 0.0]
         let text = "[camera]\nposition = [0, 1, 4]\nlook_at = [0, 1, 0]\n[[light]]\nies = \"x.ies\"\nposition = [0, 2, 0]\naim = [0, -1, 0]\n";
         let old = vec![light("light-1", 0)];
         let mut new = old.clone();
-        new[0].enabled = false;
+        new[0].desc.enabled = false;
         let out = write_lights(text, "s.toml", &old, &new).unwrap();
         assert!(out.ends_with("enabled = false\n"), "{out}");
         // A light that stops casting shadows gets the key; the scene parser reads it back.
-        new[0].shadows = false;
+        new[0].desc.shadows = false;
         let out = write_lights(text, "s.toml", &old, &new).unwrap();
         assert!(out.ends_with("shadows = false\n"), "{out}");
         let desc = gonio_render::parse_scene(&out, "s.toml").unwrap();

@@ -270,6 +270,30 @@ impl LightSource {
             LightSource::Ldt(p) | LightSource::Ies(p) | LightSource::Photometry(p) => p,
         }
     }
+
+    /// The scene-file key it is written under: `ldt`, `ies` or `photometry`.
+    pub fn key(&self) -> &'static str {
+        match self {
+            LightSource::Ldt(_) => "ldt",
+            LightSource::Ies(_) => "ies",
+            LightSource::Photometry(_) => "photometry",
+        }
+    }
+
+    /// The source a chosen file becomes, by its extension: `.ies` under `ies`, EULUMDAT's
+    /// `.ldt` under `photometry`, anything else an LDT image. Only the key depends on it: the
+    /// file itself is decoded by content.
+    pub fn from_path(path: &str) -> LightSource {
+        let ext = std::path::Path::new(path)
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("ies") => LightSource::Ies(path.to_string()),
+            Some("ldt") => LightSource::Photometry(path.to_string()),
+            _ => LightSource::Ldt(path.to_string()),
+        }
+    }
 }
 
 /// One `[[light]]`: a luminaire.

@@ -225,3 +225,24 @@ fn default_orient_is_orthogonal_to_any_aim() {
         );
     }
 }
+
+#[test]
+fn a_chosen_file_is_written_under_a_key_that_reads_back_as_the_same_source() {
+    for (path, key) in [
+        ("a/B.IES", "ies"),
+        ("c.LDT", "photometry"),
+        ("painted.exr", "ldt"),
+        ("no-extension", "ldt"),
+    ] {
+        let source = LightSource::from_path(path);
+        assert_eq!(source.key(), key, "{path}");
+        let text = format!(
+            "[camera]\nposition = [0, 1, 4]\nlook_at = [0, 1, 0]\n[[light]]\n{} = \"{}\"\n\
+             position = [0, 2, 0]\naim = [0, -1, 0]\n",
+            source.key(),
+            source.path()
+        );
+        let desc = parse_scene(&text, "s.toml").unwrap();
+        assert_eq!(desc.lights[0].source, source, "{path}");
+    }
+}
