@@ -89,3 +89,73 @@ pub fn shadow_depth() -> String {
 pub fn display() -> String {
     compose(&DISPLAY_MODULES)
 }
+
+/// The size of the WGSL struct `name` in the composed `wgsl` and the byte offset of each of its
+/// members, as naga lays it out: the shader's own view of a record, independent of any Rust
+/// struct (for tests).
+#[cfg(test)]
+pub(crate) fn struct_layout(wgsl: &str, name: &str) -> (usize, Vec<(String, usize)>) {
+    let module = naga::front::wgsl::parse_str(wgsl).expect("the composed shader parses");
+    // The WGSL front end lays structs out (member offsets and span) as WGSL requires.
+    let (_, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no struct {name} in the shader"));
+    let naga::TypeInner::Struct { members, span } = &ty.inner else {
+        panic!("{name} is not a struct");
+    };
+    let members = members
+        .iter()
+        .map(|m| (m.name.clone().unwrap_or_default(), m.offset as usize))
+        .collect();
+    (*span as usize, members)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::scene::SceneParams;
+    use crate::gpu::views::ViewRecord;
+    use crate::pass::display::DisplayParams;
+
+    /// `record_fields!(Type: a, b, c)`: `[("a", offset of a), …]` for [`assert_mirrors`].
+    macro_rules! record_fields {
+        ($t:ty: $($f:ident),* $(,)?) => {
+            [$((stringify!($f), std::mem::offset_of!($t, $f))),*]
+        };
+    }
+
+    /// Asserts that naga lays the struct `name` of the composed `wgsl` out as the Rust record
+    /// it is uploaded from: the same size (so arrays of it share a stride), and every member not
+    /// named `_…` (padding) at the offset `fields` gives it, none missing on either side.
+    fn assert_mirrors(wgsl: &str, name: &str, size: usize, fields: &[(&str, usize)]) {
+        let (span, members) = struct_layout(wgsl, name);
+        assert_eq!(size, span, "size of {name} (Rust, WGSL)");
+        let shader: Vec<(String, usize)> = members
+            .into_iter()
+            .filter(|(n, _)| !n.starts_with('_'))
+            .collect();
+        let rust: Vec<(String, usize)> = fields
+            .iter()
+            .filter(|(n, _)| !n.starts_with('_'))
+            .map(|&(n, o)| (n.to_string(), o))
+            .collect();
+        assert_eq!(
+            rust, shader,
+            "members of {name}, (name, byte offset): Rust, WGSL"
+        );
+    }
+
+    #[test]
+    fn every_uniform_record_is_laid_out_as_the_shader_reads_it() {
+        // The light records are checked through what `pack` writes (gpu/lights.rs).
+        let view = record_fields!(ViewRecord: view_proj, position, ambient, inv_range);
+        assert_mirrors(&forward(), "View", size_of::<ViewRecord>(), &view);
+        let scene = record_fields!(SceneParams: light_count, mono, shadow_texel, shadow_inv_range);
+        assert_mirrors(&forward(), "SceneParams", size_of::<SceneParams>(), &scene);
+        let params = record_fields!(DisplayParams: exposure, mode, encode_srgb, band_count,
+            log2_lux_min, log2_step, palette);
+        assert_mirrors(&display(), "Params", size_of::<DisplayParams>(), &params);
+    }
+}

@@ -191,27 +191,6 @@ impl LightBuffer {
 mod tests {
     use super::*;
 
-    /// The byte offset of each member of the WGSL struct `name`, as naga lays it out: the
-    /// shader's view of the record, independent of the Rust struct.
-    fn wgsl_offsets(name: &str) -> (u32, Vec<(String, u32)>) {
-        let wgsl = crate::shaders::forward();
-        let module = naga::front::wgsl::parse_str(&wgsl).expect("forward shader parses");
-        // The WGSL front end lays structs out (member offsets and span) as WGSL requires.
-        let (_, ty) = module
-            .types
-            .iter()
-            .find(|(_, t)| t.name.as_deref() == Some(name))
-            .expect("struct in the shader");
-        let naga::TypeInner::Struct { members, span } = &ty.inner else {
-            panic!("{name} is not a struct");
-        };
-        let members = members
-            .iter()
-            .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
-            .collect();
-        (*span, members)
-    }
-
     fn light(aim: [f64; 3], orient: [f64; 3], ldt: Option<usize>, enabled: bool) -> Light {
         Light {
             name: "a".into(),
@@ -229,15 +208,14 @@ mod tests {
 
     #[test]
     fn the_buffer_holds_what_the_shader_reads_frame_layer_colour_and_reach() {
-        let (span, members) = wgsl_offsets("Light");
+        let (stride, members) = crate::shaders::struct_layout(&crate::shaders::forward(), "Light");
         let at = |field: &str| {
             members
                 .iter()
                 .find(|(n, _)| n == field)
-                .map(|(_, o)| *o as usize)
+                .map(|(_, o)| *o)
                 .unwrap_or_else(|| panic!("no member {field}"))
         };
-        let stride = span as usize;
         assert_eq!(stride, 48, "the record is 48 bytes for the shader");
         // Frames with every kind of rotation, including half turns (w = 0), where building a
         // quaternion from a matrix is most fragile; orientations not yet orthogonal to the aim.

@@ -17,14 +17,14 @@ use crate::load::{Light, Scene};
 /// `SceneParams` in `shaders/light.wgsl`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
-struct SceneParams {
-    light_count: u32,
+pub(crate) struct SceneParams {
+    pub(crate) light_count: u32,
     /// 1 when the LDT array is single-channel.
-    mono: u32,
+    pub(crate) mono: u32,
     /// 2 / shadow-map size.
-    shadow_texel: f32,
+    pub(crate) shadow_texel: f32,
     /// 1 / the shadow maps' range.
-    shadow_inv_range: f32,
+    pub(crate) shadow_inv_range: f32,
 }
 
 /// View slots every scene brings for [`Renderer::render`](crate::Renderer::render) (slot 0 is

@@ -41,12 +41,12 @@ impl View {
 /// The record of `View` in `shaders/common.wgsl` (96 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
-struct ViewRecord {
-    view_proj: [[f32; 4]; 4],
-    position: [f32; 3],
-    ambient: f32,
-    inv_range: f32,
-    _pad: [f32; 3],
+pub(crate) struct ViewRecord {
+    pub(crate) view_proj: [[f32; 4]; 4],
+    pub(crate) position: [f32; 3],
+    pub(crate) ambient: f32,
+    pub(crate) inv_range: f32,
+    pub(crate) _pad: [f32; 3],
 }
 
 /// A uniform buffer of view slots and the bind group ([`GROUP_VIEW`](super::bindings::GROUP_VIEW))

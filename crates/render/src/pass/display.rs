@@ -24,15 +24,15 @@ const MAX_BANDS: usize = 16;
 /// `Params` in `shaders/tonemap.wgsl`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
-struct DisplayParams {
-    exposure: f32,
-    mode: u32,
-    encode_srgb: u32,
-    band_count: u32,
-    log2_lux_min: f32,
-    log2_step: f32,
-    _pad: [f32; 2],
-    palette: [[f32; 4]; MAX_BANDS + 1],
+pub(crate) struct DisplayParams {
+    pub(crate) exposure: f32,
+    pub(crate) mode: u32,
+    pub(crate) encode_srgb: u32,
+    pub(crate) band_count: u32,
+    pub(crate) log2_lux_min: f32,
+    pub(crate) log2_step: f32,
+    pub(crate) _pad: [f32; 2],
+    pub(crate) palette: [[f32; 4]; MAX_BANDS + 1],
 }
 
 impl DisplayParams {
