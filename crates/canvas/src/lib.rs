@@ -7,6 +7,8 @@
 //! more: filled rectangles with opacity, antialiased polylines (solid or dashed), copying one
 //! image into another, and antialiased TrueType text with measuring so labels can be laid out.
 //! The SVG twins of those pictures share the text pieces in [`svg`] (escaping, colours, points).
+//! Scales and labels share their numbers: [`nice_ceil`] and [`nice_step`] for round maxima and
+//! steps, [`significant`] for how many decimals a label prints.
 //!
 //! Text is rasterised by `ab_glyph` from the **Ubuntu Light** face that the
 //! `epaint_default_fonts` crate ships as bytes (the face egui draws its interface with), so no
@@ -25,7 +27,7 @@ mod stroke;
 pub mod svg;
 mod text;
 
-pub use number::significant;
+pub use number::{nice_ceil, nice_step, significant};
 pub use stroke::Point;
 pub use text::{Align, Rect, TextMetrics, TextStyle, VAlign, has_glyph, layout, measure};
 

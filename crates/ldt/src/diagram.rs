@@ -82,21 +82,6 @@ pub struct Diagram {
     pub shapes: Vec<Shape>,
 }
 
-/// A "nice" ring step (1, 2, 2.5 or 5 × 10^k) giving 3 to 6 rings up to `max`.
-pub fn ring_step(max: f64) -> f64 {
-    if !(max.is_finite() && max > 0.0) {
-        return 1.0;
-    }
-    let raw = max / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    for m in [1.0, 2.0, 2.5, 5.0, 10.0] {
-        if m * mag >= raw {
-            return m * mag;
-        }
-    }
-    10.0 * mag
-}
-
 /// Candela with thousands grouped by a space, no needless decimals.
 pub fn format_cd(v: f64) -> String {
     if v >= 1000.0 || v.fract() == 0.0 {
@@ -145,7 +130,7 @@ impl Diagram {
         let c0 = plane(0.0);
         let c90 = plane(PI / 2.0);
         let max = c0.iter().chain(&c90).map(|p| p.1).fold(0.0, f64::max);
-        let step = ring_step(max);
+        let step = gonio_canvas::nice_step(max);
         let rings = (max / step).ceil().max(1.0) as u32;
         let ring_max = step * f64::from(rings);
         let mut d = Diagram {
@@ -363,11 +348,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ring_steps_are_nice_numbers() {
-        assert_eq!(ring_step(1000.0), 200.0);
-        assert_eq!(ring_step(1200.0), 250.0);
-        assert_eq!(ring_step(4086.0), 1000.0);
-        assert_eq!(ring_step(37.0), 10.0);
+    fn candela_labels_group_thousands_and_drop_needless_decimals() {
         assert_eq!(format_cd(12500.0), "12 500");
         assert_eq!(format_cd(250.0), "250");
         assert_eq!(format_cd(2.5), "2.5");

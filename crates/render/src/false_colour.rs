@@ -58,20 +58,6 @@ pub struct Scale {
     pub bands: u32,
 }
 
-/// Rounds up to 1, 2 or 5 times a power of ten.
-pub fn nice_ceil(x: f64) -> f64 {
-    if !(x.is_finite() && x > 0.0) {
-        return 1.0;
-    }
-    let p = 10f64.powf(x.log10().floor());
-    for m in [1.0, 2.0, 5.0, 10.0] {
-        if m * p >= x * (1.0 - 1e-12) {
-            return m * p;
-        }
-    }
-    10.0 * p
-}
-
 fn srgb_to_linear(c: u8) -> f32 {
     let c = c as f32 / 255.0;
     if c <= 0.04045 {
@@ -111,7 +97,7 @@ impl FalseColour {
         let max = self
             .max_lux
             .filter(|m| m.is_finite() && *m > 0.0)
-            .unwrap_or_else(|| nice_ceil(max()));
+            .unwrap_or_else(|| gonio_canvas::nice_ceil(max(), &[1.0, 2.0, 5.0]));
         Scale {
             min_lux: max / 2f64.powf(bands as f64 * step),
             log2_step: step,
@@ -242,15 +228,6 @@ pub fn draw_legend(rgba: &mut [u8], width: u32, height: u32, scale: &Scale) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn nice_ceil_rounds_up_to_one_two_five() {
-        assert_eq!(nice_ceil(0.7), 1.0);
-        assert_eq!(nice_ceil(130.0), 200.0);
-        assert_eq!(nice_ceil(200.0), 200.0);
-        assert_eq!(nice_ceil(201.0), 500.0);
-        assert_eq!(nice_ceil(5001.0), 10000.0);
-    }
 
     #[test]
     fn bands_double_from_the_rounded_maximum_down() {

@@ -50,7 +50,7 @@ pub fn isoline_step(min: f64, max: f64) -> Option<f64> {
     if !(min.is_finite() && max.is_finite()) || range <= 1e-9 * max.abs().max(1e-12) {
         return None;
     }
-    Some(gonio_ldt::diagram::ring_step(range))
+    Some(gonio_canvas::nice_step(range))
 }
 
 /// The decimals a multiple of `step` needs to be written exactly (at most 6).

@@ -258,7 +258,7 @@ pub fn plot(
     let (fw, fh) = ((lu * s).round().max(1.0), (lv * s).round().max(1.0));
 
     // Ticks: the same round step in metres on both axes.
-    let step = gonio_ldt::diagram::ring_step(lu.max(lv));
+    let step = gonio_canvas::nice_step(lu.max(lv));
     let digits = decimals_for(step);
     let ticks = |len: f64| -> Vec<f64> {
         (0..)
