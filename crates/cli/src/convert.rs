@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 use gonio_ldt::diagram::Diagram;
 
-use crate::options::{refuse_existing, refuse_overwriting_inputs, write_output};
+use crate::options::{by_extension, refuse_existing, refuse_overwriting_inputs, write_output};
 
 /// The LDT file formats `ies2ldt` writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -140,19 +140,8 @@ fn bake_options(args: &Args, source: String) -> BakeOptions {
 }
 
 fn ldt_format_of(path: &Path) -> Result<OutFormat, Failure> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("hdr") => Ok(OutFormat::Hdr),
-        Some("exr") => Ok(OutFormat::Exr),
-        _ => Err(Failure::BadInput(format!(
-            "{}: the output must end in .hdr or .exr",
-            path.display()
-        ))),
-    }
+    let formats = [("hdr", OutFormat::Hdr), ("exr", OutFormat::Exr)];
+    by_extension(path, &formats, "the output", ".hdr or .exr")
 }
 
 /// Runs `ies2ldt`. `progress`: draw a progress bar on stderr during a batch (the binary passes
@@ -193,20 +182,9 @@ pub fn run(args: &Args, progress: bool) -> Result<Outcome, Failure> {
     };
     let diagram = match &args.diagram {
         Some(p) => {
-            let ext = p
-                .extension()
-                .and_then(|e| e.to_str())
-                .map(str::to_ascii_lowercase);
-            match ext.as_deref() {
-                Some("svg") => Some((p.clone(), false)),
-                Some("png") => Some((p.clone(), true)),
-                _ => {
-                    return Err(Failure::BadInput(format!(
-                        "{}: the diagram must end in .svg or .png",
-                        p.display()
-                    )));
-                }
-            }
+            let kinds = [("svg", false), ("png", true)];
+            let png = by_extension(p, &kinds, "the diagram", ".svg or .png")?;
+            Some((p.clone(), png))
         }
         None => None,
     };
@@ -262,10 +240,10 @@ fn walk(dir: &Path, rel: &Path, out: &mut Vec<(PathBuf, PathBuf)>) -> std::io::R
         let rel = rel.join(e.file_name());
         if path.is_dir() {
             walk(&path, &rel, out)?;
-        } else if path
-            .extension()
-            .is_some_and(|x| x.eq_ignore_ascii_case("ies") || x.eq_ignore_ascii_case("ldt"))
-        {
+        } else if matches!(
+            gonio_files::extension(&path).as_deref(),
+            Some("ies" | "ldt")
+        ) {
             out.push((path, rel));
         }
     }

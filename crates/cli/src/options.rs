@@ -140,12 +140,27 @@ pub fn write_output(
     })
 }
 
+/// The choice `path`'s extension (any case) names in `choices`, else bad input saying that
+/// `what` (e.g. "the output") must end in `expected` (e.g. ".hdr or .exr").
+pub fn by_extension<T: Copy>(
+    path: &Path,
+    choices: &[(&str, T)],
+    what: &str,
+    expected: &str,
+) -> Result<T, Failure> {
+    let ext = gonio_files::extension(path);
+    choices
+        .iter()
+        .find(|(e, _)| ext.as_deref() == Some(*e))
+        .map(|&(_, choice)| choice)
+        .ok_or_else(|| {
+            Failure::BadInput(format!("{}: {what} must end in {expected}", path.display()))
+        })
+}
+
 /// Bad input unless `path` ends in `.ext` (any case); `flag` names the option in the message.
 pub fn check_extension(path: &Path, ext: &str, flag: &str) -> Result<(), Failure> {
-    let ok = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case(ext));
+    let ok = gonio_files::extension(path).is_some_and(|e| e.eq_ignore_ascii_case(ext));
     if ok {
         Ok(())
     } else {

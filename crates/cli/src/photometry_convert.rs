@@ -42,18 +42,9 @@ enum Target {
 }
 
 fn target_of(path: &Path) -> Result<Target, Failure> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("ies") => Ok(Target::Ies),
-        Some("ldt") => Ok(Target::Eulumdat),
-        _ => Err(Failure::BadInput(format!(
-            "{}: the output must end in .ies (IES LM-63-2019) or .ldt (EULUMDAT)",
-            path.display()
-        ))),
-    }
+    let targets = [("ies", Target::Ies), ("ldt", Target::Eulumdat)];
+    let expected = ".ies (IES LM-63-2019) or .ldt (EULUMDAT)";
+    crate::options::by_extension(path, &targets, "the output", expected)
 }
 
 /// Run `gonio convert`: the line to print on success (what was written), or the failure.

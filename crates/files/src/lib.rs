@@ -13,11 +13,13 @@
 #[cfg(feature = "assets")]
 mod assets;
 mod error;
+mod path;
 mod write;
 
 #[cfg(feature = "assets")]
 pub use assets::FsAssets;
 pub use error::Error;
+pub use path::extension;
 pub use write::{
     Overwrite, folder_of, same_file, write_atomic, write_if_changed, write_new, write_with,
 };

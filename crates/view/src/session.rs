@@ -102,7 +102,7 @@ pub fn distribution_files(folder: &Path) -> Vec<String> {
         .flatten()
         .filter_map(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
-            let ext = Path::new(&name).extension()?.to_str()?.to_ascii_lowercase();
+            let ext = gonio_files::extension(Path::new(&name))?;
             (["hdr", "exr", "png", "ies", "ldt"].contains(&ext.as_str()) && !name.starts_with('.'))
                 .then_some(name)
         })

@@ -47,10 +47,7 @@ enum Kind {
 /// image signature (or failing that an image extension) means an LDT, and anything else is read
 /// as IES, whose parser then says what is wrong.
 fn kind(path: &std::path::Path, bytes: &[u8]) -> Kind {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
+    let ext = gonio_files::extension(path);
     if ext.as_deref() == Some("ies") {
         return Kind::Ies;
     }

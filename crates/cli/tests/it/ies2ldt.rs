@@ -138,6 +138,15 @@ fn bad_input_and_bad_arguments_exit_2_with_the_file_named() {
     assert_eq!(o.status.code(), Some(2));
     let o = ies2ldt(dir.path(), &["dl.ies", "-o", "x.tiff"]);
     assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("x.tiff") && e.contains("must end in .hdr or .exr"),
+        "{e}"
+    );
+    // The extension is read in any case.
+    let o = ies2ldt(dir.path(), &["dl.ies", "-o", "upper.EXR"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("upper.EXR").exists());
 }
 
 #[test]
@@ -223,6 +232,11 @@ fn diagram_is_written_as_svg_or_png() {
     assert!(dir.path().join("dl.exr").exists());
     let o = ies2ldt(dir.path(), &["dl.ies", "--diagram", "polar.pdf"]);
     assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("polar.pdf") && e.contains("must end in .svg or .png"),
+        "{e}"
+    );
 }
 
 #[test]
