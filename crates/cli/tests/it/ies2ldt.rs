@@ -121,28 +121,28 @@ fn an_input_is_never_overwritten() {
     assert_eq!(std::fs::read(dir.path().join("dl.ies")).unwrap(), before);
 }
 
+/// Asserts that `o` is a refusal of bad input (exit 2) whose message says each of `words`.
+fn assert_refused(o: &Output, words: &[&str]) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(words.iter().all(|w| e.contains(w)), "{e}");
+}
+
 #[test]
 fn bad_input_and_bad_arguments_exit_2_with_the_file_named() {
     let dir = scratch();
     std::fs::write(dir.path().join("junk.ies"), "not an ies file\n").unwrap();
     let o = ies2ldt(dir.path(), &["junk.ies"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("junk.ies"), "{}", stderr(&o));
+    assert_refused(&o, &["junk.ies"]);
     assert!(!dir.path().join("junk.hdr").exists());
     let o = ies2ldt(dir.path(), &["missing.ies"]);
     assert_eq!(o.status.code(), Some(2));
     let o = ies2ldt(dir.path(), &["dl.ies", "junk.ies"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--out-dir"));
+    assert_refused(&o, &["--out-dir"]);
     let o = ies2ldt(dir.path(), &["dl.ies", "--size", "8"]);
     assert_eq!(o.status.code(), Some(2));
     let o = ies2ldt(dir.path(), &["dl.ies", "-o", "x.tiff"]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
-    assert!(
-        e.contains("x.tiff") && e.contains("must end in .hdr or .exr"),
-        "{e}"
-    );
+    assert_refused(&o, &["x.tiff", "must end in .hdr or .exr"]);
     // The extension is read in any case.
     let o = ies2ldt(dir.path(), &["dl.ies", "-o", "upper.EXR"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -231,12 +231,7 @@ fn diagram_is_written_as_svg_or_png() {
     assert_eq!((png.width(), png.height()), (800, 800));
     assert!(dir.path().join("dl.exr").exists());
     let o = ies2ldt(dir.path(), &["dl.ies", "--diagram", "polar.pdf"]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
-    assert!(
-        e.contains("polar.pdf") && e.contains("must end in .svg or .png"),
-        "{e}"
-    );
+    assert_refused(&o, &["polar.pdf", "must end in .svg or .png"]);
 }
 
 #[test]
