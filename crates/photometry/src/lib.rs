@@ -8,7 +8,7 @@
 //! - [`distribution`]: [`Distribution`], the intensity I(θ, φ) over the full sphere in the
 //!   luminaire frame shared by every gonio crate, with the zonal flux;
 //! - [`summary`]: [`Summary`], the numbers a lighting designer checks;
-//! - [`write`]: [`to_ies`] (LM-63-2019) and [`to_eulumdat`], the tightest exact symmetry.
+//! - [`write`](mod@write): [`to_ies`] (LM-63-2019) and [`to_eulumdat`], the tightest exact symmetry.
 //!
 //! ```
 //! let bytes = b"IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 2 1 1 2 0 0 0\n1 1 0\n0 180\n0\n1000 1000\n";

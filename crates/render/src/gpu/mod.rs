@@ -4,10 +4,12 @@
 //! - [`bindings`]: the bind-group plan by update frequency and the slot numbers WGSL shares;
 //! - [`views`]: view (camera) records in one buffer, bound with dynamic offsets;
 //! - [`lights`]: the shader's light record and its storage buffer;
-//! - [`ldt_array`]: the LDT texture array, its format and each layer's reach;
-//! - [`scene`]: a scene's buffers and bind groups ([`GpuScene`]);
-//! - [`target`]: the HDR attachments a frame renders into;
-//! - [`readback`]: the one read-back of textures to the CPU.
+//! - `ldt_array`: the LDT texture array, its format and each layer's reach;
+//! - `scene`: a scene's buffers and bind groups ([`GpuScene`]);
+//! - `target`: the HDR attachments a frame renders into;
+//! - `readback`: the one read-back of textures to the CPU.
+//!
+//! (The modules without a link are the crate's own; what they offer is re-exported here.)
 
 pub mod bindings;
 pub mod context;
