@@ -1915,12 +1915,12 @@ fn shadow_markdown(s: &mut String, sh: &ShadowReport) {
 }
 
 /// A figure with two decimals (milliseconds).
-pub fn f2(x: f64) -> String {
+fn f2(x: f64) -> String {
     format!("{x:.2}")
 }
 
 /// A figure with three decimals (ratios).
-pub fn f3(x: f64) -> String {
+fn f3(x: f64) -> String {
     format!("{x:.3}")
 }
 

@@ -12,8 +12,8 @@ pub fn nice_ceil(x: f64, mantissas: &[f64]) -> f64 {
         return 1.0;
     }
     let p = 10f64.powf(x.log10().floor());
-    // The tolerance keeps a value that is already nice but for rounding (199.99999999999997)
-    // from moving to the next mantissa.
+    // The tolerance keeps a value that is nice but for rounding (200.00000000000003, one ulp
+    // above 200) from moving up to the next mantissa.
     mantissas
         .iter()
         .map(|m| m * p)
@@ -57,6 +57,7 @@ mod tests {
             (130.0, 200.0),
             (200.0, 200.0),
             (199.99999999999997, 200.0),
+            (200.00000000000003, 200.0),
             (201.0, 500.0),
             (5001.0, 10000.0),
             (0.0, 1.0),

@@ -1,7 +1,8 @@
 //! How gonio's front ends (the CLI, the viewer, xtask) touch files, so that each rule is written
 //! once: every write is atomic (a temporary file in the destination's folder, flushed, then renamed
 //! onto it, so a reader or a crash never sees half a file), a no-clobber variant refuses to replace
-//! an existing file, and [`FsAssets`] (feature `assets`) is the renderer's
+//! an existing file, [`extension`] reads a file name's extension one way (lowercased) for
+//! every choice the front ends make by name, and [`FsAssets`] (feature `assets`) is the renderer's
 //! [`AssetReader`](gonio_render::AssetReader) over the scene file's folder.
 //!
 //! The libraries below the front ends never touch the file system; this crate sits between the
