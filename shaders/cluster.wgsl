@@ -18,8 +18,12 @@ struct ClusterParams {
     // Slice 0 is depths 0..z1; slice k ≥ 1 begins at z1 · e^((k − 1) / log_scale).
     z1: f32,
     log_scale: f32,
+    // The relative tolerance f, or 0. With f > 0 a list is two words per light, brightest
+    // bound first: the light's index and the bits of the sum of the bounds from it to the end
+    // of the list; a fragment stops once that sum is below f × the least channel of what it
+    // has gathered (see crates/render/src/gpu/clusters.rs).
+    relative: f32,
     _pad0: f32,
-    _pad1: f32,
 }
 
 // The count of a range that stands for every light.
@@ -27,7 +31,8 @@ const ALL_LIGHTS: u32 = 0xFFFFFFFFu;
 
 @group(GROUP_SCENE) @binding(BINDING_CLUSTER_PARAMS) var<uniform> clusters: ClusterParams;
 // Per cluster (index (slice · tiles up + tile y) · tiles across + tile x, tile y from the
-// bottom): the offset of its list in `cluster_lights` and its length, or ALL_LIGHTS.
+// bottom): the offset of its list in `cluster_lights` (in words) and its length (in lights),
+// or ALL_LIGHTS.
 @group(GROUP_SCENE) @binding(BINDING_CLUSTERS) var<storage, read> cluster_ranges: array<vec2<u32>>;
 @group(GROUP_SCENE) @binding(BINDING_CLUSTER_LIGHTS) var<storage, read> cluster_lights: array<u32>;
 

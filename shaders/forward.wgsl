@@ -161,14 +161,24 @@ fn fs_main(in: VsOut) -> FsOut {
     var lum = vec3<f32>(0.0);
     var ill = vec3<f32>(0.0);
     // Only the lights of this fragment's cluster, in index order (see cluster.wgsl); every
-    // light where the cluster says so.
+    // light where the cluster says so. With a relative tolerance, brightest bound first, until
+    // what the rest of the list could add is below that fraction of what is gathered.
     let range = cluster_range(in.world);
     let every = range.y == ALL_LIGHTS;
     let count = select(range.y, scene.light_count, every);
+    let relative = clusters.relative;
+    let stride = select(1u, 2u, relative > 0.0);
     for (var k = 0u; k < count; k++) {
         var i = k;
         if !every {
-            i = cluster_lights[range.x + k];
+            let at = range.x + k * stride;
+            if stride == 2u {
+                let rest = bitcast<f32>(cluster_lights[at + 1u]);
+                if rest < relative * min(ill.r, min(ill.g, ill.b)) {
+                    break;
+                }
+            }
+            i = cluster_lights[at];
         }
         let lit = shade(lights[i], in.world, n, v, m);
         lum += lit.lum;

@@ -68,7 +68,7 @@ pub use output::{encode_exr, encode_png};
 pub use pass::forward::ForwardPass;
 pub use renderer::Renderer;
 pub use scene::{
-    DEFAULT_CULL_LUX, DEFAULT_LDT_SIZE, Exposure, IndirectDesc, LightDesc, LightSource, ModelDesc,
-    RenderSettings, SceneDesc, Shading, ToneCurve, Transform, default_orient, orthogonalise,
-    parse_scene,
+    DEFAULT_CULL_LUX, DEFAULT_CULL_RELATIVE, DEFAULT_LDT_SIZE, Exposure, IndirectDesc, LightDesc,
+    LightSource, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve, Transform,
+    default_orient, orthogonalise, parse_scene,
 };

@@ -11,15 +11,24 @@
 //! A scene the renderer refuses to upload (more shadowed lights than its cube-map arrays hold)
 //! is a row "refused: <message>", not a failed run. (c) `gonio calc` of the office's work plane:
 //! `gonio_calc::compute` on all four zone grids of the scene file, every one of the 400
-//! luminaires, exact shadow rays; goal ≤ 10 s.
+//! luminaires, exact shadow rays; goal ≤ 10 s. (d) What the frame goals ask of any culling:
+//! on the grid rows' lightings, at points of the floor and of the desk-top plane (exact shadow
+//! rays), the fewest lights a point must shade for what it leaves out to stay below 0.1 lx, 1 %,
+//! 2 % and 5 % of its illuminance, counted by an oracle that knows every light's true share
+//! there and keeps the largest ([`lights_needed`]): a lower bound for any method that shades a
+//! subset of the lights exactly, set beside what a goal leaves (its ratio × the 8-light row's 8
+//! lights, the frame time being linear in the lights shaded).
 
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result, ensure};
+use glam::DVec3;
 use gonio_calc::{Occluder, compute, parse_grids};
+use gonio_raycast::{DirectLight, RayCache};
 use gonio_render::{FrameSettings, GpuScene, Scene, Shading};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::harness::gpu::Span;
@@ -52,6 +61,10 @@ struct Sizes {
     calc_one_grid: bool,
     /// Shadow-map face side instead of the scene's (the smoke run's tiny maps).
     map_size: Option<u32>,
+    /// Relative tolerances (`[render] cull_relative`) the grid rows are also timed at.
+    relative: Vec<f64>,
+    /// Spacing of the oracle's points on the floor and the desk-top plane, metres.
+    oracle_spacing: f64,
 }
 
 impl Sizes {
@@ -65,6 +78,8 @@ impl Sizes {
                 calc_runs: 1,
                 calc_one_grid: true,
                 map_size: Some(32),
+                relative: vec![0.05],
+                oracle_spacing: 8.0,
             }
         } else {
             Sizes {
@@ -75,6 +90,8 @@ impl Sizes {
                 calc_runs: 3,
                 calc_one_grid: false,
                 map_size: None,
+                relative: vec![0.02, 0.05],
+                oracle_spacing: 1.0,
             }
         }
     }
@@ -137,6 +154,26 @@ pub struct OfficeCalc {
     pub e_avg: f64,
 }
 
+/// The tolerances the oracle counts for: what a point may leave out, as (lux, fraction of its
+/// illuminance); the larger of the two applies.
+const ORACLE_TOLERANCES: [(f64, f64); 4] = [(0.1, 0.0), (0.0, 0.01), (0.0, 0.02), (0.0, 0.05)];
+
+/// What one grid lighting asks of any culling (part (d) of the module doc).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OracleRow {
+    /// Lights of the grid.
+    pub lights: usize,
+    /// Points counted (lit ones: at least 1 lx).
+    pub points: usize,
+    /// Their average illuminance, lux.
+    pub e_avg: f64,
+    /// Per tolerance of [`ORACLE_TOLERANCES`]: the lights a point must shade, averaged over the
+    /// points.
+    pub needed: Vec<f64>,
+    /// The same, at the point that needs most.
+    pub needed_max: Vec<usize>,
+}
+
 /// Everything the office experiment measured.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OfficeReport {
@@ -144,6 +181,77 @@ pub struct OfficeReport {
     pub rows: Vec<LightsRow>,
     /// The work plane's calculation.
     pub calc: OfficeCalc,
+    /// What the frame goals ask of any culling, per grid lighting.
+    pub oracle: Vec<OracleRow>,
+}
+
+/// The fewest of `shares` (each light's lux at one point, any order) whose sum leaves less than
+/// `tolerance` lux out: the largest are taken first, which no other choice beats.
+pub fn lights_needed(shares: &mut [f64], tolerance: f64) -> usize {
+    shares.sort_by(|a, b| b.total_cmp(a));
+    let mut left: f64 = shares.iter().sum();
+    let mut k = 0;
+    while k < shares.len() && left >= tolerance {
+        left -= shares[k];
+        k += 1;
+    }
+    k
+}
+
+/// The oracle's row for `scene` (its lights all on and occluded): points every `spacing` metres
+/// on the floor (y = 0) and on the desk-top plane (0.75 m) of the plan, facing up; points
+/// below 1 lx (inside the core, under a desk in the dark) are not counted.
+fn oracle(scene: &Scene, occluder: &Occluder, spacing: f64) -> OracleRow {
+    let (lo, hi) = scene.mesh.bounds().unwrap_or(([0.0; 3], [0.0; 3]));
+    let (nx, nz) = (
+        ((f64::from(hi[0] - lo[0]) / spacing).floor() as usize).max(1),
+        ((f64::from(hi[2] - lo[2]) / spacing).floor() as usize).max(1),
+    );
+    let points: Vec<DVec3> = (0..nx * nz)
+        .flat_map(|k| {
+            let x = f64::from(lo[0]) + spacing * ((k % nx) as f64 + 0.5);
+            let z = f64::from(lo[2]) + spacing * ((k / nx) as f64 + 0.5);
+            // A millimetre above the plane, as a calculation grid lies on its surface.
+            [0.001, 0.751].map(|y| DVec3::new(x, f64::from(lo[1]) + y, z))
+        })
+        .collect();
+    let sources: Vec<DirectLight> = scene
+        .lights
+        .iter()
+        .map(|l| DirectLight::of(scene, l))
+        .collect();
+    let per_point: Vec<(f64, Vec<usize>)> = points
+        .par_iter()
+        .map_init(
+            || RayCache::new(sources.len()),
+            |cache, &p| {
+                let mut shares: Vec<f64> = sources
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| s.illuminance(occluder, cache, k, p, DVec3::Y))
+                    .collect();
+                let e: f64 = shares.iter().sum();
+                let needed = ORACLE_TOLERANCES
+                    .iter()
+                    .map(|&(lux, fraction)| lights_needed(&mut shares, lux.max(fraction * e)))
+                    .collect();
+                (e, needed)
+            },
+        )
+        .filter(|(e, _)| *e >= 1.0)
+        .collect();
+    let n = per_point.len().max(1) as f64;
+    OracleRow {
+        lights: scene.lights.len(),
+        points: per_point.len(),
+        e_avg: per_point.iter().map(|(e, _)| e).sum::<f64>() / n,
+        needed: (0..ORACLE_TOLERANCES.len())
+            .map(|j| per_point.iter().map(|(_, k)| k[j] as f64).sum::<f64>() / n)
+            .collect(),
+        needed_max: (0..ORACLE_TOLERANCES.len())
+            .map(|j| per_point.iter().map(|(_, k)| k[j]).max().unwrap_or(0))
+            .collect(),
+    }
 }
 
 fn load() -> Result<Scene> {
@@ -159,17 +267,21 @@ fn load() -> Result<Scene> {
 pub fn run(b: &mut Bench) -> Result<OfficeReport> {
     let sizes = Sizes::of(b.config.quick);
     let office = load()?;
-    let mut lightings: Vec<(&str, Scene)> = Vec::new();
-    for &n in &sizes.counts {
-        let mut s = office.clone();
-        s.lights = light_grid(&office, n);
-        lightings.push(("grid", s));
+    let mut lightings: Vec<(String, Scene)> = Vec::new();
+    for f in std::iter::once(0.0).chain(sizes.relative.iter().copied()) {
+        for &n in &sizes.counts {
+            let mut s = office.clone();
+            s.lights = light_grid(&office, n);
+            s.desc.render.cull_relative = f;
+            lightings.push((grid_layout(f), s));
+        }
     }
     if sizes.committed {
-        lightings.push(("office", office.clone()));
+        lightings.push(("office".into(), office.clone()));
     }
     let mut rows = Vec::new();
     for (layout, mut scene) in lightings {
+        let layout = layout.as_str();
         scene.desc.render.shadows = true;
         if let Some(n) = sizes.map_size {
             scene.desc.render.shadow_map_size = n;
@@ -199,7 +311,33 @@ pub fn run(b: &mut Bench) -> Result<OfficeReport> {
         "office: calc of {} points × {} lights in {:.0} ms (goal {:.0} ms), Ē {:.0} lx",
         calc.points, calc.lights, calc.median_ms, calc.goal_ms, calc.e_avg
     ));
-    Ok(OfficeReport { rows, calc })
+    let occluder = Occluder::new(&office.mesh);
+    let mut rows_oracle = Vec::new();
+    for &n in &sizes.counts {
+        let mut s = office.clone();
+        s.lights = light_grid(&office, n);
+        for l in &mut s.lights {
+            l.shadows = true;
+        }
+        let o = oracle(&s, &occluder, sizes.oracle_spacing);
+        b.say(&format!(
+            "office: {n} lights, Ē {:.0} lx at {} points: a point needs {} lights (0.1 lx, 1 %, \
+             2 %, 5 % left out)",
+            o.e_avg,
+            o.points,
+            o.needed
+                .iter()
+                .map(|k| format!("{k:.0}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        rows_oracle.push(o);
+    }
+    Ok(OfficeReport {
+        rows,
+        calc,
+        oracle: rows_oracle,
+    })
 }
 
 /// One lighting's row: uploaded (or refused), its first frame, cached frames, one light moved.
@@ -344,6 +482,15 @@ fn calc(office: &Scene, sizes: &Sizes) -> Result<OfficeCalc> {
     })
 }
 
+/// The layout name of the grid rows at relative tolerance `f`: `"grid"` when exact.
+fn grid_layout(f: f64) -> String {
+    if f > 0.0 {
+        format!("grid, cull_relative {f}")
+    } else {
+        "grid".into()
+    }
+}
+
 /// The report's section.
 pub fn markdown(s: &mut String, r: &OfficeReport) {
     let _ = writeln!(s, "## Office floor\n");
@@ -358,12 +505,15 @@ pub fn markdown(s: &mut String, r: &OfficeReport) {
          with copies of its downlight on a grid under the ceiling, \"office\" with its own 400 \
          luminaires. Cached: median of frames that render no shadow face; first frame: every face \
          rendered; one light moved: 1 cm before each frame. Ratio: cached frame ÷ the cached frame \
-         of the first grid row. Goals (issue 25): 512 lights ≤ 3×, 2,048 ≤ 6×.\n"
+         of the first row of the same layout. Goals (issue 25): 512 lights ≤ 3×, 2,048 ≤ 6×, \
+         with lists exact to `cull_lux` (\"grid\"); the \"cull_relative f\" rows let a \
+         fragment leave out up to f of its lux as well (not what the goals ask).\n"
     );
-    let base = r
-        .rows
-        .iter()
-        .find(|x| x.refused.is_none() && x.layout == "grid");
+    let base = |layout: &str| {
+        r.rows
+            .iter()
+            .find(|x| x.refused.is_none() && x.layout == layout)
+    };
     let mut t = Table::new(
         s,
         &[
@@ -382,9 +532,9 @@ pub fn markdown(s: &mut String, r: &OfficeReport) {
     for x in &r.rows {
         let goal = GOALS
             .iter()
-            .find(|(n, _)| *n == x.lights && x.layout == "grid")
+            .find(|(n, _)| *n == x.lights && x.layout.starts_with("grid"))
             .map(|&(_, g)| g);
-        let ratio = base
+        let ratio = base(&x.layout)
             .filter(|_| x.refused.is_none())
             .map(|b| x.cached_ms / b.cached_ms);
         let verdict = match (goal, ratio) {
@@ -444,4 +594,70 @@ pub fn markdown(s: &mut String, r: &OfficeReport) {
         },
         c.e_avg
     );
+    let _ = writeln!(
+        s,
+        "What the frame goals ask of any culling: at points of the floor and the desk-top plane \
+         (1 m apart, exact shadow rays, points under 1 lx not counted), the fewest lights a \
+         point must shade for what it leaves out to stay below the tolerance, counted by an \
+         oracle that knows every light's true share there and keeps the largest: a lower bound \
+         for any method that shades a subset of the lights exactly (the clusters' bounds know \
+         less). \"goal leaves\": the ratio goal × the 8 lights of the first row, the frame time \
+         being linear in the lights shaded (see the ratios above).\n"
+    );
+    let mut t = Table::new(
+        s,
+        &[
+            ("lights", R),
+            ("Ē", R),
+            ("points", R),
+            ("≤ 0.1 lx", R),
+            ("≤ 1 %", R),
+            ("≤ 2 %", R),
+            ("≤ 5 %", R),
+            ("goal leaves", R),
+        ],
+    );
+    let first = r.oracle.first().map_or(0, |o| o.lights);
+    for o in &r.oracle {
+        let cell = |j: usize| {
+            o.needed.get(j).map_or(String::new(), |k| {
+                format!("{k:.0} (max {})", o.needed_max.get(j).copied().unwrap_or(0))
+            })
+        };
+        let leaves = GOALS
+            .iter()
+            .find(|(n, _)| *n == o.lights)
+            .map_or(String::new(), |&(_, g)| format!("{:.0}", g * first as f64));
+        t.row(&[
+            &o.lights,
+            &format!("{:.0} lx", o.e_avg),
+            &o.points,
+            &cell(0),
+            &cell(1),
+            &cell(2),
+            &cell(3),
+            &leaves,
+        ]);
+    }
+    t.end();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lights_needed;
+
+    /// Shares 5, 3, 1, 0.5, 0.5 lux (10 in all, given out of order): leaving out less than
+    /// 0.1 lx takes all five; less than 1 lx, four (after the 5, 3 and 1, the 0.5 + 0.5 = 1
+    /// left is not less); less than 2.5 lx, the 5 and 3 (2 left); less than 11 lx, none.
+    #[test]
+    fn the_oracle_keeps_the_largest_shares_until_what_is_left_is_below_the_tolerance() {
+        let shares = [0.5, 3.0, 0.5, 5.0, 1.0];
+        for (tolerance, want) in [(0.1, 5), (1.0, 4), (2.5, 2), (11.0, 0)] {
+            assert_eq!(
+                lights_needed(&mut shares.clone(), tolerance),
+                want,
+                "{tolerance}"
+            );
+        }
+    }
 }

@@ -70,7 +70,8 @@ fn check_shadows(sh: &serde_json::Value, config: &Config) {
 fn check_office(office: &serde_json::Value) {
     let rows = office["rows"].as_array().expect("office rows");
     let lights: Vec<u64> = rows.iter().map(|r| r["lights"].as_u64().unwrap()).collect();
-    assert_eq!(lights, [2, 3]);
+    assert_eq!(lights, [2, 3, 2, 3], "exact, then at a relative tolerance");
+    assert_eq!(rows[2]["layout"], "grid, cull_relative 0.05");
     for r in rows {
         if r["refused"].is_string() {
             continue;
@@ -84,6 +85,27 @@ fn check_office(office: &serde_json::Value) {
         assert!((n..=6 * n).contains(&first), "{first} faces for {n} lights");
         let moved = r["moved_light_faces"].as_u64().unwrap();
         assert!((1..=6).contains(&moved), "{moved} faces for one light");
+    }
+    // The oracle: a row per grid lighting, lit points, and per tolerance a count of lights
+    // within 0..=lights, fewer (or as many) for 5 % than for 1 %.
+    let oracle = office["oracle"].as_array().expect("office oracle");
+    let counted: Vec<u64> = oracle
+        .iter()
+        .map(|o| o["lights"].as_u64().unwrap())
+        .collect();
+    assert_eq!(counted, [2, 3]);
+    for o in oracle {
+        assert!(o["points"].as_u64().unwrap() > 0, "{o}");
+        let n = o["lights"].as_f64().unwrap();
+        let needed: Vec<f64> = o["needed"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(needed.len(), 4, "{o}");
+        assert!(needed.iter().all(|k| (0.0..=n).contains(k)), "{o}");
+        assert!(needed[3] <= needed[1], "{o}");
     }
     let calc = &office["calc"];
     assert_eq!(calc["lights"], 400);

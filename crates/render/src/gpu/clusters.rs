@@ -37,6 +37,15 @@
 //! the few lights it would skip (on lavapipe every storage read is a loop over the SIMD lanes),
 //! and shading every light is the unculled frame itself.
 //!
+//! **A relative tolerance** (`[render] cull_relative`, a fraction f, default 0: off) is for
+//! buildings, where hundreds of lights each add a little everywhere and a list exact to
+//! 0.1 lx in total must keep nearly all of them. The lists then keep their lights brightest
+//! bound first, each with the sum of the bounds from it to the end of the list; a fragment
+//! stops as soon as that sum is below f times the least channel of what it has gathered. What
+//! it skips is then less than `cull_lux` (the lights left out of the list) plus f × E (the rest
+//! of the list), E its unculled illuminance in each channel. Such lists never take the
+//! every-light path for being dense: the order is what lets a fragment stop.
+//!
 //! The lists are made on the CPU (the depth slices spread over its threads), when the view,
 //! the shading mode, the lights, their LDTs or the threshold changed since the last frame; the
 //! last two are kept, so frames alternating two modes on one view upload them again. A list
@@ -57,9 +66,10 @@ pub const CLUSTER_DIMS: [u32; 3] = [16, 9, 24];
 pub const CLUSTER_COUNT: usize = (CLUSTER_DIMS[0] * CLUSTER_DIMS[1] * CLUSTER_DIMS[2]) as usize;
 /// The count of a cluster whose fragments shade every light (`ALL_LIGHTS` in `cluster.wgsl`).
 pub(crate) const ALL_LIGHTS: u32 = u32::MAX;
-/// Most light indices the list buffer holds (16 MiB; 4,854 per cluster on average at the
-/// full grid), within the adapter's storage-binding limit.
-const MAX_INDICES: u64 = 1 << 22;
+/// Most words the list buffer holds (64 MiB; 4,854 lights per cluster on average at the full
+/// grid, half as many with a relative tolerance's two words per light), within the adapter's
+/// storage-binding limit.
+const MAX_INDICES: u64 = 1 << 24;
 /// Bins of a [`Profile`].
 pub const PROFILE_BINS: usize = 128;
 
@@ -303,7 +313,9 @@ pub(crate) struct Assignment {
     /// Per cluster (index (slice · tiles up + tile y) · tiles across + tile x): the offset of
     /// its list in `indices` and its length, or [`ALL_LIGHTS`].
     pub ranges: Vec<[u32; 2]>,
-    /// The lists, one after another, each in ascending light order.
+    /// The lists, one after another: each in ascending light order, or, with a relative
+    /// tolerance, brightest bound first with each light index followed by the bits of the f32
+    /// sum of the bounds from it to the end of its list (two words per light).
     pub indices: Vec<u32>,
     /// Clusters that shade every light because their list did not fit.
     pub overflowed: usize,
@@ -312,9 +324,16 @@ pub(crate) struct Assignment {
 }
 
 /// The light lists of `grid`'s clusters for `lights`, leaving out of each cluster lights whose
-/// bounds add up to less than `cull_lux` (> 0), in at most `capacity` indices. The depth slices
-/// are shared among the CPU's threads; their lists are joined in cluster order.
-pub(crate) fn assign(grid: &Grid, lights: &[Reach], cull_lux: f64, capacity: usize) -> Assignment {
+/// bounds add up to less than `cull_lux` (> 0), in at most `capacity` words; `relative`: the
+/// lists of a relative tolerance (brightest first, with their sums; see the module doc). The
+/// depth slices are shared among the CPU's threads; their lists are joined in cluster order.
+pub(crate) fn assign(
+    grid: &Grid,
+    lights: &[Reach],
+    cull_lux: f64,
+    relative: bool,
+    capacity: usize,
+) -> Assignment {
     let [nx, ny, nz] = CLUSTER_DIMS;
     let per_slice = (nx * ny) as usize;
     // Below this, a light's bound is taken from its peak without finding its angle: all such
@@ -329,7 +348,7 @@ pub(crate) fn assign(grid: &Grid, lights: &[Reach], cull_lux: f64, capacity: usi
                 lists.push(cluster_list(
                     grid,
                     lights,
-                    cull_lux,
+                    (cull_lux, relative),
                     faint,
                     c,
                     &mut keep,
@@ -372,6 +391,7 @@ pub(crate) fn assign(grid: &Grid, lights: &[Reach], cull_lux: f64, capacity: usi
         ranges: Vec::with_capacity(CLUSTER_COUNT),
         ..Default::default()
     };
+    let stride = if relative { 2 } else { 1 };
     for slice in slices {
         let slice = if slice.len() == per_slice {
             slice
@@ -390,7 +410,8 @@ pub(crate) fn assign(grid: &Grid, lights: &[Reach], cull_lux: f64, capacity: usi
                     out.overflowed += 1;
                 }
                 Some(keep) => {
-                    out.ranges.push([offset as u32, keep.len() as u32]);
+                    out.ranges
+                        .push([offset as u32, (keep.len() / stride) as u32]);
                     out.indices.extend_from_slice(&keep);
                 }
             }
@@ -402,14 +423,16 @@ pub(crate) fn assign(grid: &Grid, lights: &[Reach], cull_lux: f64, capacity: usi
 /// The list of cluster `[ix, iy, iz]` of `grid` in ascending light order (empty where it holds
 /// no geometry), or `None` when it would hold at least 7/8 of the lights: shading the few
 /// others too (they add what they add, exactly as unculled) is cheaper than reading an index
-/// per light. `keep` and `left_out` are scratch space.
+/// per light. With `relative`, the list of a relative tolerance instead: brightest bound
+/// first, each index followed by its sum's bits, never `None`. `keep` and `left_out` are
+/// scratch space.
 fn cluster_list(
     grid: &Grid,
     lights: &[Reach],
-    cull_lux: f64,
+    (cull_lux, relative): (f64, bool),
     faint: f64,
     [ix, iy, iz]: [u32; 3],
-    keep: &mut Vec<u32>,
+    keep: &mut Vec<(f64, u32)>,
     left_out: &mut Vec<(f64, u32)>,
 ) -> Option<Vec<u32>> {
     let Some(aabb) = grid.occupied_box(ix, iy, iz) else {
@@ -431,7 +454,7 @@ fn cluster_list(
             bound = l.bound(d2, centre, radius);
         }
         if bound >= cull_lux {
-            keep.push(i as u32);
+            keep.push((bound, i as u32));
         } else if bound > 0.0 {
             left_out.push((bound, i as u32));
             sum += bound;
@@ -445,15 +468,29 @@ fn cluster_list(
             if sum < cull_lux * (1.0 - 1e-9) {
                 break;
             }
-            keep.push(i);
+            keep.push((b, i));
             sum -= b;
         }
+    }
+    if relative {
+        keep.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let mut words = vec![0; 2 * keep.len()];
+        let mut rest = 0.0f64;
+        for (k, &(b, i)) in keep.iter().enumerate().rev() {
+            rest += b;
+            words[2 * k] = i;
+            // Rounded up, so the f32 never says less than the f64 sum.
+            let r = rest as f32;
+            let r = if f64::from(r) < rest { r.next_up() } else { r };
+            words[2 * k + 1] = r.to_bits();
+        }
+        return Some(words);
     }
     if !keep.is_empty() && keep.len() * 8 >= lights.len() * 7 {
         return None;
     }
-    keep.sort_unstable();
-    Some(keep.clone())
+    keep.sort_unstable_by_key(|&(_, i)| i);
+    Some(keep.iter().map(|&(_, i)| i).collect())
 }
 
 /// `ClusterParams` in `shaders/cluster.wgsl` (96 bytes).
@@ -466,7 +503,9 @@ pub(crate) struct ClusterParams {
     pub enabled: u32,
     pub z1: f32,
     pub log_scale: f32,
-    pub _pad: [f32; 2],
+    /// The relative tolerance; 0: lists in light order, one word per light.
+    pub relative: f32,
+    pub _pad: f32,
 }
 
 /// What the last frame's clustering did (for the benchmarks and `--verbose`).
@@ -476,6 +515,8 @@ pub struct ClusterStats {
     pub enabled: bool,
     /// The threshold, lux.
     pub cull_lux: f64,
+    /// The relative tolerance (0: off).
+    pub cull_relative: f64,
     /// Light indices in all lists together.
     pub indices: usize,
     /// The longest list.
@@ -501,6 +542,8 @@ pub(crate) struct Clusters {
     capacity: usize,
     /// The threshold, lux; 0 = off.
     pub cull_lux: f64,
+    /// The relative tolerance, a fraction; 0 = off (exact to `cull_lux`).
+    pub cull_relative: f64,
     /// The scene's bounding box, `None` without geometry.
     bounds: Option<(DVec3, DVec3)>,
     /// What is uploaded and what was made lately.
@@ -529,25 +572,26 @@ struct State {
     recent: Vec<(Key, Made)>,
 }
 
-/// Indices the list buffer gets for `lights` lights on `device`: every light in every cluster
-/// if that fits, else what the limits allow.
+/// Words the list buffer gets for `lights` lights on `device`: every light in every cluster,
+/// two words each (a relative tolerance's lists), if that fits, else what the limits allow.
 fn capacity_for(device: &wgpu::Device, lights: usize) -> usize {
     let limits = device.limits();
     let by_limit = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
         / 4;
-    let want = (CLUSTER_COUNT as u64).saturating_mul(lights.max(1) as u64);
+    let want = (CLUSTER_COUNT as u64).saturating_mul(2 * lights.max(1) as u64);
     want.min(by_limit).clamp(1, MAX_INDICES) as usize
 }
 
 impl Clusters {
-    /// Buffers for `lights` lights over geometry within `bounds`, with threshold `cull_lux`.
+    /// Buffers for `lights` lights over geometry within `bounds`, with threshold `cull_lux`
+    /// and relative tolerance `cull_relative`.
     pub fn new(
         ctx: &GpuContext,
         lights: usize,
         bounds: Option<(DVec3, DVec3)>,
-        cull_lux: f64,
+        (cull_lux, cull_relative): (f64, f64),
     ) -> Clusters {
         let device = ctx.device();
         let buffer = |label, size: u64, usage| {
@@ -577,6 +621,7 @@ impl Clusters {
             ),
             capacity,
             cull_lux,
+            cull_relative,
             bounds,
             state: Mutex::new(State::default()),
         };
@@ -663,6 +708,7 @@ impl Clusters {
             assignment: Assignment::default(),
             stats: ClusterStats {
                 cull_lux: self.cull_lux,
+                cull_relative: self.cull_relative,
                 ..Default::default()
             },
         };
@@ -671,18 +717,24 @@ impl Clusters {
                 .iter()
                 .map(|g| Reach::of(g, profiles, point))
                 .collect();
-            let a = assign(&grid, &reach, self.cull_lux, self.capacity);
+            let relative = self.cull_relative > 0.0;
+            let a = assign(&grid, &reach, self.cull_lux, relative, self.capacity);
             made.params = ClusterParams {
                 view_proj: grid.view_proj.to_cols_array_2d(),
                 dims: CLUSTER_DIMS,
                 enabled: 1,
                 z1: grid.z1 as f32,
                 log_scale: grid.log_scale() as f32,
-                _pad: [0.0; 2],
+                relative: if relative {
+                    self.cull_relative as f32
+                } else {
+                    0.0
+                },
+                _pad: 0.0,
             };
             made.stats = ClusterStats {
                 enabled: true,
-                indices: a.indices.len(),
+                indices: a.indices.len() / if relative { 2 } else { 1 },
                 max_lights: a
                     .ranges
                     .iter()
@@ -838,7 +890,7 @@ mod tests {
         let with_peaks = lights();
         let lights: Vec<Reach> = with_peaks.iter().map(|l| l.0).collect();
         let cull = 0.1;
-        let a = assign(&grid, &lights, cull, usize::MAX);
+        let a = assign(&grid, &lights, cull, false, usize::MAX);
         assert_eq!(a.ranges.len(), CLUSTER_COUNT);
         assert_eq!(a.overflowed, 0);
         let [nx, ny, nz] = CLUSTER_DIMS;
@@ -948,12 +1000,81 @@ mod tests {
     }
 
     #[test]
+    fn relative_lists_hold_the_same_lights_brightest_first_with_sums_that_bound_their_rest() {
+        let (cam, w, h) = camera();
+        let grid = Grid::new(cam.view_proj(w, h), floor_box()).unwrap();
+        let with_peaks = lights();
+        let lights: Vec<Reach> = with_peaks.iter().map(|l| l.0).collect();
+        let exact = assign(&grid, &lights, 0.1, false, usize::MAX);
+        let rel = assign(&grid, &lights, 0.1, true, usize::MAX);
+        assert_eq!(rel.dense, 0, "never the every-light path for being dense");
+        let (scene_lo, scene_hi) = floor_box();
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        let mut checked = 0;
+        for (k, (&[off, n], &[eoff, en])) in rel.ranges.iter().zip(&exact.ranges).enumerate() {
+            assert_ne!(n, ALL_LIGHTS);
+            let words = &rel.indices[off as usize..(off + 2 * n) as usize];
+            let listed: Vec<u32> = words.iter().step_by(2).copied().collect();
+            let sums: Vec<f64> = words
+                .iter()
+                .skip(1)
+                .step_by(2)
+                .map(|b| f64::from(f32::from_bits(*b)))
+                .collect();
+            // The same lights as the exact list (all of them where that one is dense).
+            let mut sorted = listed.clone();
+            sorted.sort_unstable();
+            if en == ALL_LIGHTS {
+                assert!(8 * sorted.len() >= 7 * lights.len(), "cluster {k}");
+            } else {
+                let e = &exact.indices[eoff as usize..(eoff + en) as usize];
+                assert_eq!(sorted, e, "cluster {k}");
+            }
+            // Sums never grow along the list, and each is at least what the lights from there
+            // on can add at points of the cluster (the hand bound `most_lux`).
+            assert!(
+                sums.windows(2).all(|p| p[0] >= p[1]),
+                "cluster {k}: {sums:?}"
+            );
+            let (iz, rest) = (k as u32 / (CLUSTER_DIMS[0] * CLUSTER_DIMS[1]), k as u32);
+            let (iy, ix) = (
+                (rest / CLUSTER_DIMS[0]) % CLUSTER_DIMS[1],
+                rest % CLUSTER_DIMS[0],
+            );
+            let (lo, hi) = grid.cluster_box(ix, iy, iz);
+            let (lo, hi) = (lo.max(scene_lo), hi.min(scene_hi));
+            if listed.is_empty() || !lo.cmple(hi).all() {
+                continue;
+            }
+            for _ in 0..4 {
+                let t = DVec3::new(rng.next(), rng.next(), rng.next());
+                let p = lo + (hi - lo) * t;
+                for (j, &sum) in sums.iter().enumerate() {
+                    let most: f64 = listed[j..]
+                        .iter()
+                        .map(|&i| {
+                            let (l, peak) = &with_peaks[i as usize];
+                            most_lux(i as usize, l, *peak, p)
+                        })
+                        .sum();
+                    assert!(
+                        most <= sum * (1.0 + 1e-6),
+                        "cluster {k} at {j}: {most} > {sum}"
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 100, "{checked} points checked");
+    }
+
+    #[test]
     fn a_zero_or_overflowing_budget_and_odd_matrices_fall_back_to_every_light() {
         let (cam, w, h) = camera();
         let grid = Grid::new(cam.view_proj(w, h), floor_box()).unwrap();
         let lights: Vec<Reach> = lights().iter().map(|l| l.0).collect();
         // Room for 100 indices: the clusters past it shade every light.
-        let a = assign(&grid, &lights, 0.1, 100);
+        let a = assign(&grid, &lights, 0.1, false, 100);
         assert!(a.indices.len() <= 100);
         assert!(a.overflowed > 0);
         let all = a.ranges.iter().filter(|r| r[1] == ALL_LIGHTS).count();

@@ -145,7 +145,7 @@ impl GpuScene {
             t.iter()
                 .filter_map(|&i| mesh.vertices.get(i as usize).map(|v| v.position))
         }));
-        let clusters = Clusters::new(ctx, lights.len(), bounds, r.cull_lux);
+        let clusters = Clusters::new(ctx, lights.len(), bounds, (r.cull_lux, r.cull_relative));
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("scene params"),
             size: std::mem::size_of::<SceneParams>() as u64,
@@ -272,7 +272,7 @@ impl GpuScene {
                 ctx,
                 packed.len(),
                 self.clusters.bounds(),
-                self.clusters.cull_lux,
+                (self.clusters.cull_lux, self.clusters.cull_relative),
             );
         }
         self.clusters.invalidate(ctx);
@@ -428,6 +428,31 @@ impl GpuScene {
             });
         }
         self.clusters.cull_lux = lux;
+        self.clusters.invalidate(ctx.as_ref());
+        Ok(())
+    }
+
+    /// The clustered lists' relative tolerance (0: exact to [`GpuScene::cull_lux`]).
+    pub fn cull_relative(&self) -> f64 {
+        self.clusters.cull_relative
+    }
+
+    /// Sets the clustered lists' relative tolerance: a fragment may stop shading once the
+    /// lights left in its list could add less than `fraction` of what it has gathered, so it
+    /// leaves out less than `cull_lux` + `fraction` × its illuminance; 0 is exact to
+    /// `cull_lux`. Refused unless 0 ≤ `fraction` < 0.5 (`[render] cull_relative`'s range).
+    pub fn set_cull_relative(
+        &mut self,
+        ctx: &impl AsRef<GpuContext>,
+        fraction: f64,
+    ) -> Result<(), Error> {
+        if !(0.0..0.5).contains(&fraction) {
+            return Err(Error::Invalid {
+                what: "cull_relative".into(),
+                message: format!("{fraction}; expected a fraction 0 ≤ f < 0.5"),
+            });
+        }
+        self.clusters.cull_relative = fraction;
         self.clusters.invalidate(ctx.as_ref());
         Ok(())
     }

@@ -25,6 +25,7 @@
 //! shadow_map_size = 1024        # texels per cube face of the strongest lights (a power of two)
 //! shadow_budget_mb = 512        # the shadow atlas; the weakest lights' faces halve to fit, to 64²
 //! cull_lux = 0.1                # clustered lights: what they may leave out, lux (0 = off)
+//! cull_relative = 0.0           # and a fraction of each point's lux on top (0 = exact to cull_lux)
 //! indirect = true               # interreflections (front ends compute them; see [indirect])
 //!
 //! [indirect]                    # optional, every key optional
@@ -76,6 +77,12 @@ pub const DEFAULT_SHADOW_BUDGET_MB: u32 = 512;
 /// fragment leaves out add less than this together (a thousandth of a 100 lx corridor), so the
 /// picture and the lux equal the unculled ones within it. 0 turns clustering off.
 pub const DEFAULT_CULL_LUX: f64 = 0.1;
+/// Default relative part of the clustered lists' tolerance: 0, so the lists are exact to
+/// [`DEFAULT_CULL_LUX`]. A fraction f > 0 lets a fragment stop shading once the lights left
+/// in its cluster's list could add less than f of what it has gathered: the lux then differ
+/// from the unculled frame's by less than `cull_lux` + f × E. A live preview of a building
+/// (hundreds of lights, each adding a little everywhere) wants 0.02 to 0.05.
+pub const DEFAULT_CULL_RELATIVE: f64 = 0.0;
 
 /// How the exposure of the tone-mapped image is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -176,6 +183,9 @@ pub struct RenderSettings {
     /// The clustered light lists' threshold, lux: the lights a fragment leaves out add less
     /// than this at it (see [`DEFAULT_CULL_LUX`]); 0 = every fragment shades every light.
     pub cull_lux: f64,
+    /// The relative part of the lists' tolerance (see [`DEFAULT_CULL_RELATIVE`]): a fragment
+    /// may leave out less than `cull_lux` + this × its illuminance; 0 = exact to `cull_lux`.
+    pub cull_relative: f64,
     /// Whether front ends add interreflections (computed by gonio-radiosity, handed to the
     /// renderer as data); the renderer itself draws direct light only unless given them.
     pub indirect: bool,
@@ -211,6 +221,7 @@ impl Default for RenderSettings {
             shadow_map_size: DEFAULT_SHADOW_MAP_SIZE,
             shadow_budget_mb: DEFAULT_SHADOW_BUDGET_MB,
             cull_lux: DEFAULT_CULL_LUX,
+            cull_relative: DEFAULT_CULL_RELATIVE,
             indirect: true,
         }
     }

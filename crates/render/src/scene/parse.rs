@@ -57,6 +57,7 @@ struct RawRender {
     shadow_map_size: Option<Spanned<i64>>,
     shadow_budget_mb: Option<Spanned<i64>>,
     cull_lux: Option<Spanned<f64>>,
+    cull_relative: Option<Spanned<f64>>,
     indirect: Option<bool>,
 }
 
@@ -249,6 +250,14 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
                 "render.cull_lux",
                 |x| (0.0..=1e6).contains(&x),
                 "an illuminance in lux, 0..=1000000 (0 = every light everywhere)",
+            )?;
+        }
+        if let Some(f) = &r.cull_relative {
+            render.cull_relative = cx.number(
+                f,
+                "render.cull_relative",
+                |x| (0.0..0.5).contains(&x),
+                "a fraction of each point's illuminance, 0 ≤ f < 0.5 (0 = exact to cull_lux)",
             )?;
         }
         if let Some(on) = r.indirect {

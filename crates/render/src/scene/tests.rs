@@ -62,6 +62,18 @@ fn a_full_scene_parses_with_normalised_frames() {
     let cam = "[camera]\nposition = [0, 1, 2]\nlook_at = [0, 0, 0]\n";
     let set = parse_scene(&format!("{cam}[render]\ncull_lux = 0\n"), "c.toml").unwrap();
     assert_eq!(set.render.cull_lux, 0.0, "0 turns clustering off");
+    assert_eq!(
+        s.render.cull_relative, 0.0,
+        "exact to cull_lux unless asked"
+    );
+    let rel = parse_scene(&format!("{cam}[render]\ncull_relative = 0.05\n"), "r.toml").unwrap();
+    assert_eq!(rel.render.cull_relative, 0.05);
+    let bad = parse_scene(&format!("{cam}[render]\ncull_relative = 0.5\n"), "b.toml");
+    let msg = bad.unwrap_err().to_string();
+    assert!(
+        msg.contains("render.cull_relative") && msg.contains("b.toml:5"),
+        "{msg}"
+    );
     assert_eq!(s.render.shading, Shading::Point);
     assert_eq!(s.render.tone_curve, ToneCurve::Agx);
     assert!((s.camera.fov_y - 50f64.to_radians()).abs() < 1e-12);

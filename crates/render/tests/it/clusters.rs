@@ -194,3 +194,48 @@ fn lists_made_for_a_view_are_reused_after_a_frame_in_another_mode() {
     let sum = |img: &HdrImage| img.pixels.iter().map(|p| f64::from(p[1])).sum::<f64>();
     assert!(sum(&p) > 2.0 * sum(&first));
 }
+
+/// A relative tolerance f: every pixel and channel of the lux is within `cull_lux` + f × the
+/// unculled value of it (plus the half-float rounding), on the 64-downlight floor where the
+/// lights' faint glows add up everywhere, and it is used: somewhere the frame leaves out more
+/// than the 0.1 lx an exact list may.
+#[test]
+fn a_relative_tolerance_leaves_out_less_than_cull_lux_plus_that_fraction_of_each_pixel() {
+    let mut scene = downlight_floor();
+    let f = 0.05;
+    scene.desc.render.cull_relative = f;
+    let r = common::renderer();
+    let mut gpu = r.upload(&scene, scene.desc.render.ldt_size).unwrap();
+    assert_eq!(gpu.cull_relative(), f);
+    let frame = FrameSettings::from_desc(&scene.desc);
+    let culled = r.render_image(&gpu, &frame, &out()).unwrap().illuminance;
+    let stats = gpu.cluster_stats();
+    assert!(
+        stats.enabled && stats.dense == 0 && stats.overflowed == 0,
+        "{stats:?}"
+    );
+    gpu.set_cull_lux(&r, 0.0).unwrap();
+    let all = r.render_image(&gpu, &frame, &out()).unwrap().illuminance;
+    let mut worst = 0.0f64;
+    for (k, (c, a)) in culled.pixels.iter().zip(&all.pixels).enumerate() {
+        for ch in 0..3 {
+            let (c, a) = (f64::from(c[ch]), f64::from(a[ch]));
+            worst = worst.max(a - c);
+            let allowed = DEFAULT_CULL_LUX + f * a + (c.abs() + a.abs()) / 2048.0;
+            assert!(
+                (c - a).abs() <= allowed,
+                "pixel ({}, {}) channel {ch}: culled {c} lx, unculled {a} lx",
+                k as u32 % culled.width,
+                k as u32 / culled.width
+            );
+        }
+    }
+    assert!(
+        worst > DEFAULT_CULL_LUX,
+        "the tolerance went unused: {worst} lx at most"
+    );
+    assert!(
+        gpu.set_cull_relative(&r, 0.5).is_err(),
+        "0.5 is out of range"
+    );
+}
