@@ -212,6 +212,7 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     }
     let image = renderer.render_image(&gpu, &frame, &output)?;
     if args.verbose {
+        log(cluster_summary(&gpu, scene.lights.len()));
         log(format!(
             "rendered {width}×{height} ({} shading) in {:.2} s, exposure EV100 {:.2}",
             frame.shading.name(),
@@ -245,6 +246,42 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
         written,
         ev100: image.ev100,
     })
+}
+
+/// The `--verbose` line on the clustered light lists of the frame just rendered: whether they
+/// were used, their tolerance, how many lights a cluster shades on average and at most, and
+/// how many clusters shade every light (and why).
+fn cluster_summary(gpu: &gonio_render::GpuScene, lights: usize) -> String {
+    let s = gpu.cluster_stats();
+    if !s.enabled {
+        return format!(
+            "clusters: off (cull_lux = {} lx{}): every pixel shades all {lights} lights",
+            s.cull_lux,
+            if s.cull_lux > 0.0 {
+                ", but no perspective view or no lit geometry"
+            } else {
+                ""
+            }
+        );
+    }
+    let every = s.dense + s.overflowed;
+    let count = gonio_render::gpu::clusters::CLUSTER_COUNT;
+    let mean = (s.indices + lights * every) as f64 / count as f64;
+    format!(
+        "clusters: {count} per view, tolerance {} lx{}: {mean:.1} of {lights} lights per cluster \
+         on average, at most {} in a list; {every} clusters shade every light ({} dense, {} \
+         over the list buffer); lists made in {:.0} ms",
+        s.cull_lux,
+        if s.cull_relative > 0.0 {
+            format!(" + {} of each pixel's lux", s.cull_relative)
+        } else {
+            String::new()
+        },
+        s.max_lights,
+        s.dense,
+        s.overflowed,
+        s.assign_ms
+    )
 }
 
 /// The `--verbose` line on the shadow atlas: how many lights have maps, at which sizes, how

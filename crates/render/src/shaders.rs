@@ -137,7 +137,8 @@ mod tests {
         assert_mirrors(&forward(), "View", size_of::<ViewRecord>(), &view);
         let scene = record_fields!(SceneParams: light_count, mono, shadow_texel, shadow_inv_range);
         assert_mirrors(&forward(), "SceneParams", size_of::<SceneParams>(), &scene);
-        let clusters = record_fields!(ClusterParams: view_proj, dims, enabled, z1, log_scale);
+        let clusters =
+            record_fields!(ClusterParams: view_proj, dims, enabled, z1, log_scale, relative);
         let size = size_of::<ClusterParams>();
         assert_mirrors(&forward(), "ClusterParams", size, &clusters);
         let params = record_fields!(DisplayParams: exposure, mode, encode_srgb, band_count,

@@ -228,7 +228,7 @@ fn lower_third_lux(path: &std::path::Path) -> f64 {
 }
 
 #[test]
-fn no_shadows_lets_light_through_the_table_and_verbose_reports_the_maps() {
+fn no_shadows_lets_light_through_the_table_and_verbose_reports_the_maps_and_clusters() {
     let out = tempfile::tempdir().unwrap();
     let room = crate::repo().join("fixtures/golden/room");
     // The room with a one-MiB shadow budget, so the maps must step down (two lights at 1024²
@@ -253,6 +253,12 @@ fn no_shadows_lets_light_through_the_table_and_verbose_reports_the_maps() {
         let mut args = vec!["--illuminance", lux.to_str().unwrap(), "--verbose"];
         args.extend(extra);
         let said = render_ok(&scene, &png, &args);
+        // The lists of 16 × 9 × 24 clusters at the default 0.1 lx, over the room's 2 lights.
+        assert!(
+            said.contains("clusters: 3456 per view, tolerance 0.1 lx:")
+                && said.contains(" of 2 lights per cluster on average"),
+            "{said}"
+        );
         if extra.is_none() {
             assert!(
                 said.contains("shadows: 2 of 2 lights") && said.contains("stepped down from 1024²"),
