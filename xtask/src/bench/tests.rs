@@ -107,6 +107,23 @@ fn check_office(office: &serde_json::Value) {
         assert!(needed.iter().all(|k| (0.0..=n).contains(k)), "{o}");
         assert!(needed[3] <= needed[1], "{o}");
     }
+    // The far-field estimate: one run over lit points, errors ≥ 0 with the 99th percentile no
+    // larger than the largest, and the far part a fraction of the light.
+    let far = office["far_field"].as_array().expect("office far field");
+    assert_eq!(far.len(), 1);
+    let f = &far[0];
+    assert_eq!(f["lights"], 32);
+    assert!(f["points"].as_u64().unwrap() > 0, "{f}");
+    let (p99, max) = (
+        f["error_p99"].as_f64().unwrap(),
+        f["error_max"].as_f64().unwrap(),
+    );
+    assert!(
+        f["error_mean"].as_f64().unwrap() >= 0.0 && p99 <= max,
+        "{f}"
+    );
+    let share = f["far_share"].as_f64().unwrap();
+    assert!((0.0..=1.0 + 1e-9).contains(&share), "{f}");
     let calc = &office["calc"];
     assert_eq!(calc["lights"], 400);
     for key in ["median_ms", "e_avg"] {
