@@ -32,6 +32,20 @@ pub struct Look {
     pub shadows: bool,
     /// Interreflections (when the scene has them prepared).
     pub indirect: bool,
+    /// A faster frame for a building of many luminaires: each pixel may also leave out the
+    /// fraction [`fast_fraction`] of its own lux (`[render] cull_relative`).
+    pub fast: bool,
+}
+
+/// The relative tolerance the viewer's "fast" switch turns on: the scene's `[render]
+/// cull_relative` where it sets one, else 5 % (what a live look at a building can spare; the
+/// numbers one signs off come from `gonio calc`, which is exact).
+pub fn fast_fraction(scene_cull_relative: f64) -> f64 {
+    if scene_cull_relative > 0.0 {
+        scene_cull_relative
+    } else {
+        0.05
+    }
 }
 
 /// What `gonio preview` shows beside the room.
@@ -54,6 +68,8 @@ pub struct Model {
     pub camera: CameraController,
     /// Display settings.
     pub look: Look,
+    /// The relative tolerance the "fast" switch gives ([`fast_fraction`] of the scene's).
+    pub fast_fraction: f64,
     /// The exposure in use (metered when automatic).
     pub ev100: f64,
     /// The false-colour scale of the last frame.
@@ -459,6 +475,12 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
     if m.indirect_available && m.look.indirect && !m.indirect_note.is_empty() {
         ui.label(&m.indirect_note);
     }
+    ui.checkbox(&mut m.look.fast, "fast with many lights")
+        .on_hover_text(format!(
+            "each pixel may skip up to {:.0} % of its lux (cull_relative) for a faster frame; \
+             gonio calc stays exact",
+            100.0 * m.fast_fraction
+        ));
     ui.checkbox(&mut m.look.false_colour, "false-colour lux");
     if m.look.false_colour
         && let Some(s) = &m.scale
@@ -770,6 +792,14 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The "fast" switch keeps a scene's own relative tolerance and gives 5 % to a scene that
+    /// sets none (the scene-file guide's suggestion for a building).
+    #[test]
+    fn the_fast_switch_takes_the_scenes_tolerance_or_five_percent() {
+        assert_eq!(fast_fraction(0.0), 0.05);
+        assert_eq!(fast_fraction(0.02), 0.02);
+    }
 
     #[test]
     fn the_viewport_is_letterboxed_to_the_scene_aspect() {

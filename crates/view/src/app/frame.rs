@@ -162,6 +162,13 @@ impl App {
             self.gpu_shadows = self.model.look.shadows;
             self.need_3d = true;
         }
+        let fast = self.model.look.fast;
+        if fast != self.gpu_fast {
+            let f = if fast { self.model.fast_fraction } else { 0.0 };
+            g.gpu.set_cull_relative(&g.renderer, f)?;
+            self.gpu_fast = fast;
+            self.need_3d = true;
+        }
         let indirect = self.model.look.indirect;
         let toggled = indirect != self.gpu_indirect;
         if toggled {

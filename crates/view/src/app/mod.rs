@@ -176,6 +176,8 @@ struct App {
     indirect_map: Option<gonio_render::IndirectMap>,
     /// Whether the GPU holds `indirect_values` (else zeros).
     gpu_indirect: bool,
+    /// Whether the GPU's lists take the "fast" relative tolerance (else exact to cull_lux).
+    gpu_fast: bool,
     /// The catalogue's search thread (`--catalogue` only).
     catalogue: Option<CatalogueWorker>,
 }
@@ -296,7 +298,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             false_colour: options.false_colour,
             shadows: r.shadows && !options.no_shadows,
             indirect: indirect.is_some() && !options.no_indirect,
+            fast: r.cull_relative > 0.0,
         },
+        fast_fraction: crate::ui::fast_fraction(r.cull_relative),
         ev100: 0.0,
         scale: None,
         adapter: String::new(),
@@ -379,6 +383,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         indirect_values,
         indirect_map,
         gpu_indirect: false,
+        gpu_fast: false,
         catalogue,
     };
     app.search_catalogue();

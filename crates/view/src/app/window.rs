@@ -92,6 +92,9 @@ impl App {
         let mut gpu = renderer.upload(&scene, self.ldt_size)?;
         gpu.set_lights(&renderer, &gpu_lights(&self.model))?;
         self.gpu_shadows = self.model.look.shadows;
+        let fast = self.model.look.fast;
+        gpu.set_cull_relative(&renderer, if fast { self.model.fast_fraction } else { 0.0 })?;
+        self.gpu_fast = fast;
         if let Some(map) = &self.indirect_map {
             gpu.set_indirect_map(&renderer, map)?;
         }
