@@ -5,6 +5,8 @@
 //! and the renderer's shadowed lux against gonio-calc's exact point-by-point calculation, each
 //! an independent method for the other.
 //!
+//! `layering` checks the crate graph itself: the CPU crates build without the GPU stack.
+//!
 //! The tests sit in this library (there is nothing else in it), so the crate builds one test
 //! binary.
 
@@ -14,5 +16,7 @@ mod harness;
 mod ies_floor;
 #[cfg(test)]
 mod ies_to_floor;
+#[cfg(test)]
+mod layering;
 #[cfg(test)]
 mod renderer_vs_calc;

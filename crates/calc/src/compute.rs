@@ -15,7 +15,7 @@
 use glam::DVec3;
 use gonio_radiosity::Indirect;
 use gonio_raycast::{DirectLight, Occluder, RayCache};
-use gonio_render::Scene;
+use gonio_scene::Scene;
 use rayon::prelude::*;
 
 use crate::grid::Grid;
@@ -108,7 +108,7 @@ pub fn compute_with_indirect(
                     gonio_radiosity::DEFAULT_SEED ^ (k as u64).wrapping_mul(0x2545_f491_4f6c_dd1d);
                 let rgb =
                     field.gather(patches, occluder, cache, DVec3::from(p), normal, rays, seed);
-                mf * gonio_render::luminance(rgb)
+                mf * gonio_scene::luminance(rgb)
             },
         )
         .collect();

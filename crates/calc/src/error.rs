@@ -3,7 +3,7 @@
 //! Grid tables are part of the scene file, so their errors read like the scene parser's:
 //! `scene.toml:12:9: grid[1].spacing: -1 is out of range; expected a spacing > 0 or "auto"`.
 
-use gonio_render::Location;
+use gonio_scene::Location;
 
 /// Everything that can go wrong while reading calculation surfaces.
 #[derive(Debug, thiserror::Error)]
@@ -45,6 +45,6 @@ pub enum Error {
         message: String,
         /// The encoder's error, where there is one.
         #[source]
-        source: Option<Box<gonio_render::Error>>,
+        source: Option<Box<gonio_scene::Error>>,
     },
 }

@@ -24,8 +24,8 @@
 //! `[[grid]]` are rejected, and every error names the file, line, column and key.
 
 use glam::DVec3;
-use gonio_render::Location;
-use gonio_render::scene::SpanCheck;
+use gonio_scene::Location;
+use gonio_scene::desc::SpanCheck;
 use serde::Deserialize;
 use toml::Spanned;
 

@@ -2,7 +2,7 @@
 //!
 //! - [`parse_grids`]: the `[[grid]]` tables of a scene file → validated [`Grid`]s (errors name
 //!   file, line, column and key, like the scene parser's).
-//! - [`Occluder`]: every triangle of a loaded [`gonio_render::Scene`] in a BVH, for exact
+//! - [`Occluder`]: every triangle of a loaded [`gonio_scene::Scene`] in a BVH, for exact
 //!   shadow rays.
 //! - [`compute`]: point-by-point direct illuminance at the grid's cell centres from every
 //!   enabled light, maintained (× MF), with [`Stats`] (Ē, Emin, Emax, U0, Ud) and PASS/FAIL.
@@ -19,7 +19,7 @@
 //! use gonio_calc::*;
 //! let text = std::fs::read_to_string("scene.toml")?;
 //! let assets = |p: &std::path::Path| std::fs::read(p);
-//! let scene = gonio_render::Scene::load(&text, "scene.toml", &assets)?;
+//! let scene = gonio_scene::Scene::load(&text, "scene.toml", &assets)?;
 //! let occluder = Occluder::new(&scene.mesh);
 //! for grid in parse_grids(&text, "scene.toml")? {
 //!     let result = compute(&scene, &occluder, &grid);

@@ -52,6 +52,12 @@ impl From<gonio_render::Error> for Failure {
     }
 }
 
+impl From<gonio_scene::Error> for Failure {
+    fn from(e: gonio_scene::Error) -> Failure {
+        Failure::of(e.is_bad_input(), &e)
+    }
+}
+
 /// What was rendered and written.
 #[derive(Debug, Clone)]
 pub struct Outcome {
@@ -222,7 +228,7 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     }
     let mut written = Vec::new();
     let mut write =
-        |path: &Path, bytes: Result<Vec<u8>, gonio_render::Error>| -> Result<(), Failure> {
+        |path: &Path, bytes: Result<Vec<u8>, gonio_scene::Error>| -> Result<(), Failure> {
             gonio_files::write_atomic(path, &bytes?).map_err(|e| Failure::Failed(e.to_string()))?;
             written.push(path.to_path_buf());
             Ok(())

@@ -11,7 +11,7 @@
 //! every offset and index and every weight, so a stale, truncated or edited file is refused
 //! with a reason, never trusted and never a panic.
 
-use gonio_render::Mesh;
+use gonio_scene::Mesh;
 
 use crate::error::Error;
 use crate::patches::Patches;

@@ -29,7 +29,7 @@ mod transfer;
 use std::time::{Duration, Instant};
 
 use gonio_raycast::{DirectLight, Occluder};
-use gonio_render::{IndirectMap, Light, Mesh, Scene};
+use gonio_scene::{IndirectMap, Light, Mesh, Scene};
 use rayon::prelude::*;
 
 pub use cache::{cache_key, cache_name};
@@ -222,7 +222,7 @@ impl Indirect {
     }
 
     /// Where [`Indirect::vertex_irradiance`]'s values lie on [`Indirect::mesh`]'s triangles,
-    /// for [`gonio_render::GpuScene::set_indirect_map`].
+    /// for `gonio_render::GpuScene::set_indirect_map`.
     pub fn map(&self) -> IndirectMap {
         self.patches.map()
     }
@@ -372,7 +372,7 @@ fn weight(l: &Light) -> [f32; 3] {
     if !l.enabled || l.intensity <= 0.0 || l.intensity.is_nan() {
         return [0.0; 3];
     }
-    let white = l.cct_k.map_or([1.0; 3], gonio_render::white);
+    let white = l.cct_k.map_or([1.0; 3], gonio_scene::white);
     white.map(|c| c * l.intensity as f32)
 }
 

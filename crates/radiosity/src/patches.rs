@@ -20,7 +20,7 @@
 use std::collections::HashMap;
 
 use glam::DVec3;
-use gonio_render::{IndirectMap, Mesh, Vertex};
+use gonio_scene::{IndirectMap, Mesh, Vertex};
 
 /// Patches a triangle with corners `a`, `b`, `c` is cut into at `patch_size`.
 fn cuts(a: DVec3, b: DVec3, c: DVec3, patch_size: f64) -> u32 {

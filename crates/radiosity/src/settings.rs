@@ -1,6 +1,6 @@
 //! How finely the scene is cut into patches and how many rays find their form factors.
 
-use gonio_render::Mesh;
+use gonio_scene::Mesh;
 
 use crate::error::Error;
 
@@ -141,7 +141,7 @@ mod tests {
         for k in 0..10 {
             let x = k as f32;
             for p in [[x, 0.0, 0.0], [x + 0.5, 0.0, 0.0], [x, 0.0, 0.5]] {
-                mesh.vertices.push(gonio_render::Vertex {
+                mesh.vertices.push(gonio_scene::Vertex {
                     position: p,
                     normal: [0.0, 1.0, 0.0],
                     material: 0,

@@ -6,8 +6,8 @@
 //! the point is blocked by any triangle gives nothing there.
 
 use glam::DVec3;
-use gonio_render::ldt::{Ldt, luminance};
-use gonio_render::{Light, Scene};
+use gonio_scene::ldt::{Ldt, luminance};
+use gonio_scene::{Light, Scene};
 
 use crate::occlusion::{Occluder, RayCache};
 

@@ -1,7 +1,7 @@
 //! gonio-raycast: rays against the triangles of a loaded scene, the one place both
 //! calculations (`gonio-calc`'s grids and `gonio-radiosity`'s interreflections) cast them.
 //!
-//! - [`Occluder`]: every triangle of a [`gonio_render::Mesh`] in a BVH, for exact shadow rays
+//! - [`Occluder`]: every triangle of a [`gonio_scene::Mesh`] in a BVH, for exact shadow rays
 //!   ([`Occluder::blocked`]) and for closest hits ([`Occluder::closest_hit`]: which triangle a
 //!   ray meets first, where, and from which side).
 //! - [`DirectLight`]: a luminaire as a calculation needs it, and the direct illuminance

@@ -19,7 +19,7 @@ use bvh::aabb::{Aabb, Bounded};
 use bvh::bounding_hierarchy::BHShape;
 use bvh::bvh::{Bvh, BvhNode};
 use glam::{DVec3, Vec3};
-use gonio_render::Mesh;
+use gonio_scene::Mesh;
 use nalgebra::Point3;
 
 /// How far the boxes are grown, metres: an axis-aligned triangle has a flat box, which an f32

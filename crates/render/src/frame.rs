@@ -1,8 +1,8 @@
 //! What to draw and how to show it: the settings of one frame and of one offscreen image.
 
-use crate::camera::Camera;
-use crate::false_colour::FalseColour;
-use crate::scene::{Exposure, RenderSettings, SceneDesc, Shading, ToneCurve};
+use gonio_scene::Camera;
+use gonio_scene::desc::{Exposure, RenderSettings, SceneDesc, Shading, ToneCurve};
+use gonio_scene::false_colour::FalseColour;
 
 /// What to draw for one frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,7 +28,7 @@ pub enum Display {
         curve: ToneCurve,
     },
     /// Illuminance mapped to false colour bands.
-    FalseColour(crate::false_colour::Scale),
+    FalseColour(gonio_scene::false_colour::Scale),
 }
 
 /// The size and look of an offscreen image.

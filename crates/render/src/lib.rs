@@ -3,20 +3,15 @@
 //!
 //! The pieces, in the order a frame needs them:
 //!
-//! - [`scene`]: the scene file (TOML) → a validated [`SceneDesc`], errors naming file/line/key.
-//! - [`Scene::load`]: the description plus merged geometry ([`mesh`]) and the light
-//!   distributions ([`ldt`]), read through an [`AssetReader`] (the library never touches the
-//!   file system).
+//! - The scene model (`gonio-scene`, re-exported here): [`Scene::load`] reads a scene file
+//!   and what it names into a [`Scene`] on the CPU.
 //! - [`Renderer`]: an opened GPU ([`gpu::device`]) and the passes; [`Renderer::upload`] makes a
 //!   [`GpuScene`]; [`Renderer::render`] draws HDR luminance (cd/m²) and illuminance (lux) into a
 //!   [`RenderTarget`]; [`Renderer::display`] tone-maps or false-colours it into any colour
 //!   target; [`Renderer::render_image`] does all of it offscreen and reads the results back.
 //!   Several passes with different views go into one submission through [`Views`]
 //!   ([`Renderer::write_views`], then [`Renderer::record_forward`]).
-//! - [`Camera`]: the documented camera model, shared by the GPU and CPU checks.
-//! - [`white`]: `white(cct)` from Planck's law and the CIE 1931 observer.
-//! - [`Renderer::meter`] and [`auto_ev100`]: the one exposure policy.
-//! - [`false_colour`], [`encode_png`], [`encode_exr`]: lux legends, PNG and EXR encoding.
+//! - [`Renderer::meter`]: the scene model's one exposure policy ([`auto_ev100`]) on a frame.
 //! - [`shaders`]: the WGSL modules and how they are composed.
 //!
 //! ```no_run
@@ -32,43 +27,32 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-mod assets;
-mod camera;
-mod colour;
 mod error;
-mod exposure;
-pub mod false_colour;
 mod frame;
 pub mod gpu;
-mod image;
-pub mod ldt;
-mod load;
-pub mod mesh;
-mod output;
 mod pass;
 mod renderer;
-pub mod scene;
 pub mod shaders;
 
-pub use assets::{AssetReader, MemoryAssets, normalise, sibling};
-pub use camera::{Basis, Camera, NEAR_M};
-pub use colour::{CCT_MAX_K, CCT_MIN_K, luminance, white};
-pub use error::{Error, Location};
-pub use exposure::{auto_ev100, ev100_of, exposure_scale};
-pub use false_colour::FalseColour;
+// The scene model lives in `gonio-scene`; the renderer's users get it from here too, so one
+// import names both the scene and the GPU that draws it.
+/// The scene file's description (`gonio_scene::desc`), under the name the renderer's users know.
+pub use gonio_scene::desc as scene;
+pub use gonio_scene::{
+    AssetReader, BakeCache, Basis, CCT_MAX_K, CCT_MIN_K, Camera, DEFAULT_CULL_LUX,
+    DEFAULT_CULL_RELATIVE, DEFAULT_LDT_SIZE, Exposure, FalseColour, HdrImage, IndirectDesc,
+    IndirectMap, Light, LightDesc, LightSource, LoadStep, Location, Material, MaterialOrigin,
+    MemoryAssets, Mesh, ModelDesc, NEAR_M, RenderSettings, RenderedImage, Scene, SceneDesc,
+    Shading, ToneCurve, Transform, Vertex, auto_ev100, default_orient, distribution_from_bytes,
+    encode_exr, encode_png, ev100_of, exposure_scale, false_colour, ldt, luminance, mesh,
+    normalise, orthogonalise, parse_scene, sibling, white,
+};
+
+pub use error::Error;
 pub use frame::{Display, FrameSettings, OutputSettings};
 pub use gpu::{
-    ClusterStats, GpuContext, GpuDevice, GpuLight, GpuOptions, GpuScene, HDR_FORMAT, IndirectMap,
-    LDR_FORMAT, LdtStorage, RenderTarget, View, Views,
+    ClusterStats, GpuContext, GpuDevice, GpuLight, GpuOptions, GpuScene, HDR_FORMAT, LDR_FORMAT,
+    LdtStorage, RenderTarget, View, Views,
 };
-pub use image::{HdrImage, RenderedImage};
-pub use load::{BakeCache, Light, LoadStep, Scene, distribution_from_bytes};
-pub use mesh::{Material, MaterialOrigin, Mesh, Vertex};
-pub use output::{encode_exr, encode_png};
 pub use pass::forward::ForwardPass;
 pub use renderer::Renderer;
-pub use scene::{
-    DEFAULT_CULL_LUX, DEFAULT_CULL_RELATIVE, DEFAULT_LDT_SIZE, Exposure, IndirectDesc, LightDesc,
-    LightSource, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve, Transform,
-    default_orient, orthogonalise, parse_scene,
-};

@@ -2,7 +2,6 @@
 //! sequence of them (views written, forward pass, display pass, read-back).
 
 use crate::error::Error;
-use crate::exposure::{auto_ev100, ev100_of};
 use crate::frame::{Display, FrameSettings, OutputSettings};
 use crate::gpu::context::GpuContext;
 use crate::gpu::device::{GpuDevice, GpuOptions};
@@ -11,12 +10,13 @@ use crate::gpu::readback;
 use crate::gpu::scene::GpuScene;
 use crate::gpu::target::{LDR_FORMAT, RenderTarget, texture_2d};
 use crate::gpu::views::{View, Views};
-use crate::image::{HdrImage, RenderedImage};
-use crate::load::Scene;
 use crate::pass::display::DisplayPass;
 use crate::pass::forward::{ForwardPass, ForwardPipelines};
 use crate::pass::shadow::ShadowPass;
-use crate::scene::{Exposure, Shading};
+use gonio_scene::Scene;
+use gonio_scene::desc::{Exposure, Shading};
+use gonio_scene::{HdrImage, RenderedImage};
+use gonio_scene::{auto_ev100, ev100_of};
 
 /// Owns the GPU and the passes; renders any number of [`GpuScene`]s into [`RenderTarget`]s.
 pub struct Renderer {
@@ -337,7 +337,7 @@ impl Renderer {
         );
         let mut rgba8 = self.read_texture(&ldr, 4)?;
         if let Some(scale) = scale {
-            crate::false_colour::draw_legend(&mut rgba8, width, height, &scale);
+            gonio_scene::false_colour::draw_legend(&mut rgba8, width, height, &scale);
         }
         Ok(RenderedImage {
             luminance,

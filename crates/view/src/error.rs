@@ -46,7 +46,10 @@ pub enum Error {
         #[source]
         source: notify::Error,
     },
-    /// Loading or rendering the scene failed, or a distribution file is not valid.
+    /// Reading the scene or a file it names failed, or a distribution file is not valid.
+    #[error(transparent)]
+    Scene(#[from] gonio_scene::Error),
+    /// The GPU failed, or refused the scene.
     #[error(transparent)]
     Render(#[from] gonio_render::Error),
     /// The interreflections could not be prepared (too many patches, a bad `[indirect]` key).
@@ -78,6 +81,7 @@ impl Error {
     pub fn is_bad_input(&self) -> bool {
         match self {
             Error::Edit(_) | Error::Read { .. } | Error::Grid(_) => true,
+            Error::Scene(e) => e.is_bad_input(),
             Error::Render(e) => e.is_bad_input(),
             Error::Catalogue(e) => e.is_bad_input(),
             _ => false,

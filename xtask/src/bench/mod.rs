@@ -385,7 +385,7 @@ fn run_criterion(root: &Path) -> Result<()> {
     for (package, bench) in [
         ("gonio-photometry", "parse"),
         ("gonio-ldt", "bake"),
-        ("gonio-render", "scene_load"),
+        ("gonio-scene", "scene_load"),
     ] {
         eprintln!("bench: criterion {package} --bench {bench}");
         let status = std::process::Command::new(&cargo)

@@ -6,7 +6,7 @@
 //! side. Inside it:
 //!
 //! - the maintained illuminance in false colour: the renderer's scale
-//!   ([`gonio_render::false_colour`], the one `gonio render --false-colour` uses: one-stop
+//!   ([`gonio_scene::false_colour`], the one `gonio render --false-colour` uses: one-stop
 //!   bands from Emax rounded up to 1-2-5), over the clamped bilinear field of the points (the
 //!   value at each point, interpolated between them, constant from the outermost points to the
 //!   edges), with its legend;
@@ -25,8 +25,8 @@ mod draw;
 mod isolines;
 
 use gonio_canvas::{Align, measure};
-use gonio_render::Scene;
-use gonio_render::false_colour::{FalseColour, Scale, format_lux};
+use gonio_scene::Scene;
+use gonio_scene::false_colour::{FalseColour, Scale, format_lux};
 
 use crate::compute::GridResult;
 use crate::error::Error;
@@ -592,7 +592,7 @@ pub fn plot(
         height: height as u32,
         shapes,
     };
-    let png = gonio_render::encode_png(drawing.width, drawing.height, &drawing.to_rgba()).map_err(
+    let png = gonio_scene::encode_png(drawing.width, drawing.height, &drawing.to_rgba()).map_err(
         |e| Error::Plot {
             grid: grid.name.clone(),
             message: e.to_string(),

@@ -2,7 +2,7 @@
 //! file itself, and with exact occlusion.
 
 use glam::DVec3;
-use gonio_render::MemoryAssets;
+use gonio_scene::MemoryAssets;
 use gonio_testkit::{quad_obj, rel};
 
 use crate::{isotropic_ies, run};

@@ -3,7 +3,7 @@
 //! and the grid plot.
 
 use gonio_calc::{Grid, Occluder, compute, parse_grids};
-use gonio_render::{MemoryAssets, Scene};
+use gonio_scene::{MemoryAssets, Scene};
 
 mod grids;
 mod illuminance;

@@ -4,7 +4,7 @@
 
 use gonio_calc::plot::{LightMark, PlotOptions, plot};
 use gonio_calc::{Grid, GridResult, Stats, parse_grids};
-use gonio_render::false_colour::Scale;
+use gonio_scene::false_colour::Scale;
 
 const CAMERA: &str = "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\n\n";
 

@@ -102,7 +102,7 @@ fn the_scene_is_the_sum_of_its_lights_and_a_dimmer_scales_its_share() {
         diff / total
     );
     // Dimming light 1 by 0.25 scales its share by 0.25, leaving light 0's.
-    let only = |s: &gonio_render::Scene, k: usize| {
+    let only = |s: &gonio_scene::Scene, k: usize| {
         let mut lights = s.lights.clone();
         for (j, l) in lights.iter_mut().enumerate() {
             l.enabled = j == k;
@@ -124,7 +124,7 @@ fn the_scene_is_the_sum_of_its_lights_and_a_dimmer_scales_its_share() {
     s.lights[1].intensity = 1.0;
     s.lights[0].cct_k = Some(2700.0);
     let tinted = ind.combine(&s.lights);
-    let warm = gonio_render::white(2700.0);
+    let warm = gonio_scene::white(2700.0);
     for k in 0..sides {
         for c in 0..3 {
             let want = warm[c] * share0[k][c] + share1[k][c];
@@ -175,7 +175,7 @@ fn the_renderers_values_are_the_averaged_sum_of_the_lights_after_any_dim_colour_
     s.lights[0].intensity = 0.4;
     s.lights[1].cct_k = Some(3000.0);
     s.lights[2].enabled = false;
-    let check = |ind: &gonio_radiosity::Indirect, lights: &[gonio_render::Light]| {
+    let check = |ind: &gonio_radiosity::Indirect, lights: &[gonio_scene::Light]| {
         let fast = ind.vertex_irradiance(lights);
         let slow = ind.patches().point_values(&ind.combine(lights));
         assert_eq!(fast.len(), slow.len());

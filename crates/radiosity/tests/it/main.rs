@@ -5,7 +5,7 @@
 use glam::DVec3;
 use gonio_radiosity::{Indirect, Settings, Stage, Transfer, cache_key};
 use gonio_raycast::Occluder;
-use gonio_render::{MemoryAssets, Scene};
+use gonio_scene::{MemoryAssets, Scene};
 
 mod cache;
 mod energy;

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 use gonio_raycast::{Occluder, RayCache};
-use gonio_render::{Mesh, Vertex};
+use gonio_scene::{Mesh, Vertex};
 
 /// Distance, metres, within which a segment counts as grazing a triangle's edge or ends: such
 /// cases may go either way and are left out.

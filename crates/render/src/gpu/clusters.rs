@@ -22,7 +22,7 @@
 //! the cluster's within the scene's bounding box: fragments lie on geometry). A light is left
 //! out of a cluster only while the bounds of all the lights left out of it add up to less than
 //! the threshold (`[render] cull_lux`, default
-//! [`DEFAULT_CULL_LUX`](crate::scene::DEFAULT_CULL_LUX)); the brightest are kept first. So at
+//! [`DEFAULT_CULL_LUX`](gonio_scene::desc::DEFAULT_CULL_LUX)); the brightest are kept first. So at
 //! any point the lights a fragment skips add less than the threshold *together*, and the lux
 //! differs from the unculled frame's by less than it. Each light alone is kept within a reach
 //! sphere of radius √(I_max / E), E the threshold, also a light outside the view that reaches
@@ -783,7 +783,7 @@ pub(crate) fn bounds(points: impl Iterator<Item = [f32; 3]>) -> Option<(DVec3, D
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::Camera;
+    use gonio_scene::Camera;
 
     /// A camera 1.7 m up at the edge of a 20 m floor, looking across it, and its grid.
     fn camera() -> (Camera, u32, u32) {
@@ -1166,7 +1166,7 @@ mod tests {
         assert_eq!(p[bin(52f64.to_radians().cos())], 0.5 * up);
         assert_eq!(p[bin(105f64.to_radians().cos())], 0.0);
         // Against the CPU's bilinear sampler of the same texels at many directions.
-        let ldt = crate::ldt::Ldt::new(n, texels, Default::default()).unwrap();
+        let ldt = gonio_scene::ldt::Ldt::new(n, texels, Default::default()).unwrap();
         for k in 0..2000 {
             let theta = std::f64::consts::PI * f64::from(k) / 2000.0;
             let phi = f64::from(k) * 2.399;

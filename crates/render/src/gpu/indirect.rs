@@ -19,36 +19,10 @@
 //! Both are plain data: how they were computed is not the renderer's business.
 
 use crate::error::Error;
-
-/// The grid points of triangle with `n` cuts per edge: (n + 1)(n + 2)/2.
-pub fn grid_points(n: u32) -> u64 {
-    let n = u64::from(n);
-    (n + 1) * (n + 2) / 2
-}
-
-/// How the indirect values lie on the triangles of the uploaded mesh.
-///
-/// The mesh must be drawn unshared: vertex 3t + k is corner k of triangle t, and the index
-/// buffer is 0, 1, 2, …, so the vertex stage knows each corner's triangle and barycentrics
-/// from its index alone (`gonio-radiosity`'s `Indirect::mesh` is such a mesh).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct IndirectMap {
-    /// Per triangle: its first entry in `points`, and its cuts per edge n (≥ 1). Grid point
-    /// (i, j), i + j ≤ n, is entry first + j(n + 1) − j(j − 1)/2 + i.
-    pub triangles: Vec<[u32; 2]>,
-    /// Per grid point: the record pair (front, back) of the values it reads.
-    pub points: Vec<u32>,
-    /// How many record pairs the values hold.
-    pub pairs: u32,
-}
+use gonio_scene::indirect_map::{IndirectMap, grid_point, grid_points};
 
 /// The light map's width in texels: within every adapter's limit (WebGPU guarantees 8,192).
 pub(crate) const LIGHT_MAP_WIDTH: u32 = 2048;
-
-/// Grid point (i, j)'s index among its triangle's points.
-fn grid_point(n: u32, i: u32, j: u32) -> u32 {
-    j * (n + 1) - j * j.saturating_sub(1) / 2 + i
-}
 
 /// An [`IndirectMap`] laid out as a texture: each triangle's square, and per texel the record
 /// pair it shows.

@@ -11,7 +11,7 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use crate::load::Light;
+use gonio_scene::Light;
 
 /// A light with its frame as three axes (80 bytes), before it is packed for the shader.
 #[repr(C)]

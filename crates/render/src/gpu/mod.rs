@@ -5,7 +5,8 @@
 //! - [`views`]: view (camera) records in one buffer, bound with dynamic offsets;
 //! - [`lights`]: the shader's light record and its storage buffer;
 //! - [`clusters`]: the clustered light lists (which lights each part of the view can see);
-//! - [`indirect`]: where the interreflections' values lie on the triangles ([`IndirectMap`]);
+//! - [`indirect`]: the light map that lays an [`IndirectMap`](gonio_scene::IndirectMap) out
+//!   as a texture;
 //! - `ldt_array`: the LDT texture array, its format and each layer's reach;
 //! - `scene`: a scene's buffers and bind groups ([`GpuScene`]);
 //! - `target`: the HDR attachments a frame renders into;
@@ -29,7 +30,6 @@ pub mod views;
 pub use clusters::ClusterStats;
 pub use context::GpuContext;
 pub use device::{GpuDevice, GpuOptions, backends_from_env, create_instance};
-pub use indirect::IndirectMap;
 pub use ldt_array::{LDT_FORMAT, LDT_FORMAT_MONO, LdtStorage, cos_reach};
 pub use lights::GpuLight;
 pub use scene::GpuScene;

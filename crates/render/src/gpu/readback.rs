@@ -3,7 +3,7 @@
 
 use super::device::GpuDevice;
 use crate::error::Error;
-use crate::image::HdrImage;
+use gonio_scene::HdrImage;
 
 /// Reads a whole 2D texture back (waiting for the GPU): rows from the top, tightly packed,
 /// `bytes_per_pixel` per texel. The texture needs `COPY_SRC`.

@@ -10,14 +10,15 @@ use super::bindings::{
 };
 use super::clusters::{ClusterStats, Clusters};
 use super::context::GpuContext;
-use super::indirect::{IndirectMap, LightMap};
+use super::indirect::LightMap;
 use super::ldt_array::{LdtArray, LdtStorage};
 use super::lights::{self, LightBuffer};
 use super::shadows::{SHADOW_RANGE_M, ShadowMaps, ShadowSettings};
 use super::views::Views;
 use crate::error::Error;
-use crate::ldt::Ldt;
-use crate::load::{Light, Scene};
+use gonio_scene::IndirectMap;
+use gonio_scene::ldt::Ldt;
+use gonio_scene::{Light, Scene};
 
 /// `SceneParams` in `shaders/light.wgsl`.
 #[repr(C)]
@@ -79,7 +80,7 @@ impl GpuScene {
         let mesh = &scene.mesh;
         // Empty buffers are not allowed; a scene without geometry draws nothing.
         let vertices: &[u8] = if mesh.vertices.is_empty() {
-            &[0u8; std::mem::size_of::<crate::mesh::Vertex>()]
+            &[0u8; std::mem::size_of::<gonio_scene::mesh::Vertex>()]
         } else {
             bytemuck::cast_slice(&mesh.vertices)
         };

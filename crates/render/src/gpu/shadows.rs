@@ -47,7 +47,7 @@ use super::context::GpuContext;
 use super::lights::GpuLight;
 use super::views::{View, Views};
 use crate::error::Error;
-use crate::load::Light;
+use gonio_scene::Light;
 
 /// Depth format of the shadow maps.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;

@@ -10,8 +10,8 @@ use bytemuck::{Pod, Zeroable};
 
 use super::bindings::BINDING_VIEW;
 use super::context::GpuContext;
-use crate::camera::Camera;
 use crate::error::Error;
+use gonio_scene::Camera;
 
 /// One view: what the vertex stage projects with and what the fragment stage sees from.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,7 +8,6 @@ use std::sync::Mutex;
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use crate::exposure::exposure_scale;
 use crate::frame::Display;
 use crate::gpu::bindings::{
     self, BINDING_DISPLAY_ILLUMINANCE, BINDING_DISPLAY_LUMINANCE, BINDING_DISPLAY_PARAMS,
@@ -16,7 +15,8 @@ use crate::gpu::bindings::{
 };
 use crate::gpu::context::GpuContext;
 use crate::gpu::target::RenderTarget;
-use crate::scene::ToneCurve;
+use gonio_scene::desc::ToneCurve;
+use gonio_scene::exposure_scale;
 
 /// Bands the shader's palette holds (`MAX_BANDS` in `shaders/tonemap.wgsl`).
 const MAX_BANDS: usize = 16;

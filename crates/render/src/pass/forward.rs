@@ -9,7 +9,7 @@ use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_SHADOW, GROUP_VIEW, Lay
 use crate::gpu::scene::GpuScene;
 use crate::gpu::target::{DEPTH_FORMAT, HDR_FORMAT, RenderTarget};
 use crate::gpu::views::Views;
-use crate::scene::Shading;
+use gonio_scene::desc::Shading;
 
 /// One forward pass: what is drawn, from which view, how, and into what.
 #[derive(Clone, Copy)]

@@ -1,7 +1,7 @@
 //! The render passes, one file each: the shadow-depth pass (faces of the lights' cube maps,
 //! recorded first), the forward (lit) pass and the display pass, all into one encoder.
 
-use crate::mesh::Vertex;
+use gonio_scene::Vertex;
 
 pub(crate) mod display;
 pub mod forward;
@@ -37,6 +37,21 @@ pub(crate) fn program(
     (module, layout)
 }
 
+/// The vertex attributes at `@location(0..3)` of every scene-space pass: [`Vertex`]'s
+/// position, normal and material index.
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Uint32];
+
+/// The one vertex-buffer layout of the scene's geometry, shared by every pipeline that draws it
+/// (the forward pass and the shadow-depth pass).
+fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<Vertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &VERTEX_ATTRIBUTES,
+    }
+}
+
 /// What differs between the pipelines that draw the scene's triangles (the forward pass and
 /// the shadow-depth pass); [`scene_pipeline`] fixes the rest.
 pub(crate) struct ScenePipeline<'a> {
@@ -51,7 +66,7 @@ pub(crate) struct ScenePipeline<'a> {
     pub targets: &'a [Option<wgpu::ColorTargetState>],
 }
 
-/// A pipeline over the one vertex layout ([`Vertex::layout`]) that draws triangles from both
+/// A pipeline over the one vertex layout ([`vertex_layout`]) that draws triangles from both
 /// sides (surfaces are two-sided: the forward shader flips the normal towards the camera, and
 /// the back of a table top shadows the floor as its front would), writing depth.
 pub(crate) fn scene_pipeline(device: &wgpu::Device, p: ScenePipeline<'_>) -> wgpu::RenderPipeline {
@@ -62,7 +77,7 @@ pub(crate) fn scene_pipeline(device: &wgpu::Device, p: ScenePipeline<'_>) -> wgp
             module: p.module,
             entry_point: Some(p.vertex_entry),
             compilation_options: p.options.clone(),
-            buffers: &[Some(Vertex::layout())],
+            buffers: &[Some(vertex_layout())],
         },
         primitive: wgpu::PrimitiveState {
             cull_mode: None,

@@ -8,6 +8,5 @@ mod device;
 mod golden;
 mod ldt_storage;
 mod photometric;
-mod scene_files;
 mod shadows;
 mod wgsl;

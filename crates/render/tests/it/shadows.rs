@@ -195,7 +195,7 @@ fn table_and_box_against_the_ray_cast(r: &Renderer) {
     let bytes = fixture(IES);
     let dist = gonio_photometry::Distribution::from_ies(&gonio_photometry::parse(&bytes).unwrap());
     let mesh = table_and_box();
-    let ldt = gonio_render::ldt::bake_ies(&bytes, "a.ies", 512).unwrap();
+    let ldt = gonio_render::ldt::bake_photometry(&bytes, "a.ies", 512).unwrap();
     let mut light = downlight("a", [0.2, 2.6, 0.1], ldt.meta.candela_scale);
     light.orient = [1.0, 0.0, 0.3];
     let (s, o) = (
@@ -228,7 +228,7 @@ fn table_and_box_against_the_ray_cast(r: &Renderer) {
 #[test]
 fn a_bare_floor_renders_the_same_with_shadows_on_and_off() {
     let bytes = fixture(IES);
-    let ldt = gonio_render::ldt::bake_ies(&bytes, "a.ies", 256).unwrap();
+    let ldt = gonio_render::ldt::bake_photometry(&bytes, "a.ies", 256).unwrap();
     let light = downlight("a", [0.3, 2.5, -0.2], ldt.meta.candela_scale);
     let scene = scene(floor(), vec![ldt], vec![light], top_camera(3.0, 120.0), 128);
     let r = renderer();
@@ -332,7 +332,7 @@ fn a_light_behind_a_wall_does_not_light_the_far_side() {
 #[test]
 fn shadow_maps_are_rendered_again_only_when_a_light_moves() {
     let bytes = fixture(IES);
-    let ies = gonio_render::ldt::bake_ies(&bytes, "a.ies", 64).unwrap();
+    let ies = gonio_render::ldt::bake_photometry(&bytes, "a.ies", 64).unwrap();
     let ones = Ldt::new(16, vec![[1.0; 3]; 256], Default::default()).unwrap();
     let mut mesh = floor();
     cuboid(&mut mesh, [-0.5, 0.7, -0.5], [0.5, 0.75, 0.5]);

@@ -6,7 +6,11 @@ pub use gonio_ldt::{BakeOptions, Format, Ldt, Metadata, luminance, st_from_angle
 /// Parses a photometric file, IES or EULUMDAT (told apart by content, EULUMDAT with its first
 /// lamp set), and bakes it into a `size × size` LDT (4 × 4 supersamples per texel), the size of
 /// the texture array, so the GPU sees the bake without a second resampling.
-pub fn bake_ies(bytes: &[u8], source: &str, size: u32) -> Result<Ldt, gonio_photometry::Error> {
+pub fn bake_photometry(
+    bytes: &[u8],
+    source: &str,
+    size: u32,
+) -> Result<Ldt, gonio_photometry::Error> {
     let dist = gonio_photometry::read(bytes)?.distribution();
     let opts = BakeOptions {
         size,

@@ -5,11 +5,11 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use crate::assets::{AssetReader, normalise};
+use crate::budget::check_ldt_budget;
+use crate::desc::{LightDesc, LightSource, SceneDesc, default_orient, orthogonalise, parse_scene};
 use crate::error::{Error, Location};
-use crate::gpu::ldt_array::check_budget;
 use crate::ldt::{Format, Ldt};
 use crate::mesh::Mesh;
-use crate::scene::{LightDesc, LightSource, SceneDesc, default_orient, orthogonalise, parse_scene};
 
 /// A luminaire's live state: what the viewer edits and the GPU light buffer is built from.
 #[derive(Debug, Clone, PartialEq)]
@@ -157,9 +157,11 @@ impl Scene {
             .iter()
             .map(|l| normalise(Path::new(l.source.path())))
             .collect();
-        check_budget(distinct.len(), desc.render.ldt_size).map_err(|message| Error::Invalid {
-            what: format!("ldt_size for {file}"),
-            message,
+        check_ldt_budget(distinct.len(), desc.render.ldt_size).map_err(|message| {
+            Error::Invalid {
+                what: format!("ldt_size for {file}"),
+                message,
+            }
         })?;
         let mut mesh = Mesh::new();
         let mut warnings = Vec::new();
@@ -199,7 +201,7 @@ impl Scene {
                         LightSource::Ldt(_) => load_ldt(l, &bytes, &path, assets, file, &key)?,
                         LightSource::Ies(_) | LightSource::Photometry(_) => cache
                             .get_or_bake(&bytes, &source_name(&path), desc.render.ldt_size)
-                            .map_err(|source| Error::Ies {
+                            .map_err(|source| Error::Photometry {
                                 file: assets.display(&path),
                                 source,
                             })?,
@@ -302,7 +304,7 @@ impl BakeCache {
         {
             return Ok(ldt.clone());
         }
-        let ldt = crate::ldt::bake_ies(bytes, source, size)?;
+        let ldt = crate::ldt::bake_photometry(bytes, source, size)?;
         self.entries.push((bytes.to_vec(), size, ldt.clone()));
         Ok(ldt)
     }
@@ -324,7 +326,7 @@ pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Resu
         .file_name()
         .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
     let ext = Path::new(name).extension().and_then(|e| e.to_str());
-    crate::ldt::bake_ies(bytes, &source, bake_size).or_else(|e| match e {
+    crate::ldt::bake_photometry(bytes, &source, bake_size).or_else(|e| match e {
         // Neither by content: a name that promises an image gets that decoder's own error.
         gonio_photometry::Error::UnknownFormat { .. } | gonio_photometry::Error::NotPhotometry { .. }
             if ext.and_then(Format::from_extension).is_some() =>
@@ -343,7 +345,7 @@ pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Resu
                 ),
             })
         }
-        source => Err(Error::Ies {
+        source => Err(Error::Photometry {
             file: name.to_string(),
             source,
         }),
@@ -384,7 +386,7 @@ mod tests {
         // A broken IES file is reported by the IES parser, with line and column.
         let err = distribution_from_bytes(b"IESNA:LM-63-2002\nno tilt\n", "y.ies", 64).unwrap_err();
         assert!(
-            matches!(err, Error::Ies { ref file, .. } if file == "y.ies"),
+            matches!(err, Error::Photometry { ref file, .. } if file == "y.ies"),
             "{err}"
         );
         // An EULUMDAT file named .ldt is photometry, baked like an IES file of the same luminaire.

@@ -1,4 +1,4 @@
-//! OBJ/MTL loading into one GPU-ready triangle list.
+//! OBJ/MTL loading into one triangle list, laid out as the GPU reads it.
 //!
 //! Every model of a scene is merged into one vertex and index buffer, with the scene transform
 //! applied on the CPU: the geometry is static, so the shader needs no model matrix. Materials map
@@ -12,8 +12,8 @@ use std::path::Path;
 use bytemuck::{Pod, Zeroable};
 
 use crate::assets::{AssetReader, sibling};
+use crate::desc::Transform;
 use crate::error::Error;
-use crate::scene::Transform;
 
 /// One vertex as the GPU reads it (28 bytes).
 #[repr(C)]
@@ -25,22 +25,6 @@ pub struct Vertex {
     pub normal: [f32; 3],
     /// Index into [`Mesh::materials`].
     pub material: u32,
-}
-
-impl Vertex {
-    /// The vertex attributes at `@location(0..3)` of every scene-space pass.
-    const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Uint32];
-
-    /// The one vertex-buffer layout of the scene's geometry, shared by every pipeline that draws
-    /// it (the forward pass now, a depth-only shadow pass next).
-    pub fn layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<Vertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &Vertex::ATTRIBUTES,
-        }
-    }
 }
 
 /// A surface material (32 bytes, the layout of the shader's `Material`).

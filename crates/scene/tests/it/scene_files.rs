@@ -3,7 +3,7 @@
 //! `fixtures/scene-files/invalid/` fails with an error naming the file, the line and the key that
 //! its first line announces (`# expect: line N, key K`).
 
-use gonio_render::{Error, Scene};
+use gonio_scene::{Error, Scene};
 use std::path::{Path, PathBuf};
 
 fn dir(kind: &str) -> PathBuf {

@@ -5,8 +5,8 @@
 //! `Renderer::meter` (for a render target, reading back only when metering) are the only places
 //! that decide between the two, so a picture's exposure cannot depend on which tool made it.
 
+use crate::desc::Exposure;
 use crate::image::HdrImage;
-use crate::scene::Exposure;
 
 /// The factor that maps cd/m² to display-referred values for an exposure of `ev100`: a luminance
 /// of `2^EV · 12.5/100` (what a reflected-light meter calls EV at ISO 100) becomes middle grey 0.18.
