@@ -86,3 +86,45 @@ fn the_cpu_crates_build_without_wgpu_or_naga() {
         assert!(gpu.is_empty(), "{krate} builds {gpu:?}");
     }
 }
+
+/// The renderer's shaders sit inside its crate, so a packaged `gonio-render` (what
+/// `cargo package` would publish) compiles: `include_str!` reaches no file outside it.
+#[test]
+fn the_renderer_packages_its_shaders() {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .args(["package", "-p", "gonio-render", "--list", "--allow-dirty"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cargo package runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let listed: BTreeSet<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/render/shaders");
+    let mut shaders = 0;
+    for entry in std::fs::read_dir(&dir).expect("crates/render/shaders") {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        if name.ends_with(".wgsl") {
+            shaders += 1;
+            assert!(
+                listed.contains(&format!("shaders/{name}")),
+                "{name} not packaged: {listed:?}"
+            );
+        }
+    }
+    assert!(shaders >= 9, "{shaders} shaders");
+    // Every source file the crate includes is inside it: no `../` in an include.
+    let src =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/render/src/shaders.rs");
+    let text = std::fs::read_to_string(src).unwrap();
+    assert!(
+        !text.contains("include_str!(\"../../"),
+        "an include reaches outside the crate"
+    );
+}

@@ -14,23 +14,23 @@
 use crate::gpu::bindings::wgsl_slots;
 
 /// `shaders/common.wgsl`.
-pub const COMMON: &str = include_str!("../../../shaders/common.wgsl");
+pub const COMMON: &str = include_str!("../shaders/common.wgsl");
 /// `shaders/light.wgsl`.
-pub const LIGHT: &str = include_str!("../../../shaders/light.wgsl");
+pub const LIGHT: &str = include_str!("../shaders/light.wgsl");
 /// `shaders/cluster.wgsl`.
-pub const CLUSTER: &str = include_str!("../../../shaders/cluster.wgsl");
+pub const CLUSTER: &str = include_str!("../shaders/cluster.wgsl");
 /// `shaders/shadow.wgsl`.
-pub const SHADOW: &str = include_str!("../../../shaders/shadow.wgsl");
+pub const SHADOW: &str = include_str!("../shaders/shadow.wgsl");
 /// `shaders/shadow_atlas.wgsl`.
-pub const SHADOW_ATLAS: &str = include_str!("../../../shaders/shadow_atlas.wgsl");
+pub const SHADOW_ATLAS: &str = include_str!("../shaders/shadow_atlas.wgsl");
 /// `shaders/shadow_depth.wgsl`.
-pub const SHADOW_DEPTH: &str = include_str!("../../../shaders/shadow_depth.wgsl");
+pub const SHADOW_DEPTH: &str = include_str!("../shaders/shadow_depth.wgsl");
 /// `shaders/brdf.wgsl`.
-pub const BRDF: &str = include_str!("../../../shaders/brdf.wgsl");
+pub const BRDF: &str = include_str!("../shaders/brdf.wgsl");
 /// `shaders/forward.wgsl`.
-pub const FORWARD: &str = include_str!("../../../shaders/forward.wgsl");
+pub const FORWARD: &str = include_str!("../shaders/forward.wgsl");
 /// `shaders/tonemap.wgsl`.
-pub const TONEMAP: &str = include_str!("../../../shaders/tonemap.wgsl");
+pub const TONEMAP: &str = include_str!("../shaders/tonemap.wgsl");
 
 /// The modules of the forward pass, in composition order.
 pub const FORWARD_MODULES: [(&str, &str); 7] = [

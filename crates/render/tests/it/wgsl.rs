@@ -60,7 +60,9 @@ fn each_module_needs_only_the_modules_before_it() {
 
 #[test]
 fn every_file_in_shaders_is_composed() {
-    let mut on_disk = gonio_testkit::file_names(&gonio_testkit::repo().join("shaders"));
+    let mut on_disk = gonio_testkit::file_names(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders"),
+    );
     on_disk.retain(|n| n.ends_with(".wgsl"));
     let mut composed: Vec<String> = shaders::FORWARD_MODULES
         .iter()
