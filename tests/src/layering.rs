@@ -6,7 +6,8 @@
 //! dependencies only: dev-dependencies may use the GPU in tests) rather than from the manifests,
 //! so a dependency that arrives through another crate counts too.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The graph as package name → the names of its normal (non-dev, non-build) dependencies.
@@ -106,7 +107,7 @@ fn the_renderer_packages_its_shaders() {
         .lines()
         .map(str::to_string)
         .collect();
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/render/shaders");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/render/shaders");
     let mut shaders = 0;
     for entry in std::fs::read_dir(&dir).expect("crates/render/shaders") {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
@@ -127,4 +128,187 @@ fn the_renderer_packages_its_shaders() {
         !text.contains("include_str!(\"../../"),
         "an include reaches outside the crate"
     );
+}
+
+/// A source file's module path inside its crate: `src/gpu/clusters.rs` → `gpu::clusters`,
+/// `src/gpu/mod.rs` → `gpu`, `src/lib.rs` → the root (empty).
+fn module_of(src: &Path, file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix(src).unwrap().with_extension("");
+    let mut parts: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    if matches!(
+        parts.last().map(String::as_str),
+        Some("mod" | "lib" | "main")
+    ) {
+        parts.pop();
+    }
+    parts
+}
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// The modules (files) each file of the crate at `src` names through `crate::…` or `super::…`
+/// paths in its code (comments and its `mod tests` left out: a doc link or a test is no
+/// dependency), each resolved to the longest prefix that is a file; a file's own ancestors
+/// (whose `mod.rs` declares it) are not counted.
+fn file_imports(src: &Path) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    let modules: BTreeSet<Vec<String>> = files.iter().map(|f| module_of(src, f)).collect();
+    let mut graph = BTreeMap::new();
+    for file in &files {
+        let me = module_of(src, file);
+        let text = std::fs::read_to_string(file).unwrap();
+        let code = text.split("#[cfg(test)]\nmod tests").next().unwrap_or("");
+        let mut names = BTreeSet::new();
+        for line in code.lines() {
+            let line = line.split("//").next().unwrap_or("");
+            for (start, base) in [("crate::", 0usize), ("super::", 1)] {
+                for (i, _) in line.match_indices(start) {
+                    let before = line[..i].chars().next_back();
+                    if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
+                        continue;
+                    }
+                    let mut target: Vec<String> = if base == 0 {
+                        Vec::new()
+                    } else {
+                        me[..me.len().saturating_sub(1)].to_vec()
+                    };
+                    let rest = &line[i + start.len()..];
+                    for seg in rest.split("::") {
+                        let seg: String = seg
+                            .chars()
+                            .take_while(|c| c.is_alphanumeric() || *c == '_')
+                            .collect();
+                        if seg.is_empty() || !seg.starts_with(|c: char| c.is_lowercase()) {
+                            break;
+                        }
+                        target.push(seg);
+                    }
+                    while !target.is_empty() && !modules.contains(&target) {
+                        target.pop();
+                    }
+                    if !target.is_empty() && target != me && !me.starts_with(&target) {
+                        names.insert(target);
+                    }
+                }
+            }
+        }
+        graph.insert(me, names);
+    }
+    graph
+}
+
+/// The strongly connected components of more than one file (Tarjan's algorithm).
+fn circles(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Vec<Vec<String>> {
+    struct Walk<'a> {
+        graph: &'a BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
+        index: HashMap<&'a [String], (usize, usize)>,
+        stack: Vec<&'a [String]>,
+        on_stack: BTreeSet<&'a [String]>,
+        found: Vec<Vec<String>>,
+    }
+    fn visit<'a>(w: &mut Walk<'a>, v: &'a [String]) {
+        let n = w.index.len();
+        w.index.insert(v, (n, n));
+        w.stack.push(v);
+        w.on_stack.insert(v);
+        for t in w.graph.get(v).into_iter().flatten() {
+            let t = t.as_slice();
+            if !w.index.contains_key(t) {
+                visit(w, t);
+                let low = w.index[t].1.min(w.index[v].1);
+                w.index.get_mut(v).unwrap().1 = low;
+            } else if w.on_stack.contains(t) {
+                let low = w.index[t].0.min(w.index[v].1);
+                w.index.get_mut(v).unwrap().1 = low;
+            }
+        }
+        if w.index[v].0 == w.index[v].1 {
+            let mut component = Vec::new();
+            loop {
+                let x = w.stack.pop().unwrap();
+                w.on_stack.remove(x);
+                component.push(if x.is_empty() {
+                    "lib".into()
+                } else {
+                    x.join("::")
+                });
+                if x == v {
+                    break;
+                }
+            }
+            if component.len() > 1 {
+                component.sort();
+                w.found.push(component);
+            }
+        }
+    }
+    let mut w = Walk {
+        graph,
+        index: HashMap::new(),
+        stack: Vec::new(),
+        on_stack: BTreeSet::new(),
+        found: Vec::new(),
+    };
+    for v in graph.keys() {
+        if !w.index.contains_key(v.as_slice()) {
+            visit(&mut w, v);
+        }
+    }
+    w.found
+}
+
+#[test]
+fn no_file_imports_another_that_imports_it_back() {
+    // The check sees a circle where there is one.
+    let dir = tempfile_dir();
+    std::fs::create_dir_all(dir.join("src/gpu")).unwrap();
+    std::fs::write(dir.join("src/lib.rs"), "mod gpu;\n").unwrap();
+    std::fs::write(dir.join("src/gpu/mod.rs"), "mod a;\nmod b;\n").unwrap();
+    std::fs::write(dir.join("src/gpu/a.rs"), "use super::b::B; // crate::lib\n").unwrap();
+    std::fs::write(
+        dir.join("src/gpu/b.rs"),
+        "pub struct B(crate::gpu::a::A);\n",
+    )
+    .unwrap();
+    assert_eq!(
+        circles(&file_imports(&dir.join("src"))),
+        vec![vec!["gpu::a".to_string(), "gpu::b".to_string()]]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut crates: Vec<PathBuf> = std::fs::read_dir(root.join("crates"))
+        .unwrap()
+        .map(|e| e.unwrap().path().join("src"))
+        .collect();
+    crates.push(root.join("xtask/src"));
+    crates.sort();
+    let mut found = Vec::new();
+    for src in &crates {
+        for c in circles(&file_imports(src)) {
+            found.push(format!("{}: {}", src.display(), c.join(" → ")));
+        }
+    }
+    assert!(crates.len() > 10);
+    assert!(found.is_empty(), "import circles:\n{}", found.join("\n"));
+}
+
+/// A fresh folder under the system's temporary directory for this test alone.
+fn tempfile_dir() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gonio-layering-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
 }

@@ -112,23 +112,23 @@ fn a_grid_of_64_downlights_culled_equals_unculled_within_the_threshold() {
 }
 
 #[test]
-fn the_living_room_culled_equals_unculled_within_the_threshold() {
+fn the_living_room_culled_at_2_lx_equals_unculled_within_it() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes/living-room");
     let file = dir.join("living-room.toml");
     let text = std::fs::read_to_string(&file).unwrap();
     let root = dir.clone();
     let assets = move |p: &Path| std::fs::read(root.join(p));
     let mut scene = Scene::load(&text, &file.display().to_string(), &assets).unwrap();
-    let (culled, all, stats) = culled_and_unculled(&scene);
-    assert!(stats.enabled, "{stats:?}");
-    assert_within(&culled, &all, scene.desc.render.cull_lux);
-    let brightest = all.pixels.iter().map(|p| p[1]).fold(0.0f32, f32::max);
-    assert!(brightest > 50.0, "{brightest} lx");
-    // At 0.1 lx every downlight reaches nearly every cluster of the room (so the clusters take
-    // the every-light path); at 2 lx the lists are sparse, and the guarantee is the same.
+    // At the default 0.1 lx every downlight reaches nearly every cluster of the room, so the
+    // clusters take the every-light path and culled equals unculled whatever the lists hold: no
+    // test. At 2 lx the lists are sparse (each cluster keeps under 7 of the 8 lights), and the
+    // guarantee is the same.
     scene.desc.render.cull_lux = 2.0;
     let (culled, all, stats) = culled_and_unculled(&scene);
+    assert!(stats.enabled, "{stats:?}");
     assert!(stats.indices > 0 && stats.max_lights < 7, "{stats:?}");
+    let brightest = all.pixels.iter().map(|p| p[1]).fold(0.0f32, f32::max);
+    assert!(brightest > 50.0, "{brightest} lx");
     let worst = assert_within(&culled, &all, 2.0);
     assert!(worst > 0.0, "lights were left out somewhere");
 }
