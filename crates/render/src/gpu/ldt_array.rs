@@ -7,9 +7,9 @@
 //! when the array is.
 
 use super::bindings::{self, BINDING_LDT_SAMPLER, BINDING_LDTS};
-use super::clusters::{Profile, profile};
 use super::context::GpuContext;
 use super::device::GpuDevice;
+use super::ldt_reach::{Profile, cos_reach, profile};
 use crate::error::Error;
 use gonio_scene::budget::{LDT_BUDGET_BYTES, array_bytes};
 use gonio_scene::ldt::{Ldt, resample};
@@ -65,39 +65,6 @@ impl LdtStorage {
             LdtStorage::Corners if f32_filterable => wgpu::TextureFormat::Rgba32Float,
             _ => LDT_FORMAT_MONO,
         }
-    }
-}
-
-/// cos θ of the largest polar angle at which a bilinear lookup of this `size × size` layer (as
-/// uploaded, in half floats) can return anything but zero: −2 if that is everywhere, 2 if the
-/// layer is black.
-///
-/// A lookup at radius ρ = ½θ/π from the centre reads the four texels whose centres are within one
-/// texel of it in s and t, so within √2 texels; if no non-zero texel lies that close, the result is
-/// exactly zero. One more texel of margin covers the f32 rounding of the shader's θ. Texels beyond
-/// ρ = ½ + √2 texels (the corners, θ > π) are never read and do not count.
-pub fn cos_reach(texels_f16: &[[half::f16; 3]], size: u32) -> f32 {
-    let n = f64::from(size);
-    let margin = (std::f64::consts::SQRT_2 + 1.0) / n;
-    let mut rho_max = f64::NEG_INFINITY;
-    for (k, t) in texels_f16.iter().enumerate() {
-        if t.iter().all(|v| v.to_f32() == 0.0) {
-            continue;
-        }
-        let (i, j) = ((k as u32 % size) as f64, (k as u32 / size) as f64);
-        let rho = ((i + 0.5) / n - 0.5).hypot((j + 0.5) / n - 0.5);
-        if rho <= 0.5 + margin {
-            rho_max = rho_max.max(rho);
-        }
-    }
-    if rho_max == f64::NEG_INFINITY {
-        return 2.0;
-    }
-    let theta = 2.0 * std::f64::consts::PI * (rho_max + margin);
-    if theta >= std::f64::consts::PI {
-        -2.0
-    } else {
-        theta.cos() as f32
     }
 }
 
@@ -360,31 +327,6 @@ mod tests {
 
     fn f16s(texels: &[[f32; 3]]) -> Vec<[half::f16; 3]> {
         texels.iter().map(|c| c.map(half::f16::from_f32)).collect()
-    }
-
-    #[test]
-    fn reach_of_a_centre_spot_black_and_full_layers() {
-        let n = 8u32;
-        let centre = |k: usize| {
-            let (i, j) = (k % 8, k / 8);
-            if (3..=4).contains(&i) && (3..=4).contains(&j) {
-                [1.0; 3]
-            } else {
-                [0.0; 3]
-            }
-        };
-        let spot: Vec<[f32; 3]> = (0..64).map(centre).collect();
-        // The four centre texels sit half a texel from the centre in s and t: ρ = √2/16. With
-        // √2 + 1 texels of margin, θ = 2π(√2/16 + (√2 + 1)/8).
-        let rho = 2f64.sqrt() / 16.0 + (2f64.sqrt() + 1.0) / 8.0;
-        let want = (2.0 * std::f64::consts::PI * rho).cos() as f32;
-        assert!((cos_reach(&f16s(&spot), n) - want).abs() < 1e-6);
-        assert_eq!(cos_reach(&f16s(&[[0.0; 3]; 64]), n), 2.0);
-        assert_eq!(cos_reach(&f16s(&[[0.5; 3]; 64]), n), -2.0);
-        // Values too small for a half float upload as zero, so they do not extend the reach.
-        let mut tiny = spot.clone();
-        tiny[0] = [1e-9; 3];
-        assert_eq!(cos_reach(&f16s(&tiny), n), cos_reach(&f16s(&spot), n));
     }
 
     #[test]

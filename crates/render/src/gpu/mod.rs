@@ -7,7 +7,8 @@
 //! - [`clusters`]: the clustered light lists (which lights each part of the view can see);
 //! - [`indirect`]: the light map that lays an [`IndirectMap`](gonio_scene::IndirectMap) out
 //!   as a texture;
-//! - `ldt_array`: the LDT texture array, its format and each layer's reach;
+//! - `ldt_array`: the LDT texture array, its format and upload;
+//! - `ldt_reach`: what a layer's lookup can return by polar angle (its reach and profile);
 //! - `scene`: a scene's buffers and bind groups ([`GpuScene`]);
 //! - `target`: the HDR attachments a frame renders into;
 //! - `readback`: the one read-back of textures to the CPU.
@@ -20,6 +21,7 @@ pub mod context;
 pub mod device;
 pub mod indirect;
 pub(crate) mod ldt_array;
+pub(crate) mod ldt_reach;
 pub mod lights;
 pub(crate) mod readback;
 pub(crate) mod scene;
@@ -30,7 +32,8 @@ pub mod views;
 pub use clusters::ClusterStats;
 pub use context::GpuContext;
 pub use device::{GpuDevice, GpuOptions, backends_from_env, create_instance};
-pub use ldt_array::{LDT_FORMAT, LDT_FORMAT_MONO, LdtStorage, cos_reach};
+pub use ldt_array::{LDT_FORMAT, LDT_FORMAT_MONO, LdtStorage};
+pub use ldt_reach::cos_reach;
 pub use lights::GpuLight;
 pub use scene::GpuScene;
 pub use target::{HDR_FORMAT, LDR_FORMAT, RenderTarget, clear_pass};

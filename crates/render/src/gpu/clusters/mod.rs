@@ -1,0 +1,366 @@
+//! Clustered light lists: which lights can reach each part of the view, so that a fragment
+//! shades those only (clustered forward shading, after Olsson, Billeter and Assarsson 2012, in
+//! the layout of Bevy's `bevy_pbr/src/cluster/`).
+//!
+//! **The clusters.** The view frustum is cut into [`CLUSTER_DIMS`] clusters: 16 × 9 tiles of
+//! normalised device coordinates times 24 depth slices, the first from the eye to `z1`, the
+//! others exponential from `z1` to the far end of the scene's bounding box (an infinite far
+//! plane has no end of its own). The grid is made from the view-projection matrix alone
+//! ([`Grid::new`]): for a perspective matrix, row 3 gives the depth w and rows 0, 1 and 3 fix
+//! the world point of given (x, y, w), so a cluster's eight corners are three small solves and
+//! its world box holds the piece of frustum. The fragment finds its cluster with the matrix the
+//! lists were made for (not the view it is drawn with), so a list is only ever read for points
+//! inside its own box.
+//!
+//! **Exactness.** A light adds at most I / d² lux at a point d metres away (cos ε ≤ 1, and
+//! shadows only darken), I its candela towards the point. Each LDT layer has a [`Profile`]: the
+//! most its lookup can return at any polar angle beyond θ (its texels, each counted as far out
+//! as a bilinear lookup can read it, as `cos_reach` counts them), so the profile is the peak on
+//! the axis and falls to exactly zero past the distribution's reach. Over a cluster's box each
+//! light has the bound b = colour × profile(θ_min) / d_min², θ_min the smallest polar angle
+//! from the light to the box's bounding sphere and d_min its distance to the box (the box is
+//! the cluster's within the scene's bounding box: fragments lie on geometry). A light is left
+//! out of a cluster only while the bounds of all the lights left out of it add up to less than
+//! the threshold (`[render] cull_lux`, default
+//! [`DEFAULT_CULL_LUX`](gonio_scene::desc::DEFAULT_CULL_LUX)); the brightest are kept first. So at
+//! any point the lights a fragment skips add less than the threshold *together*, and the lux
+//! differs from the unculled frame's by less than it. Each light alone is kept within a reach
+//! sphere of radius √(I_max / E), E the threshold, also a light outside the view that reaches
+//! the visible floor: the test is by world boxes, not by what is on screen.
+//!
+//! **Fallbacks**, which shade every light rather than lose one: clustering off (threshold 0),
+//! a matrix that is not a perspective (orthographic: nothing to slice by depth), a fragment
+//! outside the frustum the lists were made for (behind it, beside it, beyond the last slice:
+//! a view drawn without [`Renderer::prepare_clusters`](crate::Renderer::prepare_clusters)), and
+//! a cluster whose list no longer fits the index buffer. A cluster that would list at least 7/8
+//! of the lights takes the same path on purpose: reading an index per light costs more than
+//! the few lights it would skip (on lavapipe every storage read is a loop over the SIMD lanes),
+//! and shading every light is the unculled frame itself.
+//!
+//! **A relative tolerance** (`[render] cull_relative`, a fraction f, default 0: off) is for
+//! buildings, where hundreds of lights each add a little everywhere and a list exact to
+//! 0.1 lx in total must keep nearly all of them. The lists then keep their lights brightest
+//! bound first, each with the sum of the bounds from it to the end of the list; a fragment
+//! stops as soon as that sum is below f times the least channel of what it has gathered. What
+//! it skips is then less than `cull_lux` (the lights left out of the list) plus f × E (the rest
+//! of the list), E its unculled illuminance in each channel. Such lists never take the
+//! every-light path for being dense: the order is what lets a fragment stop.
+//!
+//! The lists are made on the CPU (the depth slices spread over its threads), when the view,
+//! the shading mode, the lights, their LDTs or the threshold changed since the last frame; the
+//! last two are kept, so frames alternating two modes on one view upload them again. A list
+//! keeps the lights in index order, so a culled frame adds the same terms in the same order as
+//! the unculled one, less those it skips.
+
+mod assign;
+mod grid;
+mod reach;
+
+use std::sync::{Mutex, PoisonError};
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DVec3, Mat4};
+
+use self::assign::{Assignment, assign};
+use self::grid::Grid;
+use self::reach::Reach;
+use super::context::GpuContext;
+use super::ldt_reach::Profile;
+use super::lights::GpuLight;
+
+/// Tiles across, tiles up and depth slices of the cluster grid.
+pub const CLUSTER_DIMS: [u32; 3] = [16, 9, 24];
+/// Clusters in the grid.
+pub const CLUSTER_COUNT: usize = (CLUSTER_DIMS[0] * CLUSTER_DIMS[1] * CLUSTER_DIMS[2]) as usize;
+/// The count of a cluster whose fragments shade every light (`ALL_LIGHTS` in `cluster.wgsl`).
+pub(crate) const ALL_LIGHTS: u32 = u32::MAX;
+/// Most words the list buffer holds (64 MiB; 4,854 lights per cluster on average at the full
+/// grid, half as many with a relative tolerance's two words per light), within the adapter's
+/// storage-binding limit.
+const MAX_INDICES: u64 = 1 << 24;
+/// `ClusterParams` in `shaders/cluster.wgsl` (96 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub(crate) struct ClusterParams {
+    pub view_proj: [[f32; 4]; 4],
+    pub dims: [u32; 3],
+    /// 0: every fragment shades every light.
+    pub enabled: u32,
+    pub z1: f32,
+    pub log_scale: f32,
+    /// The relative tolerance; 0: lists in light order, one word per light.
+    pub relative: f32,
+    pub _pad: f32,
+}
+
+/// What the last frame's clustering did (for the benchmarks and `--verbose`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ClusterStats {
+    /// Whether the lists are in use (off: threshold 0, no perspective, no lights, no geometry).
+    pub enabled: bool,
+    /// The threshold, lux.
+    pub cull_lux: f64,
+    /// The relative tolerance (0: off).
+    pub cull_relative: f64,
+    /// Light indices in all lists together.
+    pub indices: usize,
+    /// The longest list.
+    pub max_lights: usize,
+    /// Clusters that shade every light because their list did not fit.
+    pub overflowed: usize,
+    /// Clusters that shade every light because they would list at least 7/8 of them (reading
+    /// an index per light would cost more than the few lights it skips).
+    pub dense: usize,
+    /// Milliseconds the CPU took to make the lists (0 when they were reused).
+    pub assign_ms: f64,
+}
+
+/// What the lists were made for: the view matrix's bits and whether LDTs were ignored.
+type Key = ([u32; 16], bool);
+
+/// The cluster buffers of a scene and what they hold.
+pub(crate) struct Clusters {
+    pub params: wgpu::Buffer,
+    pub ranges: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    /// Indices `indices` has room for.
+    capacity: usize,
+    /// The threshold, lux; 0 = off.
+    pub cull_lux: f64,
+    /// The relative tolerance, a fraction; 0 = off (exact to `cull_lux`).
+    pub cull_relative: f64,
+    /// The scene's bounding box, `None` without geometry.
+    bounds: Option<(DVec3, DVec3)>,
+    /// What is uploaded and what was made lately.
+    state: Mutex<State>,
+}
+
+/// Lists made for one key, kept to upload again.
+struct Made {
+    params: ClusterParams,
+    assignment: Assignment,
+    stats: ClusterStats,
+}
+
+/// How many made lists are kept (a view in two shading modes).
+const RECENT: usize = 2;
+
+/// What [`Clusters`] knows between frames.
+#[derive(Default)]
+struct State {
+    /// The key of the lists in the buffers (`None`: nothing valid is uploaded, and the params
+    /// say "every light").
+    uploaded: Option<Key>,
+    /// The stats of the last frame.
+    stats: ClusterStats,
+    /// The lists made last, oldest first, at most [`RECENT`].
+    recent: Vec<(Key, Made)>,
+}
+
+/// Words the list buffer gets for `lights` lights on `device`: every light in every cluster,
+/// two words each (a relative tolerance's lists), if that fits, else what the limits allow.
+fn capacity_for(device: &wgpu::Device, lights: usize) -> usize {
+    let limits = device.limits();
+    let by_limit = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+        / 4;
+    let want = (CLUSTER_COUNT as u64).saturating_mul(2 * lights.max(1) as u64);
+    want.min(by_limit).clamp(1, MAX_INDICES) as usize
+}
+
+impl Clusters {
+    /// Buffers for `lights` lights over geometry within `bounds`, with threshold `cull_lux`
+    /// and relative tolerance `cull_relative`.
+    pub fn new(
+        ctx: &GpuContext,
+        lights: usize,
+        bounds: Option<(DVec3, DVec3)>,
+        (cull_lux, cull_relative): (f64, f64),
+    ) -> Clusters {
+        let device = ctx.device();
+        let buffer = |label, size: u64, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let capacity = capacity_for(device, lights);
+        let clusters = Clusters {
+            params: buffer(
+                "cluster params",
+                std::mem::size_of::<ClusterParams>() as u64,
+                wgpu::BufferUsages::UNIFORM,
+            ),
+            ranges: buffer(
+                "cluster ranges",
+                8 * CLUSTER_COUNT as u64,
+                wgpu::BufferUsages::STORAGE,
+            ),
+            indices: buffer(
+                "cluster lights",
+                4 * capacity as u64,
+                wgpu::BufferUsages::STORAGE,
+            ),
+            capacity,
+            cull_lux,
+            cull_relative,
+            bounds,
+            state: Mutex::new(State::default()),
+        };
+        clusters.write_off(ctx);
+        clusters
+    }
+
+    /// The scene's bounding box the grid ends at.
+    pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
+        self.bounds
+    }
+
+    /// Whether `lights` lights want a larger list buffer than this one.
+    pub fn too_small_for(&self, device: &wgpu::Device, lights: usize) -> bool {
+        capacity_for(device, lights) > self.capacity
+    }
+
+    /// Forgets the lists (the lights, their LDTs or the threshold changed): until the next
+    /// [`Clusters::prepare`], every fragment shades every light.
+    pub fn invalidate(&mut self, ctx: &GpuContext) {
+        let state = self.state.get_mut().unwrap_or_else(PoisonError::into_inner);
+        state.uploaded = None;
+        state.recent.clear();
+        self.write_off(ctx);
+    }
+
+    fn write_off(&self, ctx: &GpuContext) {
+        let params = ClusterParams {
+            dims: CLUSTER_DIMS,
+            ..ClusterParams::zeroed()
+        };
+        ctx.queue()
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+    }
+
+    /// The stats of the last prepared frame.
+    pub fn stats(&self) -> ClusterStats {
+        self.state
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .stats
+    }
+
+    /// Makes and uploads the lists for `view_proj` and `lights` (with the LDTs' `profiles`;
+    /// `point` when the frame ignores LDTs), unless the uploaded ones were made for the same.
+    pub fn prepare(
+        &self,
+        ctx: &GpuContext,
+        view_proj: Mat4,
+        point: bool,
+        lights: &[GpuLight],
+        profiles: &[Profile],
+    ) {
+        let key: Key = (view_proj.to_cols_array().map(f32::to_bits), point);
+        let mut state = self.state.lock().unwrap_or_else(PoisonError::into_inner);
+        if state.uploaded == Some(key) {
+            state.stats.assign_ms = 0.0;
+            return;
+        }
+        // The benchmarks alternate shading modes on one view: lists made a frame ago are
+        // uploaded again rather than made again.
+        if let Some(k) = state.recent.iter().position(|(k, _)| *k == key) {
+            let (_, made) = state.recent.remove(k);
+            self.upload(ctx, &made);
+            state.stats = ClusterStats {
+                assign_ms: 0.0,
+                ..made.stats
+            };
+            state.uploaded = Some(key);
+            state.recent.push((key, made));
+            return;
+        }
+        let start = std::time::Instant::now();
+        let grid = (self.cull_lux > 0.0 && !lights.is_empty())
+            .then_some(self.bounds)
+            .flatten()
+            .and_then(|b| Grid::new(view_proj, b));
+        let off = ClusterParams {
+            dims: CLUSTER_DIMS,
+            ..ClusterParams::zeroed()
+        };
+        let mut made = Made {
+            params: off,
+            assignment: Assignment::default(),
+            stats: ClusterStats {
+                cull_lux: self.cull_lux,
+                cull_relative: self.cull_relative,
+                ..Default::default()
+            },
+        };
+        if let Some(grid) = grid {
+            let reach: Vec<Reach> = lights
+                .iter()
+                .map(|g| Reach::of(g, profiles, point))
+                .collect();
+            let relative = self.cull_relative > 0.0;
+            let a = assign(&grid, &reach, self.cull_lux, relative, self.capacity);
+            made.params = ClusterParams {
+                view_proj: grid.view_proj.to_cols_array_2d(),
+                dims: CLUSTER_DIMS,
+                enabled: 1,
+                z1: grid.z1 as f32,
+                log_scale: grid.log_scale() as f32,
+                relative: if relative {
+                    self.cull_relative as f32
+                } else {
+                    0.0
+                },
+                _pad: 0.0,
+            };
+            made.stats = ClusterStats {
+                enabled: true,
+                indices: a.indices.len() / if relative { 2 } else { 1 },
+                max_lights: a
+                    .ranges
+                    .iter()
+                    .filter(|r| r[1] != ALL_LIGHTS)
+                    .map(|r| r[1] as usize)
+                    .max()
+                    .unwrap_or(0),
+                overflowed: a.overflowed,
+                dense: a.dense,
+                ..made.stats
+            };
+            made.assignment = a;
+        }
+        made.stats.assign_ms = start.elapsed().as_secs_f64() * 1e3;
+        self.upload(ctx, &made);
+        state.stats = made.stats;
+        state.uploaded = Some(key);
+        state.recent.push((key, made));
+        if state.recent.len() > RECENT {
+            state.recent.remove(0);
+        }
+    }
+
+    /// Writes `made` into the buffers.
+    fn upload(&self, ctx: &GpuContext, made: &Made) {
+        let queue = ctx.queue();
+        let a = &made.assignment;
+        if made.params.enabled != 0 {
+            queue.write_buffer(&self.ranges, 0, bytemuck::cast_slice(&a.ranges));
+            if !a.indices.is_empty() {
+                queue.write_buffer(&self.indices, 0, bytemuck::cast_slice(&a.indices));
+            }
+        }
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&made.params));
+    }
+}
+
+/// The bounding box of `points`, `None` if there are none.
+pub(crate) fn bounds(points: impl Iterator<Item = [f32; 3]>) -> Option<(DVec3, DVec3)> {
+    points.fold(None, |b, p| {
+        let p = DVec3::from(p.map(f64::from));
+        Some(b.map_or((p, p), |(lo, hi): (DVec3, DVec3)| (lo.min(p), hi.max(p))))
+    })
+}

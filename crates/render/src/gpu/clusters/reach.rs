@@ -1,0 +1,112 @@
+//! A light as the cluster assignment sees it: where it is, its axis, and the most candela it
+//! sends beyond each polar angle; [`Reach::bound`] is the most lux it can add over a ball.
+
+use glam::DVec3;
+
+use super::super::ldt_reach::{PROFILE_BINS, Profile, bin};
+use super::super::lights::GpuLight;
+
+/// A light as the assignment sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Reach {
+    /// Position, metres.
+    pub position: DVec3,
+    /// Unit main axis S.
+    pub aim: DVec3,
+    /// The most candela it sends beyond each polar angle ([`Profile`] × its colour's largest
+    /// channel); all zero when it gives nothing.
+    pub candela: Profile,
+}
+
+impl Reach {
+    /// The light `g` with the profiles of the LDT layers (`profiles[k]` for LDT k); `point`
+    /// when the frame ignores the LDTs (`Shading::Point`: the colour alone, in every direction).
+    pub fn of(g: &GpuLight, profiles: &[Profile], point: bool) -> Reach {
+        let colour = g.colour.iter().fold(0.0f32, |m, c| m.max(*c));
+        let candela = match usize::try_from(g.layer) {
+            _ if g.enabled == 0 => [0.0; PROFILE_BINS],
+            // The layer of ones, or the LDT ignored.
+            Err(_) => [colour; PROFILE_BINS],
+            Ok(_) if point => [colour; PROFILE_BINS],
+            Ok(k) => profiles
+                .get(k)
+                .map_or([f32::INFINITY; PROFILE_BINS], |p| p.map(|v| v * colour)),
+        };
+        Reach {
+            position: DVec3::from(g.position.map(f64::from)),
+            aim: DVec3::from(g.aim.map(f64::from)).normalize_or(DVec3::Z),
+            candela,
+        }
+    }
+
+    /// The most candela it sends in any direction.
+    pub(super) fn peak(&self) -> f64 {
+        f64::from(self.candela[0])
+    }
+
+    /// The most lux it can add anywhere in the ball of `radius` around `centre`, at least `d2`
+    /// square metres away.
+    pub(super) fn bound(&self, d2: f64, centre: DVec3, radius: f64) -> f64 {
+        if d2 <= 0.0 {
+            return f64::INFINITY;
+        }
+        let v = centre - self.position;
+        let dist = v.length();
+        if dist <= radius {
+            return self.peak() / d2;
+        }
+        // The smallest polar angle into the ball: β − γ, β the angle of its centre from the
+        // axis and γ = asin(r / dist) its angular radius, as a cosine without any acos.
+        let cos_b = (v.dot(self.aim) / dist).clamp(-1.0, 1.0);
+        let sin_g = radius / dist;
+        let cos_g = (1.0 - sin_g * sin_g).max(0.0).sqrt();
+        if cos_b >= cos_g {
+            return self.peak() / d2;
+        }
+        let sin_b = (1.0 - cos_b * cos_b).max(0.0).sqrt();
+        let cos_min = cos_b * cos_g + sin_b * sin_g;
+        f64::from(self.candela[bin(cos_min)]) / d2
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reach_takes_the_ldt_profile_times_the_colour() {
+        let g = GpuLight {
+            position: [1.0, 2.0, 3.0],
+            layer: 1,
+            aim: [0.0, -1.0, 0.0],
+            enabled: 1,
+            orient: [1.0, 0.0, 0.0],
+            cos_reach: 0.5,
+            side: [0.0, 0.0, -1.0],
+            shadow_cube: -1,
+            colour: [100.0, 250.0, 80.0],
+            _pad2: 0.0,
+        };
+        let profiles = [[0.5; PROFILE_BINS], [3.0; PROFILE_BINS]];
+        assert_eq!(
+            Reach::of(&g, &profiles, false).candela,
+            [750.0; PROFILE_BINS]
+        );
+        // Point shading ignores the LDT: the colour, everywhere; so does a light without one.
+        assert_eq!(
+            Reach::of(&g, &profiles, true).candela,
+            [250.0; PROFILE_BINS]
+        );
+        let none = GpuLight { layer: -1, ..g };
+        assert_eq!(
+            Reach::of(&none, &profiles, false).candela,
+            [250.0; PROFILE_BINS]
+        );
+        // Off: nothing.
+        let off = GpuLight { enabled: 0, ..g };
+        assert_eq!(
+            Reach::of(&off, &profiles, false).candela,
+            [0.0; PROFILE_BINS]
+        );
+    }
+}
