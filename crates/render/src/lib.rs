@@ -51,8 +51,8 @@ pub use gonio_scene::{
 pub use error::Error;
 pub use frame::{Display, FrameSettings, OutputSettings};
 pub use gpu::{
-    ClusterStats, GpuContext, GpuDevice, GpuLight, GpuOptions, GpuScene, HDR_FORMAT, LDR_FORMAT,
-    LdtStorage, RenderTarget, View, Views,
+    ClusterStats, GpuContext, GpuDevice, GpuOptions, GpuScene, HDR_FORMAT, LDR_FORMAT, LdtStorage,
+    RenderTarget, ResolvedLight, View, Views,
 };
 pub use pass::forward::ForwardPass;
 pub use renderer::Renderer;

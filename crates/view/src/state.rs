@@ -279,10 +279,10 @@ impl ViewState {
     }
 
     /// The contents of the GPU light buffer for the current state.
-    pub fn gpu_lights(&self) -> Vec<gonio_render::GpuLight> {
+    pub fn gpu_lights(&self) -> Vec<gonio_render::ResolvedLight> {
         self.render_lights()
             .iter()
-            .map(gonio_render::GpuLight::from_light)
+            .map(gonio_render::ResolvedLight::from_light)
             .collect()
     }
 }

@@ -228,7 +228,7 @@ fn create_texture(
 pub(crate) struct LdtArray {
     pub texture: wgpu::Texture,
     pub size: u32,
-    /// [`GpuLight::cos_reach`](super::lights::GpuLight::cos_reach) of each LDT (layer k + 1).
+    /// [`ResolvedLight::cos_reach`](super::lights::ResolvedLight::cos_reach) of each LDT (layer k + 1).
     pub reach: Vec<f32>,
     /// The most a lookup of each LDT can return beyond each polar angle (see [`profile`]).
     pub profiles: Vec<Profile>,

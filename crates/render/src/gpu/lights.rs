@@ -1,7 +1,9 @@
 //! The light record as the shader reads it, and the storage buffer that holds them all.
 //!
-//! A [`Light`] (what the viewer edits) becomes a [`GpuLight`] (the frame as three axes, public,
-//! for tools and tests of the packing) and then the 48-byte `ShaderLight` the buffer holds. The
+//! A [`Light`] (what the viewer edits) is resolved into a [`ResolvedLight`] (its frame as three
+//! unit axes, its LDT layer, reach and shadow slot: what the clusters and the shadow atlas read
+//! on the CPU; never uploaded as such) and then packed into the 48-byte `LightRecord` the
+//! buffer holds. The
 //! record is small on purpose: on lavapipe every component a fragment reads from the light buffer
 //! costs a loop over the SIMD lanes, and those reads were a third of the LDT lookup's cost. The
 //! frame travels as one quaternion (4 components instead of S, O and O × S, 9), and "off" is a
@@ -13,10 +15,11 @@ use wgpu::util::DeviceExt;
 
 use gonio_scene::Light;
 
-/// A light with its frame as three axes (80 bytes), before it is packed for the shader.
+/// A light resolved for drawing: its frame as three unit axes, LDT layer, reach and shadow slot,
+/// before it is packed into the shader's `LightRecord`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuLight {
+pub struct ResolvedLight {
     /// Position, metres.
     pub position: [f32; 3],
     /// LDT layer, −1 for none.
@@ -29,24 +32,25 @@ pub struct GpuLight {
     pub orient: [f32; 3],
     /// cos θ of the light's reach: where cos θ is below this, every texel the LDT lookup could
     /// read is zero, so the shader skips the light exactly. −2 = reaches everywhere (the value
-    /// [`GpuLight::from_light`] gives; the GPU scene fills it in from its LDT layer).
+    /// [`ResolvedLight::from_light`] gives; the GPU scene fills it in from its LDT layer).
     pub cos_reach: f32,
     /// O × S.
     pub side: [f32; 3],
-    /// The light's shadow cube, −1 when it casts no shadow (the GPU scene fills it in).
-    pub shadow_cube: i32,
+    /// The light's slot in the shadow atlas (six face records), −1 when it casts no shadow (the
+    /// GPU scene fills it in).
+    pub shadow_slot: i32,
     /// Candela per channel for an LDT value of 1.
     pub colour: [f32; 3],
     /// Padding.
     pub _pad2: f32,
 }
 
-impl GpuLight {
+impl ResolvedLight {
     /// Packs a light for the GPU.
-    pub fn from_light(l: &Light) -> GpuLight {
+    pub fn from_light(l: &Light) -> ResolvedLight {
         let (s, o, p) = l.frame();
         let f = |v: [f64; 3]| v.map(|c| c as f32);
-        GpuLight {
+        ResolvedLight {
             position: f(l.position),
             layer: l.ldt.map_or(-1, |k| k as i32),
             aim: f(s),
@@ -54,7 +58,7 @@ impl GpuLight {
             orient: f(o),
             cos_reach: -2.0,
             side: f(p),
-            shadow_cube: -1,
+            shadow_slot: -1,
             colour: l.colour(),
             _pad2: 0.0,
         }
@@ -64,7 +68,7 @@ impl GpuLight {
 /// The light as the shader reads it (48 bytes; `Light` in `shaders/light.wgsl`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub(crate) struct ShaderLight {
+pub(crate) struct LightRecord {
     pub position: [f32; 3],
     /// −1 = off; else the texture-array layer (0 is the isotropic layer of ones, LDT k is layer
     /// k + 1) in the low [`LAYER_BITS`] bits and 1 + the shadow cube (0 = none) above them.
@@ -75,22 +79,22 @@ pub(crate) struct ShaderLight {
     pub cos_reach: f32,
 }
 
-/// Bits of [`ShaderLight::layer`] that hold the texture-array layer (`& 0xFFF` in the shader);
+/// Bits of [`LightRecord::layer`] that hold the texture-array layer (`& 0xFFF` in the shader);
 /// arrays have at most 2048 layers.
 pub(crate) const LAYER_BITS: u32 = 12;
 
-impl ShaderLight {
-    fn from_gpu(g: &GpuLight) -> ShaderLight {
+impl LightRecord {
+    fn from_gpu(g: &ResolvedLight) -> LightRecord {
         let v = |a: [f32; 3]| glam::DVec3::from(a.map(f64::from));
         let (o, s) = (v(g.orient), v(g.aim));
         // (O, S × O, S) is right-handed (O × (S × O) = S for unit O ⟂ S), so it is a rotation.
         let q = glam::DQuat::from_mat3(&glam::DMat3::from_cols(o, s.cross(o), s)).normalize();
-        ShaderLight {
+        LightRecord {
             position: g.position,
             layer: if g.enabled == 0 {
                 -1
             } else {
-                (g.layer + 1) | ((g.shadow_cube + 1) << LAYER_BITS)
+                (g.layer + 1) | ((g.shadow_slot + 1) << LAYER_BITS)
             },
             frame: [q.x as f32, q.y as f32, q.z as f32, q.w as f32],
             colour: g.colour,
@@ -109,26 +113,26 @@ pub(crate) fn layer_reach(reach: &[f32], layer: i32) -> f32 {
 
 /// `lights` packed with the reach of their LDT layers (`reach[k]` for LDT k) and their shadow
 /// cubes (`cubes[i]` for light i, −1 for none).
-pub(crate) fn pack(lights: &[Light], reach: &[f32], cubes: &[i32]) -> Vec<GpuLight> {
+pub(crate) fn pack(lights: &[Light], reach: &[f32], cubes: &[i32]) -> Vec<ResolvedLight> {
     lights
         .iter()
         .enumerate()
         .map(|(i, l)| {
-            let mut g = GpuLight::from_light(l);
+            let mut g = ResolvedLight::from_light(l);
             g.cos_reach = layer_reach(reach, g.layer);
-            g.shadow_cube = cubes.get(i).copied().unwrap_or(-1);
+            g.shadow_slot = cubes.get(i).copied().unwrap_or(-1);
             g
         })
         .collect()
 }
 
-/// The bytes the light buffer receives for `packed`: one `ShaderLight` each, and one zeroed
+/// The bytes the light buffer receives for `packed`: one `LightRecord` each, and one zeroed
 /// record when there are none (a storage binding must not be empty; the shader reads
 /// `light_count` = 0 entries of it).
-pub(crate) fn buffer_bytes(packed: &[GpuLight]) -> Vec<u8> {
-    let mut records: Vec<ShaderLight> = packed.iter().map(ShaderLight::from_gpu).collect();
+pub(crate) fn buffer_bytes(packed: &[ResolvedLight]) -> Vec<u8> {
+    let mut records: Vec<LightRecord> = packed.iter().map(LightRecord::from_gpu).collect();
     if records.is_empty() {
-        records.push(ShaderLight::zeroed());
+        records.push(LightRecord::zeroed());
     }
     bytemuck::cast_slice(&records).to_vec()
 }
@@ -139,11 +143,11 @@ pub(crate) struct LightBuffer {
     /// Records the buffer has room for.
     capacity: usize,
     /// The lights as packed, kept to refill `cos_reach` when an LDT changes.
-    pub packed: Vec<GpuLight>,
+    pub packed: Vec<ResolvedLight>,
 }
 
 impl LightBuffer {
-    pub fn new(device: &wgpu::Device, packed: Vec<GpuLight>) -> LightBuffer {
+    pub fn new(device: &wgpu::Device, packed: Vec<ResolvedLight>) -> LightBuffer {
         let bytes = buffer_bytes(&packed);
         LightBuffer {
             buffer: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -167,7 +171,7 @@ impl LightBuffer {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        packed: Vec<GpuLight>,
+        packed: Vec<ResolvedLight>,
     ) -> bool {
         if packed.len() > self.capacity {
             *self = LightBuffer::new(device, packed);
@@ -290,7 +294,7 @@ mod tests {
     fn gpu_light_has_an_orthonormal_frame_and_photometric_colour() {
         let mut l = light([0.0, -2.0, 0.0], [1.0, 0.5, 0.0], Some(0), true);
         l.position = [0.0, 2.0, 0.0];
-        let g = GpuLight::from_light(&l);
+        let g = ResolvedLight::from_light(&l);
         assert_eq!(g.aim, [0.0, -1.0, 0.0]);
         assert_eq!(g.orient, [1.0, 0.0, 0.0]);
         // O × S for S = −Y, O = +X: X × (−Y) = −Z.

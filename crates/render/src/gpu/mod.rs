@@ -34,7 +34,7 @@ pub use context::GpuContext;
 pub use device::{GpuDevice, GpuOptions, backends_from_env, create_instance};
 pub use ldt_array::{LDT_FORMAT, LDT_FORMAT_MONO, LdtStorage};
 pub use ldt_reach::cos_reach;
-pub use lights::GpuLight;
+pub use lights::ResolvedLight;
 pub use scene::GpuScene;
 pub use target::{HDR_FORMAT, LDR_FORMAT, RenderTarget, clear_pass};
 pub use views::{View, Views};

@@ -230,7 +230,7 @@ impl GpuScene {
         self.shadows.last_faces()
     }
     /// The lights as packed for the GPU.
-    pub(crate) fn packed_lights(&self) -> &[super::lights::GpuLight] {
+    pub(crate) fn packed_lights(&self) -> &[super::lights::ResolvedLight] {
         &self.lights.packed
     }
 

@@ -66,7 +66,7 @@ use self::grid::Grid;
 use self::reach::Reach;
 use super::context::GpuContext;
 use super::ldt_reach::Profile;
-use super::lights::GpuLight;
+use super::lights::ResolvedLight;
 
 /// Tiles across, tiles up and depth slices of the cluster grid.
 pub const CLUSTER_DIMS: [u32; 3] = [16, 9, 24];
@@ -257,7 +257,7 @@ impl Clusters {
         ctx: &GpuContext,
         view_proj: Mat4,
         point: bool,
-        lights: &[GpuLight],
+        lights: &[ResolvedLight],
         profiles: &[Profile],
     ) {
         let key: Key = (view_proj.to_cols_array().map(f32::to_bits), point);

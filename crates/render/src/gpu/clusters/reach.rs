@@ -4,7 +4,7 @@
 use glam::DVec3;
 
 use super::super::ldt_reach::{PROFILE_BINS, Profile, bin};
-use super::super::lights::GpuLight;
+use super::super::lights::ResolvedLight;
 
 /// A light as the assignment sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,7 +21,7 @@ pub(crate) struct Reach {
 impl Reach {
     /// The light `g` with the profiles of the LDT layers (`profiles[k]` for LDT k); `point`
     /// when the frame ignores the LDTs (`Shading::Point`: the colour alone, in every direction).
-    pub fn of(g: &GpuLight, profiles: &[Profile], point: bool) -> Reach {
+    pub fn of(g: &ResolvedLight, profiles: &[Profile], point: bool) -> Reach {
         let colour = g.colour.iter().fold(0.0f32, |m, c| m.max(*c));
         let candela = match usize::try_from(g.layer) {
             _ if g.enabled == 0 => [0.0; PROFILE_BINS],
@@ -75,7 +75,7 @@ mod tests {
 
     #[test]
     fn reach_takes_the_ldt_profile_times_the_colour() {
-        let g = GpuLight {
+        let g = ResolvedLight {
             position: [1.0, 2.0, 3.0],
             layer: 1,
             aim: [0.0, -1.0, 0.0],
@@ -83,7 +83,7 @@ mod tests {
             orient: [1.0, 0.0, 0.0],
             cos_reach: 0.5,
             side: [0.0, 0.0, -1.0],
-            shadow_cube: -1,
+            shadow_slot: -1,
             colour: [100.0, 250.0, 80.0],
             _pad2: 0.0,
         };
@@ -97,13 +97,13 @@ mod tests {
             Reach::of(&g, &profiles, true).candela,
             [250.0; PROFILE_BINS]
         );
-        let none = GpuLight { layer: -1, ..g };
+        let none = ResolvedLight { layer: -1, ..g };
         assert_eq!(
             Reach::of(&none, &profiles, false).candela,
             [250.0; PROFILE_BINS]
         );
         // Off: nothing.
-        let off = GpuLight { enabled: 0, ..g };
+        let off = ResolvedLight { enabled: 0, ..g };
         assert_eq!(
             Reach::of(&off, &profiles, false).candela,
             [0.0; PROFILE_BINS]

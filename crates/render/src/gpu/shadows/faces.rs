@@ -30,7 +30,7 @@ pub fn face_view_proj(light: [f32; 3], face: usize) -> Mat4 {
 }
 
 /// The faces (bit f for face f) a light aimed along `aim` with reach `cos_reach` (see
-/// [`GpuLight::cos_reach`]) can light; all six when `all` (point shading).
+/// [`ResolvedLight::cos_reach`]) can light; all six when `all` (point shading).
 pub fn needed_faces(aim: [f32; 3], cos_reach: f32, all: bool) -> u8 {
     if all || cos_reach <= -1.0 {
         return 0b11_1111;

@@ -45,7 +45,7 @@ use std::sync::Mutex;
 
 use super::bindings::{self, BINDING_SHADOW_FACES, BINDING_SHADOW_MAPS, BINDING_SHADOW_SAMPLER};
 use super::context::GpuContext;
-use super::lights::GpuLight;
+use super::lights::ResolvedLight;
 use super::views::{View, Views};
 use crate::error::Error;
 use gonio_scene::Light;
@@ -275,7 +275,7 @@ impl ShadowMaps {
     pub fn update(
         &self,
         ctx: &GpuContext,
-        lights: &[GpuLight],
+        lights: &[ResolvedLight],
         all_faces: bool,
         mut record_page: impl FnMut(&mut wgpu::CommandEncoder, &Views, &wgpu::TextureView, &[FaceDraw]),
         encoder: &mut wgpu::CommandEncoder,
