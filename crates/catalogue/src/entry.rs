@@ -1,9 +1,8 @@
 //! From a file's bytes to catalogue entries: what is stored of each luminaire.
 //!
-//! The bytes decide what they are, by the rule every gonio reader follows (that of
-//! `gonio_render::distribution_from_bytes`): an LDT image signature ([`gonio_ldt::Format::sniff`])
-//! is decoded as an LDT, anything else goes to [`gonio_photometry::read`], which tells IES from
-//! EULUMDAT. Unlike the renderer nothing is baked: the shape is sampled from the photometry itself.
+//! The bytes decide what they are, by the rule every gonio reader follows
+//! ([`gonio_ldt::kind_of`]): an LDT image signature is decoded as an LDT, anything else goes to
+//! [`gonio_photometry::read`], which tells IES from EULUMDAT. Unlike the renderer nothing is baked: the shape is sampled from the photometry itself.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -40,11 +39,12 @@ impl Source {
 
 /// Reads `bytes` as an LDT image or a photometric file, by content.
 pub fn read_source(bytes: &[u8]) -> Result<Source, Error> {
-    if let Some(format) = gonio_ldt::Format::sniff(bytes) {
+    if let Ok(gonio_ldt::Kind::Image(format)) = gonio_ldt::kind_of(bytes) {
         return Ldt::decode(bytes, format)
             .map(Source::Image)
             .map_err(|source| Error::Ldt { source });
     }
+    // Photometry, or neither: the reader's own error says which rule failed, with its line.
     gonio_photometry::read(bytes)
         .map(|p| Source::Photometry(Box::new(p)))
         .map_err(|source| match source {

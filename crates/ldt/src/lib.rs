@@ -14,10 +14,12 @@ mod bake;
 pub mod diagram;
 mod error;
 mod formats;
+mod kind;
 pub mod layout;
 
 pub use bake::BakeOptions;
 pub use error::Error;
+pub use kind::{Kind, kind_of};
 pub use layout::{Frame, LAYOUT, angles_from_st, luminance, st_from_angles};
 
 use std::f64::consts::PI;
@@ -83,6 +85,15 @@ impl Format {
             Some(Format::Png)
         } else {
             None
+        }
+    }
+
+    /// The format's name: `"Radiance HDR"`, `"OpenEXR"` or `"PNG"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Hdr => "Radiance HDR",
+            Format::Exr => "OpenEXR",
+            Format::Png => "PNG",
         }
     }
 

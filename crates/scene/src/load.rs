@@ -8,8 +8,9 @@ use crate::assets::{AssetReader, normalise};
 use crate::budget::check_ldt_budget;
 use crate::desc::{LightDesc, LightSource, SceneDesc, default_orient, orthogonalise, parse_scene};
 use crate::error::{Error, Location};
-use crate::ldt::{Format, Ldt};
+use crate::ldt::Ldt;
 use crate::mesh::Mesh;
+use gonio_ldt::Kind;
 
 /// A luminaire's live state: what the viewer edits and the GPU light buffer is built from.
 #[derive(Debug, Clone, PartialEq)]
@@ -243,31 +244,30 @@ fn load_ldt(
     file: &str,
     key: &str,
 ) -> Result<Ldt, Error> {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    let format = Format::sniff(bytes)
-        .or_else(|| Format::from_extension(ext))
-        .ok_or_else(|| Error::Scene {
-            file: file.to_string(),
-            location: l.location.unwrap_or(Location { line: 1, column: 1 }),
-            key: key.to_string(),
-            message: match gonio_photometry::sniff(bytes) {
-                // An EULUMDAT `.ldt` (or an IES file) under the texture key.
-                Ok(f) => format!(
-                    "{} is an {} file, not an LDT image: write photometry = \"{}\"",
-                    assets.display(path),
-                    f.name(),
-                    l.source.path()
-                ),
-                Err(_) => format!(
-                    "{}: unknown LDT extension \"{ext}\"; expected .hdr, .exr or .png",
-                    assets.display(path)
-                ),
-            },
-        })?;
-    Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
-        file: assets.display(path),
-        source,
-    })
+    let not_an_image = |message: String| Error::Scene {
+        file: file.to_string(),
+        location: l.location.unwrap_or(Location { line: 1, column: 1 }),
+        key: key.to_string(),
+        message,
+    };
+    match gonio_ldt::kind_of(bytes) {
+        Ok(Kind::Image(format)) => Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
+            file: assets.display(path),
+            source,
+        }),
+        // An EULUMDAT `.ldt` (or an IES file) under the texture key.
+        Ok(kind @ Kind::Photometry(_)) => Err(not_an_image(format!(
+            "{} is an {} file, not an LDT image: write photometry = \"{}\"",
+            assets.display(path),
+            kind.name(),
+            l.source.path()
+        ))),
+        Err(e) => Err(not_an_image(format!(
+            "{}: not an LDT image (no Radiance .hdr, OpenEXR or PNG signature) nor a photometric \
+             file: {e}",
+            assets.display(path)
+        ))),
+    }
 }
 
 /// IES files baked into LDTs, keyed by their bytes and the bake size.
@@ -310,51 +310,41 @@ impl BakeCache {
     }
 }
 
-/// Reads a light distribution from file bytes, choosing by content, never by `name`'s
-/// extension (gonio's "LDT" textures and EULUMDAT `.ldt` files share a name): an LDT image
-/// (Radiance `.hdr`, OpenEXR, PNG, by their signatures) is decoded; anything else is read as a
-/// photometric file (IES or EULUMDAT) and baked at `bake_size`. For the viewer's "pick another
-/// LDT" and the previewer's live reload; `name` is only used in the LDT's metadata and messages.
+/// Reads a light distribution from file bytes, choosing by content ([`gonio_ldt::kind_of`]),
+/// never by `name`'s extension (gonio's "LDT" textures and EULUMDAT `.ldt` files share a name):
+/// an LDT image (Radiance `.hdr`, OpenEXR, PNG, by their signatures) is decoded; a photometric
+/// file (IES or EULUMDAT) is baked at `bake_size`. For the viewer's "pick another LDT" and the
+/// previewer's live reload; `name` is only used in the LDT's metadata and messages.
 pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Result<Ldt, Error> {
-    if let Some(format) = Format::sniff(bytes) {
-        return Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
-            file: name.to_string(),
-            source,
-        });
-    }
-    let source = Path::new(name)
-        .file_name()
-        .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
-    let ext = Path::new(name).extension().and_then(|e| e.to_str());
-    crate::ldt::bake_photometry(bytes, &source, bake_size).or_else(|e| match e {
-        // Neither by content: a name that promises an image gets that decoder's own error.
-        gonio_photometry::Error::UnknownFormat { .. } | gonio_photometry::Error::NotPhotometry { .. }
-            if ext.and_then(Format::from_extension).is_some() =>
-        {
-            let format = ext.and_then(Format::from_extension).unwrap_or(Format::Hdr);
-            Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
-                file: name.to_string(),
-                source,
-            })
-        }
-        gonio_photometry::Error::UnknownFormat { .. } | gonio_photometry::Error::NotPhotometry { .. } => {
-            Err(Error::UnknownFormat {
-                file: name.to_string(),
-                message: format!(
-                    "neither an LDT image (Radiance .hdr, OpenEXR .exr, PNG) nor a photometric file (IES .ies, EULUMDAT .ldt): {e}"
-                ),
-            })
-        }
-        source => Err(Error::Photometry {
+    match gonio_ldt::kind_of(bytes) {
+        Ok(Kind::Image(format)) => Ldt::decode(bytes, format).map_err(|source| Error::Ldt {
             file: name.to_string(),
             source,
         }),
-    })
+        Ok(Kind::Photometry(_)) => {
+            let source = Path::new(name)
+                .file_name()
+                .map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned());
+            crate::ldt::bake_photometry(bytes, &source, bake_size).map_err(|source| {
+                Error::Photometry {
+                    file: name.to_string(),
+                    source,
+                }
+            })
+        }
+        Err(e) => Err(Error::UnknownFormat {
+            file: name.to_string(),
+            message: format!(
+                "neither an LDT image (Radiance .hdr, OpenEXR .exr, PNG) nor a photometric file (IES .ies, EULUMDAT .ldt): {e}"
+            ),
+        }),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ldt::Format;
 
     #[test]
     fn distributions_load_by_content_and_errors_name_the_file() {
@@ -371,11 +361,11 @@ mod tests {
                 );
             }
         }
-        // Bytes of neither kind under an image name get that decoder's error; under another
-        // name, a message that names both kinds.
+        // Bytes of neither kind get a message that names both kinds, whatever the name
+        // promises.
         let err = distribution_from_bytes(b"garbage", "bad.exr", 64).unwrap_err();
         assert!(
-            matches!(err, Error::Ldt { ref file, .. } if file == "bad.exr"),
+            matches!(err, Error::UnknownFormat { ref file, .. } if file == "bad.exr"),
             "{err}"
         );
         let err = distribution_from_bytes(b"not an ies file", "x.ies", 64).unwrap_err();

@@ -1,8 +1,8 @@
 //! `gonio info` for Light Distribution Texture images (`.hdr`, `.exr`, `.png`): size, layout,
 //! candela scale, source, peak, and the flux integrated from the texture itself.
 //!
-//! `info` hands a file here when it is not an `.ies` and starts with an image signature (or has
-//! an image extension), so an LDT is recognised whatever it is called.
+//! `info` hands a file here when it starts with an image signature ([`gonio_ldt::kind_of`]),
+//! so an LDT is recognised whatever it is called, and nothing else is taken for one.
 
 use std::path::Path;
 

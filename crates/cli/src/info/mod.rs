@@ -43,26 +43,21 @@ enum Kind {
     Ldt(Format),
 }
 
-/// The kind of `bytes` read from `path`: an `.ies` name is IES whatever its bytes; otherwise an
-/// image signature (or failing that an image extension) means an LDT, and anything else is read
-/// as IES, whose parser then says what is wrong.
-fn kind(path: &std::path::Path, bytes: &[u8]) -> Kind {
-    let ext = gonio_files::extension(path);
-    if ext.as_deref() == Some("ies") {
-        return Kind::Ies;
+/// The kind of `bytes`, by content alone ([`gonio_ldt::kind_of`]): an image signature means an
+/// LDT, the EULUMDAT line layout EULUMDAT, anything else is read as IES, whose parser then says
+/// what is wrong (with line and column).
+fn kind(bytes: &[u8]) -> Kind {
+    match gonio_ldt::kind_of(bytes) {
+        Ok(gonio_ldt::Kind::Image(format)) => Kind::Ldt(format),
+        Ok(gonio_ldt::Kind::Photometry(gonio_photometry::Format::Eulumdat)) => Kind::Eulumdat,
+        Ok(gonio_ldt::Kind::Photometry(gonio_photometry::Format::Ies)) | Err(_) => Kind::Ies,
     }
-    if gonio_photometry::sniff(bytes) == Ok(gonio_photometry::Format::Eulumdat) {
-        return Kind::Eulumdat;
-    }
-    Format::sniff(bytes)
-        .or_else(|| ext.as_deref().and_then(Format::from_extension))
-        .map_or(Kind::Ies, Kind::Ldt)
 }
 
 /// Run `gonio info`: the text to print on stdout, or the failure.
 pub fn run(args: &Args) -> Result<String, Failure> {
     let bytes = crate::options::read_input(&args.file, "the file")?;
-    match kind(&args.file, &bytes) {
+    match kind(&bytes) {
         Kind::Ldt(format) => ldt::describe(&args.file, &bytes, format, args.json),
         Kind::Eulumdat => {
             let file = gonio_photometry::eulumdat::parse(&bytes)
@@ -88,26 +83,15 @@ pub fn run(args: &Args) -> Result<String, Failure> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::Path;
 
     #[test]
-    fn the_kind_comes_from_the_signature_then_the_name() {
+    fn the_kind_comes_from_the_bytes_never_the_name() {
         let exr = [0x76, 0x2f, 0x31, 0x01, 0, 0];
-        assert_eq!(kind(Path::new("light.dat"), &exr), Kind::Ldt(Format::Exr));
-        assert_eq!(kind(Path::new("light.ies"), &exr), Kind::Ies);
-        assert_eq!(
-            kind(Path::new("light.png"), b"IESNA:LM-63-2002"),
-            Kind::Ldt(Format::Png)
-        );
-        assert_eq!(kind(Path::new("light.txt"), b"IESNA:LM-63-2002"), Kind::Ies);
-        // EULUMDAT by its line layout, whatever the name (`.ldt` also names our textures).
-        assert_eq!(
-            kind(Path::new("a.ldt"), b"ACME\n1\n2\n36\n"),
-            Kind::Eulumdat
-        );
-        assert_eq!(
-            kind(Path::new("a.txt"), b"ACME\n1\n2\n36\n"),
-            Kind::Eulumdat
-        );
+        assert_eq!(kind(&exr), Kind::Ldt(Format::Exr));
+        assert_eq!(kind(b"IESNA:LM-63-2002\nTILT=NONE\n"), Kind::Ies);
+        // EULUMDAT by its line layout (`.ldt` also names our textures).
+        assert_eq!(kind(b"ACME\n1\n2\n36\n"), Kind::Eulumdat);
+        // Neither: the IES parser reports what is wrong.
+        assert_eq!(kind(b"hello"), Kind::Ies);
     }
 }
