@@ -395,17 +395,18 @@ impl Report<'_> {
             let req_u0 = g
                 .required_u0
                 .map_or(String::new(), |x| format!("   required ≥ {x}"));
-            let _ = writeln!(s, "  Ē     {:>9.1} lx{req_lux}", st.e_avg);
+            // `+ 0.0`: a sum over no lights is −0.0, which would print as "-0.0 lx".
+            let _ = writeln!(s, "  Ē     {:>9.1} lx{req_lux}", st.e_avg + 0.0);
             if r.indirect.is_some() {
                 let _ = writeln!(
                     s,
                     "  Ē direct {:>6.1} lx   interreflected {:.0} %",
-                    r.e_avg_direct(),
+                    r.e_avg_direct() + 0.0,
                     100.0 * r.indirect_share()
                 );
             }
-            let _ = writeln!(s, "  Emin  {:>9.1} lx", st.e_min);
-            let _ = writeln!(s, "  Emax  {:>9.1} lx", st.e_max);
+            let _ = writeln!(s, "  Emin  {:>9.1} lx", st.e_min + 0.0);
+            let _ = writeln!(s, "  Emax  {:>9.1} lx", st.e_max + 0.0);
             let _ = writeln!(s, "  U0    {:>9}{req_u0}", ratio(st.u0));
             let _ = writeln!(s, "  Ud    {:>9}", ratio(st.ud));
             if per_light {

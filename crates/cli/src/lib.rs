@@ -8,6 +8,7 @@ pub mod convert;
 mod failure;
 pub mod indirect;
 pub mod info;
+pub mod new;
 pub mod options;
 pub mod photometry_convert;
 pub mod render;

@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::{calc, catalogue, info, photometry_convert, render, report, view};
+use gonio_cli::{calc, catalogue, info, new, photometry_convert, render, report, view};
 
 #[derive(Parser)]
 #[command(
@@ -19,6 +19,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Make a starting scene: `gonio new room DIR --size 6x4x2.8` (a room, its reflectances, a work plane)
+    New(new::Args),
     /// Print the photometry of an IES or EULUMDAT file: flux, peak candela, beam angles…
     Info(info::Args),
     /// Convert a photometric file between IES (LM-63-2019) and EULUMDAT (format from -o's extension)
@@ -39,6 +41,13 @@ enum Command {
 
 fn main() -> ExitCode {
     let (name, result) = match Cli::parse().command {
+        Command::New(args) => (
+            "new",
+            new::run(&args).map(|text| {
+                println!("{text}");
+                ExitCode::SUCCESS
+            }),
+        ),
         Command::Info(args) => (
             "info",
             info::run(&args).map(|text| {

@@ -201,6 +201,59 @@ fn view_and_preview_refuse_bad_input_with_exit_code_2() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("truncated.exr"));
 }
 
+/// A room `gonio new room` just wrote opens in the viewer as it is (no lights: a dark frame),
+/// and, with its example luminaire, shows what `gonio render` shows.
+#[test]
+fn view_opens_a_new_room_at_once() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let room = dir.path().join("room");
+    run(gonio(&x)
+        .args(["new", "room"])
+        .arg(&room)
+        .args(["--size", "6x4x2.8"]));
+    let scene = room.join("room.toml");
+    let shot = dir.path().join("dark.png");
+    let o = run(gonio(&x)
+        .arg("view")
+        .arg(&scene)
+        .args([
+            "--no-ui",
+            "--frames",
+            "3",
+            "--width",
+            "160",
+            "-v",
+            "--screenshot",
+        ])
+        .arg(&shot));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("3 frames"));
+    assert_eq!(rgb(&shot).dimensions(), (160, 90));
+
+    crate::new::with_example_light(&scene);
+    let (shot, reference) = (dir.path().join("view.png"), dir.path().join("render.png"));
+    run(gonio(&x)
+        .arg("view")
+        .arg(&scene)
+        .args([
+            "--no-ui",
+            "--frames",
+            "10",
+            "--width",
+            "160",
+            "--screenshot",
+        ])
+        .arg(&shot));
+    run(gonio(&x)
+        .arg("render")
+        .arg(&scene)
+        .args(["--width", "160", "-o"])
+        .arg(&reference));
+    let (a, b) = (rgb(&shot), rgb(&reference));
+    assert!(brightest(&b) > 150, "the room is lit");
+    assert_matches(&a, &b, "new-room-view", 0.05);
+}
+
 /// The test room with one LDT, as `gonio render` sees it: a scene beside copies of its files.
 fn render_test_room(x: &XDisplay, dir: &Path, ldt: &Path, out: &Path) -> image::RgbImage {
     let room = repo().join("fixtures/scenes/test-room");
