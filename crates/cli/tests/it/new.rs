@@ -399,10 +399,22 @@ fn calc_runs_on_the_room_at_once_and_lights_it_once_a_luminaire_is_added() {
     with_example_light(&scene);
     let one = calc(&["--direct-only"]);
     assert_eq!(one["lights"].as_u64(), Some(1), "{one}");
-    let e = one["grids"][0]["e_avg"].as_f64().unwrap();
-    // A 1,221 lm downlight 2 m above a 15 m² work plane, direct light only: Ē must be well
-    // above 0 and below all its flux landing on the plane (1221 / 15 = 81 lx).
-    assert!(e > 5.0 && e < 81.4, "Ē = {e}");
+    // The example hangs 5 cm under the ceiling above the middle of the floor, aimed down: the
+    // work plane's middle point (a grid point: 9 × 5 cells centred on the origin) is 2.8 − 0.05
+    // − 0.8 = 1.95 m below it and gets the file's nadir candela (its first value, 2160.3 cd)
+    // over 1.95², 568.1 lx; a little less, never more, since the bake stores texel means and the
+    // candela fall steeply from the nadir (2160.3 to 1896.0 at 5°).
+    let points = one["grids"][0]["points"].as_array().unwrap();
+    let below = points
+        .iter()
+        .find(|p| p[0].as_f64().unwrap().abs() < 1e-9 && p[2].as_f64().unwrap().abs() < 1e-9)
+        .expect("a point in the middle");
+    let e = below[3].as_f64().unwrap();
+    let want = 2160.3 / (1.95f64 * 1.95);
+    assert!(
+        e <= want * 1.0001 && e > want * 0.97,
+        "{e} lx below the light, {want} by hand"
+    );
 }
 
 #[test]
