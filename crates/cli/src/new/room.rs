@@ -256,15 +256,8 @@ impl Room {
         if pieces.is_empty() {
             return Err(NoWorkPlane);
         }
-        let (plo, phi) = pieces.iter().fold(
-            ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
-            |(a, b), (l, h)| {
-                (
-                    [a[0].min(l[0]), a[1].min(l[1])],
-                    [b[0].max(h[0]), b[1].max(h[1])],
-                )
-            },
-        );
+        let corners: Vec<Point> = pieces.iter().flat_map(|&(l, h)| [l, h]).collect();
+        let (plo, phi) = triangulate::bounds(&corners);
         // One spacing for all the pieces, the EN 12464-1 one of the whole work plane, to the mm.
         let spacing = (gonio_calc::auto_spacing((phi[0] - plo[0]).max(phi[1] - plo[1])) * 1000.0)
             .round()
