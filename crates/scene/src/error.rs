@@ -119,6 +119,9 @@ pub enum Error {
         file: String,
         /// What was found and what was expected.
         message: String,
+        /// Why the photometry sniffer took it for neither IES nor EULUMDAT.
+        #[source]
+        source: gonio_photometry::Error,
     },
     /// An argument given by the caller (not a file) is out of range.
     #[error("invalid {what}: {message}")]
