@@ -28,6 +28,7 @@ pub mod session;
 pub mod state;
 pub mod ui;
 pub mod watch;
+pub mod worker;
 pub mod writeback;
 
 pub use app::{Launch, Logger, Options, Report, run};
