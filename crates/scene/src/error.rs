@@ -119,9 +119,10 @@ pub enum Error {
         file: String,
         /// What was found and what was expected.
         message: String,
-        /// Why the photometry sniffer took it for neither IES nor EULUMDAT.
+        /// Why the photometry sniffer took it for neither IES nor EULUMDAT (boxed: it is
+        /// large, and every scene error would carry its size).
         #[source]
-        source: gonio_photometry::Error,
+        source: Box<gonio_photometry::Error>,
     },
     /// An argument given by the caller (not a file) is out of range.
     #[error("invalid {what}: {message}")]

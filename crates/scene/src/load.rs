@@ -337,7 +337,7 @@ pub fn distribution_from_bytes(bytes: &[u8], name: &str, bake_size: u32) -> Resu
             message: format!(
                 "neither an LDT image (Radiance .hdr, OpenEXR .exr, PNG) nor a photometric file (IES .ies, EULUMDAT .ldt): {e}"
             ),
-            source: e,
+            source: Box::new(e),
         }),
     }
 }
