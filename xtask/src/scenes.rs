@@ -3,7 +3,9 @@
 //! The geometry is built from boxes in code so that it can be regenerated, reviewed as a diff and
 //! changed in one place; the output (OBJ + MTL + scene TOML) is committed beside this generator, so
 //! tests and demos never need to run it. Units are metres, right-handed, +Y up, as the scene format
-//! requires. Room shells face inwards and furniture outwards, so back-face culling keeps working.
+//! requires. Room shells face inwards and furniture outwards; nothing culls back faces (the renderer
+//! draws two-sided, the ray cast is double-sided), so the facing only decides which of a
+//! surface's two sides the radiosity calls its front.
 
 mod office;
 
