@@ -130,9 +130,9 @@ impl Demo {
             .context("the plot's PNG does not decode")?
             .to_rgb8();
 
-        // The render: from high above the south side, the ceiling cut away. Shadows as the scene
-        // asks; where the renderer refuses that many shadowed lights, without them, and the
-        // caption says so.
+        // The render: from high above the south side, the ceiling cut away, shadows as the scene
+        // asks. The renderer never refuses shadowed lights (what the atlas cannot hold goes
+        // unshadowed, with a warning), so an upload that fails would fail without them too.
         let mut open = without_ceiling(&scene);
         open.desc.camera = Camera {
             position: [0.0, 33.0, 17.0],
@@ -140,16 +140,8 @@ impl Demo {
             up: [0.0, 1.0, 0.0],
             fov_y: 42f64.to_radians(),
         };
-        let (gpu, shadows) = match self.upload(&open, open.desc.render.ldt_size) {
-            Ok(gpu) => (gpu, "on".to_string()),
-            Err(e) if open.desc.render.shadows => {
-                let refused = format!("{e:#}");
-                open.desc.render.shadows = false;
-                let gpu = self.upload(&open, open.desc.render.ldt_size)?;
-                (gpu, format!("off (refused with them: {refused})"))
-            }
-            Err(e) => return Err(e),
-        };
+        let gpu = self.upload(&open, open.desc.render.ldt_size)?;
+        let shadows = if open.desc.render.shadows { "on" } else { "off" };
         let frame = FrameSettings {
             camera: open.desc.camera,
             ..Self::frame(&open, Shading::Physical)
