@@ -16,7 +16,8 @@
 //! - every luminaire whose position, projected along the grid's normal, falls on the rectangle
 //!   (or within [`MARK_MARGIN_PX`] of it), marked and named;
 //! - a caption with the statistics: points and spacing, Ē, Emin, Emax, U0, Ud, MF, PASS/FAIL
-//!   against the requirements, and that the values are direct light only.
+//!   against the requirements, and what light the values hold (direct light only, or with the
+//!   interreflections and how they were computed).
 //!
 //! [`plot`] returns both files' contents; it never touches the file system.
 
