@@ -68,17 +68,17 @@ impl Fence {
 }
 
 /// A Markdown text taken apart.
-struct Markdown {
+pub(crate) struct Markdown {
     /// Its fenced code blocks.
     fences: Vec<Fence>,
     /// The inline code spans outside them: `FILE:LINE`, code.
     spans: Vec<(String, String)>,
     /// The lines outside fences: line number (from 1), line.
-    prose: Vec<(usize, String)>,
+    pub(crate) prose: Vec<(usize, String)>,
 }
 
 /// Takes a Markdown text apart into fences, inline code and prose.
-fn parse_markdown(name: &str, text: &str) -> Markdown {
+pub(crate) fn parse_markdown(name: &str, text: &str) -> Markdown {
     let mut fences = Vec::new();
     let mut spans = Vec::new();
     let mut prose = Vec::new();
@@ -308,7 +308,7 @@ fn check_flags(
 }
 
 /// The guide's files: `README.md` and `docs/**/*.md`, with their text.
-fn guide() -> Vec<(String, String)> {
+pub(crate) fn guide() -> Vec<(String, String)> {
     let root = repo();
     let mut files = vec![root.join("README.md")];
     files.extend(gonio_testkit::files_with(&root.join("docs"), "md"));
@@ -517,7 +517,7 @@ fn link_targets(line: &str) -> Vec<&str> {
 
 /// The problems with the relative links of `files` (each `(path from the repository root,
 /// text)`): missing files and anchors.
-fn check_links(root: &Path, files: &[(String, String)]) -> Vec<String> {
+pub(crate) fn check_links(root: &Path, files: &[(String, String)]) -> Vec<String> {
     let mut problems = Vec::new();
     for (name, text) in files {
         let dir = Path::new(name).parent().unwrap_or(Path::new(""));

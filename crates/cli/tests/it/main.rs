@@ -18,6 +18,7 @@ mod indirect;
 mod info;
 mod ldt_info;
 mod limits;
+mod paths;
 mod render;
 mod report;
 mod view;
