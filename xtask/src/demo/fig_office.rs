@@ -141,7 +141,11 @@ impl Demo {
             fov_y: 42f64.to_radians(),
         };
         let gpu = self.upload(&open, open.desc.render.ldt_size)?;
-        let shadows = if open.desc.render.shadows { "on" } else { "off" };
+        let shadows = if open.desc.render.shadows {
+            "on"
+        } else {
+            "off"
+        };
         let frame = FrameSettings {
             camera: open.desc.camera,
             ..Self::frame(&open, Shading::Physical)
