@@ -8,9 +8,6 @@ struct SceneParams {
     // 1 when the LDT array is single-channel (R16Float or R32Float, every LDT monochrome): use
     // red for all three channels.
     mono: u32,
-    // The angular size of a shadow-map texel, 2 / (map size): a face spans 90°, 2 units at
-    // distance 1.
-    shadow_texel: f32,
     // 1 / the range of every shadow map: a face stores distance · shadow_inv_range.
     shadow_inv_range: f32,
 }

@@ -135,7 +135,7 @@ mod tests {
         // The light records are checked through what `pack` writes (gpu/lights.rs).
         let view = record_fields!(ViewRecord: view_proj, position, ambient, inv_range);
         assert_mirrors(&forward(), "View", size_of::<ViewRecord>(), &view);
-        let scene = record_fields!(SceneParams: light_count, mono, shadow_texel, shadow_inv_range);
+        let scene = record_fields!(SceneParams: light_count, mono, shadow_inv_range);
         assert_mirrors(&forward(), "SceneParams", size_of::<SceneParams>(), &scene);
         let clusters =
             record_fields!(ClusterParams: view_proj, dims, enabled, z1, log_scale, relative);

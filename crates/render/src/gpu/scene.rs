@@ -27,9 +27,6 @@ pub(crate) struct SceneParams {
     pub(crate) light_count: u32,
     /// 1 when the LDT array is single-channel.
     pub(crate) mono: u32,
-    /// 2 / the largest shadow-map face (each light's own is in its face records, which the
-    /// lookup reads; kept for tools that show the sharpest map).
-    pub(crate) shadow_texel: f32,
     /// 1 / the shadow maps' range.
     pub(crate) shadow_inv_range: f32,
 }
@@ -243,7 +240,6 @@ impl GpuScene {
         let params = SceneParams {
             light_count: self.lights.len() as u32,
             mono: u32::from(self.ldts.single_channel()),
-            shadow_texel: 2.0 / self.shadows.plan().largest() as f32,
             shadow_inv_range: 1.0 / SHADOW_RANGE_M,
         };
         ctx.queue()
