@@ -38,10 +38,12 @@ pub enum LdtStorage {
     /// `R32Float` when every LDT is monochrome and the device can filter 32-bit floats, else
     /// as [`LdtStorage::MonoF16`] (for comparisons).
     MonoF32,
-    /// For comparisons: a monochrome array of `(size + 1)²` `Rgba32Float` texels each holding
-    /// the four texels a bilinear lookup blends (clamp-to-edge), for a shader that filters by
-    /// hand from one `textureLoad`. Needs `FLOAT32_FILTERABLE` to bind; else as
-    /// [`LdtStorage::MonoF16`]. The shipped shader cannot read it.
+    /// Bench only (feature `bench`, which `cargo xtask bench` turns on for its lookup log): a
+    /// monochrome array of `(size + 1)²` `Rgba32Float` texels each holding the four texels a
+    /// bilinear lookup blends (clamp-to-edge), for a shader variant that filters by hand from
+    /// one `textureLoad`. Needs `FLOAT32_FILTERABLE` to bind; else as [`LdtStorage::MonoF16`].
+    /// The shipped shader cannot read it, so no user of the library gets it by accident.
+    #[cfg(feature = "bench")]
     Corners,
 }
 
@@ -62,6 +64,7 @@ impl LdtStorage {
         match self {
             LdtStorage::Auto if software && f32_filterable => wgpu::TextureFormat::R32Float,
             LdtStorage::MonoF32 if f32_filterable => wgpu::TextureFormat::R32Float,
+            #[cfg(feature = "bench")]
             LdtStorage::Corners if f32_filterable => wgpu::TextureFormat::Rgba32Float,
             _ => LDT_FORMAT_MONO,
         }
@@ -112,10 +115,11 @@ fn write_layer(
     let texels: Vec<[half::f16; 3]> = linear.iter().map(|c| c.map(half::f16::from_f32)).collect();
     let one = half::f16::ONE;
     let format = texture.format();
-    let mut side = size;
-    let (data, bytes_per_texel, reach): (Vec<u8>, u32, f32) = match format {
+    let (data, bytes_per_texel, side, reach): (Vec<u8>, u32, u32, f32) = match format {
+        // Only `LdtStorage::Corners` (feature `bench`) makes this format.
+        #[cfg(feature = "bench")]
         wgpu::TextureFormat::Rgba32Float => {
-            side = size + 1;
+            let side = size + 1;
             let n = size as i64;
             let at = |i: i64, j: i64| {
                 let (i, j) = (i.clamp(0, n - 1), j.clamp(0, n - 1));
@@ -129,7 +133,7 @@ fn write_layer(
                     }
                 }
             }
-            (data, 16, cos_reach(&texels, size))
+            (data, 16, side, cos_reach(&texels, size))
         }
         wgpu::TextureFormat::R32Float => {
             // The reach must see every texel that is non-zero in f32, also those that would
@@ -145,11 +149,11 @@ fn write_layer(
                 })
                 .collect();
             let data = linear.iter().flat_map(|c| c[0].to_le_bytes()).collect();
-            (data, 4, cos_reach(&nonzero, size))
+            (data, 4, size, cos_reach(&nonzero, size))
         }
         f if f == LDT_FORMAT_MONO => {
             let data = texels.iter().flat_map(|c| c[0].to_le_bytes()).collect();
-            (data, 2, cos_reach(&texels, size))
+            (data, 2, size, cos_reach(&texels, size))
         }
         _ => {
             let data = texels
@@ -157,7 +161,7 @@ fn write_layer(
                 .flat_map(|c| [c[0], c[1], c[2], one])
                 .flat_map(half::f16::to_le_bytes)
                 .collect();
-            (data, 8, cos_reach(&texels, size))
+            (data, 8, size, cos_reach(&texels, size))
         }
     };
     queue.write_texture(
