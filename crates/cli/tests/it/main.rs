@@ -19,6 +19,7 @@ mod info;
 mod ldt_info;
 mod limits;
 mod new;
+mod paths;
 mod render;
 mod report;
 mod view;
