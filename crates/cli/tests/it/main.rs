@@ -20,6 +20,7 @@ mod ldt_info;
 mod limits;
 mod render;
 mod report;
+mod setup;
 mod view;
 
 pub use gonio_testkit::{file_names, repo};

@@ -156,7 +156,8 @@ fn the_page_renders_in_headless_chromium() {
     let dir = tempfile::tempdir().unwrap();
     report(&path(IES), dir.path(), "sheet.html");
     let png = dir.path().join("shot.png");
-    // The CI installs chromium-headless-shell (.ci/run); without it this test cannot pass.
+    // chromium-headless-shell is on .ci/packages.txt (the README installs it); without it this test
+    // cannot pass.
     let out = std::process::Command::new("chromium-headless-shell")
         .args([
             "--no-sandbox",
