@@ -29,7 +29,10 @@ mod text;
 
 pub use number::{nice_ceil, nice_step, significant};
 pub use stroke::Point;
-pub use text::{Align, Rect, TextMetrics, TextStyle, VAlign, has_glyph, layout, measure};
+pub use text::{
+    Align, Rect, TextMetrics, TextStyle, VAlign, fit_middle, has_glyph, layout, measure,
+    overlapping,
+};
 
 /// An 8-bit sRGB colour.
 pub type Rgb = [u8; 3];

@@ -135,6 +135,52 @@ pub struct Rect {
     pub y1: f32,
 }
 
+impl Rect {
+    /// Whether the two rectangles share any area (touching edges do not count).
+    pub fn overlaps(&self, other: &Rect) -> bool {
+        self.x0 < other.x1 && other.x0 < self.x1 && self.y0 < other.y1 && other.y0 < self.y1
+    }
+
+    /// The rectangle grown by `d` on every side (shrunk for negative `d`).
+    pub fn inflated(&self, d: f32) -> Rect {
+        Rect {
+            x0: self.x0 - d,
+            y0: self.y0 - d,
+            x1: self.x1 + d,
+            y1: self.y1 + d,
+        }
+    }
+
+    /// The rectangle moved by `(dx, dy)`.
+    pub fn offset(&self, dx: f32, dy: f32) -> Rect {
+        Rect {
+            x0: self.x0 + dx,
+            y0: self.y0 + dy,
+            x1: self.x1 + dx,
+            y1: self.y1 + dy,
+        }
+    }
+
+    /// Whether `other` lies wholly inside this rectangle.
+    pub fn contains(&self, other: &Rect) -> bool {
+        other.x0 >= self.x0 && other.x1 <= self.x1 && other.y0 >= self.y0 && other.y1 <= self.y1
+    }
+}
+
+/// The pairs `(i, j)`, `i < j`, of `boxes` that overlap: empty for a layout whose labels are
+/// clear of each other.
+pub fn overlapping(boxes: &[Rect]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for (i, a) in boxes.iter().enumerate() {
+        for (j, b) in boxes.iter().enumerate().skip(i + 1) {
+            if a.overlaps(b) {
+                out.push((i, j));
+            }
+        }
+    }
+    out
+}
+
 /// The glyphs of `text` with their pen x positions (from 0) and the advance after the last.
 fn shape(
     font: &ab_glyph::PxScaleFont<&'static FontRef<'static>>,
@@ -166,6 +212,38 @@ pub fn measure(text: &str, size: f32) -> TextMetrics {
         ascent: font.ascent(),
         descent: -font.descent(),
     }
+}
+
+/// `text` shortened in the middle with an ellipsis ("…") to measure at most `width` at em size
+/// `size`: as much of its start and its end as fit (the end, where a path keeps its file name,
+/// gets the odd character), never cut at either edge. Text that fits comes back unchanged;
+/// where not even the ellipsis fits, the result is empty.
+pub fn fit_middle(text: &str, size: f32, width: f32) -> String {
+    if measure(text, size).width <= width {
+        return text.to_owned();
+    }
+    let chars: Vec<char> = text.chars().collect();
+    let shortened = |keep: usize| -> String {
+        let head = keep / 2;
+        let tail = keep - head;
+        let start: String = chars[..head].iter().collect();
+        let end: String = chars[chars.len() - tail..].iter().collect();
+        format!("{}…{}", start.trim_end(), end.trim_start())
+    };
+    // The most characters kept that fit (fewer always measure narrower, but for kerning).
+    let (mut lo, mut hi) = (0usize, chars.len());
+    if measure(&shortened(0), size).width > width {
+        return String::new();
+    }
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if measure(&shortened(mid), size).width <= width {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    shortened(lo)
 }
 
 /// Where `text` goes when drawn at `at` in `style`: the line box, with the start of the text
@@ -360,6 +438,56 @@ mod tests {
             &style.anchored(Align::Left, VAlign::Bottom),
         );
         assert!((r.y1 - 50.0).abs() <= 0.5);
+    }
+
+    #[test]
+    fn rectangles_overlap_only_when_they_share_area() {
+        let r = |x0, y0, x1, y1| Rect { x0, y0, x1, y1 };
+        let a = r(0.0, 0.0, 10.0, 5.0);
+        assert!(a.overlaps(&r(9.0, 4.0, 20.0, 20.0)));
+        assert!(!a.overlaps(&r(10.0, 0.0, 20.0, 5.0)), "touching edges");
+        assert!(!a.overlaps(&r(0.0, 6.0, 10.0, 9.0)));
+        assert!(a.inflated(1.0).overlaps(&r(10.5, 0.0, 20.0, 5.0)));
+        assert_eq!(a.offset(2.0, 3.0), r(2.0, 3.0, 12.0, 8.0));
+        assert!(a.contains(&r(1.0, 1.0, 10.0, 5.0)) && !a.contains(&r(1.0, 1.0, 11.0, 5.0)));
+        let boxes = [a, r(20.0, 0.0, 30.0, 5.0), r(5.0, 2.0, 25.0, 3.0)];
+        assert_eq!(overlapping(&boxes), [(0, 2), (1, 2)]);
+    }
+
+    #[test]
+    fn long_text_is_shortened_in_the_middle_to_fit() {
+        let path = "/home/designer/catalogues/BEGA/2024/downlights/recessed/50975.6K3.ies";
+        assert_eq!(fit_middle(path, 14.0, 1e4), path);
+        let full = measure(path, 14.0).width;
+        for width in [full - 1.0, full / 2.0, 80.0, 30.0] {
+            let short = fit_middle(path, 14.0, width);
+            assert!(
+                measure(&short, 14.0).width <= width,
+                "{short:?} wider than {width}"
+            );
+            let (start, end) = short.split_once('…').expect("an ellipsis");
+            assert!(path.starts_with(start) && path.ends_with(end), "{short:?}");
+            // As much as fits: one more character of the path would not.
+            let kept = start.chars().count() + end.chars().count();
+            assert!(kept < path.chars().count());
+            // Kept + 1 characters: the start gets half, rounded down, the end the rest.
+            let n = kept + 1;
+            let (h, t) = (n / 2, n - n / 2);
+            let longer: String = path.chars().take(h).collect::<String>()
+                + "…"
+                + &path
+                    .chars()
+                    .skip(path.chars().count() - t)
+                    .collect::<String>();
+            assert!(
+                measure(&longer, 14.0).width > width,
+                "{short:?} could keep more"
+            );
+        }
+        // The end (the file name) is kept first.
+        assert!(fit_middle(path, 14.0, 200.0).ends_with("50975.6K3.ies"));
+        assert_eq!(fit_middle(path, 14.0, 1.0), "");
+        assert_eq!(fit_middle("", 14.0, 0.0), "");
     }
 
     #[test]

@@ -5,20 +5,29 @@
 //! SVG (a few lines of text per shape, the viewer's own sans-serif font) or rasterised into a PNG
 //! with `gonio-canvas` (antialiased strokes, TrueType text in its bundled Ubuntu Light face), so
 //! no font files or plotting crates are needed.
+//!
+//! The layout is made from the labels' measured boxes (gonio-canvas's Ubuntu Light at
+//! [`text_size_for`] the size): the title (shortened in the middle to fit) on top, the legend
+//! and the maximum below, flowing onto a second row where one is too narrow, the plot fitted
+//! between them with its angle labels outside the outer ring and its ring labels inside it.
+//! [`Diagram::label_boxes`] gives those boxes, which are the ones the PNG is drawn with
+//! ([`Diagram::render`]); none overlaps another, at any size. The SVG's browser font may be a
+//! little wider than Ubuntu Light: the gaps between labels are a third of the text size.
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
 use gonio_canvas::svg::{self, hex};
-use gonio_canvas::{Align, Canvas, Format, TextStyle, VAlign};
+use gonio_canvas::{Align, Canvas, Format, Rect, TextStyle, VAlign, fit_middle, layout, measure};
 
 /// A colour, 8-bit sRGB.
 pub type Rgb = [u8; 3];
 
-/// Em size of the PNG's labels, pixels: the layout's label offsets (a few pixels from their
-/// ring or spoke) are made for text of about the SVG's 13 px; Ubuntu Light reads best a little
-/// larger.
-const PNG_TEXT_SIZE: f32 = 15.0;
+/// Em size of the labels of a `size`-pixel diagram: 11 px on the contact sheet's 240 px tiles,
+/// 13 px on the data sheet's 420 px, 15 px from 484 px up (`ies2ldt --diagram`'s 800 px).
+pub fn text_size_for(size: u32) -> f32 {
+    (0.031 * size as f32).clamp(11.0, 15.0)
+}
 
 const GRID: Rgb = [200, 200, 200];
 const LABEL: Rgb = [90, 90, 90];
@@ -78,6 +87,8 @@ pub struct Diagram {
     pub radius: f64,
     /// Candela of the outermost ring.
     pub ring_max: f64,
+    /// Em size of every label, pixels (the PNG's and the SVG's `font-size`).
+    pub text_size: f32,
     /// Everything to draw, in order.
     pub shapes: Vec<Shape>,
 }
@@ -105,8 +116,6 @@ impl Diagram {
     /// `title` (e.g. the file name).
     pub fn polar(intensity: impl Fn(f64, f64) -> f64, size: u32, title: &str) -> Diagram {
         let sz = f64::from(size);
-        let centre = (sz / 2.0, sz * 0.49);
-        let radius = sz * 0.36;
         let steps = 360;
         // Sample both planes first: the largest value sets the rings.
         let plane = |phi_right: f64| -> Vec<(f64, f64)> {
@@ -133,11 +142,128 @@ impl Diagram {
         let step = gonio_canvas::nice_step(max);
         let rings = (max / step).ceil().max(1.0) as u32;
         let ring_max = step * f64::from(rings);
+        let ts = text_size_for(size);
+        let m = measure("", ts);
+        let line = f64::from(m.height());
+        // Between labels and from the edges: a third of the text size, at least 3 px.
+        let gap = f64::from(ts / 3.0).max(3.0);
+        // From the picture's edges: 2 % of its side, at least the gap.
+        let edge = (0.02 * sz).max(gap);
+        let style = |align| TextStyle::new(ts, LABEL).anchored(align, VAlign::Baseline);
+        let width = |text: &str| f64::from(measure(text, ts).width);
+        let mut labels: Vec<Label> = Vec::new();
+        let mut placed: Vec<Rect> = Vec::new();
+        let put = |labels: &mut Vec<Label>, placed: &mut Vec<Rect>, label: Label| {
+            placed.push(layout(
+                (label.at.0 as f32, label.at.1 as f32),
+                &label.text,
+                &style(label.align),
+            ));
+            labels.push(label);
+        };
+
+        // Title on top, shortened in the middle to the width.
+        let mut top = edge;
+        let title = fit_middle(title, ts, (sz - 2.0 * edge) as f32);
+        if !title.is_empty() {
+            put(
+                &mut labels,
+                &mut placed,
+                Label {
+                    at: (sz / 2.0, top + f64::from(m.ascent)),
+                    text: title,
+                    align: Align::Centre,
+                    colour: [0, 0, 0],
+                },
+            );
+            top += line + gap;
+        }
+
+        // Legend and maximum at the bottom: items flow left to right, onto a row above when the
+        // next does not fit; the maximum is pushed to the right end of its row.
+        let sample = 2.2 * f64::from(ts);
+        let max_text = format!("max {} cd", format_cd(max));
+        let items: Vec<(Option<(Rgb, f64)>, String)> = vec![
+            (Some((C0_COLOUR, 0.0)), "C0–C180".to_owned()),
+            (Some((C90_COLOUR, 8.0)), "C90–C270".to_owned()),
+            (None, max_text),
+        ];
+        let item_width = |item: &(Option<(Rgb, f64)>, String)| {
+            width(&item.1) + if item.0.is_some() { sample + gap } else { 0.0 }
+        };
+        let mut rows: Vec<Vec<usize>> = vec![Vec::new()];
+        let mut used = 0.0;
+        for (k, item) in items.iter().enumerate() {
+            let w = item_width(item);
+            let row = rows.last_mut().expect("a row");
+            if !row.is_empty() && used + 2.0 * gap + w > sz - 2.0 * edge {
+                rows.push(vec![k]);
+                used = w;
+            } else {
+                used += if row.is_empty() { 0.0 } else { 2.0 * gap } + w;
+                row.push(k);
+            }
+        }
+        let bottom = sz - edge - rows.len() as f64 * line - (rows.len() - 1) as f64 * gap / 2.0;
+        let mut legend_lines = Vec::new();
+        for (r, row) in rows.iter().enumerate() {
+            let baseline = bottom + r as f64 * (line + gap / 2.0) + f64::from(m.ascent);
+            let mut x = edge;
+            for &k in row {
+                let (sample_style, text) = &items[k];
+                match sample_style {
+                    Some((colour, dash)) => {
+                        // The sample line at the height of the text's middle.
+                        let y = baseline - f64::from(m.ascent - m.descent) / 2.0;
+                        legend_lines.push(Shape::Path {
+                            points: vec![(x, y), (x + sample, y)],
+                            colour: *colour,
+                            width: 2.0,
+                            dash: *dash,
+                        });
+                        put(
+                            &mut labels,
+                            &mut placed,
+                            Label {
+                                at: (x + sample + gap, baseline),
+                                text: text.clone(),
+                                align: Align::Left,
+                                colour: LABEL,
+                            },
+                        );
+                    }
+                    None => put(
+                        &mut labels,
+                        &mut placed,
+                        Label {
+                            at: (sz - edge, baseline),
+                            text: text.clone(),
+                            align: Align::Right,
+                            colour: LABEL,
+                        },
+                    ),
+                }
+                x += item_width(&items[k]) + 2.0 * gap;
+            }
+        }
+
+        // The plot between them: room for the angle labels (a line above and below, the widest
+        // label beside) outside the outer ring.
+        let below = bottom - gap;
+        let side = ["30°", "60°", "90°", "120°", "150°"]
+            .iter()
+            .map(|t| width(t))
+            .fold(0.0, f64::max);
+        let radius = ((below - top) / 2.0 - line - gap)
+            .min(sz / 2.0 - edge - gap - side)
+            .max(1.0);
+        let centre = (sz / 2.0, (top + below) / 2.0);
         let mut d = Diagram {
             size,
             centre,
             radius,
             ring_max,
+            text_size: ts,
             shapes: Vec::new(),
         };
         for k in 1..=rings {
@@ -157,37 +283,79 @@ impl Diagram {
             });
         }
         // Angle labels outside the outer ring: 0° at the bottom, 180° at the top, both sides.
+        // Each box is pushed out along its direction until its nearest point is `gap` beyond
+        // the ring.
         for deg in (0..=180).step_by(30) {
-            for side in [1.0, -1.0] {
-                if side < 0.0 && (deg == 0 || deg == 180) {
+            for sign in [1.0, -1.0] {
+                if sign < 0.0 && (deg == 0 || deg == 180) {
                     continue;
                 }
-                let a = side * f64::from(deg).to_radians();
-                let (x, y) = d.at(a, ring_max * 1.09);
-                let align = if deg == 0 || deg == 180 {
-                    Align::Centre
-                } else if side > 0.0 {
-                    Align::Left
-                } else {
-                    Align::Right
-                };
-                d.shapes.push(Shape::Text(Label {
-                    at: (x, y + 5.0),
-                    text: format!("{deg}°"),
-                    align,
-                    colour: LABEL,
-                }));
+                let a = sign * f64::from(deg).to_radians();
+                let text = format!("{deg}°");
+                let (hw, hh) = (width(&text) / 2.0, line / 2.0);
+                let (ux, uy) = (a.sin(), a.cos());
+                let mut t = radius + gap;
+                let mut box_centre = (0.0, 0.0);
+                for _ in 0..8 {
+                    box_centre = (centre.0 + t * ux + ux * hw, centre.1 + t * uy + uy * hh);
+                    // Distance from the plot's centre to the nearest point of the box.
+                    let dx = ((box_centre.0 - centre.0).abs() - hw).max(0.0);
+                    let dy = ((box_centre.1 - centre.1).abs() - hh).max(0.0);
+                    let short = radius + gap - dx.hypot(dy);
+                    if short <= 0.01 {
+                        break;
+                    }
+                    t += short;
+                }
+                let baseline = box_centre.1 - hh + f64::from(m.ascent);
+                put(
+                    &mut labels,
+                    &mut placed,
+                    Label {
+                        at: (box_centre.0, baseline),
+                        text,
+                        align: Align::Centre,
+                        colour: LABEL,
+                    },
+                );
             }
         }
-        for k in 1..=rings {
-            let v = step * f64::from(k);
-            let (x, y) = d.at(PI, v);
-            d.shapes.push(Shape::Text(Label {
-                at: (x + 4.0, y + 14.0),
-                text: format!("{} cd", format_cd(v)),
-                align: Align::Left,
+        // Ring labels beside the upward spoke, just below each ring, outermost first: right of
+        // the spoke, else left of it where that would touch a label already placed, else left
+        // out; rings closer than a line keep every other label. On a small plot the outer
+        // ring's "N cd" reaches the 150° label on both sides: the rings then say the bare
+        // number (the maximum below still gives the unit).
+        let spacing = radius / f64::from(rings);
+        let stride = ((line + 2.0) / spacing).ceil().max(1.0) as usize;
+        let place = |k: u32, unit: bool, placed: &[Rect]| -> Option<Label> {
+            let v = format_cd(step * f64::from(k));
+            let text = if unit { format!("{v} cd") } else { v };
+            let r = radius * f64::from(k) / f64::from(rings);
+            let baseline = centre.1 - r + 2.0 + f64::from(m.ascent);
+            if baseline + f64::from(m.descent) > centre.1 {
+                return None;
+            }
+            [
+                (centre.0 + gap, Align::Left),
+                (centre.0 - gap, Align::Right),
+            ]
+            .into_iter()
+            .find(|&(x, align)| {
+                let b = layout((x as f32, baseline as f32), &text, &style(align));
+                placed.iter().all(|p| !p.inflated(1.0).overlaps(&b))
+            })
+            .map(|(x, align)| Label {
+                at: (x, baseline),
+                text: text.clone(),
+                align,
                 colour: LABEL,
-            }));
+            })
+        };
+        let unit = place(rings, true, &placed).is_some();
+        for k in (1..=rings).rev().step_by(stride) {
+            if let Some(label) = place(k, unit, &placed) {
+                put(&mut labels, &mut placed, label);
+            }
         }
         for (points, colour, dash) in [(&c0, C0_COLOUR, 0.0), (&c90, C90_COLOUR, 8.0)] {
             let pts = points.iter().map(|&(a, v)| d.at(a, v)).collect();
@@ -198,40 +366,32 @@ impl Diagram {
                 dash,
             });
         }
-        // Legend and title.
-        let y0 = sz - 0.03 * sz;
-        for (k, (label, colour, dash)) in
-            [("C0-C180", C0_COLOUR, 0.0), ("C90-C270", C90_COLOUR, 8.0)]
-                .into_iter()
-                .enumerate()
-        {
-            let x = 0.06 * sz + k as f64 * 0.3 * sz;
-            d.shapes.push(Shape::Path {
-                points: vec![(x, y0 - 5.0), (x + 40.0, y0 - 5.0)],
-                colour,
-                width: 2.0,
-                dash,
-            });
-            d.shapes.push(Shape::Text(Label {
-                at: (x + 48.0, y0),
-                text: label.to_owned(),
-                align: Align::Left,
-                colour: LABEL,
-            }));
-        }
-        d.shapes.push(Shape::Text(Label {
-            at: (sz - 0.04 * sz, y0),
-            text: format!("max {} cd", format_cd(max)),
-            align: Align::Right,
-            colour: LABEL,
-        }));
-        d.shapes.push(Shape::Text(Label {
-            at: (sz / 2.0, 0.05 * sz),
-            text: title.to_owned(),
-            align: Align::Centre,
-            colour: [0, 0, 0],
-        }));
+        d.shapes.extend(legend_lines);
+        d.shapes.extend(labels.into_iter().map(Shape::Text));
         d
+    }
+
+    /// The line box of every label, in the order of the shapes, as the PNG draws them
+    /// (gonio-canvas's [`layout`] at [`Diagram::text_size`]).
+    pub fn label_boxes(&self) -> Vec<(Rect, &Label)> {
+        self.shapes
+            .iter()
+            .filter_map(|s| match s {
+                Shape::Text(l) => Some((
+                    layout(
+                        (l.at.0 as f32, l.at.1 as f32),
+                        &l.text,
+                        &self.label_style(l),
+                    ),
+                    l,
+                )),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn label_style(&self, l: &Label) -> TextStyle {
+        TextStyle::new(self.text_size, l.colour).anchored(l.align, VAlign::Baseline)
     }
 
     /// The pixel position of intensity `v` at signed angle `a` from nadir (positive: right).
@@ -246,7 +406,8 @@ impl Diagram {
         let n = self.size;
         let _ = writeln!(
             s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{n}" height="{n}" viewBox="0 0 {n} {n}" font-family="sans-serif" font-size="13">"#
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{n}" height="{n}" viewBox="0 0 {n} {n}" font-family="Ubuntu, sans-serif" font-weight="300" font-size="{}">"#,
+            self.text_size
         );
         let _ = writeln!(s, r#"<rect width="{n}" height="{n}" fill="white"/>"#);
         for shape in &self.shapes {
@@ -298,6 +459,13 @@ impl Diagram {
 
     /// The diagram rasterised as 8-bit RGB pixels (row-major, top row first).
     pub fn to_pixels(&self) -> Vec<u8> {
+        self.render().0
+    }
+
+    /// The diagram rasterised as 8-bit RGB pixels, with the line box of each label as drawn
+    /// (the same as [`Diagram::label_boxes`]).
+    pub fn render(&self) -> (Vec<u8>, Vec<Rect>) {
+        let mut boxes = Vec::new();
         let mut canvas = Canvas::new(self.size, self.size, Format::Rgb8, [255, 255, 255]);
         for shape in &self.shapes {
             match shape {
@@ -318,13 +486,15 @@ impl Diagram {
                     dash,
                 } => canvas.dashed_polyline(points, *width, [*dash, dash * 0.6], *colour),
                 Shape::Text(l) => {
-                    let style =
-                        TextStyle::new(PNG_TEXT_SIZE, l.colour).anchored(l.align, VAlign::Baseline);
-                    canvas.text((l.at.0 as f32, l.at.1 as f32), &l.text, &style);
+                    boxes.push(canvas.text(
+                        (l.at.0 as f32, l.at.1 as f32),
+                        &l.text,
+                        &self.label_style(l),
+                    ));
                 }
             }
         }
-        canvas.into_inner()
+        (canvas.into_inner(), boxes)
     }
 
     /// The diagram as a PNG file.
@@ -391,8 +561,8 @@ mod tests {
             "200 cd",
             "1 000 cd",
             "30°",
-            "C0-C180",
-            "C90-C270",
+            "C0–C180",
+            "C90–C270",
             "a&lt;b&gt;.ies",
         ] {
             assert!(svg.contains(label), "missing {label}");
@@ -456,7 +626,164 @@ mod tests {
             );
             labels += 1;
         }
-        // 12 angle labels, 5 ring labels, 2 legend entries, the maximum and the title.
-        assert_eq!(labels, 12 + 5 + 2 + 1 + 1);
+        // 12 angle labels, the ring labels, 2 legend entries, the maximum and the title.
+        let rings = d
+            .label_boxes()
+            .iter()
+            .filter(|(_, l)| l.text.ends_with(" cd"))
+            .count()
+            - 1;
+        assert!(rings >= 3, "{rings} ring labels");
+        assert_eq!(labels, 12 + rings + 2 + 1 + 1);
+    }
+
+    /// Distributions that stress the layout: a broad lobe, a narrow spot of high candela (long
+    /// ring labels), a wide batwing, and an uplight whose curves fill the top half.
+    type Intensity = Box<dyn Fn(f64, f64) -> f64>;
+
+    fn stress() -> Vec<(&'static str, Intensity)> {
+        vec![
+            ("lobe", Box::new(lobe)),
+            (
+                "spot",
+                Box::new(|t: f64, _| 123_456.0 * t.cos().max(0.0).powi(60)),
+            ),
+            (
+                "batwing",
+                Box::new(|t: f64, p: f64| {
+                    850.0
+                        * (t.sin() * 1.6).sin().abs()
+                        * (1.2 + p.cos())
+                        * f64::from(u8::from(t < 1.5))
+                }),
+            ),
+            (
+                "uplight",
+                Box::new(|t: f64, _| 400.0 * (-t.cos()).max(0.0) + 3.0),
+            ),
+            ("dim", Box::new(|_, _| 0.4)),
+        ]
+    }
+
+    #[test]
+    fn no_label_overlaps_another_at_any_size_gonio_draws() {
+        let long = "a luminaire file with a very long name from some catalogue folder/BEGA 50975.6K3 recessed downlight.ies";
+        for size in [240, 420, 800] {
+            for (name, f) in stress() {
+                for title in ["", "downlight.ies", long] {
+                    let d = Diagram::polar(&f, size, title);
+                    let what = format!("{name} at {size} px, title {title:?}");
+                    let boxed = d.label_boxes();
+                    let boxes: Vec<Rect> = boxed.iter().map(|b| b.0).collect();
+                    // The PNG draws exactly these boxes.
+                    assert_eq!(d.render().1, boxes, "{what}");
+                    let image = Rect {
+                        x0: 0.0,
+                        y0: 0.0,
+                        x1: size as f32,
+                        y1: size as f32,
+                    };
+                    for (b, l) in &boxed {
+                        assert!(
+                            image.contains(b),
+                            "{what}: {:?} at {b:?} leaves the image",
+                            l.text
+                        );
+                    }
+                    // At least a pixel between any two labels.
+                    let grown: Vec<Rect> = boxes.iter().map(|b| b.inflated(0.5)).collect();
+                    let bad: Vec<_> = gonio_canvas::overlapping(&grown)
+                        .into_iter()
+                        .map(|(i, j)| (&boxed[i].1.text, &boxed[j].1.text))
+                        .collect();
+                    assert!(bad.is_empty(), "{what}: overlapping labels {bad:?}");
+                    // The legend's sample lines touch no label.
+                    for s in &d.shapes {
+                        // (Two-point strokes of width 2; the spokes are 1 px wide.)
+                        if let Shape::Path { points, width, .. } = s
+                            && points.len() == 2
+                            && *width == 2.0
+                        {
+                            let line = Rect {
+                                x0: points[0].0 as f32,
+                                y0: points[0].1 as f32 - 1.0,
+                                x1: points[1].0 as f32,
+                                y1: points[0].1 as f32 + 1.0,
+                            };
+                            assert!(image.contains(&line), "{what}: sample line {line:?}");
+                            for (b, l) in &boxed {
+                                assert!(
+                                    !b.overlaps(&line),
+                                    "{what}: sample line over {:?}",
+                                    l.text
+                                );
+                            }
+                        }
+                    }
+                    // Everything a reader needs is there: the angles outside the outer ring,
+                    // at least two ring labels inside it, the legend, the maximum, the title
+                    // (shortened in the middle to the width, never cut).
+                    let texts: Vec<&str> = boxed.iter().map(|b| b.1.text.as_str()).collect();
+                    for deg in (0..=180).step_by(30) {
+                        let n = texts.iter().filter(|t| **t == format!("{deg}°")).count();
+                        assert_eq!(n, if deg % 180 == 0 { 1 } else { 2 }, "{what}: {deg}°");
+                    }
+                    let (cx, cy) = (d.centre.0 as f32, d.centre.1 as f32);
+                    let nearest = |b: &Rect| {
+                        let dx = (b.x0 - cx).max(cx - b.x1).max(0.0);
+                        let dy = (b.y0 - cy).max(cy - b.y1).max(0.0);
+                        dx.hypot(dy)
+                    };
+                    let mut rings = 0;
+                    for (b, l) in &boxed {
+                        if l.text.ends_with('°') {
+                            assert!(
+                                nearest(b) >= d.radius as f32,
+                                "{what}: {} on the plot",
+                                l.text
+                            );
+                        } else if l
+                            .text
+                            .trim_end_matches(" cd")
+                            .replace(' ', "")
+                            .parse::<f64>()
+                            .is_ok()
+                        {
+                            // Just below its ring, beside the spoke: within the outer ring but
+                            // for a corner.
+                            assert!(
+                                nearest(b) < d.radius as f32 && b.y1 <= cy,
+                                "{what}: {}",
+                                l.text
+                            );
+                            rings += 1;
+                        }
+                    }
+                    assert!(rings >= 2, "{what}: {rings} ring labels");
+                    assert!(
+                        texts.contains(&"C0–C180") && texts.contains(&"C90–C270"),
+                        "{what}"
+                    );
+                    assert_eq!(texts.iter().filter(|t| t.starts_with("max ")).count(), 1);
+                    let shown = boxed.iter().find(|b| b.1.colour == [0, 0, 0]);
+                    match (title, shown) {
+                        ("", None) => {}
+                        (t, Some((_, l))) if l.text == t => {}
+                        (t, Some((_, l))) => {
+                            let (a, b) = l.text.split_once('…').expect("an ellipsis");
+                            assert!(t.starts_with(a) && t.ends_with(b), "{what}: {:?}", l.text);
+                            assert!(size < 800 || t == long, "{what}: shortened needlessly");
+                        }
+                        (t, None) => panic!("{what}: no title for {t:?}"),
+                    }
+                    // A reasonable plot: the rings take most of the picture.
+                    assert!(
+                        d.radius > 0.3 * f64::from(size),
+                        "{what}: radius {}",
+                        d.radius
+                    );
+                }
+            }
+        }
     }
 }
