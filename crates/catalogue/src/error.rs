@@ -54,17 +54,17 @@ pub enum Error {
         /// The database.
         path: PathBuf,
     },
-    /// A catalogue written with another descriptor than this version computes.
+    /// A catalogue written in another format (descriptor, row layout) than this version reads.
     #[error(
-        "{}: its shapes were made with descriptor `{found}`, this gonio compares `{expected}`: index the folders again",
+        "{}: it was written as catalogue format `{found}`, this gonio reads `{expected}`: index the folders again",
         path.display()
     )]
     Version {
         /// The database.
         path: PathBuf,
-        /// The descriptor it holds.
+        /// The format it holds.
         found: String,
-        /// The descriptor this crate computes.
+        /// The format this crate reads ([`crate::index::FORMAT_VERSION`]).
         expected: &'static str,
     },
     /// A row whose stored shape has the wrong size.

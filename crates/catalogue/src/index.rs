@@ -1,14 +1,17 @@
 //! The index: one SQLite database, readable with `sqlite3` too.
 //!
 //! Tables:
-//! - `catalogue_meta(key, value)`: `descriptor` (the [`DESCRIPTOR_VERSION`] its shapes were made
-//!   with) and `gonio` (the version that wrote it);
+//! - `catalogue_meta(key, value)`: `descriptor` (the [`FORMAT_VERSION`]: the
+//!   [`DESCRIPTOR_VERSION`](crate::descriptor::DESCRIPTOR_VERSION) its shapes were made with, and the row layout) and `gonio` (the
+//!   version that wrote it);
 //! - `files(path, hash, error)`: every file indexed, with its content hash; `error` is the
 //!   reason a bad file was skipped (NULL for a good one), so a re-index skips it too while its
 //!   bytes are unchanged;
-//! - `luminaires`: one row per luminaire (per lamp set of an EULUMDAT file): the data-sheet
-//!   figures (columns below), `shape_flux` and `coarse`, the rotation-invariant summary that
-//!   search streams;
+//! - `luminaires`: one row per luminaire (per lamp set of an EULUMDAT file) **per content**:
+//!   identical files (the same hash, copies of one file in several folders) share their rows,
+//!   whose `path` is the first of them indexed; every path of a row is in `files` under its
+//!   `hash`. A row holds the data-sheet figures (columns below), `shape_flux` and `coarse`, the
+//!   rotation-invariant summary that search streams;
 //! - `shapes(id, descriptor)`: the full descriptor of each row, read only for the few rows whose
 //!   bound can still make a search's list (kept apart so streaming reads small rows);
 //! - `coarse_blocks(block, ids, fluxes, coarse)`: the ids, shape fluxes and coarse summaries of
@@ -24,7 +27,13 @@ use std::path::{Path, PathBuf};
 
 use rusqlite::{Connection, OpenFlags, OptionalExtension, params};
 
-use crate::descriptor::{Coarse, DESCRIPTOR_VERSION, Shape};
+use crate::descriptor::{Coarse, Shape};
+
+/// What an index stores as `descriptor`: the shapes'
+/// [`DESCRIPTOR_VERSION`](crate::descriptor::DESCRIPTOR_VERSION) and the row layout
+/// (one row per content): an index of another format is refused (and re-indexed whole).
+pub const FORMAT_VERSION: &str = "rings48-harmonics12-sub3-phi48-v1; rows per content";
+
 use crate::{Entry, Error};
 
 const SCHEMA: &str = "
@@ -70,8 +79,10 @@ const LUMINAIRE_COLUMNS: &str = "id, path, lamp_set, hash, format, manufacturer,
      lumens, max_candela, beam_c0, beam_c90, field_c0, field_c90, downward, watts, efficacy, cct, \
      symmetry, shape_flux, coarse";
 
-/// The content hash stored per file: 64-bit FNV-1a of the bytes, as 16 hex digits. It only has to
-/// notice a changed file between two index runs, not resist an adversary.
+/// The content hash stored per file: 64-bit FNV-1a of the bytes, as 16 hex digits. It notices a
+/// changed file between two index runs and tells identical files apart from different ones
+/// (two different files of a catalogue share a hash with odds of about n²/2⁶⁵, n the number of
+/// files); it does not resist an adversary.
 pub fn content_hash(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for &b in bytes {
@@ -104,14 +115,16 @@ impl IndexWriter {
         conn.execute_batch("BEGIN")?;
         conn.execute(
             "INSERT INTO catalogue_meta VALUES ('descriptor', ?1), ('gonio', ?2)",
-            params![DESCRIPTOR_VERSION, env!("CARGO_PKG_VERSION")],
+            params![FORMAT_VERSION, env!("CARGO_PKG_VERSION")],
         )?;
         Ok(IndexWriter { conn })
     }
 
     /// Copies the rows of `paths` (files, luminaires, shapes) unchanged from the index at `old`
     /// (opened read-only); call before [`IndexWriter::add`], so the copied ids stay free.
-    /// Returns the number of luminaire rows copied.
+    /// A kept file's luminaires are copied by its hash, whichever path they were stored under
+    /// (the first copy indexed may be gone or changed). Returns the number of luminaire rows
+    /// copied.
     pub fn keep_from(&mut self, old: &Path, paths: &[String]) -> Result<usize, Error> {
         if paths.is_empty() {
             return Ok(0);
@@ -134,7 +147,8 @@ impl IndexWriter {
             "BEGIN;
              INSERT INTO files SELECT path, hash, error FROM old.files WHERE path IN keep;
              INSERT INTO luminaires ({LUMINAIRE_COLUMNS})
-                 SELECT {LUMINAIRE_COLUMNS} FROM old.luminaires WHERE path IN keep;
+                 SELECT {LUMINAIRE_COLUMNS} FROM old.luminaires WHERE hash IN
+                     (SELECT hash FROM old.files WHERE path IN keep AND error IS NULL);
              INSERT INTO shapes SELECT s.id, s.descriptor FROM old.shapes s
                  WHERE s.id IN (SELECT id FROM luminaires);
              COMMIT;"
@@ -148,11 +162,20 @@ impl IndexWriter {
         Ok(n as usize)
     }
 
-    /// Adds a file and its entries.
-    pub fn add(&mut self, path: &str, hash: &str, entries: &[Entry]) -> Result<(), Error> {
+    /// Adds a file and its entries; a copy of a file already added (or kept), the same hash,
+    /// adds only its path. Returns the number of luminaire rows added.
+    pub fn add(&mut self, path: &str, hash: &str, entries: &[Entry]) -> Result<usize, Error> {
         self.conn
             .prepare_cached("INSERT INTO files VALUES (?1, ?2, NULL)")?
             .execute(params![path, hash])?;
+        let known: Option<i64> = self
+            .conn
+            .prepare_cached("SELECT 1 FROM luminaires WHERE hash = ?1 LIMIT 1")?
+            .query_row([hash], |r| r.get(0))
+            .optional()?;
+        if known.is_some() {
+            return Ok(0);
+        }
         for e in entries {
             self.conn
                 .prepare_cached(&format!(
@@ -187,7 +210,7 @@ impl IndexWriter {
                 .prepare_cached("INSERT INTO shapes VALUES (?1, ?2)")?
                 .execute(params![id, e.shape.to_blob()])?;
         }
-        Ok(())
+        Ok(entries.len())
     }
 
     /// Records a bad file (skipped) with its error, so a re-index skips it while unchanged.
@@ -232,6 +255,7 @@ impl IndexWriter {
         }
         self.conn.execute_batch(
             "CREATE INDEX luminaires_path ON luminaires(path);
+             CREATE INDEX files_hash ON files(hash);
              CREATE INDEX luminaires_lumens ON luminaires(lumens, beam_c0, beam_c90, watts, cct);
              CREATE INDEX luminaires_beam ON luminaires(beam_c0, beam_c90, lumens, watts, cct);
              CREATE INDEX luminaires_watts ON luminaires(watts, lumens, beam_c0, beam_c90, cct);
@@ -326,12 +350,12 @@ impl Catalogue {
             .optional()
             .map_err(not_db)?;
         match found {
-            Some(v) if v == DESCRIPTOR_VERSION => {}
+            Some(v) if v == FORMAT_VERSION => {}
             other => {
                 return Err(Error::Version {
                     path: path.to_path_buf(),
                     found: other.unwrap_or_default(),
-                    expected: DESCRIPTOR_VERSION,
+                    expected: FORMAT_VERSION,
                 });
             }
         }
@@ -345,7 +369,7 @@ impl Catalogue {
         })
     }
 
-    /// The number of luminaire rows.
+    /// The number of luminaire rows (identical files count once).
     pub fn len(&self) -> Result<usize, Error> {
         let n: i64 = self
             .conn
@@ -398,5 +422,17 @@ impl Catalogue {
             path: self.path.clone(),
             id,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::descriptor::DESCRIPTOR_VERSION;
+
+    #[test]
+    fn the_format_names_the_descriptor_it_was_made_with() {
+        assert!(FORMAT_VERSION.starts_with(DESCRIPTOR_VERSION));
+        assert_ne!(FORMAT_VERSION, DESCRIPTOR_VERSION);
     }
 }

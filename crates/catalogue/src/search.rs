@@ -127,8 +127,11 @@ impl Default for SearchOptions {
 pub struct Hit {
     /// Its row in `luminaires`.
     pub id: i64,
-    /// The file, as indexed.
+    /// The file, as indexed: the first of `paths`.
     pub path: String,
+    /// Every file of this content, sorted: identical files (copies in several folders) are one
+    /// hit.
+    pub paths: Vec<String>,
     /// EULUMDAT lamp set (1-based).
     pub lamp_set: Option<i64>,
     /// `IES`, `EULUMDAT` or `LDT`.
@@ -160,6 +163,28 @@ pub struct Hit {
     pub watts: Option<f64>,
     /// CCT, when stated.
     pub cct_k: Option<f64>,
+}
+
+impl Hit {
+    /// What the file says of the luminaire on one line: manufacturer, name and number as stated,
+    /// joined by " · ", each field's own lines (an IES keyword's `[MORE]` continuations) by a
+    /// space; empty when the file states none.
+    pub fn description(&self) -> String {
+        [&self.manufacturer, &self.luminaire, &self.number]
+            .into_iter()
+            .flatten()
+            .map(|field| {
+                field
+                    .split(|c: char| c.is_control())
+                    .map(str::trim)
+                    .filter(|part| !part.is_empty())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .filter(|field| !field.is_empty())
+            .collect::<Vec<_>>()
+            .join(" · ")
+    }
 }
 
 /// What a search did, for benches and `--json`.
@@ -227,15 +252,27 @@ impl Catalogue {
         }
         let mut meta = self.conn.prepare_cached(
             "SELECT path, lamp_set, format, manufacturer, luminaire, number, lumens, beam_c0, \
-             beam_c90, watts, cct FROM luminaires WHERE id = ?1",
+             beam_c90, watts, cct, hash FROM luminaires WHERE id = ?1",
+        )?;
+        let mut copies = self.conn.prepare_cached(
+            "SELECT path FROM files WHERE hash = ?1 AND error IS NULL ORDER BY path",
         )?;
         let mut hits = Vec::with_capacity(best.len());
         for (m, id) in best {
+            let (stored, hash): (String, String) =
+                meta.query_row([id], |r| Ok((r.get(0)?, r.get(11)?)))?;
+            let mut paths = copies
+                .query_map([hash], |r| r.get::<_, String>(0))?
+                .collect::<Result<Vec<_>, _>>()?;
+            if paths.is_empty() {
+                paths.push(stored);
+            }
             let hit = meta.query_row([id], |r| {
                 let lumens: f64 = r.get(6)?;
                 Ok(Hit {
                     id,
-                    path: r.get(0)?,
+                    path: paths[0].clone(),
+                    paths: paths.clone(),
                     lamp_set: r.get(1)?,
                     format: r.get(2)?,
                     manufacturer: r.get(3)?,
@@ -388,6 +425,42 @@ fn bounds2(q: &[f32], blob: &[u8]) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_description_joins_the_fields_and_their_continuation_lines() {
+        let hit = Hit {
+            id: 1,
+            path: "a.ies".into(),
+            paths: vec!["a.ies".into()],
+            lamp_set: None,
+            format: "IES".into(),
+            // BEGA's `[MANUFAC] BEGA` + `[MORE] Copyright LUMCat V`, as the reader joins them.
+            manufacturer: Some("BEGA\nCopyright LUMCat V ".into()),
+            luminaire: Some("50975.6K3 (Preliminary)".into()),
+            number: Some("  \r\n".into()),
+            distance: 0.0,
+            similarity_percent: 100.0,
+            rotation_deg: None,
+            mirrored: false,
+            scale: 1.0,
+            lumens: 321.0,
+            scaled_lumens: 321.0,
+            beam_deg: [40.0, 40.0],
+            watts: None,
+            cct_k: None,
+        };
+        assert_eq!(
+            hit.description(),
+            "BEGA Copyright LUMCat V · 50975.6K3 (Preliminary)"
+        );
+        let none = Hit {
+            manufacturer: None,
+            luminaire: None,
+            number: None,
+            ..hit
+        };
+        assert_eq!(none.description(), "");
+    }
 
     #[test]
     fn ranges_parse_with_either_end_open() {

@@ -49,7 +49,7 @@ pub struct Suggestion {
 
 impl Suggestion {
     /// The line the panel's tooltip (and `-v`) shows: rank, name, manufacturer, the figures
-    /// `gonio catalogue search` prints and the file.
+    /// `gonio catalogue search` prints and the file (every file, for copies of one file).
     pub fn line(&self, rank: usize) -> String {
         let h = &self.hit;
         let rotation = h
@@ -63,7 +63,7 @@ impl Suggestion {
             h.similarity_percent,
             h.scale,
             h.lumens,
-            h.path
+            h.paths.join(", ")
         )
     }
 }

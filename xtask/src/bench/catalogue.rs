@@ -266,9 +266,10 @@ pub fn run(quick: bool) -> Result<String> {
             batch.push(e);
         }
         for e in batch {
+            // Each synthetic row its own content: rows of one hash are one file's copies.
             grow.add(
                 &format!("synthetic/{k:06}.ies"),
-                "0",
+                &format!("{k:016x}"),
                 std::slice::from_ref(&e),
             )?;
             k += 1;

@@ -42,7 +42,9 @@ pub fn catalogue_of(dir: &Path, files: &[(String, Vec<u8>)]) -> Catalogue {
     for (name, bytes) in files {
         let hash = content_hash(bytes);
         match describe(bytes) {
-            Ok(entries) => w.add(name, &hash, &entries).unwrap(),
+            Ok(entries) => {
+                w.add(name, &hash, &entries).unwrap();
+            }
             Err(e) => w.add_bad(name, &hash, &e.to_string()).unwrap(),
         }
     }

@@ -95,7 +95,11 @@ fn every_real_file_painted_back_finds_itself_first() {
     let files = real_files();
     let dir = tempfile::tempdir().unwrap();
     let cat = catalogue_of(dir.path(), &files);
-    assert!(cat.len().unwrap() >= files.len());
+    // Identical files (the corpus has copies in two folders) share their rows.
+    let contents: std::collections::BTreeSet<&[u8]> =
+        files.iter().map(|(_, b)| b.as_slice()).collect();
+    assert!(contents.len() < files.len());
+    assert!(cat.len().unwrap() >= contents.len());
     let mut rng = fastrand::Rng::with_seed(22);
     let step = 360.0 / PHI_SAMPLES as f64;
     let (mut strict_rotations, mut worst_rotation, mut worst_scale) = (0, 0.0f64, 0.0f64);
@@ -120,7 +124,7 @@ fn every_real_file_painted_back_finds_itself_first() {
         // sets): any of them is the right answer, the original's own stored shape decides.
         let same_shape = own.shape.compare(&cat.shape(first.id).unwrap(), false);
         assert!(
-            first.path == *name || same_shape.distance < 2e-3 * own.shape.norm2().sqrt(),
+            first.paths.contains(name) || same_shape.distance < 2e-3 * own.shape.norm2().sqrt(),
             "{name}: first hit {} ({:?}); next {:?}",
             first.path,
             first.distance,
@@ -144,7 +148,7 @@ fn every_real_file_painted_back_finds_itself_first() {
         // A hit of the same shape may itself be the original turned (the same measurement
         // written about another plane): the query is then the hit turned by both.
         let applied = alpha.to_degrees()
-            + if first.path == *name {
+            + if first.paths.contains(name) {
                 0.0
             } else {
                 same_shape.rotation.map_or(0.0, f64::to_degrees)

@@ -184,7 +184,8 @@ fn search_returns_what_comparing_every_row_returns() {
         let mut e = template.clone();
         e.lumens = 100.0 + 20.0 * k as f64;
         e.shape = shape.clone();
-        w.add(&format!("{k}.ies"), "h", &[e]).unwrap();
+        // Each its own content (a hash of its own): rows of one hash are copies of one file.
+        w.add(&format!("{k}.ies"), &format!("h{k}"), &[e]).unwrap();
         shapes.push((format!("{k}.ies"), e_lumens(k), shape));
     }
     w.finish().unwrap();
@@ -225,4 +226,42 @@ fn search_returns_what_comparing_every_row_returns() {
 
 fn e_lumens(k: usize) -> f64 {
     100.0 + 20.0 * k as f64
+}
+
+#[test]
+fn two_copies_of_one_file_are_one_hit_listing_both_paths() {
+    let (_, spot) = cone("spot", 30.0, 800.0, 8.0);
+    let (_, flood) = cone("flood", 90.0, 2000.0, 20.0);
+    // A second spot with other bytes (its name) but the same shape stays a hit of its own.
+    let (_, renamed) = cone("spot2", 30.0, 800.0, 8.0);
+    let files = vec![
+        ("x/spot.ies".to_owned(), spot.clone()),
+        ("flood.ies".to_owned(), flood),
+        ("y/spot.ies".to_owned(), spot),
+        ("z/spot2.ies".to_owned(), renamed),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let cat = catalogue_of(dir.path(), &files);
+    assert_eq!(cat.len().unwrap(), 3);
+    let (hits, stats) = cat
+        .search(
+            &query_shape(&files[0].1).unwrap(),
+            &SearchOptions::default(),
+        )
+        .unwrap();
+    assert_eq!(stats.rows, 3);
+    let paths: Vec<&[String]> = hits.iter().map(|h| h.paths.as_slice()).collect();
+    assert_eq!(paths.len(), 3, "{paths:?}");
+    let spot = hits
+        .iter()
+        .find(|h| h.paths.len() == 2)
+        .expect("the copies' hit");
+    assert_eq!(spot.paths, ["x/spot.ies", "y/spot.ies"]);
+    assert_eq!(spot.path, "x/spot.ies");
+    for h in &hits {
+        if h.id != spot.id {
+            assert_eq!(h.paths.len(), 1, "{:?}", h.paths);
+            assert_eq!(h.paths[0], h.path);
+        }
+    }
 }
