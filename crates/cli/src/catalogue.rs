@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::{Args as ClapArgs, Subcommand};
-use gonio_canvas::{Canvas, Format as CanvasFormat, TextStyle};
+use gonio_canvas::{Canvas, Format as CanvasFormat, Rect, TextStyle, fit_middle};
 use gonio_catalogue::{
     Catalogue, Entry, Error as CatalogueError, Filters, Hit, IndexWriter, Range, SearchOptions,
     content_hash, describe, query_shape, read_source,
@@ -250,9 +250,9 @@ fn index(args: &IndexArgs, say: &mut dyn FnMut(String)) -> Result<String, Failur
             for (name, hash, outcome) in results {
                 match outcome {
                     Outcome::New(entries) => {
-                        luminaires += entries.len();
                         new_files += 1;
-                        w.add(&name, &hash, &entries).map_err(io)?;
+                        // A copy of a file already indexed adds its path, no rows.
+                        luminaires += w.add(&name, &hash, &entries).map_err(io)?;
                     }
                     Outcome::Bad(e) => {
                         if !hash.is_empty() {
@@ -382,7 +382,7 @@ fn search(args: &SearchArgs, say: &mut dyn FnMut(String)) -> Result<String, Fail
     let (hits, stats) = cat.search(&query, &opts).map_err(|e| bad(&e))?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     if let Some(sheet) = &args.sheet {
-        let png = contact_sheet(&bytes, &args.like, &hits);
+        let (png, _) = contact_sheet(&bytes, &args.like, &hits);
         gonio_files::write_atomic(sheet, &png).map_err(|e| Failure::Failed(e.to_string()))?;
         say(format!("wrote {}", sheet.display()));
     }
@@ -411,10 +411,11 @@ fn table(hits: &[Hit], rows: usize) -> String {
             (Some(r), true) => format!("m {r:.1}°"),
             (None, _) => "—".to_owned(),
         };
-        let file = match h.lamp_set {
+        let mut file = match h.lamp_set {
             Some(s) => format!("{} (lamp set {s})", h.path),
             None => h.path.clone(),
         };
+        file.push_str(&copies(h));
         out.push_str(&format!(
             "{:>2}  {:>8.4}  {:>5.1}%  {:>7}  {:>7.3}  {:>13}  {:>11}  {file}\n",
             k + 1,
@@ -430,6 +431,15 @@ fn table(hits: &[Hit], rows: usize) -> String {
         out.push_str(&format!("no luminaire among {rows} passes the filters\n"));
     }
     out
+}
+
+/// " (+N copies)" for a hit found in several files of identical content, else nothing.
+fn copies(h: &Hit) -> String {
+    match h.paths.len() {
+        0 | 1 => String::new(),
+        2 => " (+1 copy)".to_owned(),
+        n => format!(" (+{} copies)", n - 1),
+    }
 }
 
 /// Side of each picture on the contact sheet.
@@ -458,34 +468,51 @@ fn ldt_pixels(f: &(dyn Fn(f64, f64) -> f64 + Sync)) -> Vec<u8> {
         .collect()
 }
 
-/// Query and hits, a row each: LDT, polar diagram, figures.
-fn contact_sheet(query: &[u8], query_path: &Path, hits: &[Hit]) -> Vec<u8> {
+/// The line box and text of every label of a contact sheet (the hits' lines and each diagram's
+/// labels, in sheet pixels), the boxes it was drawn with.
+type Labels = Vec<(Rect, String)>;
+
+/// Space between the diagrams and the text, and the text and the sheet's right edge, pixels.
+const TEXT_MARGIN: u32 = 12;
+
+/// Query and hits, a row each: LDT, polar diagram, figures. Lines too long for the text column
+/// (a long path) are shortened in the middle with an ellipsis. Returns the PNG and its labels.
+fn contact_sheet(query: &[u8], query_path: &Path, hits: &[Hit]) -> (Vec<u8>, Labels) {
     let width = 2 * CELL + 520;
     let rows = hits.len() as u32 + 1;
     let mut sheet = Canvas::new(width, rows * (CELL + 10), CanvasFormat::Rgb8, [255; 3]);
-    let row = |sheet: &mut Canvas<Vec<u8>>,
-               k: u32,
-               f: Option<&(dyn Fn(f64, f64) -> f64 + Sync)>,
-               lines: &[String]| {
+    let mut labels: Labels = Vec::new();
+    let text_x = 2 * CELL + TEXT_MARGIN;
+    let text_width = (width - text_x - TEXT_MARGIN) as f32;
+    let mut row = |sheet: &mut Canvas<Vec<u8>>,
+                   k: u32,
+                   f: Option<&(dyn Fn(f64, f64) -> f64 + Sync)>,
+                   lines: &[String]| {
         let y = i64::from(k * (CELL + 10));
         if let Some(f) = f {
             if let Ok(c) = Canvas::from_buffer(ldt_pixels(f), CELL, CELL, CanvasFormat::Rgb8) {
                 sheet.blit(&c, 0, y);
             }
             let diagram = gonio_ldt::diagram::Diagram::polar(f, CELL, "");
-            if let Ok(c) = Canvas::from_buffer(diagram.to_pixels(), CELL, CELL, CanvasFormat::Rgb8)
-            {
+            let (pixels, boxes) = diagram.render();
+            if let Ok(c) = Canvas::from_buffer(pixels, CELL, CELL, CanvasFormat::Rgb8) {
                 sheet.blit(&c, i64::from(CELL), y);
+            }
+            for ((b, l), drawn) in diagram.label_boxes().into_iter().zip(boxes) {
+                debug_assert_eq!(b, drawn);
+                labels.push((drawn.offset(CELL as f32, y as f32), l.text.clone()));
             }
         }
         for (i, line) in lines.iter().enumerate() {
             let size = if i == 0 { 17.0 } else { 14.0 };
             let style = TextStyle::new(size, [30, 30, 30]);
-            sheet.text(
-                ((2 * CELL + 12) as f32, y as f32 + 12.0 + 22.0 * i as f32),
-                line,
+            let line = fit_middle(line, size, text_width);
+            let b = sheet.text(
+                (text_x as f32, y as f32 + 12.0 + 22.0 * i as f32),
+                &line,
                 &style,
             );
+            labels.push((b, line));
         }
     };
     let q = drawable(query);
@@ -493,7 +520,7 @@ fn contact_sheet(query: &[u8], query_path: &Path, hits: &[Hit]) -> Vec<u8> {
         &mut sheet,
         0,
         q.as_deref(),
-        &["query".to_owned(), short(&query_path.display().to_string())],
+        &["query".to_owned(), query_path.display().to_string()],
     );
     for (k, h) in hits.iter().enumerate() {
         let f = std::fs::read(&h.path).ok().and_then(|b| drawable(&b));
@@ -501,7 +528,7 @@ fn contact_sheet(query: &[u8], query_path: &Path, hits: &[Hit]) -> Vec<u8> {
             format!("{r:.1}°{}", if h.mirrored { " mirrored" } else { "" })
         });
         let lines = [
-            format!("{}. {}", k + 1, short(&h.path)),
+            format!("{}. {}{}", k + 1, h.path, copies(h)),
             format!(
                 "distance {:.4} cd/lm, similarity {:.1} %",
                 h.distance, h.similarity_percent
@@ -509,15 +536,7 @@ fn contact_sheet(query: &[u8], query_path: &Path, hits: &[Hit]) -> Vec<u8> {
             format!("rotate {rotation}, scale ×{:.3}", h.scale),
             format!("{:.0} lm, scaled to {:.0} lm", h.lumens, h.scaled_lumens),
             format!("beam {:.0}° × {:.0}°", h.beam_deg[0], h.beam_deg[1]),
-            [
-                h.manufacturer.as_deref(),
-                h.luminaire.as_deref(),
-                h.number.as_deref(),
-            ]
-            .into_iter()
-            .flatten()
-            .collect::<Vec<_>>()
-            .join(" · "),
+            h.description(),
         ];
         row(&mut sheet, k as u32 + 1, f.as_deref(), &lines);
     }
@@ -531,15 +550,94 @@ fn contact_sheet(query: &[u8], query_path: &Path, hits: &[Hit]) -> Vec<u8> {
         h,
         image::ExtendedColorType::Rgb8,
     );
-    png
+    (png, labels)
 }
 
-/// The last 60 characters of a path, for the sheet.
-fn short(path: &str) -> String {
-    let n = path.chars().count();
-    if n <= 60 {
-        path.to_owned()
-    } else {
-        format!("…{}", path.chars().skip(n - 59).collect::<String>())
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BEGA: &str =
+        "fixtures/ies/valid/corpus/mrdoob+three.js/007cfb11e343e2f42e3b476be4ab684e.ies";
+    /// An IES file whose `[LUMINAIRE]` runs on over six `[MORE]` lines.
+    const LONG: &str =
+        "fixtures/ies/valid/corpus/mrdoob+three.js/1a936937a49c63374e6d4fbed9252b29.ies";
+
+    #[test]
+    fn the_contact_sheet_lays_out_every_label_clear_of_the_others_and_inside() {
+        let dir = tempfile::tempdir().unwrap();
+        // Two copies of the BEGA file in folders with long names, and the long-texted file.
+        let deep = dir.path().join(
+            "a catalogue folder with a long name/manufacturers/BEGA/2024/recessed downlights",
+        );
+        let mut files = Vec::new();
+        for (k, (from, name)) in [(BEGA, "50975.ies"), (BEGA, "copy.ies"), (LONG, "track.ies")]
+            .into_iter()
+            .enumerate()
+        {
+            let to = deep.join(format!("series {k}"));
+            std::fs::create_dir_all(&to).unwrap();
+            let to = to.join(name);
+            std::fs::copy(gonio_testkit::repo().join(from), &to).unwrap();
+            files.push(to);
+        }
+        let db = dir.path().join("c.sqlite");
+        let mut w = IndexWriter::create(&db).unwrap();
+        for f in &files {
+            let bytes = std::fs::read(f).unwrap();
+            let name = f.to_string_lossy();
+            w.add(&name, &content_hash(&bytes), &describe(&bytes).unwrap())
+                .unwrap();
+        }
+        w.finish().unwrap();
+        let query = std::fs::read(&files[0]).unwrap();
+        let (hits, _) = Catalogue::open(&db)
+            .unwrap()
+            .search(&query_shape(&query).unwrap(), &SearchOptions::default())
+            .unwrap();
+        assert_eq!(hits.len(), 2, "the copies are one hit");
+        let (png, labels) = contact_sheet(&query, &files[0], &hits);
+        let png = image::load_from_memory(&png).unwrap();
+        let (w, h) = (png.width() as f32, png.height() as f32);
+        assert_eq!((w, h), ((2 * CELL + 520) as f32, (3 * (CELL + 10)) as f32));
+        let page = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: w,
+            y1: h,
+        };
+        for (b, text) in &labels {
+            assert!(page.contains(b), "{text:?} at {b:?} leaves the sheet");
+            // The text column ends a margin before the edge: nothing runs off it.
+            assert!(b.x1 <= w - TEXT_MARGIN as f32, "{text:?} runs to {}", b.x1);
+        }
+        let boxes: Vec<Rect> = labels.iter().map(|l| l.0.inflated(0.5)).collect();
+        let bad: Vec<_> = gonio_canvas::overlapping(&boxes)
+            .into_iter()
+            .map(|(i, j)| (&labels[i].1, &labels[j].1))
+            .collect();
+        assert!(bad.is_empty(), "overlapping labels: {bad:?}");
+        // Three diagrams, each with its legend, maximum and 12 angle labels.
+        let texts: Vec<&str> = labels.iter().map(|l| l.1.as_str()).collect();
+        assert_eq!(texts.iter().filter(|t| **t == "C90–C270").count(), 3);
+        assert_eq!(texts.iter().filter(|t| t.starts_with("max ")).count(), 3);
+        assert_eq!(texts.iter().filter(|t| **t == "90°").count(), 6);
+        // The long paths are shortened in the middle: their start and their end are there.
+        let copies = hits.iter().find(|h| h.paths.len() == 2).unwrap();
+        let line = texts.iter().find(|t| t.contains("copy)")).unwrap();
+        let (start, end) = line.split_once('…').expect("the path shortened");
+        let full = format!("1. {} (+1 copy)", copies.path);
+        assert!(full.starts_with(start) && full.ends_with(end), "{line:?}");
+        assert!(end.ends_with("50975.ies (+1 copy)"), "{line:?}");
+        // The text fields joined: `[MANUFAC] BEGA` + `[MORE] Copyright LUMCat V`, the name.
+        assert!(
+            texts.contains(&"BEGA Copyright LUMCat V · 50975.6K3 (Preliminary)"),
+            "{texts:?}"
+        );
+        let track = texts
+            .iter()
+            .find(|t| t.starts_with("Efficient Lighting Systems, "))
+            .expect("the long-texted luminaire's line");
+        assert!(track.contains('…'), "{track:?}");
     }
 }

@@ -27,10 +27,17 @@ impl Figures {
     pub fn new(lum: &Luminaire, title: &str) -> Figures {
         let d = &lum.distribution;
         Figures {
-            polar_svg: Diagram::polar(|t, p| d.intensity(t, p), POLAR_SIZE, title).to_svg(),
+            polar_svg: polar(lum, title).to_svg(),
             linear_svg: linear(|t, p| d.intensity(t, p)),
         }
     }
+}
+
+/// The sheet's polar diagram of a luminaire, titled `title`, before it is written as SVG (its
+/// laid-out label boxes are [`Diagram::label_boxes`]).
+pub fn polar(lum: &Luminaire, title: &str) -> Diagram {
+    let d = &lum.distribution;
+    Diagram::polar(|t, p| d.intensity(t, p), POLAR_SIZE, title)
 }
 
 /// The linear plot of `intensity(θ, φ)` (radians, candela).

@@ -459,3 +459,52 @@ fn spacing_criterion_of_an_asymmetric_downlight_is_its_closed_form() {
         assert!((got - want).abs() < 0.005, "{name}: {got} vs {want}");
     }
 }
+
+#[test]
+fn the_polar_diagram_of_a_real_file_with_a_long_name_has_no_label_over_another() {
+    let bytes = gonio_testkit::fixture(
+        "fixtures/ies/valid/corpus/mrdoob+three.js/007cfb11e343e2f42e3b476be4ab684e.ies",
+    );
+    let title = "BEGA 50975.6K3 recessed downlight, preliminary photometry of 2024 (copy).ies";
+    let p = gonio_photometry::read(&bytes).unwrap();
+    let lum = gonio_datasheet::Luminaire::new(&p, 0).unwrap();
+    let d = gonio_datasheet::plot::polar(&lum, title);
+    let size = gonio_datasheet::plot::POLAR_SIZE as f32;
+    let boxed = d.label_boxes();
+    let page = gonio_canvas::Rect {
+        x0: 0.0,
+        y0: 0.0,
+        x1: size,
+        y1: size,
+    };
+    for (b, l) in &boxed {
+        assert!(page.contains(b), "{:?} at {b:?} leaves the figure", l.text);
+    }
+    let grown: Vec<_> = boxed.iter().map(|b| b.0.inflated(0.5)).collect();
+    let bad: Vec<_> = gonio_canvas::overlapping(&grown)
+        .into_iter()
+        .map(|(i, j)| (&boxed[i].1.text, &boxed[j].1.text))
+        .collect();
+    assert!(bad.is_empty(), "overlapping labels: {bad:?}");
+    // The long title is shortened in the middle; the legend and the maximum are all there.
+    let texts: Vec<&str> = boxed.iter().map(|b| b.1.text.as_str()).collect();
+    let shown = texts
+        .iter()
+        .find(|t| t.contains('…'))
+        .expect("the title shortened");
+    let (start, end) = shown.split_once('…').unwrap();
+    assert!(
+        title.starts_with(start) && title.ends_with(end),
+        "{shown:?}"
+    );
+    for t in ["C0–C180", "C90–C270", "0°", "90°", "180°"] {
+        assert!(texts.contains(&t), "{t} missing from {texts:?}");
+    }
+    assert!(texts.iter().any(|t| t.starts_with("max ")));
+    // The SVG says the same text size the boxes were measured at.
+    let svg = d.to_svg();
+    assert!(
+        svg.contains(&format!("font-size=\"{}\"", d.text_size)),
+        "{svg:.300}"
+    );
+}

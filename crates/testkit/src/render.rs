@@ -18,7 +18,9 @@ pub fn renderer_with(options: GpuOptions) -> Renderer {
         backends: Some(backends),
         ..options
     })
-    .expect("a wgpu adapter (apt-get install mesa-vulkan-drivers libvulkan1, set WGPU_BACKEND=vulkan)")
+    .expect(
+        "a wgpu adapter (apt-get install mesa-vulkan-drivers libvulkan1, set WGPU_BACKEND=vulkan)",
+    )
 }
 
 /// Where the ray through the centre of pixel (i, j) of a `w × h` picture meets the floor y = 0.

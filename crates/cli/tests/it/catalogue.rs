@@ -72,6 +72,82 @@ fn rows(cat: &Path, like: &Path) -> Vec<String> {
     names
 }
 
+/// The hits of a search for `like`, as JSON.
+fn hits(cat: &Path, like: &Path) -> Vec<serde_json::Value> {
+    let v = json(&gonio(&[
+        "catalogue",
+        "search",
+        cat.to_str().unwrap(),
+        "--like",
+        like.to_str().unwrap(),
+        "--json",
+    ]));
+    v["hits"].as_array().unwrap().clone()
+}
+
+/// The `paths` of a hit, relative to `dir`.
+fn paths_of(hit: &serde_json::Value, dir: &Path) -> Vec<String> {
+    let dir = std::fs::canonicalize(dir).unwrap();
+    hit["paths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            Path::new(p.as_str().unwrap())
+                .strip_prefix(&dir)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect()
+}
+
+#[test]
+fn two_copies_of_one_file_are_one_hit_with_both_paths_through_a_reindex() {
+    let tmp = tempfile::tempdir().unwrap();
+    let lights = tmp.path().join("lights");
+    for d in ["x", "y"] {
+        std::fs::create_dir_all(lights.join(d)).unwrap();
+        std::fs::write(lights.join(d).join("spot.ies"), cone(30.0, 800.0, 8.0)).unwrap();
+    }
+    std::fs::write(lights.join("flood.ies"), cone(90.0, 2000.0, 20.0)).unwrap();
+    let cat = tmp.path().join("lights.sqlite");
+    let first = index(&lights, &cat);
+    // Three files, two contents: two luminaires.
+    assert_eq!(first["luminaires"], 2, "{first}");
+    assert_eq!(first["files"], 3, "{first}");
+    let query = tmp.path().join("query.ies");
+    std::fs::write(&query, cone(30.0, 500.0, 1.0)).unwrap();
+    let found = hits(&cat, &query);
+    assert_eq!(found.len(), 2, "{found:?}");
+    assert_eq!(paths_of(&found[0], &lights), ["x/spot.ies", "y/spot.ies"]);
+    assert_eq!(found[0]["path"], found[0]["paths"][0]);
+    assert_eq!(paths_of(&found[1], &lights), ["flood.ies"]);
+    // The table names the hit once.
+    let o = gonio(&[
+        "catalogue",
+        "search",
+        cat.to_str().unwrap(),
+        "--like",
+        query.to_str().unwrap(),
+    ]);
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(table.matches("spot.ies").count(), 1, "{table}");
+    assert!(table.contains("(+1 copy)"), "{table}");
+
+    // The first copy (whose path the rows were stored under) goes, a third copy comes: the
+    // kept copy still finds its rows, and the new one joins them.
+    std::fs::remove_file(lights.join("x/spot.ies")).unwrap();
+    std::fs::create_dir(lights.join("z")).unwrap();
+    std::fs::write(lights.join("z/spot.ies"), cone(30.0, 800.0, 8.0)).unwrap();
+    let second = index(&lights, &cat);
+    assert_eq!(second["luminaires"], 2, "{second}");
+    assert_eq!(second["unchanged_files"], 2, "{second}");
+    let found = hits(&cat, &query);
+    assert_eq!(found.len(), 2, "{found:?}");
+    assert_eq!(paths_of(&found[0], &lights), ["y/spot.ies", "z/spot.ies"]);
+}
+
 #[test]
 fn a_reindex_after_deleting_changing_and_adding_leaves_exactly_the_right_rows() {
     let tmp = tempfile::tempdir().unwrap();

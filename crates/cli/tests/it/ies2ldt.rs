@@ -213,7 +213,7 @@ fn diagram_is_written_as_svg_or_png() {
     // Only the diagram: no LDT unless -o is given too.
     assert!(!dir.path().join("dl.hdr").exists());
     let svg = std::fs::read_to_string(dir.path().join("polar.svg")).unwrap();
-    assert!(svg.contains("<svg") && svg.contains(" cd</text>") && svg.contains("C90-C270"));
+    assert!(svg.contains("<svg") && svg.contains(" cd</text>") && svg.contains("C90–C270"));
     let o = ies2ldt(
         dir.path(),
         &[

@@ -103,9 +103,8 @@ fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
 #[test]
 fn the_readme_installs_the_packages_ci_installs_and_runs_its_test_command() {
     let root = repo();
-    let read = |p: &str| {
-        std::fs::read_to_string(root.join(p)).unwrap_or_else(|e| panic!("{p}: {e}"))
-    };
+    let read =
+        |p: &str| std::fs::read_to_string(root.join(p)).unwrap_or_else(|e| panic!("{p}: {e}"));
     let (readme, run, list) = (read("README.md"), read(".ci/run"), read(".ci/packages.txt"));
     let packages = listed(&list);
     assert!(!packages.is_empty(), ".ci/packages.txt names no package");
@@ -115,7 +114,10 @@ fn the_readme_installs_the_packages_ci_installs_and_runs_its_test_command() {
         "the README's install line and .ci/packages.txt differ"
     );
     // .ci/run installs the list (with the README's flags) and names no package of its own.
-    assert!(run.contains(".ci/packages.txt"), ".ci/run does not read the list");
+    assert!(
+        run.contains(".ci/packages.txt"),
+        ".ci/run does not read the list"
+    );
     let installs: Vec<&str> = run
         .lines()
         .filter(|l| l.contains("apt-get install"))
@@ -146,14 +148,22 @@ fn every_package_a_test_asks_for_is_on_the_list() {
         rust_files(&root.join(dir), &mut files);
     }
     let mut asked = BTreeSet::new();
+    // (This file's own examples of the checker are no requests.)
+    files.retain(|f| !f.ends_with("crates/cli/tests/it/setup.rs"));
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
         for p in named_in_messages(&text) {
             asked.insert((p, f.strip_prefix(&root).unwrap().display().to_string()));
         }
     }
-    let missing: Vec<_> = asked.iter().filter(|(p, _)| !packages.contains(p)).collect();
-    assert!(missing.is_empty(), "asked for but not on .ci/packages.txt: {missing:?}");
+    let missing: Vec<_> = asked
+        .iter()
+        .filter(|(p, _)| !packages.contains(p))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "asked for but not on .ci/packages.txt: {missing:?}"
+    );
     // The messages of the tests that run a program name it: Chromium, Xvfb, xdotool,
     // ImageMagick, and the renderer's lavapipe.
     for p in [
@@ -163,7 +173,10 @@ fn every_package_a_test_asks_for_is_on_the_list() {
         "imagemagick",
         "mesa-vulkan-drivers",
     ] {
-        assert!(asked.iter().any(|(a, _)| a == p), "no test message names {p}");
+        assert!(
+            asked.iter().any(|(a, _)| a == p),
+            "no test message names {p}"
+        );
     }
 }
 
@@ -176,15 +189,24 @@ fn the_checks_read_lists_lines_and_messages_as_meant() {
     let readme = "```sh\ncargo test --workspace   # all\n```\ntext apt-get install no\n\
                   ```sh\napt-get update && apt-get install -y --no-install-recommends a b-1\n```\n";
     assert_eq!(readme_packages(readme).unwrap(), ["a", "b-1"]);
-    assert_eq!(readme_test_command(readme).unwrap(), "cargo test --workspace");
+    assert_eq!(
+        readme_test_command(readme).unwrap(),
+        "cargo test --workspace"
+    );
     // Other flags than CI's, or two install lines, are caught.
     assert!(readme_packages("```sh\napt-get install -y a\n```\n").is_err());
     assert!(readme_packages(&format!("{readme}```sh\napt-get install b\n```\n")).is_err());
     let named = |t: &str| named_in_messages(t).into_iter().collect::<Vec<_>>();
-    assert_eq!(named("install it (apt-get install xvfb) or set DISPLAY"), ["xvfb"]);
+    assert_eq!(
+        named("install it (apt-get install xvfb) or set DISPLAY"),
+        ["xvfb"]
+    );
     assert_eq!(
         named("needed: apt-get install -y imagemagick libmagickcore-6.q16-6-extra (as CI does)"),
         ["imagemagick", "libmagickcore-6.q16-6-extra"]
     );
-    assert_eq!(named("`apt-get install mesa-vulkan-drivers`, which"), ["mesa-vulkan-drivers"]);
+    assert_eq!(
+        named("`apt-get install mesa-vulkan-drivers`, which"),
+        ["mesa-vulkan-drivers"]
+    );
 }
