@@ -22,6 +22,7 @@ mod new;
 mod paths;
 mod render;
 mod report;
+mod setup;
 mod view;
 
 pub use gonio_testkit::{file_names, repo};
