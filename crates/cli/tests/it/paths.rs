@@ -125,10 +125,11 @@ fn named_paths(root: &Path, name: &str, text: &str) -> Vec<Named> {
             bullet = Some(vec![folder.join("src"), folder]);
         }
         for span in spans(&line).filter(|s| candidate(s)) {
-            if let Some(bases) = bullet.as_mut() {
-                if rooted(span) && span.ends_with('/') {
-                    bases.push(PathBuf::from(span));
-                }
+            if let Some(bases) = bullet.as_mut()
+                && rooted(span)
+                && span.ends_with('/')
+            {
+                bases.push(PathBuf::from(span));
             }
             pending.push((at.clone(), span.to_owned()));
         }
