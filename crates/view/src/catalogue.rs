@@ -22,9 +22,6 @@
 
 use std::collections::BTreeMap;
 use std::path::{Component, Path, PathBuf};
-use std::sync::mpsc::{Receiver, Sender, channel};
-use std::sync::{Arc, Mutex};
-use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use glam::DVec3;
@@ -34,6 +31,7 @@ use gonio_render::LightSource;
 use crate::error::Error;
 use crate::polar::{PolarCurves, polar_curves_fn};
 use crate::state::{Edit, LightEdit, ViewState};
+use crate::worker::{Latest, Publish};
 
 /// How many hits the panel lists.
 pub const NEAREST: usize = 5;
@@ -122,117 +120,89 @@ struct Request {
 
 /// The catalogue, opened once, and the thread that searches it.
 pub struct CatalogueWorker {
-    tx: Option<Sender<Request>>,
-    done: Arc<Mutex<Option<Searched>>>,
-    thread: Option<JoinHandle<()>>,
-    generation: u64,
+    worker: Latest<Request, Searched>,
+    /// The newest search taken in by [`CatalogueWorker::poll`] (or its generation).
     taken: u64,
+    /// The light of the newest request: a failed worker's answer is for it.
+    last_light: usize,
+    /// Whether a failure of the worker was handed out already.
+    failure_told: bool,
 }
 
 impl CatalogueWorker {
     /// Starts searching `catalogue` (opened by the caller, so a bad file fails before any
-    /// window); `wake` is called from the worker after each search.
-    pub fn start(catalogue: Catalogue, wake: impl Fn() + Send + 'static) -> CatalogueWorker {
-        let (tx, rx) = channel::<Request>();
-        let done = Arc::new(Mutex::new(None));
-        let d = done.clone();
-        let thread = std::thread::Builder::new()
-            .name("gonio-catalogue".into())
-            .spawn(move || serve(&catalogue, &rx, &d, &wake))
-            .ok();
-        CatalogueWorker {
-            tx: thread.is_some().then_some(tx),
-            done,
-            thread,
-            generation: 0,
+    /// window); `wake` is called from the worker after each search. The system's error when no
+    /// thread can be started.
+    pub fn start(
+        catalogue: Catalogue,
+        wake: impl Fn() + Send + 'static,
+    ) -> Result<CatalogueWorker, Error> {
+        let serve = move |r: Request, out: &Publish<'_, Request, Searched>| {
+            let outcome = search(&catalogue, &r.query);
+            out.send(Searched {
+                generation: r.generation,
+                light: r.light,
+                outcome,
+                latency: r.sent.elapsed(),
+            });
+        };
+        // Only the newest of a burst matters.
+        let worker =
+            Latest::start("gonio-catalogue", serve, |_, newer| newer, wake).map_err(|source| {
+                Error::Thread {
+                    what: "catalogue search",
+                    source,
+                }
+            })?;
+        Ok(CatalogueWorker {
+            worker,
             taken: 0,
-        }
+            last_light: 0,
+            failure_told: false,
+        })
     }
 
     /// Asks for the hits nearest the distribution in the file `query`, for light `light`;
     /// returns the request's generation.
     pub fn request(&mut self, light: usize, query: PathBuf) -> u64 {
-        self.generation += 1;
-        if let Some(tx) = &self.tx {
-            let _ = tx.send(Request {
-                generation: self.generation,
-                light,
-                query,
-                sent: Instant::now(),
-            });
-        }
-        self.generation
+        self.last_light = light;
+        let generation = self.worker.generation() + 1;
+        self.worker.request(Request {
+            generation,
+            light,
+            query,
+            sent: Instant::now(),
+        })
     }
 
-    /// The newest finished search, if one finished since the last call.
+    /// The newest finished search, if one finished since the last call; a search that
+    /// panicked is answered once, as an error for the newest request's light.
     pub fn poll(&mut self) -> Option<Searched> {
-        let s = self
-            .done
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .clone()?;
-        (s.generation > self.taken).then(|| {
+        let newest = self.worker.take().into_iter().max_by_key(|s| s.generation);
+        if let Some(s) = newest.filter(|s| s.generation > self.taken) {
             self.taken = s.generation;
-            s
+            return Some(s);
+        }
+        let failure = self.worker.failure().filter(|_| !self.failure_told)?;
+        self.failure_told = true;
+        self.taken = self.worker.generation();
+        Some(Searched {
+            generation: self.taken,
+            light: self.last_light,
+            outcome: Err(format!("the catalogue search failed: {}", failure.0)),
+            latency: Duration::ZERO,
         })
     }
 
     /// Whether the newest request has not been answered yet.
     pub fn pending(&self) -> bool {
-        self.tx.is_some() && self.taken < self.generation
+        self.taken < self.worker.generation() && !self.failure_told
     }
 
     /// Waits up to `timeout` until the newest request is answered (scripted runs end on its
     /// list), leaving the answer for [`CatalogueWorker::poll`]; whether it was.
     pub fn wait(&self, timeout: Duration) -> bool {
-        let end = Instant::now() + timeout;
-        loop {
-            let answered = self
-                .done
-                .lock()
-                .unwrap_or_else(|p| p.into_inner())
-                .as_ref()
-                .map_or(0, |s| s.generation);
-            if answered >= self.generation {
-                return true;
-            }
-            if self.tx.is_none() || Instant::now() >= end {
-                return false;
-            }
-            std::thread::sleep(Duration::from_millis(5));
-        }
-    }
-}
-
-impl Drop for CatalogueWorker {
-    fn drop(&mut self) {
-        // Closing the channel ends the worker's loop.
-        self.tx = None;
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
-    }
-}
-
-fn serve(
-    catalogue: &Catalogue,
-    rx: &Receiver<Request>,
-    done: &Mutex<Option<Searched>>,
-    wake: &dyn Fn(),
-) {
-    while let Ok(mut r) = rx.recv() {
-        // Only the newest of a burst matters.
-        while let Ok(newer) = rx.try_recv() {
-            r = newer;
-        }
-        let outcome = search(catalogue, &r.query);
-        *done.lock().unwrap_or_else(|p| p.into_inner()) = Some(Searched {
-            generation: r.generation,
-            light: r.light,
-            outcome,
-            latency: r.sent.elapsed(),
-        });
-        wake();
+        self.worker.wait(timeout)
     }
 }
 
@@ -628,11 +598,12 @@ mod tests {
     fn the_worker_answers_the_newest_request_off_the_calling_thread() {
         let dir = tempfile::tempdir().unwrap();
         let (db, copies) = small_catalogue(dir.path());
-        let woken = Arc::new(std::sync::atomic::AtomicUsize::new(0));
+        let woken = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
         let w2 = woken.clone();
         let mut w = CatalogueWorker::start(Catalogue::open(&db).unwrap(), move || {
             w2.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-        });
+        })
+        .unwrap();
         assert!(!w.pending() && w.poll().is_none());
         w.request(0, copies[0].clone());
         let newest = w.request(2, copies[2].clone());

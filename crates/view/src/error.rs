@@ -70,6 +70,15 @@ pub enum Error {
         #[source]
         source: Cause,
     },
+    /// A worker thread (the calculation, the catalogue search) could not be started.
+    #[error("cannot start the {what} thread: {source}")]
+    Thread {
+        /// Which worker.
+        what: &'static str,
+        /// The system's error.
+        #[source]
+        source: std::io::Error,
+    },
     /// The window was asked for something before it was ready (no window, nothing rendered).
     #[error("{0}")]
     NotReady(&'static str),

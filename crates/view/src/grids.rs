@@ -11,15 +11,14 @@
 //! computes the grids with the same solution (or direct only, when interreflections are
 //! switched off in the view).
 //!
-//! The worker owns its copy of what the calculation reads (the lights, the LDTs, the occluder
-//! built once from the static geometry). Requests carry a generation number; when several
-//! arrive while one is being computed, only the newest is computed next (dragging a slider
-//! sends one per frame, and only the last position matters). The user sees results that are
+//! The worker ([`Latest`], the viewer's one worker type) owns its copy of what the calculation
+//! reads (the lights, the LDTs, the occluder built once from the static geometry). Requests
+//! carry a generation number; when several arrive while one is being computed, only the newest
+//! is computed next (dragging a slider sends one per frame, and only the last position
+//! matters). The user sees results that are
 //! at most one computation old, and a "computing" mark while newer ones are pending.
 
-use std::sync::mpsc::{Receiver, Sender, channel};
-use std::sync::{Arc, Mutex};
-use std::thread::JoinHandle;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use gonio_calc::{Grid, GridResult, Occluder, compute, compute_with_indirect};
@@ -27,6 +26,9 @@ use gonio_radiosity::Indirect;
 use gonio_raycast::DirectLight;
 use gonio_render::ldt::Ldt;
 use gonio_render::{Light, Mesh, Scene};
+
+use crate::error::Error;
+use crate::worker::{Latest, Publish};
 
 /// What the worker is asked to compute.
 struct Request {
@@ -65,15 +67,21 @@ pub struct Computed {
     pub compute_time: Duration,
 }
 
+/// What the worker publishes: the interreflections of a request first, its grids after them.
+enum Output {
+    Indirect(IndirectComputed),
+    Grids(Computed),
+}
+
 /// The grids and the thread that computes them.
 pub struct GridWorker {
     grids: Arc<Vec<Grid>>,
-    tx: Option<Sender<Request>>,
-    done: Arc<Mutex<Option<Computed>>>,
-    done_indirect: Arc<Mutex<Option<IndirectComputed>>>,
+    worker: Latest<Request, Output>,
+    /// The newest interreflections taken from the worker and not yet handed out.
+    fresh_indirect: Option<IndirectComputed>,
+    /// Grids taken from the worker by a call other than [`GridWorker::poll`], not yet told.
+    unseen_grids: bool,
     indirect_generation: u64,
-    thread: Option<JoinHandle<()>>,
-    generation: u64,
     latest: Option<Computed>,
 }
 
@@ -83,51 +91,62 @@ impl GridWorker {
     /// computation, to make the frame loop look at [`GridWorker::poll`]. Nothing is computed
     /// until the first [`GridWorker::request`]. With `indirect` (made for `scene`, whose mesh
     /// must be the one it was made from, not its unshared render mesh) the worker keeps the
-    /// interreflections up to date too ([`GridWorker::poll_indirect`]).
+    /// interreflections up to date too ([`GridWorker::poll_indirect`]). The system's error when
+    /// no thread can be started.
     pub fn start(
         scene: &Scene,
         grids: Vec<Grid>,
         indirect: Option<Indirect>,
         wake: impl Fn() + Send + 'static,
-    ) -> GridWorker {
+    ) -> Result<GridWorker, Error> {
         let grids = Arc::new(grids);
-        let done = Arc::new(Mutex::new(None));
-        let done_indirect = Arc::new(Mutex::new(None));
-        let (tx, rx) = channel();
         // The worker's scene: no render description is read by the calculation, and the
         // geometry is only needed for the occluder, so the mesh goes there and not into it.
-        let own = Scene {
-            desc: scene.desc.clone(),
-            mesh: Mesh::new(),
-            ldts: scene.ldts.clone(),
-            lights: scene.lights.clone(),
-            warnings: Vec::new(),
-        };
-        let mesh = scene.mesh.clone();
-        let (g, d, di) = (grids.clone(), done.clone(), done_indirect.clone());
-        let thread = std::thread::Builder::new()
-            .name("gonio-calc".into())
-            .spawn(move || {
-                let occluder = Occluder::new(&mesh);
-                drop(mesh);
-                let mut worker = Worker {
-                    scene: own,
-                    occluder,
+        let mut own = Some((
+            Scene {
+                desc: scene.desc.clone(),
+                mesh: Mesh::new(),
+                ldts: scene.ldts.clone(),
+                lights: scene.lights.clone(),
+                warnings: Vec::new(),
+            },
+            scene.mesh.clone(),
+            indirect,
+        ));
+        let mut worker: Option<Worker> = None;
+        let g = grids.clone();
+        let serve = move |req: Request, out: &Publish<'_, Request, Output>| {
+            // The occluder is built on the worker, at its first request.
+            if let Some((scene, mesh, indirect)) = own.take() {
+                worker = Some(Worker {
+                    scene,
+                    occluder: Occluder::new(&mesh),
                     indirect,
-                };
-                worker.serve(&rx, &g, &d, &di, &wake);
-            })
-            .ok();
-        GridWorker {
+                });
+            }
+            if let Some(w) = &mut worker {
+                w.serve(req, &g, out);
+            }
+        };
+        // Of a burst of requests only the newest is computed, with the newest LDTs any of the
+        // skipped ones carried.
+        let merge = |replaced: Request, newer: Request| Request {
+            ldts: newer.ldts.or(replaced.ldts),
+            ..newer
+        };
+        let worker =
+            Latest::start("gonio-calc", serve, merge, wake).map_err(|source| Error::Thread {
+                what: "calculation",
+                source,
+            })?;
+        Ok(GridWorker {
             grids,
-            tx: thread.as_ref().map(|_| tx),
-            done,
-            done_indirect,
+            worker,
+            fresh_indirect: None,
+            unseen_grids: false,
             indirect_generation: 0,
-            thread,
-            generation: 0,
             latest: None,
-        }
+        })
     }
 
     /// The grids, in the scene file's order.
@@ -138,47 +157,73 @@ impl GridWorker {
     /// Asks for the grids under `lights` (and `ldts`, when they changed), with
     /// interreflections or not. Returns at once.
     pub fn request(&mut self, lights: Vec<Light>, ldts: Option<Vec<Ldt>>, indirect: bool) {
-        self.generation += 1;
-        if let Some(tx) = &self.tx {
-            let _ = tx.send(Request {
-                generation: self.generation,
-                lights,
-                ldts,
-                indirect,
-                sent: Instant::now(),
-            });
+        let generation = self.worker.generation() + 1;
+        self.worker.request(Request {
+            generation,
+            lights,
+            ldts,
+            indirect,
+            sent: Instant::now(),
+        });
+    }
+
+    /// Sorts what the worker published into the newest interreflections and grids; true when
+    /// there were newer grids.
+    fn take_in(&mut self) -> bool {
+        let mut newer = false;
+        for out in self.worker.take() {
+            match out {
+                Output::Indirect(c) => {
+                    if self
+                        .fresh_indirect
+                        .as_ref()
+                        .is_none_or(|f| c.generation > f.generation)
+                    {
+                        self.fresh_indirect = Some(c);
+                    }
+                }
+                Output::Grids(c) => {
+                    if self
+                        .latest
+                        .as_ref()
+                        .is_none_or(|l| c.generation > l.generation)
+                    {
+                        self.latest = Some(c);
+                        newer = true;
+                    }
+                }
+            }
         }
+        newer
     }
 
     /// Takes a finished update of the interreflections, newer than the last one taken.
     pub fn poll_indirect(&mut self) -> Option<IndirectComputed> {
-        let new = self.done_indirect.lock().ok().and_then(|mut d| d.take())?;
+        self.take_in_keeping_grids();
+        let new = self.fresh_indirect.take()?;
         (new.generation > self.indirect_generation).then(|| {
             self.indirect_generation = new.generation;
             new
         })
     }
 
+    /// [`GridWorker::take_in`] for a caller that looks at the grids later: a grid result
+    /// taken here still counts as new for the next [`GridWorker::poll`].
+    fn take_in_keeping_grids(&mut self) {
+        if self.take_in() {
+            self.unseen_grids = true;
+        }
+    }
+
     /// Whether interreflections asked for are still being computed.
     pub fn indirect_pending(&self) -> bool {
-        self.tx.is_some() && self.indirect_generation < self.generation
+        self.worker.failure().is_none() && self.indirect_generation < self.worker.generation()
     }
 
     /// Takes in a finished computation; true when there was a new one.
     pub fn poll(&mut self) -> bool {
-        let new = self.done.lock().ok().and_then(|mut d| d.take());
-        match new {
-            Some(c)
-                if self
-                    .latest
-                    .as_ref()
-                    .is_none_or(|l| c.generation > l.generation) =>
-            {
-                self.latest = Some(c);
-                true
-            }
-            _ => false,
-        }
+        let newer = self.take_in();
+        std::mem::take(&mut self.unseen_grids) || newer
     }
 
     /// The newest results taken in by [`GridWorker::poll`].
@@ -188,35 +233,22 @@ impl GridWorker {
 
     /// Whether a request newer than [`GridWorker::latest`] is still being computed.
     pub fn pending(&self) -> bool {
-        self.tx.is_some()
+        self.worker.failure().is_none()
             && !self.grids.is_empty()
-            && self.latest.as_ref().map_or(0, |c| c.generation) < self.generation
+            && self.latest.as_ref().map_or(0, |c| c.generation) < self.worker.generation()
+    }
+
+    /// Why the worker stopped, if it did (a computation panicked): for the panel to say.
+    pub fn failure(&self) -> Option<String> {
+        self.worker.failure().map(|f| f.0)
     }
 
     /// Blocks until the newest request is computed (or `timeout` passes); true when it was.
     /// For tests and scripted runs; the frame loop polls instead.
     pub fn wait(&mut self, timeout: Duration) -> bool {
-        let end = Instant::now() + timeout;
-        loop {
-            self.poll();
-            if !self.pending() {
-                return true;
-            }
-            if Instant::now() >= end {
-                return false;
-            }
-            std::thread::sleep(Duration::from_millis(2));
-        }
-    }
-}
-
-impl Drop for GridWorker {
-    fn drop(&mut self) {
-        // Closing the channel ends the worker after its current computation.
-        self.tx = None;
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
+        self.worker.wait(timeout);
+        self.take_in_keeping_grids();
+        !self.pending()
     }
 }
 
@@ -229,75 +261,53 @@ struct Worker {
 }
 
 impl Worker {
-    /// The worker's loop: the newest request, computed, published, until the channel closes.
-    fn serve(
-        &mut self,
-        rx: &Receiver<Request>,
-        grids: &[Grid],
-        done: &Mutex<Option<Computed>>,
-        done_indirect: &Mutex<Option<IndirectComputed>>,
-        wake: &dyn Fn(),
-    ) {
-        while let Ok(mut req) = rx.recv() {
-            // Skip to the newest request, keeping the newest LDTs any of the skipped ones carried.
-            while let Ok(next) = rx.try_recv() {
-                let ldts = next.ldts.or(req.ldts.take());
-                req = Request { ldts, ..next };
-            }
-            let ldts_changed = req.ldts.is_some();
-            if let Some(ldts) = req.ldts.take() {
-                self.scene.ldts = ldts;
-            }
-            self.scene.lights = req.lights;
-            let with_indirect = req.indirect && self.indirect.is_some();
-            if req.indirect
-                && let Some(ind) = &mut self.indirect
-            {
-                let solved = update(ind, &self.scene, &self.occluder, ldts_changed);
-                let computed = IndirectComputed {
-                    generation: req.generation,
-                    vertex_irradiance: ind.vertex_irradiance(&self.scene.lights),
-                    solved,
-                    latency: req.sent.elapsed(),
-                };
-                if let Ok(mut d) = done_indirect.lock() {
-                    *d = Some(computed);
-                }
-                wake();
-            }
-            if grids.is_empty() {
-                continue;
-            }
-            let started = Instant::now();
-            let scene = &self.scene;
-            let results = grids
-                .iter()
-                .map(|g| match (&self.indirect, with_indirect) {
-                    (Some(ind), true) => compute_with_indirect(
-                        scene,
-                        &self.occluder,
-                        g,
-                        ind,
-                        scene
-                            .desc
-                            .indirect
-                            .gather_rays
-                            .unwrap_or(gonio_radiosity::DEFAULT_GATHER_RAYS),
-                    ),
-                    _ => compute(scene, &self.occluder, g),
-                })
-                .collect();
-            let computed = Computed {
-                generation: req.generation,
-                results,
-                latency: req.sent.elapsed(),
-                compute_time: started.elapsed(),
-            };
-            if let Ok(mut d) = done.lock() {
-                *d = Some(computed);
-            }
-            wake();
+    /// Computes one request and publishes its interreflections, then its grids.
+    fn serve(&mut self, mut req: Request, grids: &[Grid], out: &Publish<'_, Request, Output>) {
+        let ldts_changed = req.ldts.is_some();
+        if let Some(ldts) = req.ldts.take() {
+            self.scene.ldts = ldts;
         }
+        self.scene.lights = req.lights;
+        let with_indirect = req.indirect && self.indirect.is_some();
+        if req.indirect
+            && let Some(ind) = &mut self.indirect
+        {
+            let solved = update(ind, &self.scene, &self.occluder, ldts_changed);
+            out.send(Output::Indirect(IndirectComputed {
+                generation: req.generation,
+                vertex_irradiance: ind.vertex_irradiance(&self.scene.lights),
+                solved,
+                latency: req.sent.elapsed(),
+            }));
+        }
+        if grids.is_empty() {
+            return;
+        }
+        let started = Instant::now();
+        let scene = &self.scene;
+        let results = grids
+            .iter()
+            .map(|g| match (&self.indirect, with_indirect) {
+                (Some(ind), true) => compute_with_indirect(
+                    scene,
+                    &self.occluder,
+                    g,
+                    ind,
+                    scene
+                        .desc
+                        .indirect
+                        .gather_rays
+                        .unwrap_or(gonio_radiosity::DEFAULT_GATHER_RAYS),
+                ),
+                _ => compute(scene, &self.occluder, g),
+            })
+            .collect();
+        out.send(Output::Grids(Computed {
+            generation: req.generation,
+            results,
+            latency: req.sent.elapsed(),
+            compute_time: started.elapsed(),
+        }));
     }
 }
 
@@ -369,7 +379,7 @@ spacing = 1.0
     #[test]
     fn the_worker_computes_what_the_calculation_gives_for_the_lights_it_was_sent() {
         let (scene, grids) = scene();
-        let mut w = GridWorker::start(&scene, grids, None, || {});
+        let mut w = GridWorker::start(&scene, grids, None, || {}).unwrap();
         assert!(
             w.latest().is_none() && !w.pending(),
             "nothing before a request"
@@ -407,7 +417,7 @@ spacing = 1.0
     #[test]
     fn a_burst_of_requests_ends_on_the_newest() {
         let (scene, grids) = scene();
-        let mut w = GridWorker::start(&scene, grids, None, || {});
+        let mut w = GridWorker::start(&scene, grids, None, || {}).unwrap();
         let mut lights = scene.lights.clone();
         for k in 1..=50 {
             lights[0].intensity = f64::from(k) / 50.0;

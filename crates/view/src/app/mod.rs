@@ -335,22 +335,26 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             .map(|p| CataloguePanel::new(p.display().to_string())),
     };
     // The catalogue is searched off the UI thread from the start, for the first light.
-    let catalogue = catalogue.map(|c| {
-        let wake = proxy.clone();
-        CatalogueWorker::start(c, move || {
-            let _ = wake.send_event(UserEvent::CatalogueSearched);
+    let catalogue = catalogue
+        .map(|c| {
+            let wake = proxy.clone();
+            CatalogueWorker::start(c, move || {
+                let _ = wake.send_event(UserEvent::CatalogueSearched);
+            })
         })
-    });
+        .transpose()?;
     // The grids are computed off the UI thread from the start; each result wakes the loop.
     // It keeps the interreflections up to date too, from the scene's own mesh.
-    let grid_worker = (!grids.is_empty() || indirect.is_some()).then(|| {
-        let wake = proxy.clone();
-        let mut w = GridWorker::start(&scene, grids, indirect.clone(), move || {
-            let _ = wake.send_event(UserEvent::GridsComputed);
-        });
-        w.request(model.state.render_lights(), None, model.look.indirect);
-        w
-    });
+    let grid_worker = (!grids.is_empty() || indirect.is_some())
+        .then(|| {
+            let wake = proxy.clone();
+            let mut w = GridWorker::start(&scene, grids, indirect.clone(), move || {
+                let _ = wake.send_event(UserEvent::GridsComputed);
+            })?;
+            w.request(model.state.render_lights(), None, model.look.indirect);
+            Ok::<_, Error>(w)
+        })
+        .transpose()?;
     if let Some(ind) = &indirect {
         scene.mesh = ind.mesh().clone();
     }
