@@ -23,7 +23,9 @@
 use std::borrow::Cow;
 use std::fmt::Write as _;
 
-use super::{CameraToml, DemoScene, Light, Material, Mesh, glossy, matte};
+use super::mesh::{Material, Mesh, glossy, matte};
+use super::scene_file::{CameraToml, toml_f};
+use super::{DemoScene, Light};
 
 /// Half the floor's extent along x and z: 40 m × 25 m.
 const HALF_X: f32 = 20.0;
@@ -277,10 +279,10 @@ fn grids() -> String {
             "\n[[grid]]\nname = \"{name}\"\nheight = 0.8\nmin = [{}, {}]\nmax = [{}, {}]\n\
              spacing = 0.5\nmaintenance_factor = 0.8\nrequired_lux = 500\n\
              required_u0 = 0.6\n",
-            super::toml_f(min[0]),
-            super::toml_f(min[1]),
-            super::toml_f(max[0]),
-            super::toml_f(max[1]),
+            toml_f(min[0]),
+            toml_f(min[1]),
+            toml_f(max[0]),
+            toml_f(max[1]),
         );
     }
     out
