@@ -65,45 +65,22 @@ pub fn write_with(
     overwrite: Overwrite,
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), Error> {
-    let fail = |what: &'static str| {
-        move |source: io::Error| Error::Io {
-            path: path.to_path_buf(),
-            what,
-            source,
-        }
-    };
+    let fail = |what| io_error(path, what);
     if overwrite == Overwrite::Refuse && path.exists() {
         // Checked early too, so nothing is written in vain; the rename below re-checks.
         return Err(Error::Exists {
             path: path.to_path_buf(),
         });
     }
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
     // Dropping `tmp` before `persist` (any `?` below) deletes the temporary file.
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".tmp")
-        .tempfile_in(folder_of(path))
-        .map_err(fail("cannot create a temporary file beside it"))?;
+    let mut tmp = temp_beside(path)?;
     {
         let mut w = io::BufWriter::new(tmp.as_file_mut());
         fill(&mut w).map_err(fail("cannot write"))?;
         w.flush().map_err(fail("cannot write"))?;
     }
     tmp.as_file().sync_all().map_err(fail("cannot write"))?;
-    #[cfg(unix)]
-    {
-        // Temporary files are private (0600); an output gets what a plain write would give it.
-        use std::os::unix::fs::PermissionsExt;
-        let perms = fs::metadata(path)
-            .map(|m| m.permissions())
-            .unwrap_or_else(|_| fs::Permissions::from_mode(0o644));
-        fs::set_permissions(tmp.path(), perms)
-            .map_err(fail("cannot set the permissions of the temporary file"))?;
-    }
+    plain_permissions(path, tmp.path())?;
     match overwrite {
         Overwrite::Replace => tmp
             .persist(path)
@@ -131,39 +108,60 @@ pub fn write_via_path(
     path: &Path,
     fill: impl FnOnce(&Path) -> io::Result<()>,
 ) -> Result<(), Error> {
-    let fail = |what: &'static str| {
-        move |source: io::Error| Error::Io {
-            path: path.to_path_buf(),
-            what,
-            source,
-        }
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".tmp")
-        .tempfile_in(folder_of(path))
-        .map_err(fail("cannot create a temporary file beside it"))?;
+    let fail = |what| io_error(path, what);
+    let tmp = temp_beside(path)?;
     fill(tmp.path()).map_err(fail("cannot write"))?;
     // The writer closed its own handle; sync what it left through ours.
     fs::File::open(tmp.path())
         .and_then(|f| f.sync_all())
         .map_err(fail("cannot write"))?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let perms = fs::metadata(path)
-            .map(|m| m.permissions())
-            .unwrap_or_else(|_| fs::Permissions::from_mode(0o644));
-        fs::set_permissions(tmp.path(), perms)
-            .map_err(fail("cannot set the permissions of the temporary file"))?;
-    }
+    plain_permissions(path, tmp.path())?;
     tmp.persist(path)
         .map(drop)
         .map_err(|e| fail("cannot rename into place")(e.error))
+}
+
+/// The [`Error::Io`] of step `what` of writing `path`.
+fn io_error<'a>(path: &'a Path, what: &'static str) -> impl Fn(io::Error) -> Error + 'a {
+    move |source| Error::Io {
+        path: path.to_path_buf(),
+        what,
+        source,
+    }
+}
+
+/// An empty temporary file in `path`'s folder, named `.NAME.XXXXXX.tmp` after it; deleted when
+/// dropped, so a write that fails before the rename leaves nothing behind.
+fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile, Error> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(".tmp")
+        .tempfile_in(folder_of(path))
+        .map_err(io_error(path, "cannot create a temporary file beside it"))
+}
+
+/// Gives the temporary file `tmp` what a plain write of `path` would: the replaced file's
+/// permissions, else rw-r--r-- (temporary files are created private, 0600).
+#[cfg(unix)]
+fn plain_permissions(path: &Path, tmp: &Path) -> Result<(), Error> {
+    use std::os::unix::fs::PermissionsExt;
+    let perms = fs::metadata(path)
+        .map(|m| m.permissions())
+        .unwrap_or_else(|_| fs::Permissions::from_mode(0o644));
+    fs::set_permissions(tmp, perms).map_err(io_error(
+        path,
+        "cannot set the permissions of the temporary file",
+    ))
+}
+
+/// Elsewhere the temporary file already has the folder's default permissions.
+#[cfg(not(unix))]
+fn plain_permissions(_path: &Path, _tmp: &Path) -> Result<(), Error> {
+    Ok(())
 }
 
 #[cfg(test)]
