@@ -192,6 +192,13 @@ impl Luminaire {
             )),
         }
     }
+
+    /// Why a method that rates the luminous area (luminance, glare) does not apply: not type C
+    /// ([`Self::not_type_c`]), or `no_area` when the file states no luminous area.
+    pub fn not_type_c_with_area(&self, no_area: &str) -> Option<String> {
+        self.not_type_c()
+            .or_else(|| (!self.opening.is_stated()).then(|| no_area.to_owned()))
+    }
 }
 
 /// The whole data sheet.

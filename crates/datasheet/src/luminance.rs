@@ -48,15 +48,10 @@ const USES: &str =
 
 /// The block: type C with a stated luminous area.
 pub fn block(p: &Photometry, lum: &Luminaire) -> Block<LuminanceTable> {
-    if let Some(why) = lum.not_type_c() {
+    if let Some(why) =
+        lum.not_type_c_with_area("the file states no luminous area (all dimensions 0)")
+    {
         return Block::not_applicable(STANDARD, USES, why);
-    }
-    if !lum.opening.is_stated() {
-        return Block::not_applicable(
-            STANDARD,
-            USES,
-            "the file states no luminous area (all dimensions 0)".into(),
-        );
     }
     let planes = stated_planes(p);
     let rows = GAMMAS

@@ -332,15 +332,10 @@ const USES: &str =
 
 /// The block: type C with a stated luminous area.
 pub fn block(lum: &Luminaire) -> Block<UgrTable> {
-    if let Some(why) = lum.not_type_c() {
+    if let Some(why) = lum
+        .not_type_c_with_area("the file states no luminous area, so there is no luminance to rate")
+    {
         return Block::not_applicable(STANDARD, USES, why);
-    }
-    if !lum.opening.is_stated() {
-        return Block::not_applicable(
-            STANDARD,
-            USES,
-            "the file states no luminous area, so there is no luminance to rate".into(),
-        );
     }
     if lum.summary.total_flux_lm <= 0.0 {
         return Block::not_applicable(STANDARD, USES, "the file emits no light".into());
