@@ -231,6 +231,33 @@ pub struct Report {
 }
 
 impl Report {
+    /// What a run that measured nothing yet leaves: its adapter, backend, timing, mode and
+    /// paper row, no figures, empty tables.
+    pub fn empty(
+        adapter: String,
+        backend: String,
+        timing: String,
+        quick: bool,
+        paper: Row,
+    ) -> Report {
+        Report {
+            adapter,
+            backend,
+            timing,
+            quick,
+            paper,
+            lights: vec![],
+            triangles: vec![],
+            ldt_size: vec![],
+            lookup: vec![],
+            formats: vec![],
+            shadows: None,
+            calc: vec![],
+            more: BTreeMap::new(),
+            elapsed_s: 0.0,
+        }
+    }
+
     /// Keeps `rows` as the section `name` (report.json's key `name`).
     pub fn store<T: Serialize>(&mut self, name: &str, rows: &T) -> Result<()> {
         let value = serde_json::to_value(rows)
@@ -411,23 +438,14 @@ pub fn measure(root: &Path, config: &Config, progress: &mut dyn FnMut(&str)) -> 
         gpu.timing_name()
     ));
     let paper_scene = with_triangles(&base, config.paper_triangles);
-    // What an experiment that does not run leaves: no figures, empty tables.
-    let mut report = Report {
+    // What an experiment that does not run leaves.
+    let mut report = Report::empty(
         adapter,
-        backend: format!("{:?}", gpu.renderer.adapter_info().backend),
-        timing: gpu.timing_name().into(),
-        quick: config.quick,
-        paper: Row::not_measured(paper_scene.mesh.triangle_count()),
-        lights: vec![],
-        triangles: vec![],
-        ldt_size: vec![],
-        lookup: vec![],
-        formats: vec![],
-        shadows: None,
-        calc: vec![],
-        more: BTreeMap::new(),
-        elapsed_s: 0.0,
-    };
+        format!("{:?}", gpu.renderer.adapter_info().backend),
+        gpu.timing_name().into(),
+        config.quick,
+        Row::not_measured(paper_scene.mesh.triangle_count()),
+    );
     let mut bench = Bench::new(config, &gpu, &base, &paper_scene, progress);
     for e in EXPERIMENTS.iter().filter(|e| config.runs(e.name)) {
         (e.run)(&mut bench, &mut report)?;

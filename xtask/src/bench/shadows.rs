@@ -131,35 +131,14 @@ pub fn run(b: &mut Bench) -> Result<ShadowReport> {
         uploaded.shadow_map_size()
     ));
     use ShadowMode::{Cached, Move, Off};
-    let cached = compare(
-        gpu,
-        &scene,
-        &mut uploaded,
-        size,
-        warmup,
-        frames,
-        [Off, Cached],
-    )?;
+    // The three comparisons differ only in their frames and modes.
+    let mut paired =
+        |frames, modes| compare(gpu, &scene, &mut uploaded, size, warmup, frames, modes);
+    let cached = paired(frames, [Off, Cached])?;
     b.say(&cached.line("shadows cached ÷ off"));
-    let one = compare(
-        gpu,
-        &scene,
-        &mut uploaded,
-        size,
-        warmup,
-        move_frames,
-        [Cached, Move(&all[..1])],
-    )?;
+    let one = paired(move_frames, [Cached, Move(&all[..1])])?;
     b.say(&one.line("one light moved ÷ cached"));
-    let every = compare(
-        gpu,
-        &scene,
-        &mut uploaded,
-        size,
-        warmup,
-        move_frames,
-        [Cached, Move(&all)],
-    )?;
+    let every = paired(move_frames, [Cached, Move(&all)])?;
     b.say(&every.line("every light moved ÷ cached"));
     let map_size = uploaded.shadow_map_size();
     drop(uploaded);

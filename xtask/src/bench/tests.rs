@@ -254,14 +254,14 @@ fn a_section_stored_by_name_round_trips_through_report_json() {
         bounces: Vec<u32>,
         ms: f64,
     }
-    let mut report = Report {
-        adapter: "a".into(),
-        backend: "b".into(),
-        timing: "wall-clock".into(),
-        quick: true,
+    let mut report = Report::empty(
+        "a".into(),
+        "b".into(),
+        "wall-clock".into(),
+        true,
         // Measured figures: a row that was not measured (NaN) is written as null, which does
         // not read back as a number.
-        paper: Row {
+        Row {
             point_ms: 1.0,
             goniometric_ms: 1.1,
             ratio: 1.1,
@@ -270,16 +270,8 @@ fn a_section_stored_by_name_round_trips_through_report_json() {
             goniometric_wall_ms: 1.3,
             ..Row::not_measured(12)
         },
-        lights: vec![],
-        triangles: vec![],
-        ldt_size: vec![],
-        lookup: vec![],
-        formats: vec![],
-        shadows: None,
-        calc: vec![],
-        more: BTreeMap::new(),
-        elapsed_s: 1.5,
-    };
+    );
+    report.elapsed_s = 1.5;
     let rows = Rows {
         bounces: vec![1, 2],
         ms: 0.25,
