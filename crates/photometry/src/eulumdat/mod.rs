@@ -277,26 +277,8 @@ impl<'a> Parser_<'a> {
         if self.src[self.pos..].iter().all(|b| b.is_ascii_whitespace()) {
             return Err(Error::Empty);
         }
-        let Header {
-            company,
-            ityp,
-            symmetry,
-            mc,
-            mc_at,
-            dc,
-            ng,
-            dg,
-            report_number,
-            luminaire_name,
-            luminaire_number,
-            file_name,
-            date_user,
-            dims,
-            dff_percent,
-            lorl_percent,
-            conversion_factor,
-            tilt_deg,
-        } = self.header()?;
+        let h = self.header()?;
+        let (symmetry, mc, ng, mc_at) = (h.symmetry, h.mc, h.ng, h.mc_at);
         let lamp_sets = self.lamp_sets()?;
         let direct_ratios = self.direct_ratios()?;
 
@@ -325,29 +307,29 @@ impl<'a> Parser_<'a> {
         check_angles(&table, &g, "γ angles", "γ angle", 180.0)?;
         let c_angles: Vec<f64> = c.iter().map(|n| n.0).collect();
         let gamma_angles: Vec<f64> = g.iter().map(|n| n.0).collect();
-        self.spacing_warning(&c, dc, "Dc", "C-planes");
-        self.spacing_warning(&g, dg, "Dg", "γ angles");
+        self.spacing_warning(&c, h.dc, "Dc", "C-planes");
+        self.spacing_warning(&g, h.dg, "Dg", "γ angles");
 
         let mut file = EulumdatFile {
-            company,
-            type_indicator: ityp as u8,
+            company: h.company,
+            type_indicator: h.ityp as u8,
             symmetry,
             mc,
-            dc,
+            dc: h.dc,
             ng,
-            dg,
-            report_number,
-            luminaire_name,
-            luminaire_number,
-            file_name,
-            date_user,
-            luminaire_mm: [dims[0], dims[1], dims[2]],
-            luminous_area_mm: [dims[3], dims[4]],
-            luminous_heights_mm: [dims[5], dims[6], dims[7], dims[8]],
-            dff_percent,
-            lorl_percent,
-            conversion_factor,
-            tilt_deg,
+            dg: h.dg,
+            report_number: h.report_number,
+            luminaire_name: h.luminaire_name,
+            luminaire_number: h.luminaire_number,
+            file_name: h.file_name,
+            date_user: h.date_user,
+            luminaire_mm: [h.dims[0], h.dims[1], h.dims[2]],
+            luminous_area_mm: [h.dims[3], h.dims[4]],
+            luminous_heights_mm: [h.dims[5], h.dims[6], h.dims[7], h.dims[8]],
+            dff_percent: h.dff_percent,
+            lorl_percent: h.lorl_percent,
+            conversion_factor: h.conversion_factor,
+            tilt_deg: h.tilt_deg,
             lamp_sets,
             direct_ratios,
             c_angles,
