@@ -50,7 +50,6 @@ mod lexical;
 use crate::Error;
 use crate::ies::{Warning, bom, line_col};
 
-use header::Header;
 use intensities::{Table, check_angles, check_symmetry};
 
 /// The symmetry indicator Isym: which C-planes the file stores.
