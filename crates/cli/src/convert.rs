@@ -6,6 +6,7 @@
 //! ies2ldt INPUT.ies [-o OUT.hdr|OUT.exr] [--size 512] [--samples 4] [--force]
 //! ies2ldt INPUT... --out-dir DIR [--format hdr|exr]        # batch: files and folders (recursive)
 //! ies2ldt INPUT.ies --diagram polar.svg|polar.png         # the polar candela diagram
+//! ies2ldt --guide 512 -o guide.png [--from FILE]          # the layout's guide layer
 //! ```
 //!
 //! Everything here returns values; the binary prints them. Outputs are written atomically
@@ -51,11 +52,13 @@ impl OutFormat {
                   ies2ldt downlight.ies -o downlight.exr --size 1024\n  \
                   ies2ldt catalogue.ldt                     an EULUMDAT file: writes catalogue.hdr\n  \
                   ies2ldt lights/ more.ies --out-dir ldt/   converts every .ies and .ldt, in parallel\n  \
-                  ies2ldt downlight.ies --diagram polar.svg"
+                  ies2ldt downlight.ies --diagram polar.svg\n  \
+                  ies2ldt --guide 512 -o guide.png          the layout's angles, a layer to paint on\n  \
+                  ies2ldt --guide 512 --from x.ies -o start.png   the guide over a real LDT"
 )]
 pub struct Args {
     /// IES or EULUMDAT files; with --out-dir also folders, searched recursively for *.ies, *.ldt.
-    #[arg(required = true)]
+    #[arg(required_unless_present = "guide")]
     pub inputs: Vec<PathBuf>,
     /// The LDT to write (.hdr or .exr); default: the input's name with the format's extension.
     #[arg(short, long, conflicts_with = "out_dir")]
@@ -78,6 +81,14 @@ pub struct Args {
     /// Also (or, without -o, only) write the polar candela diagram: .svg or .png.
     #[arg(long, conflicts_with = "out_dir")]
     pub diagram: Option<PathBuf>,
+    /// Write the guide layer instead: a transparent PNG of this side (θ rings, φ spokes, rim)
+    /// to -o OUT.png.
+    #[arg(long, value_name = "SIZE", conflicts_with_all = ["inputs", "out_dir", "diagram"],
+          value_parser = clap::value_parser!(u32).range(16..=8192))]
+    pub guide: Option<u32>,
+    /// With --guide: draw it over this distribution (IES, EULUMDAT or an LDT image).
+    #[arg(long, value_name = "FILE", requires = "guide")]
+    pub from: Option<PathBuf>,
 }
 
 pub use crate::Failure;
@@ -147,6 +158,9 @@ fn ldt_format_of(path: &Path) -> Result<OutFormat, Failure> {
 /// Runs `ies2ldt`. `progress`: draw a progress bar on stderr during a batch (the binary passes
 /// whether stderr is a terminal).
 pub fn run(args: &Args, progress: bool) -> Result<Outcome, Failure> {
+    if let Some(size) = args.guide {
+        return run_guide(args, size);
+    }
     if args.out_dir.is_some() {
         return run_batch(args, progress);
     }
@@ -222,6 +236,60 @@ pub fn run(args: &Args, progress: bool) -> Result<Outcome, Failure> {
         outcome.written.push(path);
     }
     Ok(outcome)
+}
+
+/// `--guide SIZE -o OUT.png [--from FILE]`: the guide layer, alone or over a distribution.
+fn run_guide(args: &Args, size: u32) -> Result<Outcome, Failure> {
+    let Some(out) = &args.output else {
+        return Err(Failure::BadInput(
+            "--guide needs -o OUT.png, the file to write".into(),
+        ));
+    };
+    by_extension(out, &[("png", ())], "the guide", ".png")?;
+    let inputs: Vec<PathBuf> = args.from.iter().cloned().collect();
+    refuse_overwriting_inputs(out, &inputs)?;
+    refuse_existing(out, args.force)?;
+    let mut outcome = Outcome::default();
+    let guide = match &args.from {
+        None => gonio_ldt::guide::Guide::new(size)
+            .map_err(|e| Failure::BadInput(format!("--guide {size}: {e}")))?,
+        Some(from) => {
+            let ldt = ldt_at_size(from, size, &mut outcome.warnings)?;
+            gonio_ldt::guide::Guide::over(&ldt)
+        }
+    };
+    let bytes = guide
+        .to_png()
+        .map_err(|e| Failure::Failed(format!("{}: {e}", out.display())))?;
+    write_output(out, &bytes, args.force, &inputs)?;
+    outcome.written.push(out.clone());
+    Ok(outcome)
+}
+
+/// The distribution in `path` (IES, EULUMDAT or an LDT image, by content) as a `size`² LDT: a
+/// photometric file is baked, an image of another size resampled through its own sampler.
+fn ldt_at_size(path: &Path, size: u32, warnings: &mut Vec<String>) -> Result<Ldt, Failure> {
+    let bytes = crate::options::read_input(path, "the distribution")?;
+    let bad = |e: &dyn std::fmt::Display| Failure::BadInput(format!("{}: {e}", path.display()));
+    let opts = BakeOptions {
+        size,
+        samples: 2,
+        source: None,
+    };
+    match gonio_ldt::kind_of(&bytes).map_err(|e| bad(&e))? {
+        gonio_ldt::Kind::Image(format) => {
+            let ldt = Ldt::decode(&bytes, format).map_err(|e| bad(&e))?;
+            if ldt.size() == size {
+                return Ok(ldt);
+            }
+            Ok(Ldt::bake_fn(|t, p| ldt.intensity_angles(t, p), &opts))
+        }
+        gonio_ldt::Kind::Photometry(_) => {
+            let (dist, _, w) = load(path)?;
+            warnings.extend(w);
+            Ok(Ldt::bake(&dist, &opts))
+        }
+    }
 }
 
 /// One conversion of a batch.

@@ -14,6 +14,7 @@ mod bake;
 pub mod diagram;
 mod error;
 mod formats;
+pub mod guide;
 mod kind;
 pub mod layout;
 

@@ -328,3 +328,47 @@ fn a_batch_killed_part_way_leaves_each_output_complete_or_absent() {
     }
     assert!(complete >= 8 && complete < n, "{complete} of {n} written");
 }
+
+#[test]
+fn guide_is_a_transparent_png_with_rings_where_the_layout_puts_them() {
+    let dir = scratch();
+    let o = ies2ldt(dir.path(), &["--guide", "256", "-o", "guide.png"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let img = image::open(dir.path().join("guide.png"))
+        .unwrap()
+        .into_rgba8();
+    assert_eq!(img.dimensions(), (256, 256));
+    assert_eq!(img.get_pixel(0, 0).0[3], 0, "the background is transparent");
+    // θ = 90° at φ = 7.5°, by the layout's own function, and by hand: 64 px from (128, 128).
+    let phi = 7.5f64.to_radians();
+    let (s, t) = gonio_ldt::st_from_angles(std::f64::consts::FRAC_PI_2, phi);
+    let by_hand = (128.0 + 64.0 * phi.cos(), 128.0 - 64.0 * phi.sin());
+    assert!((s * 256.0 - by_hand.0).abs() < 1e-9 && (t * 256.0 - by_hand.1).abs() < 1e-9);
+    let a = img.get_pixel((s * 256.0) as u32, (t * 256.0) as u32).0[3];
+    assert!(a > 60, "the 90° ring is drawn: alpha {a}");
+    let (s, t) = gonio_ldt::st_from_angles(95f64.to_radians(), phi);
+    assert_eq!(
+        img.get_pixel((s * 256.0) as u32, (t * 256.0) as u32).0[3],
+        0
+    );
+
+    // Over a real distribution: opaque, the same size, the peak texel white.
+    let o = ies2ldt(
+        dir.path(),
+        &["--guide", "64", "--from", "dl.ies", "-o", "start.png"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let img = image::open(dir.path().join("start.png"))
+        .unwrap()
+        .into_rgba8();
+    assert_eq!(img.dimensions(), (64, 64));
+    assert!(img.pixels().all(|p| p.0[3] == 255));
+
+    // Without -o, or with another extension: bad input, nothing written.
+    let o = ies2ldt(dir.path(), &["--guide", "64"]);
+    assert_refused(&o, &["-o"]);
+    let o = ies2ldt(dir.path(), &["--guide", "64", "-o", "g.hdr"]);
+    assert_refused(&o, &["g.hdr", ".png"]);
+    let o = ies2ldt(dir.path(), &["--guide", "64", "-o", "guide.png"]);
+    assert_eq!(o.status.code(), Some(1), "an existing output is kept");
+}
