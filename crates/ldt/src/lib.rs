@@ -33,6 +33,8 @@ pub const MAX_SIZE: u32 = 8192;
 
 /// What an LDT says about itself beyond its texels. The same names are used in every format:
 /// `GONIO_CANDELA_SCALE`, `GONIO_SOURCE`, `GONIO_FLUX_LM` (and `GONIO_LAYOUT`, which is implied).
+/// A file may give `GONIO_LUMENS` instead of `GONIO_CANDELA_SCALE`: the scale is then set on
+/// reading so that the texels' flux is those lumens.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Metadata {
     /// Candela for a texel of luminance Y = 1.0; 1.0 when the file does not say.
@@ -239,6 +241,14 @@ impl Ldt {
     /// Luminous intensity in candela at `(θ, φ)`.
     pub fn intensity_angles(&self, theta: f64, phi: f64) -> f64 {
         self.meta.candela_scale * f64::from(luminance(self.sample_angles(theta, phi)))
+    }
+
+    /// The candela scale that makes [`Ldt::flux`] equal `lumens`, or `None` when the texels
+    /// hold no light (or `lumens` is not finite and ≥ 0).
+    pub fn scale_for_lumens(&self, lumens: f64) -> Option<f64> {
+        let per_unit_scale = self.flux() / self.meta.candela_scale;
+        (lumens.is_finite() && lumens >= 0.0 && per_unit_scale > 0.0)
+            .then(|| lumens / per_unit_scale)
     }
 
     /// Total luminous flux in lumens, integrated from the texels over the sphere.

@@ -525,3 +525,45 @@ fn png_bad_files_fail_cleanly() {
     assert!(Ldt::decode(&good[..good.len() - 30], Format::Png).is_err());
     assert!(Ldt::decode(&good[..30], Format::Png).is_err());
 }
+
+#[test]
+fn hdr_lumens_set_the_scale_and_refuse_a_candela_scale_beside_them() {
+    let flat = |extra: &str| {
+        let mut bytes = hdr_header(extra, "-Y 64 +X 64");
+        // (128, 128, 128, e = 129) is (1, 1, 1): Y = 1 everywhere, a uniform source.
+        for _ in 0..64 * 64 {
+            bytes.extend_from_slice(&[128, 128, 128, 129]);
+        }
+        bytes
+    };
+    let ldt = Ldt::decode(&flat("GONIO_LUMENS=1000"), Format::Hdr).unwrap();
+    // A uniform source of I cd gives 4π·I lm, so 1000 lm is 1000/4π = 79.58 cd.
+    let by_hand = 1000.0 / (4.0 * PI);
+    assert!(
+        (ldt.meta.candela_scale / by_hand - 1.0).abs() < 5e-3,
+        "{}",
+        ldt.meta.candela_scale
+    );
+    assert!((ldt.flux() - 1000.0).abs() < 1e-6, "{}", ldt.flux());
+    for extra in [
+        "GONIO_CANDELA_SCALE=5\nGONIO_LUMENS=1000",
+        "GONIO_LUMENS=1000\nGONIO_CANDELA_SCALE=5",
+    ] {
+        match Ldt::decode(&flat(extra), Format::Hdr) {
+            Err(Error::Header {
+                line: 5, message, ..
+            }) => {
+                assert!(
+                    message.contains("GONIO_CANDELA_SCALE") && message.contains("GONIO_LUMENS"),
+                    "{message}"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    assert!(Ldt::decode(&flat("GONIO_LUMENS=-2"), Format::Hdr).is_err());
+    // A black texture has no flux to scale.
+    let mut dark = hdr_header("GONIO_LUMENS=1000", "-Y 16 +X 16");
+    dark.extend(std::iter::repeat_n(0u8, 16 * 16 * 4));
+    assert!(Ldt::decode(&dark, Format::Hdr).is_err());
+}

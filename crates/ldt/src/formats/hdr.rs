@@ -205,7 +205,7 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Ldt, Error> {
             texels[y * n as usize + x] = [rgb[0] * scale, rgb[1] * scale, rgb[2] * scale];
         }
     }
-    Ldt::new(n, texels, meta.finish())
+    meta.into_ldt(n, texels)
 }
 
 /// Decodes one RGBE pixel as the image crate does: mantissa · 2^(e − 136), so that values the

@@ -123,7 +123,7 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Ldt, Error> {
         };
         meta.entry(&name, &text)?;
     }
-    Ldt::new(n, texels, meta.finish())
+    meta.into_ldt(n, texels)
 }
 
 fn text(s: &str) -> Text {
