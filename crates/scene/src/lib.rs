@@ -44,6 +44,6 @@ pub use exposure::{auto_ev100, ev100_of, exposure_scale};
 pub use false_colour::FalseColour;
 pub use image::{HdrImage, RenderedImage};
 pub use indirect_map::IndirectMap;
-pub use load::{BakeCache, Light, LoadStep, Scene, distribution_from_bytes};
+pub use load::{BakeCache, Light, LoadStep, Scene, distribution_from_bytes, ldt_scale};
 pub use mesh::{Material, MaterialOrigin, Mesh, Vertex};
 pub use output::{encode_exr, encode_png};

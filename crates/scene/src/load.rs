@@ -73,6 +73,16 @@ impl Light {
     }
 }
 
+/// The candela scale light `l` gives its distribution `ldt` unless it sets `candela`: the
+/// scale that makes its flux `lumens` when it sets those, else the LDT's own. `None` when
+/// lumens are asked of a distribution without light.
+pub fn ldt_scale(l: &LightDesc, ldt: &Ldt) -> Option<f64> {
+    match l.lumens {
+        Some(lm) => ldt.scale_for_lumens(lm),
+        None => Some(ldt.meta.candela_scale),
+    }
+}
+
 /// A file [`Scene::from_desc_observed`] is about to read: model `index` of `of`, or distinct
 /// light distribution `index` of `of` (an IES or EULUMDAT file is baked at `ldt_size`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -212,7 +222,14 @@ impl Scene {
                     ldts.len() - 1
                 }
             };
-            lights.push(Light::from_desc(l, index, ldts[index].meta.candela_scale));
+            let scale = ldt_scale(l, &ldts[index]).ok_or_else(|| Error::Scene {
+                file: file.to_string(),
+                location: l.location.unwrap_or(Location { line: 1, column: 1 }),
+                key: format!("light[{i}].lumens"),
+                message: "the distribution gives no light, so no scale makes it these lumens"
+                    .into(),
+            })?;
+            lights.push(Light::from_desc(l, index, scale));
         }
         Ok(Scene {
             desc,

@@ -365,6 +365,7 @@ pub(crate) mod tests {
                 orient: [1.0, 0.0, 0.0],
                 intensity: 1.0,
                 candela: None,
+                lumens: None,
                 cct_k: Some(3000.0),
                 enabled: true,
                 shadows: true,

@@ -18,6 +18,7 @@ mod indirect;
 mod info;
 mod ldt_info;
 mod limits;
+mod lumens;
 mod new;
 mod render;
 mod report;

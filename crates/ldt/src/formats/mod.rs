@@ -77,7 +77,11 @@ impl MetaBuilder {
         let mut ldt = Ldt::new(n, texels, self.meta.unwrap_or_default())?;
         if let Some(lm) = self.lumens {
             ldt.meta.candela_scale = ldt.scale_for_lumens(lm).ok_or_else(|| {
-                bad(KEY_LUMENS, &lm.to_string(), "an LDT with some light to scale")
+                bad(
+                    KEY_LUMENS,
+                    &lm.to_string(),
+                    "an LDT with some light to scale",
+                )
             })?;
         }
         Ok(ldt)

@@ -47,6 +47,7 @@
 //! orient = [1.0, 0.0, 0.0]
 //! intensity = 1.0
 //! candela = 1200.0              # optional
+//! lumens = 1500.0               # optional, instead of candela: the light's total flux
 //! cct_k = 3000                  # optional
 //! enabled = true
 //! shadows = true                # optional: false = this light is not occluded
@@ -363,6 +364,9 @@ pub struct LightDesc {
     pub intensity: f64,
     /// Candela of an LDT value of 1.0, overriding the LDT's own metadata.
     pub candela: Option<f64>,
+    /// The light's total flux at `intensity` 1, lumens: scales the distribution to it (as
+    /// [`gonio_ldt::Ldt::scale_for_lumens`]), instead of `candela`.
+    pub lumens: Option<f64>,
     /// Colour temperature, kelvin; `None` keeps the LDT's own colour.
     pub cct_k: Option<f64>,
     /// Whether the light is on.

@@ -88,6 +88,7 @@ struct RawLight {
     orient: Option<Spanned<[f64; 3]>>,
     intensity: Option<Spanned<f64>>,
     candela: Option<Spanned<f64>>,
+    lumens: Option<Spanned<f64>>,
     cct_k: Option<Spanned<f64>>,
     enabled: Option<bool>,
     shadows: Option<bool>,
@@ -392,6 +393,17 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             Some(v) => Some(cx.number(v, &key("candela"), |x| x > 0.0, "candela > 0")?),
             None => None,
         };
+        let lumens = match (&l.lumens, &l.candela) {
+            (Some(v), Some(_)) => {
+                return Err(cx.err(
+                    v.span().start,
+                    key("lumens"),
+                    "give candela or lumens, not both: both set the light's brightness",
+                ));
+            }
+            (Some(v), None) => Some(cx.number(v, &key("lumens"), |x| x > 0.0, "lumens > 0")?),
+            (None, _) => None,
+        };
         let cct_k = match &l.cct_k {
             Some(v) => Some(cx.number(
                 v,
@@ -409,6 +421,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             orient,
             intensity,
             candela,
+            lumens,
             cct_k,
             enabled: l.enabled.unwrap_or(true),
             shadows: l.shadows.unwrap_or(true),
