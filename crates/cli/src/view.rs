@@ -53,6 +53,13 @@ pub struct PreviewArgs {
     /// The distribution to preview: an LDT image (.hdr, .exr, .png) or an IES file. It is
     /// watched and reloaded on every save.
     pub file: PathBuf,
+    /// Scale the distribution so its total flux is this many lumens (instead of its candela
+    /// scale), on every reload.
+    #[arg(long, value_name = "LM")]
+    pub lumens: Option<f64>,
+    /// Draw the layout's guide (θ rings, φ spokes, the rim) over the LDT image in the panel.
+    #[arg(long)]
+    pub guide: bool,
     /// The options shared with `view`.
     #[command(flatten)]
     pub common: Common,
@@ -89,11 +96,24 @@ fn check(common: &Common) -> Result<Options, Failure> {
         ldt_size: look.ldt_size()?,
         catalogue: common.catalogue.clone(),
         log: None,
+        guide: false,
+        lumens: None,
     })
 }
 
 fn run(launch: Launch, common: &Common, log: &mut dyn FnMut(String)) -> Result<(), Failure> {
+    run_with(launch, common, log, |_| {})
+}
+
+/// [`run`] with options only one of the two commands has set by `extra`.
+fn run_with(
+    launch: Launch,
+    common: &Common,
+    log: &mut dyn FnMut(String),
+    extra: impl FnOnce(&mut Options),
+) -> Result<(), Failure> {
     let mut options = check(common)?;
+    extra(&mut options);
     // Reloads, failed reloads and saves are reported on stderr as they happen.
     let name = match &launch {
         Launch::Scene(_) => "view",
@@ -135,7 +155,16 @@ pub fn view(args: &ViewArgs, log: &mut dyn FnMut(String)) -> Result<(), Failure>
 
 /// Runs `gonio preview`.
 pub fn preview(args: &PreviewArgs, log: &mut dyn FnMut(String)) -> Result<(), Failure> {
-    run(Launch::Preview(args.file.clone()), &args.common, log)
+    if let Some(lm) = args.lumens.filter(|lm| !(lm.is_finite() && *lm > 0.0)) {
+        return Err(Failure::BadInput(format!(
+            "--lumens {lm}: expected a finite number of lumens > 0"
+        )));
+    }
+    let extra = |o: &mut Options| {
+        o.guide = args.guide;
+        o.lumens = args.lumens;
+    };
+    run_with(Launch::Preview(args.file.clone()), &args.common, log, extra)
 }
 
 #[cfg(test)]
@@ -182,6 +211,8 @@ mod tests {
         let f = preview(
             &PreviewArgs {
                 file: ldt,
+                lumens: None,
+                guide: false,
                 common: Common::default(),
             },
             &mut |_| {},
@@ -211,6 +242,8 @@ mod tests {
             let f = preview(
                 &PreviewArgs {
                     file: good.clone(),
+                    lumens: None,
+                    guide: false,
                     common: Common {
                         catalogue: Some(catalogue.clone()),
                         ..Default::default()

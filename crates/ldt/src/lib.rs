@@ -13,6 +13,7 @@
 mod bake;
 pub mod diagram;
 mod error;
+pub mod figures;
 mod formats;
 pub mod guide;
 mod kind;
@@ -258,6 +259,12 @@ impl Ldt {
     /// `candela_scale · Y · 4π²/N² · sin θ/θ` (midpoint rule; the weight falls to zero at the rim,
     /// so the staircase edge of the disc costs almost nothing).
     pub fn flux(&self) -> f64 {
+        self.flux_within(PI)
+    }
+
+    /// The flux, as [`Ldt::flux`] integrates it, of the directions less than `theta_max` from S:
+    /// `flux_within(π/2)` is what a downlight sends below its horizon.
+    pub fn flux_within(&self, theta_max: f64) -> f64 {
         let n = self.size;
         let area = 4.0 * PI * PI / f64::from(n) / f64::from(n);
         let mut sum = 0.0;
@@ -267,7 +274,7 @@ impl Ldt {
             for x in 0..n {
                 let s = layout::texel_centre(x, n);
                 let (theta, _) = angles_from_st(s, t);
-                if theta > PI {
+                if theta > PI || theta >= theta_max {
                     continue;
                 }
                 let y_lum = f64::from(luminance(self.texel(x, y)));

@@ -12,8 +12,11 @@
 //! - [`camera`]: orbit and fly navigation producing the renderer's camera model.
 //! - [`grids`]: the scene's calculation grids, computed by gonio-calc on a worker thread;
 //!   [`grid_view`]: their figures in the panel and their false colour over the 3D view.
+//! - [`lumens`]: a light's flux in lumens beside its dimmer, typed lumens moving the dimmer.
 //! - [`catalogue`]: `--catalogue`: the five catalogue luminaires nearest a light, searched on a
 //!   worker thread, and a picked one swapped in (turned to match) and saved as `photometry`.
+//! - [`preview_figures`]: the painted distribution's figures after each save, and the pointer's
+//!   θ, φ and candela over the LDT image.
 //! - [`session`]: loading a scene, or the built-in test room for a previewed file.
 //! - [`ui`]: the egui panel; [`app`]: the window, the frame loop and gonio-render's pipeline.
 
@@ -23,7 +26,9 @@ pub mod catalogue;
 pub mod error;
 pub mod grid_view;
 pub mod grids;
+pub mod lumens;
 pub mod polar;
+pub mod preview_figures;
 pub mod session;
 pub mod state;
 pub mod ui;

@@ -259,7 +259,8 @@ impl ViewState {
                 LightState {
                     desc: d.clone(),
                     layer,
-                    ldt_candela: scene.ldts.get(layer).map_or(1.0, |x| x.meta.candela_scale),
+                    // The loaded scale: the LDT's own, or the one `lumens` asked for.
+                    ldt_candela: l.candela_scale,
                 }
             })
             .collect();

@@ -58,6 +58,14 @@ pub struct PreviewPanel {
     pub generation: u64,
     /// The LDT image as a texture.
     pub image: Option<egui::TextureHandle>,
+    /// The figures of the painted distribution and of the save before (`preview_figures`).
+    pub figures: Option<crate::preview_figures::PanelFigures>,
+    /// The LDT shown, for the pointer's θ, φ and candela.
+    pub ldt: Option<gonio_render::ldt::Ldt>,
+    /// `--guide`: draw the layout's guide over the LDT image.
+    pub show_guide: bool,
+    /// The guide as a texture, made with the window.
+    pub guide: Option<egui::TextureHandle>,
 }
 
 /// Everything the panel shows and edits.
@@ -95,6 +103,9 @@ pub struct Model {
     pub preview: Option<PreviewPanel>,
     /// Polar diagrams per LDT layer.
     pub polar: Vec<PolarCurves>,
+    /// Lumens per candela of scale of each texture-array layer's distribution, for the lights'
+    /// lumens fields.
+    pub layer_flux: Vec<f64>,
     /// Distribution files in the scene's folder.
     pub files: Vec<String>,
     /// The path typed for each light's distribution.
@@ -415,7 +426,7 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
             );
         }
         if let Some(img) = &p.image {
-            ui.add(egui::Image::new((img.id(), Vec2::splat(200.0))));
+            crate::preview_figures::panel(ui, p, img);
         }
         if let Some(c) = m.polar.first() {
             polar_plot(ui, c, 200.0);
@@ -686,6 +697,10 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
                 .add(egui::Slider::new(&mut x, 0.0..=4.0).text("intensity"))
                 .changed()
             {
+                out.edits.push(Edit::Light(i, LightEdit::Intensity(x)));
+            }
+            let per_cd = m.layer_flux.get(layer).copied().unwrap_or(0.0);
+            if let Some(x) = crate::lumens::field(ui, candela_scale, x, per_cd) {
                 out.edits.push(Edit::Light(i, LightEdit::Intensity(x)));
             }
             ui.horizontal(|ui| {

@@ -6,7 +6,8 @@
 
 use std::path::Path;
 
-use gonio_ldt::{Format, LAYOUT, Ldt, Metadata, luminance};
+use gonio_ldt::figures::Figures;
+use gonio_ldt::{Format, LAYOUT, Ldt, Metadata};
 use serde_json::{Value, json};
 
 use super::output::{Table, json_text};
@@ -20,42 +21,18 @@ fn format_name(f: Format) -> &'static str {
     }
 }
 
-/// What the report says about one decoded LDT.
+/// What the report says about one decoded LDT: the designer's figures (shared with the
+/// preview panel, [`Figures`]) and what the file is made of.
 struct Facts {
-    peak_cd: f64,
-    peak_theta_deg: f64,
-    peak_phi_deg: f64,
+    figures: Figures,
     monochrome: bool,
-    flux: f64,
     has_metadata: bool,
 }
 
 fn facts(ldt: &Ldt) -> Facts {
-    let n = ldt.size();
-    let (mut best, mut at) = (-1.0f32, (0, 0));
-    let mut monochrome = true;
-    for y in 0..n {
-        for x in 0..n {
-            let t = ldt.texel(x, y);
-            if t[0] != t[1] || t[1] != t[2] {
-                monochrome = false;
-            }
-            let v = luminance(t);
-            if v > best {
-                best = v;
-                at = (x, y);
-            }
-        }
-    }
-    let s = (f64::from(at.0) + 0.5) / f64::from(n);
-    let t = (f64::from(at.1) + 0.5) / f64::from(n);
-    let (theta, phi) = gonio_ldt::angles_from_st(s, t);
     Facts {
-        peak_cd: ldt.meta.candela_scale * f64::from(best.max(0.0)),
-        peak_theta_deg: theta.to_degrees(),
-        peak_phi_deg: phi.to_degrees().rem_euclid(360.0),
-        monochrome,
-        flux: ldt.flux(),
+        figures: Figures::of(ldt),
+        monochrome: ldt.texels().iter().all(|t| t[0] == t[1] && t[1] == t[2]),
         has_metadata: ldt.meta != Metadata::default(),
     }
 }
@@ -65,6 +42,7 @@ pub fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result
     let ldt = Ldt::decode(bytes, format)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
     let f = facts(&ldt);
+    let g = &f.figures;
     let n = ldt.size();
     if json {
         let v: Value = json!({
@@ -76,10 +54,13 @@ pub fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result
             "candela_scale": ldt.meta.candela_scale,
             "has_metadata": f.has_metadata,
             "source": ldt.meta.source,
-            "total_flux_lm": f.flux,
+            "total_flux_lm": g.flux_lm,
             "stated_flux_lm": ldt.meta.flux_lm,
-            "max_candela": f.peak_cd,
-            "max_candela_direction_deg": { "theta": f.peak_theta_deg, "phi": f.peak_phi_deg },
+            "max_candela": g.peak_cd,
+            "max_candela_direction_deg": { "theta": g.peak_deg.0, "phi": g.peak_deg.1 },
+            "beam_angle_deg": { "c0_c180": g.beam_deg.0, "c90_c270": g.beam_deg.1 },
+            "field_angle_deg": { "c0_c180": g.field_deg.0, "c90_c270": g.field_deg.1 },
+            "downward_flux_fraction": g.downward,
             "monochrome": f.monochrome,
         });
         return json_text(&v);
@@ -106,12 +87,12 @@ pub fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result
         "max intensity",
         format!(
             "{} cd at θ {:.1}°, φ {:.1}°",
-            fmt(f.peak_cd),
-            f.peak_theta_deg,
-            f.peak_phi_deg
+            fmt(g.peak_cd),
+            g.peak_deg.0,
+            g.peak_deg.1
         ),
     ));
-    rows.push(("flux (texture)", format!("{} lm", fmt(f.flux))));
+    rows.push(("flux (texture)", format!("{} lm", fmt(g.flux_lm))));
     if let Some(stated) = ldt.meta.flux_lm {
         rows.push((
             "flux (stated)",
@@ -119,13 +100,32 @@ pub fn describe(path: &Path, bytes: &[u8], format: Format, json: bool) -> Result
                 "{} lm (GONIO_FLUX_LM; texture {:+.2} %)",
                 fmt(stated),
                 if stated > 0.0 {
-                    100.0 * (f.flux / stated - 1.0)
+                    100.0 * (g.flux_lm / stated - 1.0)
                 } else {
                     0.0
                 }
             ),
         ));
     }
+    rows.push((
+        "beam angle",
+        format!(
+            "{:.1}° C0–C180, {:.1}° C90–C270 (50 %)",
+            g.beam_deg.0, g.beam_deg.1
+        ),
+    ));
+    rows.push((
+        "field angle",
+        format!(
+            "{:.1}° C0–C180, {:.1}° C90–C270 (10 %)",
+            g.field_deg.0, g.field_deg.1
+        ),
+    ));
+    rows.push((
+        "downward flux",
+        g.downward
+            .map_or("-".into(), |d| format!("{:.1} %", 100.0 * d)),
+    ));
     rows.push((
         "colour",
         if f.monochrome {

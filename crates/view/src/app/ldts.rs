@@ -32,13 +32,21 @@ impl App {
             Outcome::Reloaded => {
                 let ldt = w.value().clone();
                 let generation = w.generation();
-                let msg = format!("reloaded {}", w.path().display());
+                let mut msg = format!("reloaded {}", w.path().display());
                 if let Some(p) = &mut self.model.preview {
                     p.error = None;
                     p.generation = generation;
+                    if let Some(f) = &mut p.figures {
+                        f.saved(&ldt);
+                        msg = format!("{msg}: {}", f.log_line());
+                    }
+                    p.ldt = Some(ldt.clone());
                 }
                 self.install_ldt(0, ldt);
-                let cd = self.ldts[0].meta.candela_scale;
+                // The file's own scale, or the one `--lumens` asks for.
+                let desc = &self.model.state.lights()[0].desc;
+                let cd = gonio_scene::ldt_scale(desc, &self.ldts[0])
+                    .unwrap_or(self.ldts[0].meta.candela_scale);
                 // A save of the painted file ends a pick from the catalogue: the painted light
                 // is back, as it was mounted, and the list is searched for it again.
                 let r = match self.model.catalogue.as_mut().and_then(|c| c.back()) {
@@ -64,6 +72,8 @@ impl App {
             .polar
             .resize_with(layer + 1, || polar_curves(&ldt));
         self.model.polar[layer] = polar_curves(&ldt);
+        self.model.layer_flux.resize(layer + 1, 0.0);
+        self.model.layer_flux[layer] = crate::lumens::flux_per_candela(&ldt);
         let grow = layer >= self.ldts.len();
         self.grid_ldts_stale = true;
         if grow {

@@ -98,6 +98,10 @@ pub struct Options {
     pub catalogue: Option<PathBuf>,
     /// Where messages go.
     pub log: Option<Logger>,
+    /// `gonio preview --guide`: the layout's guide over the LDT image in the panel.
+    pub guide: bool,
+    /// `gonio preview --lumens`: the previewed distribution scaled to this total flux.
+    pub lumens: Option<f64>,
 }
 
 /// What a finished session did.
@@ -215,7 +219,12 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
                     }
                 },
             )?;
-            let scene = session::preview_scene(watched.value().clone(), options.ldt_size)?;
+            let mut scene = session::preview_scene(watched.value().clone(), options.ldt_size)?;
+            // `--lumens`: the light scaled so its flux is that, on this load and every reload.
+            scene.desc.lights[0].lumens = options.lumens;
+            scene.lights[0].candela_scale =
+                gonio_scene::ldt_scale(&scene.desc.lights[0], &scene.ldts[0])
+                    .unwrap_or(scene.ldts[0].meta.candela_scale);
             (
                 scene,
                 Some(watched),
@@ -238,7 +247,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             0,
             LightSource::from_path(&path.display().to_string()),
             0,
-            scene.ldts[0].meta.candela_scale,
+            scene.lights[0].candela_scale,
         )?;
         state.mark_saved();
     }
@@ -316,8 +325,17 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             error: None,
             generation: 0,
             image: None,
+            figures: Some(crate::preview_figures::PanelFigures::new(&scene.ldts[0])),
+            ldt: Some(scene.ldts[0].clone()),
+            show_guide: options.guide,
+            guide: None,
         }),
         polar: scene.ldts.iter().map(polar_curves).collect(),
+        layer_flux: scene
+            .ldts
+            .iter()
+            .map(crate::lumens::flux_per_candela)
+            .collect(),
         files,
         fly_speed: 1.5,
         title,

@@ -126,6 +126,9 @@ impl App {
         let egui = egui_wgpu::Renderer::new(renderer.device(), format, options);
         if let Some(p) = &mut self.model.preview {
             p.image = Some(ldt_image(&ctx, &self.ldts[0]));
+            if p.show_guide {
+                p.guide = crate::preview_figures::guide_texture(&ctx);
+            }
         }
         self.gfx = Some(Gfx {
             window,
