@@ -767,3 +767,73 @@ fn preview_with_a_catalogue_lists_the_previewed_luminaire_first() {
         "{text}"
     );
 }
+
+/// The figures of a preview's `reloaded FILE: flux X lm (+N %); peak Y cd at θ A°, φ B°; …`
+/// line: for each `; `-separated figure, the numbers of its value and whether it shows a change.
+fn figures_of_line(line: &str) -> Vec<(Vec<f64>, bool)> {
+    let (_, figures) = line.split_once(": flux ").expect("the figures follow the file");
+    figures
+        .split("; ")
+        .map(|part| {
+            let (value, change) = match part.split_once(" (") {
+                Some((v, _)) => (v, true),
+                None => (part, false),
+            };
+            let numbers = value
+                .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+                .filter_map(|w| w.parse::<f64>().ok())
+                .collect();
+            (numbers, change)
+        })
+        .collect()
+}
+
+#[test]
+fn preview_tells_the_figures_of_each_save_as_gonio_info_does() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let painted = repo().join("fixtures/ldt/painted");
+    let watched = dir.path().join("painting.hdr");
+    std::fs::copy(painted.join("soft-spot.hdr"), &watched).unwrap();
+    let shot = dir.path().join("shot.png");
+    let (_child, log) = preview(&x, &watched, &shot);
+    // Wait for the first frame, then save the wall-washer over the painting, as editors do.
+    let end = Instant::now() + Duration::from_secs(120);
+    while !shot.exists() && Instant::now() < end {
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    let washer = painted.join("wall-washer.hdr");
+    let tmp = dir.path().join(".painting.hdr.swp");
+    std::fs::copy(&washer, &tmp).unwrap();
+    std::fs::rename(&tmp, &watched).unwrap();
+    let line = wait_for_line(&log, "reloaded");
+    let got = figures_of_line(&line);
+    let info = crate::info_json(&washer);
+    let f = |k: &str, sub: Option<&str>| {
+        let v = &info[k];
+        sub.map_or(v, |s| &v[s]).as_f64().unwrap()
+    };
+    let pair = |k: &str| vec![f(k, Some("c0_c180")), f(k, Some("c90_c270"))];
+    let want: Vec<Vec<f64>> = vec![
+        vec![f("total_flux_lm", None)],
+        vec![
+            f("max_candela", None),
+            f("max_candela_direction_deg", Some("theta")),
+            f("max_candela_direction_deg", Some("phi")),
+        ],
+        pair("beam_angle_deg"),
+        pair("field_angle_deg"),
+        vec![100.0 * f("downward_flux_fraction", None)],
+    ];
+    assert_eq!(got.len(), want.len(), "{line}");
+    for ((numbers, _), w) in got.iter().zip(&want) {
+        // "beam C0 / C90 a° / b°": the name's numbers come first, the values last.
+        assert!(numbers.len() >= w.len(), "{line}");
+        for (g, w) in numbers[numbers.len() - w.len()..].iter().zip(w) {
+            // The line prints one decimal.
+            assert!((g - w).abs() <= 0.051, "{line:?}: {g} vs {w}");
+        }
+    }
+    // The soft spot and the wall-washer differ in flux and peak: both show their change.
+    assert!(got[0].1 && got[1].1, "{line}");
+}
