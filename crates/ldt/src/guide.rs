@@ -26,8 +26,9 @@ pub const RIM: Rgb = [255, 60, 160];
 pub const RING_STEP_DEG: u32 = 10;
 /// Degrees between φ spokes.
 pub const SPOKE_STEP_DEG: u32 = 15;
-/// The azimuth of the θ labels, between two spokes so no label sits on a line.
-pub const THETA_LABEL_PHI_DEG: f64 = -37.5;
+/// The azimuth of the θ labels, between two spokes so no label sits on a line, and nearly
+/// straight down, so the labels of neighbouring rings stack above one another.
+pub const THETA_LABEL_PHI_DEG: f64 = -82.5;
 
 /// Stroke width of an ordinary ring or spoke, pixels.
 pub const THIN: f64 = 1.0;
@@ -117,22 +118,25 @@ impl Guide {
             })
             .collect();
         c.dashed_polyline(&guard, THIN, [4.0, 3.0], RIM);
-        // θ labels just outside their ring on one ray between spokes.
+        // θ labels on their ring, on one ray between spokes; below 256² every third one, as
+        // rings closer than the text's height would run their labels together.
         let phi = THETA_LABEL_PHI_DEG.to_radians();
-        for k in 1..(180 / RING_STEP_DEG) {
+        let every = if n / 36.0 >= f64::from(text) { 1 } else { 3 };
+        for k in (1..(180 / RING_STEP_DEG)).filter(|k| k % every == 0) {
             let deg = k * RING_STEP_DEG;
-            if deg % 30 != 0 && size < 768 {
-                // Rings are 14 px apart at 512²: every third label keeps them legible.
-                continue;
-            }
-            let at = pixel_of(f64::from(deg).to_radians() + 0.03, phi, size);
-            let style = TextStyle::new(text, LABEL).anchored(Align::Left, VAlign::Top);
-            c.text((at.0 as f32, at.1 as f32), &format!("θ {deg}°"), &style);
+            let at = pixel_of(f64::from(deg).to_radians(), phi, size);
+            let style = TextStyle::new(text, LABEL).anchored(Align::Left, VAlign::Middle);
+            c.text((at.0 as f32 + 2.0, at.1 as f32), &format!("{deg}°"), &style);
         }
-        // φ labels just inside the rim, centred on their spoke.
-        for k in 0..(360 / SPOKE_STEP_DEG) {
+        // φ labels just inside the rim, centred on their spoke (every third below 256²), but for
+        // the spoke the θ labels run beside, which would overlap them.
+        let every = if size >= 256 { 1 } else { 3 };
+        let beside = |deg: u32| {
+            (f64::from(deg) - THETA_LABEL_PHI_DEG.rem_euclid(360.0)).abs() < 10.0 && deg != 270
+        };
+        for k in (0..(360 / SPOKE_STEP_DEG)).filter(|k| k % every == 0) {
             let deg = k * SPOKE_STEP_DEG;
-            if deg % 45 != 0 && size < 768 {
+            if beside(deg) {
                 continue;
             }
             let rad = f64::from(deg).to_radians();
@@ -218,7 +222,7 @@ mod tests {
     fn rings_lie_where_the_layout_puts_their_angles() {
         let g = Guide::new(512).unwrap();
         // Azimuths between spokes and away from the label rays.
-        for phi_deg in [7.5f64, 52.5, 97.5, 172.5, 217.5, 292.5] {
+        for phi_deg in [7.5f64, 52.5, 97.5, 172.5, 217.5, 322.5] {
             let phi = phi_deg.to_radians();
             for deg in (10..180).step_by(10) {
                 let on = pixel_of(f64::from(deg).to_radians(), phi, 512);

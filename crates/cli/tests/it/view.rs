@@ -771,7 +771,9 @@ fn preview_with_a_catalogue_lists_the_previewed_luminaire_first() {
 /// The figures of a preview's `reloaded FILE: flux X lm (+N %); peak Y cd at θ A°, φ B°; …`
 /// line: for each `; `-separated figure, the numbers of its value and whether it shows a change.
 fn figures_of_line(line: &str) -> Vec<(Vec<f64>, bool)> {
-    let (_, figures) = line.split_once(": flux ").expect("the figures follow the file");
+    let (_, figures) = line
+        .split_once(": flux ")
+        .expect("the figures follow the file");
     figures
         .split("; ")
         .map(|part| {
@@ -836,4 +838,39 @@ fn preview_tells_the_figures_of_each_save_as_gonio_info_does() {
     }
     // The soft spot and the wall-washer differ in flux and peak: both show their change.
     assert!(got[0].1 && got[1].1, "{line}");
+    drop(_child);
+
+    // `--lumens 1500`: the saved painting is told at 1500 lm, its angles unchanged.
+    std::fs::copy(painted.join("soft-spot.hdr"), &watched).unwrap();
+    let _ = std::fs::remove_file(&shot);
+    let mut child = spawn(
+        gonio(&x)
+            .arg("preview")
+            .arg(&watched)
+            .args([
+                "--lumens",
+                "1500",
+                "--guide",
+                "--width",
+                "160",
+                "--screenshot",
+            ])
+            .arg(&shot),
+    );
+    let log = lines(&mut child.0);
+    let end = Instant::now() + Duration::from_secs(120);
+    while !shot.exists() && Instant::now() < end {
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    std::fs::copy(&washer, &tmp).unwrap();
+    std::fs::rename(&tmp, &watched).unwrap();
+    let line = wait_for_line(&log, "reloaded");
+    let scaled = figures_of_line(&line);
+    assert!((scaled[0].0[0] - 1500.0).abs() <= 0.051, "{line}");
+    let k = 1500.0 / f("total_flux_lm", None);
+    assert!(
+        (scaled[1].0[0] - k * f("max_candela", None)).abs() <= 0.051,
+        "{line}"
+    );
+    assert_eq!(scaled[2].0, got[2].0, "{line}");
 }

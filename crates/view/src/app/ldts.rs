@@ -33,20 +33,22 @@ impl App {
                 let ldt = w.value().clone();
                 let generation = w.generation();
                 let mut msg = format!("reloaded {}", w.path().display());
+                // The file's own scale, or the one `--lumens` asks for.
+                let desc = &self.model.state.lights()[0].desc;
+                let cd = gonio_scene::ldt_scale(desc, &ldt).unwrap_or(ldt.meta.candela_scale);
                 if let Some(p) = &mut self.model.preview {
                     p.error = None;
                     p.generation = generation;
+                    // The figures and the pointer tell the light as it shines: at that scale.
+                    let mut shown = ldt.clone();
+                    shown.meta.candela_scale = cd;
                     if let Some(f) = &mut p.figures {
-                        f.saved(&ldt);
+                        f.saved(&shown);
                         msg = format!("{msg}: {}", f.log_line());
                     }
-                    p.ldt = Some(ldt.clone());
+                    p.ldt = Some(shown);
                 }
                 self.install_ldt(0, ldt);
-                // The file's own scale, or the one `--lumens` asks for.
-                let desc = &self.model.state.lights()[0].desc;
-                let cd = gonio_scene::ldt_scale(desc, &self.ldts[0])
-                    .unwrap_or(self.ldts[0].meta.candela_scale);
                 // A save of the painted file ends a pick from the catalogue: the painted light
                 // is back, as it was mounted, and the list is searched for it again.
                 let r = match self.model.catalogue.as_mut().and_then(|c| c.back()) {

@@ -292,6 +292,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         Launch::Scene(p) => session::distribution_files(folder_of(p)),
         Launch::Preview(_) => Vec::new(),
     };
+    // The preview's figures tell the light as it shines: at its scale (`--lumens` included).
+    let mut shown = scene.ldts[0].clone();
+    shown.meta.candela_scale = scene.lights[0].candela_scale;
     let model = Model {
         source_text: state
             .lights()
@@ -325,8 +328,8 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             error: None,
             generation: 0,
             image: None,
-            figures: Some(crate::preview_figures::PanelFigures::new(&scene.ldts[0])),
-            ldt: Some(scene.ldts[0].clone()),
+            figures: Some(crate::preview_figures::PanelFigures::new(&shown)),
+            ldt: Some(shown.clone()),
             show_guide: options.guide,
             guide: None,
         }),
