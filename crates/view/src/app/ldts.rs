@@ -49,6 +49,10 @@ impl App {
                     p.ldt = Some(shown);
                 }
                 self.install_ldt(0, ldt);
+                // The polar diagram in candela as the light shines, too.
+                if let Some(s) = self.model.preview.as_ref().and_then(|p| p.ldt.as_ref()) {
+                    self.model.polar[0] = polar_curves(s);
+                }
                 // A save of the painted file ends a pick from the catalogue: the painted light
                 // is back, as it was mounted, and the list is searched for it again.
                 let r = match self.model.catalogue.as_mut().and_then(|c| c.back()) {

@@ -293,8 +293,11 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         Launch::Preview(_) => Vec::new(),
     };
     // The preview's figures tell the light as it shines: at its scale (`--lumens` included).
-    let mut shown = scene.ldts[0].clone();
-    shown.meta.candela_scale = scene.lights[0].candela_scale;
+    let shown = watched.as_ref().and_then(|_| {
+        let mut ldt = scene.ldts.first()?.clone();
+        ldt.meta.candela_scale = scene.lights.first()?.candela_scale;
+        Some(ldt)
+    });
     let model = Model {
         source_text: state
             .lights()
@@ -328,12 +331,23 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             error: None,
             generation: 0,
             image: None,
-            figures: Some(crate::preview_figures::PanelFigures::new(&shown)),
-            ldt: Some(shown.clone()),
+            figures: shown
+                .as_ref()
+                .map(crate::preview_figures::PanelFigures::new),
+            ldt: shown.clone(),
             show_guide: options.guide,
             guide: None,
         }),
-        polar: scene.ldts.iter().map(polar_curves).collect(),
+        // Layer 0 of a preview in candela as the light shines (`--lumens` included).
+        polar: scene
+            .ldts
+            .iter()
+            .enumerate()
+            .map(|(k, l)| match (k, &shown) {
+                (0, Some(s)) => polar_curves(s),
+                _ => polar_curves(l),
+            })
+            .collect(),
         layer_flux: scene
             .ldts
             .iter()
