@@ -13,7 +13,9 @@
 mod bake;
 pub mod diagram;
 mod error;
+pub mod figures;
 mod formats;
+pub mod guide;
 mod kind;
 pub mod layout;
 
@@ -32,6 +34,8 @@ pub const MAX_SIZE: u32 = 8192;
 
 /// What an LDT says about itself beyond its texels. The same names are used in every format:
 /// `GONIO_CANDELA_SCALE`, `GONIO_SOURCE`, `GONIO_FLUX_LM` (and `GONIO_LAYOUT`, which is implied).
+/// A file may give `GONIO_LUMENS` instead of `GONIO_CANDELA_SCALE`: the scale is then set on
+/// reading so that the texels' flux is those lumens.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Metadata {
     /// Candela for a texel of luminance Y = 1.0; 1.0 when the file does not say.
@@ -240,6 +244,14 @@ impl Ldt {
         self.meta.candela_scale * f64::from(luminance(self.sample_angles(theta, phi)))
     }
 
+    /// The candela scale that makes [`Ldt::flux`] equal `lumens`, or `None` when the texels
+    /// hold no light (or `lumens` is not finite and ≥ 0).
+    pub fn scale_for_lumens(&self, lumens: f64) -> Option<f64> {
+        let per_unit_scale = self.flux() / self.meta.candela_scale;
+        (lumens.is_finite() && lumens >= 0.0 && per_unit_scale > 0.0)
+            .then(|| lumens / per_unit_scale)
+    }
+
     /// Total luminous flux in lumens, integrated from the texels over the sphere.
     ///
     /// In the equidistant polar map a texture area dA covers the solid angle
@@ -247,6 +259,12 @@ impl Ldt {
     /// `candela_scale · Y · 4π²/N² · sin θ/θ` (midpoint rule; the weight falls to zero at the rim,
     /// so the staircase edge of the disc costs almost nothing).
     pub fn flux(&self) -> f64 {
+        self.flux_within(PI)
+    }
+
+    /// The flux, as [`Ldt::flux`] integrates it, of the directions less than `theta_max` from S:
+    /// `flux_within(π/2)` is what a downlight sends below its horizon.
+    pub fn flux_within(&self, theta_max: f64) -> f64 {
         let n = self.size;
         let area = 4.0 * PI * PI / f64::from(n) / f64::from(n);
         let mut sum = 0.0;
@@ -256,7 +274,7 @@ impl Ldt {
             for x in 0..n {
                 let s = layout::texel_centre(x, n);
                 let (theta, _) = angles_from_st(s, t);
-                if theta > PI {
+                if theta > PI || theta >= theta_max {
                     continue;
                 }
                 let y_lum = f64::from(luminance(self.texel(x, y)));

@@ -259,7 +259,8 @@ impl ViewState {
                 LightState {
                     desc: d.clone(),
                     layer,
-                    ldt_candela: scene.ldts.get(layer).map_or(1.0, |x| x.meta.candela_scale),
+                    // The loaded scale: the LDT's own, or the one `lumens` asked for.
+                    ldt_candela: l.candela_scale,
                 }
             })
             .collect();
@@ -365,6 +366,7 @@ pub(crate) mod tests {
                 orient: [1.0, 0.0, 0.0],
                 intensity: 1.0,
                 candela: None,
+                lumens: None,
                 cct_k: Some(3000.0),
                 enabled: true,
                 shadows: true,

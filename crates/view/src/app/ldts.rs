@@ -32,13 +32,27 @@ impl App {
             Outcome::Reloaded => {
                 let ldt = w.value().clone();
                 let generation = w.generation();
-                let msg = format!("reloaded {}", w.path().display());
+                let mut msg = format!("reloaded {}", w.path().display());
+                // The file's own scale, or the one `--lumens` asks for.
+                let desc = &self.model.state.lights()[0].desc;
+                let cd = gonio_scene::ldt_scale(desc, &ldt).unwrap_or(ldt.meta.candela_scale);
                 if let Some(p) = &mut self.model.preview {
                     p.error = None;
                     p.generation = generation;
+                    // The figures and the pointer tell the light as it shines: at that scale.
+                    let mut shown = ldt.clone();
+                    shown.meta.candela_scale = cd;
+                    if let Some(f) = &mut p.figures {
+                        f.saved(&shown);
+                        msg = format!("{msg}: {}", f.log_line());
+                    }
+                    p.ldt = Some(shown);
                 }
                 self.install_ldt(0, ldt);
-                let cd = self.ldts[0].meta.candela_scale;
+                // The polar diagram in candela as the light shines, too.
+                if let Some(s) = self.model.preview.as_ref().and_then(|p| p.ldt.as_ref()) {
+                    self.model.polar[0] = polar_curves(s);
+                }
                 // A save of the painted file ends a pick from the catalogue: the painted light
                 // is back, as it was mounted, and the list is searched for it again.
                 let r = match self.model.catalogue.as_mut().and_then(|c| c.back()) {
@@ -64,6 +78,8 @@ impl App {
             .polar
             .resize_with(layer + 1, || polar_curves(&ldt));
         self.model.polar[layer] = polar_curves(&ldt);
+        self.model.layer_flux.resize(layer + 1, 0.0);
+        self.model.layer_flux[layer] = crate::lumens::flux_per_candela(&ldt);
         let grow = layer >= self.ldts.len();
         self.grid_ldts_stale = true;
         if grow {
