@@ -25,6 +25,8 @@ pub struct GridsPanel {
     pub compute_ms: f64,
     /// From the edit to its results, ms.
     pub latency_ms: f64,
+    /// Whether the latest results include the interreflections.
+    pub interreflections: bool,
     /// Draw the grids over the 3D view.
     pub show: bool,
 }
@@ -85,9 +87,19 @@ pub fn panel(ui: &mut egui::Ui, p: &mut GridsPanel) {
                 )
             };
             ui.small(format!(
-                "maintained, direct light only, exact shadows · {state}"
+                "maintained, {}, exact shadows · {state}",
+                light_of(p)
             ));
         }
+    }
+}
+
+/// What light the panel's figures hold.
+pub fn light_of(p: &GridsPanel) -> &'static str {
+    if p.interreflections {
+        "direct light and interreflections"
+    } else {
+        "direct light only"
     }
 }
 

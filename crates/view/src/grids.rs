@@ -65,6 +65,8 @@ pub struct Computed {
     pub latency: Duration,
     /// The computation alone.
     pub compute_time: Duration,
+    /// Whether the figures include the interreflections (else direct light only).
+    pub interreflections: bool,
 }
 
 /// What the worker publishes: the interreflections of a request first, its grids after them.
@@ -307,6 +309,7 @@ impl Worker {
             results,
             latency: req.sent.elapsed(),
             compute_time: started.elapsed(),
+            interreflections: with_indirect,
         }));
     }
 }
@@ -387,6 +390,8 @@ spacing = 1.0
         w.request(scene.lights.clone(), None, false);
         assert!(w.wait(Duration::from_secs(30)));
         let c = w.latest().unwrap();
+        // No interreflections were asked for (nor made): the panel says direct light only.
+        assert!(!c.interreflections);
         // The centre point is under the light: E = 1000 cd / (2 m)² = 250 lx, by hand.
         let r = &c.results[0];
         assert_eq!(r.lux.len(), 9);

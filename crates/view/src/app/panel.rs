@@ -54,6 +54,7 @@ impl App {
             p.results = Some(c.results.clone());
             p.compute_ms = c.compute_time.as_secs_f64() * 1e3;
             p.latency_ms = c.latency.as_secs_f64() * 1e3;
+            p.interreflections = c.interreflections;
         }
         self.model.grids.pending = w.pending();
     }
