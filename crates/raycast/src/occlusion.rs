@@ -7,8 +7,9 @@
 //! every box along the infinite ray (beyond the luminaire: the ceiling, the roof; beyond the
 //! point: the floor), which for an unblocked ray, the common case, is most of the scene. Boxes
 //! are tested against the segment only, in f32 (the boxes are grown by [`PAD`], far more than
-//! the rounding), and the hit test is our own double-sided Möller–Trumbore in f64, because the
-//! crate's culls back faces and a wall blocks light from either side.
+//! the rounding), and the hit test is the scene crate's double-sided Möller–Trumbore in f64
+//! ([`gonio_scene::ray::ray_triangle`]), because the crate's culls back faces and a wall
+//! blocks light from either side.
 //!
 //! A [`RayCache`] remembers, per light, the triangle that blocked its last ray and tries it
 //! first: neighbouring points in a shadow are mostly blocked by the same triangle, so a ray in
@@ -20,6 +21,7 @@ use bvh::bounding_hierarchy::BHShape;
 use bvh::bvh::{Bvh, BvhNode};
 use glam::{DVec3, Vec3};
 use gonio_scene::Mesh;
+use gonio_scene::ray::ray_triangle;
 use nalgebra::Point3;
 
 /// How far the boxes are grown, metres: an axis-aligned triangle has a flat box, which an f32
@@ -78,25 +80,7 @@ impl Triangle {
     /// [`Triangle::hit`] with the barycentric coordinates (u along `e1`, v along `e2`) of the
     /// point met and whether the ray arrives at the front (the side `e1 × e2` faces).
     fn intersect(&self, o: DVec3, dir: DVec3) -> Option<(f64, f64, f64, bool)> {
-        let (e1, e2) = (self.e1, self.e2);
-        let p = dir.cross(e2);
-        let det = e1.dot(p);
-        if det.abs() < 1e-14 {
-            return None;
-        }
-        let inv = 1.0 / det;
-        let s = o - self.a;
-        let u = s.dot(p) * inv;
-        if !(0.0..=1.0).contains(&u) {
-            return None;
-        }
-        let q = s.cross(e1);
-        let v = dir.dot(q) * inv;
-        if v < 0.0 || u + v > 1.0 {
-            return None;
-        }
-        // det = −dir · (e1 × e2): positive when the ray runs against the front normal.
-        Some((e2.dot(q) * inv, u, v, det > 0.0))
+        ray_triangle(o, dir, self.a, self.e1, self.e2)
     }
 }
 

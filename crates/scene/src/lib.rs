@@ -4,7 +4,8 @@
 //! (`gonio-radiosity`) and the calculation grids (`gonio-calc`) all work on the [`Scene`] this
 //! crate loads; only the first needs wgpu, so the other three build without it.
 //!
-//! - [`desc`]: the scene file (TOML) → a validated [`SceneDesc`], errors naming file/line/key.
+//! - [`desc`]: the scene file (TOML) → a validated [`SceneDesc`], errors naming file/line/key;
+//!   its `[[array]]` tables become lights where [`arrangement`] puts them.
 //! - [`Scene::load`]: the description plus merged geometry ([`mesh`]) and the light
 //!   distributions ([`ldt`]), read through an [`AssetReader`] (the library never touches the
 //!   file system); [`budget`] refuses a scene whose distributions could not fit a GPU before any
@@ -12,10 +13,12 @@
 //! - [`Light`]: a luminaire's live state, what the viewer edits and the renderer uploads.
 //! - [`Camera`]: the documented camera model, shared by the GPU and CPU checks.
 //! - [`white`]: `white(cct)` from Planck's law and the CIE 1931 observer.
+//! - [`ray`]: the one ray/triangle test (Möller–Trumbore) gonio's rays share.
 //! - [`IndirectMap`]: where interreflected light lies on the triangles.
 //! - [`HdrImage`], [`auto_ev100`], [`false_colour`], [`encode_png`], [`encode_exr`]: the
 //!   images a render reads back, the one exposure policy, lux legends and the encoders.
 
+pub mod arrangement;
 mod assets;
 pub mod budget;
 mod camera;
@@ -30,14 +33,15 @@ pub mod ldt;
 mod load;
 pub mod mesh;
 mod output;
+pub mod ray;
 
 pub use assets::{AssetReader, MemoryAssets, normalise, sibling};
 pub use camera::{Basis, Camera, NEAR_M};
 pub use colour::{CCT_MAX_K, CCT_MIN_K, luminance, white};
 pub use desc::{
-    DEFAULT_CULL_LUX, DEFAULT_CULL_RELATIVE, DEFAULT_LDT_SIZE, Exposure, IndirectDesc, LightDesc,
-    LightSource, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve, Transform,
-    default_orient, orthogonalise, parse_scene,
+    ArrayDesc, ArrayKind, ArrayMember, DEFAULT_CULL_LUX, DEFAULT_CULL_RELATIVE, DEFAULT_LDT_SIZE,
+    Exposure, Height, IndirectDesc, LightDesc, LightSource, MAX_LIGHTS, ModelDesc, RenderSettings,
+    SceneDesc, Shading, ToneCurve, Transform, default_orient, orthogonalise, parse_scene,
 };
 pub use error::{Error, Location};
 pub use exposure::{auto_ev100, ev100_of, exposure_scale};

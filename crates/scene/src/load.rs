@@ -131,7 +131,7 @@ impl Scene {
     /// As [`Scene::from_desc_cached`], telling `progress` of each file before it is read (and
     /// parsed or baked), so that a front end can show a long load; the library never prints.
     pub fn from_desc_observed(
-        desc: SceneDesc,
+        mut desc: SceneDesc,
         file: &str,
         assets: &dyn AssetReader,
         cache: &mut BakeCache,
@@ -178,6 +178,7 @@ impl Scene {
                 .map_err(|e| missing("model", format!("model[{i}].path"), m.location, &path, e))?;
             warnings.extend(mesh.add_obj(&bytes, &path, &m.transform, assets)?);
         }
+        crate::desc::lift_to_ceilings(&mut desc, &mesh, file)?;
 
         let mut ldts: Vec<Ldt> = Vec::new();
         let mut by_path: HashMap<PathBuf, usize> = HashMap::new();
@@ -193,7 +194,7 @@ impl Scene {
                         of: distinct.len(),
                         path: &path,
                     });
-                    let key = format!("light[{i}].{}", l.source.key());
+                    let key = format!("{}.{}", desc.light_table(i), l.source.key());
                     let bytes = assets
                         .read(&path)
                         .map_err(|e| missing("file", key.clone(), l.location, &path, e))?;

@@ -369,6 +369,7 @@ pub(crate) mod tests {
                 enabled: true,
                 shadows: true,
                 location: None,
+                member: None,
             },
             layer,
             ldt_candela: 900.0,

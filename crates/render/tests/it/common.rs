@@ -100,6 +100,7 @@ pub fn scene(mesh: Mesh, ldts: Vec<Ldt>, lights: Vec<Light>, camera: Camera, siz
         },
         models: vec![],
         lights: vec![],
+        arrays: vec![],
         indirect: Default::default(),
     };
     Scene {

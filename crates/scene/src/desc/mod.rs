@@ -50,18 +50,38 @@
 //! cct_k = 3000                  # optional
 //! enabled = true
 //! shadows = true                # optional: false = this light is not occluded
+//!
+//! [[array]]                     # many lights as one: see the `array` module
+//! name = "downlights"           # members downlights-1 … downlights-12, row by row
+//! photometry = "downlight.ies"
+//! kind = "field"                # or "line" (from, to, count), "circle" (centre, radius, count)
+//! rows = 3                      # along z
+//! columns = 4                   # along x
+//! min = [-3.0, -2.0]            # x, z
+//! max = [3.0, 2.0]
+//! height = 2.8                  # or "ceiling" (search_from, ceiling_offset)
 //! ```
 
+mod array;
 mod check;
 mod parse;
 #[cfg(test)]
 mod tests;
 
+pub use array::{ArrayDesc, ArrayKind, ArrayMember, Height, lift_to_ceilings};
 pub use check::{MakeError, SpanCheck};
 pub use parse::parse_scene;
 
 use crate::camera::Camera;
 use crate::error::{Error, Location};
+
+/// The most lights a scene may hold, its `[[light]]` tables and every `[[array]]`'s members
+/// together. The GPU would take far more (48 bytes a light; 2.7 million fit the 128 MiB storage
+/// binding every adapter offers), but every light costs each calculation point a ray and each
+/// interreflection solve a pass: ten thousand, twenty-five times the office floor gonio is
+/// measured on, is a building's storey, and a typo such as `rows = 1000` is caught before it
+/// becomes a million lights.
+pub const MAX_LIGHTS: usize = 10_000;
 
 /// Largest image side we accept, in pixels (the common GPU texture limit).
 pub const MAX_IMAGE_SIDE: u32 = 8192;
@@ -371,6 +391,8 @@ pub struct LightDesc {
     pub shadows: bool,
     /// Where the source path is written, for errors found when the file is read.
     pub location: Option<Location>,
+    /// The `[[array]]` this light is a member of, `None` for a `[[light]]` table.
+    pub member: Option<ArrayMember>,
 }
 
 /// A parsed and validated scene file.
@@ -382,10 +404,24 @@ pub struct SceneDesc {
     pub render: RenderSettings,
     /// Models, in file order.
     pub models: Vec<ModelDesc>,
-    /// Lights, in file order.
+    /// Lights: the `[[light]]` tables in file order, then every `[[array]]`'s members (arrays
+    /// in file order, each's members in order).
     pub lights: Vec<LightDesc>,
+    /// The `[[array]]` tables, in file order (their members are in `lights`).
+    pub arrays: Vec<ArrayDesc>,
     /// How interreflections are computed.
     pub indirect: IndirectDesc,
+}
+
+impl SceneDesc {
+    /// The table light `i` is written in, for error keys: `light[i]`, or `array[a]` for a
+    /// member of array a.
+    pub fn light_table(&self, i: usize) -> String {
+        match self.lights.get(i).and_then(|l| l.member) {
+            Some(m) => format!("array[{}]", m.array),
+            None => format!("light[{i}]"),
+        }
+    }
 }
 
 /// `o` made orthogonal to the unit vector `aim` and normalised, or `None` if they are parallel.

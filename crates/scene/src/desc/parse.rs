@@ -19,6 +19,8 @@ struct RawScene {
     model: Vec<RawModel>,
     #[serde(default)]
     light: Vec<RawLight>,
+    #[serde(default)]
+    array: Vec<super::array::RawArray>,
     #[serde(rename = "grid")] // [[grid]] calculation surfaces: read and checked by gonio-calc
     _grid: Option<serde::de::IgnoredAny>,
     indirect: Option<RawIndirect>,
@@ -94,7 +96,7 @@ struct RawLight {
 }
 
 /// Checks values and builds errors that point into the scene text.
-type Ctx<'a> = SpanCheck<'a, Error>;
+pub(super) type Ctx<'a> = SpanCheck<'a, Error>;
 
 fn scene_error(file: String, location: Location, key: String, message: String) -> Error {
     Error::Scene {
@@ -107,7 +109,7 @@ fn scene_error(file: String, location: Location, key: String, message: String) -
 
 /// The scene's own checks on top of the shared ones.
 impl Ctx<'_> {
-    fn direction(&self, v: &Spanned<[f64; 3]>, key: &str) -> Result<[f64; 3], Error> {
+    pub(super) fn direction(&self, v: &Spanned<[f64; 3]>, key: &str) -> Result<[f64; 3], Error> {
         let a = self.finite(v, key)?;
         let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         if len < 1e-9 {
@@ -120,7 +122,13 @@ impl Ctx<'_> {
         Ok(a.map(|c| c / len))
     }
 
-    fn integer(&self, v: &Spanned<i64>, key: &str, lo: i64, hi: i64) -> Result<u32, Error> {
+    pub(super) fn integer(
+        &self,
+        v: &Spanned<i64>,
+        key: &str,
+        lo: i64,
+        hi: i64,
+    ) -> Result<u32, Error> {
         let x = *v.get_ref();
         if x < lo || x > hi {
             return Err(self.err(
@@ -342,10 +350,72 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             }
             None => format!("light-{}", i + 1),
         };
+        if i >= MAX_LIGHTS {
+            return Err(cx.err(
+                l.position.span().start,
+                format!("light[{i}]"),
+                format!("more than {MAX_LIGHTS} lights, the most a scene may hold"),
+            ));
+        }
+        let keys = LightKeys {
+            ldt: &l.ldt,
+            ies: &l.ies,
+            photometry: &l.photometry,
+            aim: Some(&l.aim),
+            orient: &l.orient,
+            intensity: &l.intensity,
+            candela: &l.candela,
+            cct_k: &l.cct_k,
+            enabled: l.enabled,
+            shadows: l.shadows,
+        };
+        let position = cx.finite(&l.position, &key("position"))?;
+        let at = l.position.span().start;
+        lights.push(keys.light(&cx, &format!("light[{i}]"), at, name, position)?);
+    }
+    let arrays = super::array::parse_arrays(&cx, &raw.array, &mut lights)?;
+
+    Ok(SceneDesc {
+        indirect,
+        camera,
+        render,
+        models,
+        lights,
+        arrays,
+    })
+}
+
+/// The keys a `[[light]]` and an `[[array]]` share, borrowed from either's raw table.
+pub(super) struct LightKeys<'a> {
+    pub ldt: &'a Option<Spanned<String>>,
+    pub ies: &'a Option<Spanned<String>>,
+    pub photometry: &'a Option<Spanned<String>>,
+    /// `None`: straight down.
+    pub aim: Option<&'a Spanned<[f64; 3]>>,
+    pub orient: &'a Option<Spanned<[f64; 3]>>,
+    pub intensity: &'a Option<Spanned<f64>>,
+    pub candela: &'a Option<Spanned<f64>>,
+    pub cct_k: &'a Option<Spanned<f64>>,
+    pub enabled: Option<bool>,
+    pub shadows: Option<bool>,
+}
+
+impl LightKeys<'_> {
+    /// The keys checked into a light called `name` at `position`. `table` names the table in
+    /// errors (`light[3]`, `array[1]`); `at` is where a missing source is reported.
+    pub(super) fn light(
+        &self,
+        cx: &Ctx<'_>,
+        table: &str,
+        at: usize,
+        name: String,
+        position: [f64; 3],
+    ) -> Result<LightDesc, Error> {
+        let key = |k: &str| format!("{table}.{k}");
         let given: Vec<(&str, &Spanned<String>)> = [
-            ("ldt", &l.ldt),
-            ("ies", &l.ies),
-            ("photometry", &l.photometry),
+            ("ldt", self.ldt),
+            ("ies", self.ies),
+            ("photometry", self.photometry),
         ]
         .into_iter()
         .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
@@ -356,8 +426,8 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             [(_, p)] => (LightSource::Photometry(p.get_ref().clone()), p.span()),
             [] => {
                 return Err(cx.err(
-                    l.position.span().start,
-                    format!("light[{i}]"),
+                    at,
+                    table,
                     "missing key: ldt = \"….hdr\" (an LDT image) or photometry = \"….ies\" / \"….ldt\" (IES or EULUMDAT)",
                 ));
             }
@@ -369,9 +439,11 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
                 ));
             }
         };
-        let position = cx.finite(&l.position, &key("position"))?;
-        let aim = cx.direction(&l.aim, &key("aim"))?;
-        let orient = match &l.orient {
+        let aim = match self.aim {
+            Some(a) => cx.direction(a, &key("aim"))?,
+            None => [0.0, -1.0, 0.0],
+        };
+        let orient = match self.orient {
             Some(o) => {
                 let o_unit = cx.direction(o, &key("orient"))?;
                 orthogonalise(aim, o_unit).ok_or_else(|| {
@@ -384,15 +456,15 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             }
             None => default_orient(aim),
         };
-        let intensity = match &l.intensity {
+        let intensity = match self.intensity {
             Some(v) => cx.number(v, &key("intensity"), |x| x >= 0.0, "a factor ≥ 0")?,
             None => 1.0,
         };
-        let candela = match &l.candela {
+        let candela = match self.candela {
             Some(v) => Some(cx.number(v, &key("candela"), |x| x > 0.0, "candela > 0")?),
             None => None,
         };
-        let cct_k = match &l.cct_k {
+        let cct_k = match self.cct_k {
             Some(v) => Some(cx.number(
                 v,
                 &key("cct_k"),
@@ -401,7 +473,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             )?),
             None => None,
         };
-        lights.push(LightDesc {
+        Ok(LightDesc {
             name,
             source,
             position,
@@ -410,17 +482,10 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
             intensity,
             candela,
             cct_k,
-            enabled: l.enabled.unwrap_or(true),
-            shadows: l.shadows.unwrap_or(true),
-            location: Some(Location::from_offset(text, src_span.start)),
-        });
+            enabled: self.enabled.unwrap_or(true),
+            shadows: self.shadows.unwrap_or(true),
+            location: Some(Location::from_offset(cx.text, src_span.start)),
+            member: None,
+        })
     }
-
-    Ok(SceneDesc {
-        indirect,
-        camera,
-        render,
-        models,
-        lights,
-    })
 }

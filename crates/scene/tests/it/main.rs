@@ -1,3 +1,5 @@
-//! The scene model's integration tests: the scene-file fixtures, loaded without a GPU.
+//! The scene model's integration tests: the scene-file fixtures and `[[array]]` expansion,
+//! loaded without a GPU.
 
+mod arrays;
 mod scene_files;
