@@ -1,10 +1,11 @@
 //! gonio-calc's integration tests, one binary: grid parsing and the spacing rule, the
 //! illuminance against hand computation and against the photometry, statistics,
-//! and the grid plot.
+//! the grid plot, and arrays computing as their lights written out.
 
 use gonio_calc::{Grid, Occluder, compute, parse_grids};
 use gonio_scene::{MemoryAssets, Scene};
 
+mod arrays;
 mod grids;
 mod illuminance;
 mod plot;
