@@ -13,6 +13,11 @@ fn scene(table: &str) -> String {
     )
 }
 
+/// An `[[array]]` called `name` of isotropic lights, with `keys`.
+fn array(name: &str, keys: &str) -> String {
+    format!("[[array]]\nname = \"{name}\"\nies = \"x.ies\"\n{keys}\n")
+}
+
 #[track_caller]
 fn assert_at(got: [f64; 3], want: [f64; 3], what: &str) {
     for k in 0..3 {
@@ -25,11 +30,9 @@ fn assert_at(got: [f64; 3], want: [f64; 3], what: &str) {
 
 #[test]
 fn a_3_by_4_field_puts_each_member_at_the_centre_of_its_cell_row_by_row() {
-    let text = scene(
-        r#"[[array]]
-name = "downlights"
-photometry = "downlight.ies"
-kind = "field"
+    let text = scene(&array(
+        "downlights",
+        r#"kind = "field"
 rows = 3
 columns = 4
 min = [-3.0, -2.0]
@@ -39,7 +42,7 @@ intensity = 0.5
 cct_k = 3000
 enabled = false
 "#,
-    );
+    ));
     let desc = parse_scene(&text, "s.toml").unwrap();
     assert_eq!(desc.lights.len(), 13);
     assert_eq!(desc.arrays.len(), 1);
@@ -52,7 +55,7 @@ enabled = false
         assert_eq!(l.name, format!("downlights-{}", k + 1));
         assert_eq!(l.member, Some(ArrayMember { array: 0, index: k }));
         assert_at(l.position, [xs[c], 2.8, zs[r]], &l.name);
-        assert_eq!(l.source.path(), "downlight.ies");
+        assert_eq!(l.source.path(), "x.ies");
         assert_eq!(
             (l.intensity, l.cct_k, l.enabled),
             (0.5, Some(3000.0), false)
@@ -67,23 +70,26 @@ enabled = false
 #[test]
 fn a_line_spaces_its_members_evenly_from_end_to_end_and_one_member_stands_at_the_midpoint() {
     let text = scene(
-        r#"[[array]]
-name = "track"
-ies = "x.ies"
-kind = "line"
+        &[
+            array(
+                "track",
+                r#"kind = "line"
 from = [0.0, 2.5, -1.0]
 to = [3.0, 2.5, 2.0]
 count = 4
 aim = [1.0, 0.0, 0.0]
-
-[[array]]
-name = "one"
-ies = "x.ies"
-kind = "line"
+"#,
+            ),
+            array(
+                "one",
+                r#"kind = "line"
 from = [0.0, 2.0, 0.0]
 to = [3.0, 3.0, 1.0]
 count = 1
 "#,
+            ),
+        ]
+        .concat(),
     );
     let desc = parse_scene(&text, "s.toml").unwrap();
     let want = [
@@ -106,17 +112,15 @@ count = 1
 
 #[test]
 fn a_circle_starts_on_the_plus_x_side_and_turns_toward_plus_z() {
-    let text = scene(
-        r#"[[array]]
-name = "ring"
-ies = "x.ies"
-kind = "circle"
+    let text = scene(&array(
+        "ring",
+        r#"kind = "circle"
 centre = [1.0, -1.0]
 radius = 2.0
 count = 6
 height = 3
 "#,
-    );
+    ));
     let desc = parse_scene(&text, "s.toml").unwrap();
     // 60° steps: cos 60° = 0.5, sin 60° = 0.866025404; radius 2.
     let want = [
@@ -150,25 +154,23 @@ fn sloped(array: &str) -> Result<Scene, Error> {
     Scene::load(&text, "sloped.toml", &assets)
 }
 
+/// A field of two cells over x −2…`max_x`, z −1…1, lifted onto the ceiling, with `extra` keys.
+fn ceiling_pair(name: &str, max_x: f64, extra: &str) -> String {
+    array(
+        name,
+        &format!(
+            "kind = \"field\"\nrows = 1\ncolumns = 2\nmin = [-2.0, -1.0]\nmax = [{max_x}, 1.0]\n\
+             height = \"ceiling\"\n{extra}\n"
+        ),
+    )
+}
+
 const ISOTROPIC: &str =
     "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 1 1 2 0 0 0\n1 1 0\n0 90 180\n0\n100 100 100\n";
 
 #[test]
 fn a_ceiling_array_lands_on_a_sloped_ceiling_where_a_ray_cast_by_hand_meets_it() {
-    let scene = sloped(
-        r#"[[array]]
-name = "up"
-ies = "x.ies"
-kind = "field"
-rows = 1
-columns = 2
-min = [-2.0, -1.0]
-max = [2.0, 1.0]
-height = "ceiling"
-ceiling_offset = 0.05
-"#,
-    )
-    .unwrap();
+    let scene = sloped(&ceiling_pair("up", 2.0, "ceiling_offset = 0.05")).unwrap();
     // Cells centred at x = −1 and x = 1 (z = 0), above the table: the search starts 2 m above
     // the floor, past the table top, and meets the ceiling at 2.6 ∓ 0.2; the centres hang 5 cm
     // below it.
@@ -179,18 +181,16 @@ ceiling_offset = 0.05
 
 #[test]
 fn a_search_that_starts_below_the_table_lands_on_the_table() {
-    let scene = sloped(
-        r#"[[array]]
-name = "low"
-ies = "x.ies"
-kind = "circle"
+    let scene = sloped(&array(
+        "low",
+        r#"kind = "circle"
 centre = [0.0, 0.0]
 radius = 1.0
 count = 2
 height = "ceiling"
 search_from = 0.5
 "#,
-    )
+    ))
     .unwrap();
     assert_at(scene.lights[0].position, [1.0, 0.75, 0.0], "low-1");
     assert_at(scene.lights[1].position, [-1.0, 0.75, 0.0], "low-2");
@@ -198,19 +198,7 @@ search_from = 0.5
 
 #[test]
 fn a_ceiling_member_with_nothing_above_it_is_an_error_naming_the_array_and_the_member() {
-    let e = sloped(
-        r#"[[array]]
-name = "out"
-ies = "x.ies"
-kind = "field"
-rows = 1
-columns = 2
-min = [-2.0, -1.0]
-max = [6.0, 1.0]
-height = "ceiling"
-"#,
-    )
-    .unwrap_err();
+    let e = sloped(&ceiling_pair("out", 6.0, "")).unwrap_err();
     // Cells at x = 0 (under the ceiling) and x = 4 (beyond it).
     match &e {
         Error::Scene {
