@@ -272,6 +272,23 @@ fn per_light_json(scene: &Scene, r: &GridResult) -> Value {
         .collect()
 }
 
+/// Every light after the arrays are expanded: its name, position and the `[[array]]` it is a
+/// member of (`null` for a `[[light]]` table).
+fn luminaires_json(scene: &Scene) -> Value {
+    scene
+        .lights
+        .iter()
+        .zip(&scene.desc.lights)
+        .map(|(l, d)| {
+            json!({
+                "name": l.name,
+                "position": l.position,
+                "array": d.member.map(|m| scene.desc.arrays[m.array].name.as_str()),
+            })
+        })
+        .collect()
+}
+
 /// Everything one report shows.
 struct Report<'a> {
     file: &'a str,
@@ -339,6 +356,7 @@ impl Report<'_> {
             },
             "lights": scene.lights.len(),
             "lights_on": scene.lights.iter().filter(|l| l.enabled).count(),
+            "luminaires": luminaires_json(scene),
             "triangles": self.triangles,
             "pass": any.then(|| results.iter().all(|r| r.pass != Some(false))),
             "grids": grids,

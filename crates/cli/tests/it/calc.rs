@@ -204,8 +204,38 @@ fn csv_writes_one_file_per_grid() {
     assert_eq!(middle[5], middle[6]);
 }
 
+/// Two more isotropic lights, an `[[array]]` line at z = 1 from x = −2 to x = 2.
+const PAIR: &str = "[[array]]\nname = \"pair\"\nies = \"iso.ies\"\nkind = \"line\"\n\
+                    from = [-2.0, 2.0, 1.0]\nto = [2.0, 2.0, 1.0]\ncount = 2\n\n";
+
 #[test]
-fn bad_grids_and_scenes_without_grids_are_bad_input() {
+fn json_lists_every_luminaire_after_the_arrays_are_expanded_and_they_all_light() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(dir.path(), &format!("{PAIR}{CENTRE}"));
+    let o = calc(&[path.to_str().unwrap(), "--json", "--direct-only"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        v["luminaires"],
+        serde_json::json!([
+            {"name": "iso", "position": [0.0, 2.0, 0.0], "array": null},
+            {"name": "spare", "position": [1.0, 2.0, 0.0], "array": null},
+            {"name": "pair-1", "position": [-2.0, 2.0, 1.0], "array": "pair"},
+            {"name": "pair-2", "position": [2.0, 2.0, 1.0], "array": "pair"},
+        ])
+    );
+    assert_eq!(v["lights"], serde_json::json!(4));
+    // At the origin: 1000 cd / 2² = 250 lx from iso, and from each member d = √(2² + 2² + 1²)
+    // = 3 m, cos ε = 2/3: 1000 · (2/3) / 9 = 74.074 lx; maintained × 0.8: 318.519 lx.
+    let e = num(&v["grids"][0]["e_avg"]);
+    assert!(
+        (e - 0.8 * (250.0 + 2.0 * 1000.0 * 2.0 / 27.0)).abs() < 0.3,
+        "{e}"
+    );
+}
+
+#[test]
+fn bad_grids_and_arrays_and_scenes_without_grids_are_bad_input() {
     let dir = tempfile::tempdir().unwrap();
     let path = scene(
         dir.path(),
@@ -216,6 +246,17 @@ fn bad_grids_and_scenes_without_grids_are_bad_input() {
     // The grid starts on line 21 of the scene file; spacing is its fifth line.
     assert!(
         stderr(&o).contains("room.toml:25:11: grid[0].spacing:"),
+        "{}",
+        stderr(&o)
+    );
+    // An array with no members: its count is the seventh line of the table on line 21.
+    let empty = PAIR.replace("count = 2", "count = 0");
+    let o = calc(&[scene(dir.path(), &format!("{empty}{CENTRE}"))
+        .to_str()
+        .unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("room.toml:27:9: array[0].count:"),
         "{}",
         stderr(&o)
     );
