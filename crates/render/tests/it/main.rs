@@ -2,6 +2,7 @@
 //!
 //! GPU tests run on whatever adapter `WGPU_BACKEND` selects (lavapipe in CI); `wgsl` needs none.
 
+mod arrays;
 mod clusters;
 mod common;
 mod device;
