@@ -149,18 +149,24 @@ pub fn guide_texture(ctx: &egui::Context) -> Option<egui::TextureHandle> {
     Some(ctx.load_texture("ldt-guide", img, egui::TextureOptions::LINEAR))
 }
 
-/// The preview's LDT image (with the guide over it when asked), the pointer's θ, φ and candela
-/// under it, and the figures of the latest save.
-pub fn panel(ui: &mut egui::Ui, p: &crate::ui::PreviewPanel, img: &egui::TextureHandle) {
+/// The preview's LDT image `img` (with `guide` over it when asked), the pointer's θ, φ and
+/// candela under it (read from `ldt`, the LDT shown), and the `figures` of the latest save.
+pub fn panel(
+    ui: &mut egui::Ui,
+    img: &egui::TextureHandle,
+    guide: Option<&egui::TextureHandle>,
+    ldt: Option<&Ldt>,
+    figures: Option<&PanelFigures>,
+) {
     let resp = ui.add(
         egui::Image::new((img.id(), egui::Vec2::splat(IMAGE_SIDE))).sense(egui::Sense::hover()),
     );
-    if let Some(g) = &p.guide {
+    if let Some(g) = guide {
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         ui.painter()
             .image(g.id(), resp.rect, uv, egui::Color32::WHITE);
     }
-    let pointed = resp.hover_pos().zip(p.ldt.as_ref()).and_then(|(pos, ldt)| {
+    let pointed = resp.hover_pos().zip(ldt).and_then(|(pos, ldt)| {
         let r = resp.rect;
         let (u, v) = (
             (pos.x - r.left()) / r.width(),
@@ -172,7 +178,7 @@ pub fn panel(ui: &mut egui::Ui, p: &crate::ui::PreviewPanel, img: &egui::Texture
         Some((t, ph, cd)) => format!("pointer: θ {t:.1}°, φ {ph:.1}°, {cd:.1} cd"),
         None => "pointer: over the image for θ, φ, cd".into(),
     });
-    if let Some(f) = &p.figures {
+    if let Some(f) = figures {
         egui::Grid::new("preview-figures")
             .num_columns(3)
             .show(ui, |ui| {

@@ -426,7 +426,13 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
             );
         }
         if let Some(img) = &p.image {
-            crate::preview_figures::panel(ui, p, img);
+            crate::preview_figures::panel(
+                ui,
+                img,
+                p.guide.as_ref(),
+                p.ldt.as_ref(),
+                p.figures.as_ref(),
+            );
         }
         if let Some(c) = m.polar.first() {
             polar_plot(ui, c, 200.0);

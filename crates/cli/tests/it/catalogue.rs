@@ -43,18 +43,23 @@ fn index(dir: &Path, out: &Path) -> serde_json::Value {
     ]))
 }
 
-/// The file names of every row, through a search that keeps them all.
-fn rows(cat: &Path, like: &Path) -> Vec<String> {
-    let v = json(&gonio(&[
+/// `gonio catalogue search CAT --like LIKE -n N --json`, parsed.
+fn search(cat: &Path, like: &Path, n: usize) -> serde_json::Value {
+    json(&gonio(&[
         "catalogue",
         "search",
         cat.to_str().unwrap(),
         "--like",
         like.to_str().unwrap(),
         "-n",
-        "100",
+        &n.to_string(),
         "--json",
-    ]));
+    ]))
+}
+
+/// The file names of every row, through a search that keeps them all.
+fn rows(cat: &Path, like: &Path) -> Vec<String> {
+    let v = search(cat, like, 100);
     let mut names: Vec<String> = v["hits"]
         .as_array()
         .unwrap()
@@ -178,16 +183,7 @@ fn a_reindex_after_deleting_changing_and_adding_leaves_exactly_the_right_rows() 
     assert_eq!(rows(&cat, &query), ["b.ies", "c.ies", "d.ies"]);
     // b's row is the new b: it finds itself at distance ~0 and states the new watts.
     let new_b = lights.join("b.ies");
-    let v = json(&gonio(&[
-        "catalogue",
-        "search",
-        cat.to_str().unwrap(),
-        "--like",
-        new_b.to_str().unwrap(),
-        "-n",
-        "1",
-        "--json",
-    ]));
+    let v = search(&cat, &new_b, 1);
     let hit = &v["hits"][0];
     assert!(hit["path"].as_str().unwrap().ends_with("b.ies"), "{v}");
     assert!(hit["distance"].as_f64().unwrap() < 1e-3, "{v}");

@@ -399,19 +399,26 @@ fn shadow_maps_are_rendered_again_only_when_a_light_moves() {
     assert_eq!(gpu.shadow_faces_rendered(), 0);
 }
 
-#[test]
-fn two_hundred_and_fifty_six_shadowed_lights_fit_the_budget_and_render() {
-    // 256 isotropic lights under a 16 × 16 grid, 2.5 m up, over a floor with a slab at 0.7 m.
+/// `n` × `n` isotropic 10 cd lights (one shared LDT) `pitch` metres apart, centred, 2.5 m up,
+/// over a floor with a 1 m slab at 0.7 m, seen from above in a 48 px image.
+fn lights_over_a_slab(n: usize, pitch: f64) -> Scene {
     let mut mesh = floor();
     cuboid(&mut mesh, [-0.5, 0.7, -0.5], [0.5, 0.75, 0.5]);
     let ones = Ldt::new(16, vec![[1.0; 3]; 256], Default::default()).unwrap();
-    let lights: Vec<Light> = (0..256)
+    let half = (n - 1) as f64 * pitch / 2.0;
+    let lights: Vec<Light> = (0..n * n)
         .map(|k| {
-            let (x, z) = ((k % 16) as f64 * 0.5 - 3.75, (k / 16) as f64 * 0.5 - 3.75);
+            let (x, z) = ((k % n) as f64 * pitch - half, (k / n) as f64 * pitch - half);
             downlight(&format!("l{k}"), [x, 2.5, z], 10.0)
         })
         .collect();
-    let mut scene = scene(mesh, vec![ones], lights, top_camera(3.0, 90.0), 48);
+    scene(mesh, vec![ones], lights, top_camera(3.0, 90.0), 48)
+}
+
+#[test]
+fn two_hundred_and_fifty_six_shadowed_lights_fit_the_budget_and_render() {
+    // 256 isotropic lights under a 16 × 16 grid, 2.5 m up, over a floor with a slab at 0.7 m.
+    let mut scene = lights_over_a_slab(16, 0.5);
     // The default budget (512 MiB, 2^27 texels) holds 256 cubes at 256² (2^26.6), not at 512²
     // (1.5 GiB): the 28 first (equal intensities: the earlier light wins) keep 512², since
     // 28 · 6 · 512² + 228 · 6 · 256² ≤ 2^27 < 29 · 6 · 512² + 227 · 6 · 256².
@@ -552,16 +559,7 @@ fn four_thousand_and_ninety_six_lights_render_with_the_default_shadow_settings()
     // texels). At 128² all would take 3 · 2^27 texels; halving the last x to 64² saves 73,728
     // each, and 402,653,184 − 73,728 · x ≤ 2^27 first holds at x = 3,641: 455 lights at 128².
     // The image is tiny (48 × 27): every pixel shades 4,096 lights.
-    let mut mesh = floor();
-    cuboid(&mut mesh, [-0.5, 0.7, -0.5], [0.5, 0.75, 0.5]);
-    let ones = Ldt::new(16, vec![[1.0; 3]; 256], Default::default()).unwrap();
-    let lights: Vec<Light> = (0..4096)
-        .map(|k| {
-            let (x, z) = ((k % 64) as f64 * 0.3 - 9.45, (k / 64) as f64 * 0.3 - 9.45);
-            downlight(&format!("l{k}"), [x, 2.5, z], 10.0)
-        })
-        .collect();
-    let scene = scene(mesh, vec![ones], lights, top_camera(3.0, 90.0), 48);
+    let scene = lights_over_a_slab(64, 0.3);
     let defaults = RenderSettings::default();
     assert!(defaults.shadows);
     assert_eq!(
