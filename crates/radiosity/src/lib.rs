@@ -279,6 +279,65 @@ impl Indirect {
         self.keys.truncate(n);
     }
 
+    /// Moves the solutions so that each of `lights` has the one made for its state wherever
+    /// the list had it, when lights were deleted, copied or brought back in the middle of the
+    /// list (a viewer's edits): then only lights no solution was made for are
+    /// [`Indirect::stale`], not every light after the change. A light with none gets a
+    /// placeholder that [`Indirect::stale`] reports.
+    pub fn follow(&mut self, lights: &[Light]) {
+        let want: Vec<u64> = lights.iter().map(light_key).collect();
+        if want.len() <= self.keys.len() && want.iter().zip(&self.keys).all(|(a, b)| a == b) {
+            return;
+        }
+        let old_keys = std::mem::take(&mut self.keys);
+        let mut old: Vec<Option<(LightSolution, Vec<[f32; 4]>)>> =
+            std::mem::take(&mut self.solutions)
+                .into_iter()
+                .zip(std::mem::take(&mut self.points))
+                .map(Some)
+                .collect();
+        // First the exact matches (in place where possible), then placeholders from what is left.
+        let mut from: Vec<Option<usize>> = vec![None; want.len()];
+        for (k, key) in want.iter().enumerate() {
+            if old_keys.get(k) == Some(key) {
+                from[k] = Some(k);
+            }
+        }
+        let mut used: Vec<bool> = (0..old.len()).map(|j| from.contains(&Some(j))).collect();
+        for (k, key) in want.iter().enumerate() {
+            if from[k].is_none()
+                && let Some(j) = (0..old.len()).find(|&j| !used[j] && old_keys[j] == *key)
+            {
+                from[k] = Some(j);
+                used[j] = true;
+            }
+        }
+        let mut first: Option<usize> = None;
+        for (k, key) in want.iter().enumerate() {
+            let entry = match from[k] {
+                Some(j) => old[j].take().map(|e| (e, *key)),
+                None => None,
+            };
+            let entry = entry.or_else(|| {
+                // A copy of a light already placed shares its solution.
+                if let Some(n) = (0..self.keys.len()).find(|&n| self.keys[n] == *key) {
+                    return Some(((self.solutions[n].clone(), self.points[n].clone()), *key));
+                }
+                let spare = (0..old.len()).find(|&j| !used[j] && old[j].is_some());
+                let e = match spare {
+                    Some(j) => old[j].take(),
+                    None => first.map(|n| (self.solutions[n].clone(), self.points[n].clone())),
+                };
+                e.map(|e| (e, !*key))
+            });
+            let Some(((s, p), key)) = entry else { break };
+            first.get_or_insert(k);
+            self.solutions.push(s);
+            self.points.push(p);
+            self.keys.push(key);
+        }
+    }
+
     /// The lights of `lights` whose solution no longer fits them: moved, aimed, turned, given
     /// another distribution or candela, occlusion switched, or new. Switching, dimming and
     /// colour temperature need no new solution.

@@ -5,7 +5,7 @@
 //! the frame loop.
 //!
 //! Interreflections: the worker keeps one solution per light. A request re-solves only the
-//! lights that moved, turned or got another distribution (switching, dimming and colour
+//! lights that moved, turned, got another distribution or were added (switching, dimming and colour
 //! temperature re-solve nothing: the solutions are summed with the new weights), publishes the
 //! indirect irradiance at the vertices first (the frame loop hands it to the renderer), then
 //! computes the grids with the same solution (or direct only, when interreflections are
@@ -305,6 +305,9 @@ impl Worker {
 /// changed); returns how many.
 fn update(ind: &mut Indirect, scene: &Scene, occluder: &Occluder, all: bool) -> usize {
     let lights = &scene.lights;
+    // Lights deleted, copied or brought back mid-list keep their solutions (an added light at
+    // the end is the only one solved).
+    ind.follow(lights);
     ind.truncate_lights(lights.len());
     let stale: Vec<usize> = if all {
         (0..lights.len()).collect()

@@ -14,12 +14,15 @@
 //!   [`grid_view`]: their figures in the panel and their false colour over the 3D view.
 //! - [`catalogue`]: `--catalogue`: the five catalogue luminaires nearest a light, searched on a
 //!   worker thread, and a picked one swapped in (turned to match) and saved as `photometry`.
+//! - [`edit`]: adding a luminaire by clicking a surface, aim at, copy, delete, rename,
+//!   several lights selected at once, and undo and redo of every edit.
 //! - [`session`]: loading a scene, or the built-in test room for a previewed file.
 //! - [`ui`]: the egui panel; [`app`]: the window, the frame loop and gonio-render's pipeline.
 
 pub mod app;
 pub mod camera;
 pub mod catalogue;
+pub mod edit;
 pub mod error;
 pub mod grid_view;
 pub mod grids;

@@ -26,9 +26,27 @@ pub fn save_scene(
     current: &[crate::state::LightState],
     backup: bool,
 ) -> Result<bool, Error> {
+    save_scene_with(
+        &mut crate::writeback::Writeback::default(),
+        path,
+        saved,
+        current,
+        backup,
+    )
+}
+
+/// [`save_scene`] through `writer`, which remembers what the viewer's earlier saves wrote (so
+/// that a deleted and saved light brought back by undo is written back as it was).
+pub fn save_scene_with(
+    writer: &mut crate::writeback::Writeback,
+    path: &Path,
+    saved: &[crate::state::LightState],
+    current: &[crate::state::LightState],
+    backup: bool,
+) -> Result<bool, Error> {
     let file = path.display().to_string();
     let text = read_scene_text(path)?;
-    let new = crate::writeback::write_lights(&text, &file, saved, current)?;
+    let new = writer.write(&text, &file, saved, current)?;
     if new == text {
         return Ok(false);
     }

@@ -27,6 +27,10 @@ pub struct LightState {
     pub layer: usize,
     /// The LDT's own candela scale (its metadata; 1.0 when absent).
     pub ldt_candela: f64,
+    /// Which light this is across edits (not in the file): the n loaded lights are 0..n, each
+    /// added or copied one gets the next number. Undo, the selection and Ctrl+S follow a light
+    /// by it, so a deleted and restored light is the same light again.
+    pub id: u64,
 }
 
 impl LightState {
@@ -55,6 +59,8 @@ pub enum LightEdit {
     Orient([f64; 3]),
     /// Candela override, or `None` for the LDT's own scale.
     Candela(Option<f64>),
+    /// Another name (not empty, not another light's).
+    Name(String),
 }
 
 /// A change made in the UI.
@@ -73,6 +79,8 @@ pub enum Edit {
 pub struct Dirty {
     /// The light buffer must be rewritten.
     pub lights: bool,
+    /// Lights were added, removed, renamed or restored: the panel's per-light lists follow.
+    pub list: bool,
 }
 
 /// All lights and the switches over them.
@@ -83,6 +91,8 @@ pub struct ViewState {
     saved: Vec<LightState>,
     solo: Option<usize>,
     dirty: Dirty,
+    /// The id the next added light gets.
+    next_id: u64,
 }
 
 fn check_vector(v: [f64; 3], what: &str) -> Result<DVec3, Error> {
@@ -104,13 +114,104 @@ fn check_direction(v: [f64; 3], what: &str) -> Result<DVec3, Error> {
 
 impl ViewState {
     /// A state holding `lights` as loaded (they count as saved).
-    pub fn new(lights: Vec<LightState>) -> ViewState {
+    pub fn new(mut lights: Vec<LightState>) -> ViewState {
+        for (k, l) in lights.iter_mut().enumerate() {
+            l.id = k as u64;
+        }
         ViewState {
             saved: lights.clone(),
+            next_id: lights.len() as u64,
             lights,
             solo: None,
-            dirty: Dirty { lights: true },
+            dirty: Dirty {
+                lights: true,
+                list: true,
+            },
         }
+    }
+
+    /// The index of the light with this id, if it is there.
+    pub fn index_of(&self, id: u64) -> Option<usize> {
+        self.lights.iter().position(|l| l.id == id)
+    }
+
+    /// `base` if no light is called so, else `base-2`, `base-3`, … (the first one free).
+    pub fn unique_name(&self, base: &str) -> String {
+        let taken = |n: &str| self.lights.iter().any(|l| l.desc.name == n);
+        if !taken(base) {
+            return base.to_string();
+        }
+        (2..)
+            .map(|k| format!("{base}-{k}"))
+            .find(|n| !taken(n))
+            .unwrap_or_default()
+    }
+
+    /// Adds `light` at the end of the list, with a fresh id, and a name made unique; returns its
+    /// index.
+    pub fn add(&mut self, mut light: LightState) -> Result<usize, Error> {
+        if light.desc.name.is_empty() {
+            return Err(Error::Edit("a light needs a name".into()));
+        }
+        light.desc.name = self.unique_name(&light.desc.name);
+        light.id = self.next_id;
+        self.next_id += 1;
+        self.lights.push(light);
+        self.dirty = Dirty {
+            lights: true,
+            list: true,
+        };
+        Ok(self.lights.len() - 1)
+    }
+
+    /// Copies the lights at `indices` (same pose and settings, `NAME-2`-style names) to the end
+    /// of the list; returns the copies' ids.
+    pub fn copy(&mut self, indices: &[usize]) -> Result<Vec<u64>, Error> {
+        let copies: Vec<LightState> = indices
+            .iter()
+            .map(|&i| self.light_at(i).cloned())
+            .collect::<Result<_, _>>()?;
+        copies
+            .into_iter()
+            .map(|l| self.add(l).map(|k| self.lights[k].id))
+            .collect()
+    }
+
+    /// Deletes the lights at `indices` (solo ends when its light goes).
+    pub fn remove(&mut self, indices: &[usize]) -> Result<(), Error> {
+        for &i in indices {
+            self.light_at(i)?;
+        }
+        let gone: Vec<u64> = indices.iter().map(|&i| self.lights[i].id).collect();
+        let solo = self.solo.map(|s| self.lights[s].id);
+        self.lights.retain(|l| !gone.contains(&l.id));
+        self.solo = solo.and_then(|id| self.index_of(id));
+        self.dirty = Dirty {
+            lights: true,
+            list: true,
+        };
+        Ok(())
+    }
+
+    /// Puts back a list of lights as it was (undo, redo): solo follows its light if it is there.
+    pub fn restore(&mut self, lights: Vec<LightState>) {
+        let solo = self.solo.map(|s| self.lights[s].id);
+        self.next_id = self
+            .next_id
+            .max(lights.iter().map(|l| l.id + 1).max().unwrap_or(0));
+        self.lights = lights;
+        self.solo = solo.and_then(|id| self.index_of(id));
+        self.dirty = Dirty {
+            lights: true,
+            list: true,
+        };
+    }
+
+    fn light_at(&self, i: usize) -> Result<&LightState, Error> {
+        let n = self.lights.len();
+        self.lights
+            .get(i)
+            .ok_or_else(|| Error::Edit(format!("there is no light {i}; the scene has {n}")))
     }
 
     /// The lights as edited.
@@ -179,6 +280,27 @@ impl ViewState {
             }
             Edit::Light(i, e) => {
                 light(i)?;
+                if let LightEdit::Name(name) = &e {
+                    let name = name.trim();
+                    if name.is_empty() {
+                        return Err(Error::Edit("a light needs a name".into()));
+                    }
+                    if self
+                        .lights
+                        .iter()
+                        .enumerate()
+                        .any(|(j, l)| j != i && l.desc.name == name)
+                    {
+                        return Err(Error::Edit(format!(
+                            "another light is called \"{name}\" already"
+                        )));
+                    }
+                    if self.lights[i].desc.name != name {
+                        self.lights[i].desc.name = name.to_string();
+                        self.dirty.list = true;
+                    }
+                    return Ok(());
+                }
                 let mut l = self.lights[i].clone();
                 apply_light_edit(&mut l.desc, e)?;
                 if l != self.lights[i] {
@@ -260,6 +382,7 @@ impl ViewState {
                     desc: d.clone(),
                     layer,
                     ldt_candela: scene.ldts.get(layer).map_or(1.0, |x| x.meta.candela_scale),
+                    id: 0,
                 }
             })
             .collect();
@@ -337,6 +460,8 @@ fn apply_light_edit(l: &mut LightDesc, e: LightEdit) -> Result<(), Error> {
                 Error::Edit("orient is parallel to aim; φ = 0 would be undefined".into())
             })?;
         }
+        // Names are checked against the other lights by `ViewState::apply`.
+        LightEdit::Name(n) => l.name = n,
         LightEdit::Candela(c) => {
             if let Some(x) = c
                 && (!x.is_finite() || x <= 0.0)
@@ -372,6 +497,7 @@ pub(crate) mod tests {
             },
             layer,
             ldt_candela: 900.0,
+            id: 0,
         }
     }
 

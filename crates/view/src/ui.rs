@@ -10,6 +10,7 @@ use gonio_render::{Exposure, Shading, ToneCurve};
 
 use crate::camera::{CameraController, FlyKeys, NavMode};
 use crate::catalogue::CataloguePanel;
+use crate::edit::panel::EditTools;
 use crate::grid_view::{self, GridsPanel};
 use crate::polar::PolarCurves;
 use crate::state::{CCT_SLIDER_K, Edit, LightEdit, ViewState};
@@ -113,6 +114,8 @@ pub struct Model {
     pub grids: GridsPanel,
     /// `--catalogue`: the nearest catalogue luminaires and what was picked.
     pub catalogue: Option<CataloguePanel>,
+    /// Adding, selecting, copying, deleting; undo.
+    pub edit: EditTools,
 }
 
 /// The largest rectangle of aspect ratio `aspect` (width / height) centred in `area`.
@@ -143,6 +146,18 @@ pub enum Action {
     PickHit(usize),
     /// Put the list's light back as it was before its first pick.
     Unpick,
+    /// Mount a new luminaire where the ray through this pixel of the 3D view meets the scene.
+    AddAt((u32, u32)),
+    /// Aim the selected lights at where the ray through this pixel meets the scene.
+    AimAt((u32, u32)),
+    /// Copy the selected lights.
+    Copy,
+    /// Delete the selected lights.
+    Delete,
+    /// Take back the last edit.
+    Undo,
+    /// Do again what undo took back.
+    Redo,
 }
 
 /// What one UI pass produced.
@@ -303,6 +318,7 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
             m.no_ui = !m.no_ui;
         }
     });
+    crate::edit::panel::keys(&ctx, m, &mut out);
 
     if !m.no_ui {
         egui::Panel::right("panel")
@@ -328,9 +344,11 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
             );
         }
         grid_view::overlay(ui.painter(), rect, &m.camera.camera(), &m.grids);
-        // Camera: left drag rotates, right or middle drag pans, the wheel zooms.
+        let selecting = crate::edit::panel::viewport(ui, m, rect, &response, &mut out);
+        // Camera: left drag rotates (shift-drag selects), right or middle drag pans, the wheel
+        // zooms.
         let rad_per_point = 0.005;
-        if response.dragged_by(egui::PointerButton::Primary) {
+        if response.dragged_by(egui::PointerButton::Primary) && !selecting {
             let d = response.drag_delta();
             m.camera
                 .rotate(d.x as f64 * rad_per_point, d.y as f64 * rad_per_point);
@@ -511,6 +529,8 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
         catalogue_panel(ui, m, out);
     }
 
+    crate::edit::panel::section(ui, m, out);
+
     ui.separator();
     ui.horizontal(|ui| {
         ui.strong(format!("Lights ({})", m.state.lights().len()));
@@ -649,10 +669,10 @@ fn catalogue_panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
 
 fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
     let state = &m.state.lights()[i];
-    let (candela_scale, layer) = (state.candela_scale(), state.layer);
+    let (candela_scale, layer, state_id) = (state.candela_scale(), state.layer, state.id);
     let l = state.desc.clone();
     let lit = m.state.is_lit(i);
-    let id = ui.make_persistent_id(("light", i));
+    let id = ui.make_persistent_id(("light", state_id));
     egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, false)
         .show_header(ui, |ui| {
             let mut on = l.enabled;
@@ -669,7 +689,15 @@ fn light_panel(ui: &mut egui::Ui, m: &mut Model, i: usize, out: &mut UiOutput) {
                     Color32::from_gray(40)
                 },
             );
-            ui.label(&l.name);
+            // A click selects the light, shift-click adds it or takes it out.
+            let id = state_id;
+            if ui
+                .selectable_label(m.edit.selection.contains(id), &l.name)
+                .clicked()
+            {
+                let shift = ui.input(|i| i.modifiers.shift);
+                m.edit.selection.click(id, shift);
+            }
             let solo = m.state.solo() == Some(i);
             if ui.selectable_label(solo, "solo").clicked() {
                 out.edits

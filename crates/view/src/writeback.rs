@@ -7,11 +7,17 @@
 //! (e.g. `cct_k` set in the viewer) is appended to that light's table; a key that goes back to
 //! its default meaning (`cct_k` cleared) is removed.
 //!
+//! Lights added or copied in the viewer get new `[[light]]` tables after the last one, deleted
+//! ones lose theirs, renamed ones get their new `name`; see [`Writeback`].
+//!
 //! The text is re-read from disk just before saving and the changes are applied to that text, so
 //! edits made meanwhile in a text editor are kept, as long as the lights are still the same ones
-//! (same count and names); otherwise saving stops with an error instead of guessing.
+//! (same count and names as last saved); otherwise saving stops with an error instead of
+//! guessing.
 
-use toml_edit::{Array, DocumentMut, Item, Table, Value};
+use std::collections::HashMap;
+
+use toml_edit::{Array, ArrayOfTables, DocumentMut, Item, Table, Value};
 
 use crate::error::Error;
 use gonio_render::LightDesc;
@@ -48,63 +54,187 @@ fn set(table: &mut Table, key: &str, mut value: Value) {
     table.insert(key, Item::Value(value));
 }
 
-/// Applies the differences between `saved` and `current` (the same lights, in file order) to the
-/// scene `text` (named `file` in errors) and returns the new text.
+/// Applies the differences between `saved` and `current` to the scene `text` (named `file` in
+/// errors) and returns the new text; see [`Writeback::write`] (this one remembers nothing
+/// between saves).
 pub fn write_lights(
     text: &str,
     file: &str,
     saved: &[LightState],
     current: &[LightState],
 ) -> Result<String, Error> {
-    let mut doc: DocumentMut = text
-        .parse()
-        .map_err(|e: toml_edit::TomlError| Error::Save {
-            file: file.to_string(),
-            message: format!("the scene file is no longer valid TOML: {}", e.message()),
-            source: Some(Box::new(e)),
-        })?;
-    let changed = |m: &str| Error::Save {
-        file: file.to_string(),
-        message: format!(
-            "{m}; save refused so no edit is lost (reload the scene, or undo the change in the editor)"
-        ),
-        source: None,
-    };
-    if saved.len() != current.len() {
-        return Err(changed("the number of lights changed"));
-    }
-    if current.is_empty() {
-        return Ok(text.to_string());
-    }
-    let lights = doc
-        .get_mut("light")
-        .and_then(Item::as_array_of_tables_mut)
-        .ok_or_else(|| changed("the file has no [[light]] tables any more"))?;
-    if lights.len() != current.len() {
-        return Err(changed(&format!(
-            "the file now has {} [[light]] tables, the viewer {}",
-            lights.len(),
-            current.len()
-        )));
-    }
-    for (i, (table, (old, new))) in lights.iter_mut().zip(saved.iter().zip(current)).enumerate() {
-        let name = match table.get("name").and_then(Item::as_str) {
-            Some(n) => n.to_string(),
-            None => format!("light-{}", i + 1),
-        };
-        if name != new.desc.name {
-            return Err(changed(&format!(
-                "light {} is now called \"{name}\", not \"{}\"",
-                i + 1,
-                new.desc.name
-            )));
-        }
-        write_light(table, &old.desc, &new.desc);
-    }
-    Ok(doc.to_string())
+    Writeback::default().write(text, file, saved, current)
 }
 
-fn write_light(t: &mut Table, old: &LightDesc, new: &LightDesc) {
+/// Writes the lights into the scene file save after save, remembering what it needs so that
+/// lights can come and go.
+///
+/// Every light is followed by its id ([`LightState::id`]): a light the file has keeps its table
+/// (comments, key order, number spelling) and gets only its changed keys; a deleted light's table
+/// is dropped; an added or copied light gets a new `[[light]]` table after the last one. The
+/// table of a light deleted and saved is remembered, so an undo that brings it back writes it
+/// back as it was, where it was. The document last written is kept too: when the file on disk
+/// is still that text it is edited as it was (table positions included), so undoing back to
+/// the scene as loaded and saving gives the original file byte for byte.
+#[derive(Default)]
+pub struct Writeback {
+    /// The text last read or written, and its document.
+    last: Option<(String, DocumentMut)>,
+    /// Each light's table as last seen in the file, and the light it described then.
+    known: HashMap<u64, (LightDesc, Table)>,
+}
+
+impl Writeback {
+    /// A writer that starts from the scene `text` as loaded.
+    pub fn new(text: &str) -> Writeback {
+        Writeback {
+            last: text.parse().ok().map(|d| (text.to_string(), d)),
+            known: HashMap::new(),
+        }
+    }
+
+    /// Applies the change from `saved` (the lights the file holds, in file order) to `current`
+    /// to the scene `text` (named `file` in errors) and returns the new text.
+    pub fn write(
+        &mut self,
+        text: &str,
+        file: &str,
+        saved: &[LightState],
+        current: &[LightState],
+    ) -> Result<String, Error> {
+        let mut doc: DocumentMut = match &self.last {
+            Some((t, d)) if t == text => d.clone(),
+            _ => text
+                .parse()
+                .map_err(|e: toml_edit::TomlError| Error::Save {
+                    file: file.to_string(),
+                    message: format!("the scene file is no longer valid TOML: {}", e.message()),
+                    source: Some(Box::new(e)),
+                })?,
+        };
+        let changed = |m: &str| Error::Save {
+            file: file.to_string(),
+            message: format!(
+                "{m}; save refused so no edit is lost (reload the scene, or undo the change in the editor)"
+            ),
+            source: None,
+        };
+        let tables: Vec<Table> = match doc.get("light") {
+            None => Vec::new(),
+            Some(item) => item
+                .as_array_of_tables()
+                .ok_or_else(|| changed("`light` is no longer a list of [[light]] tables"))?
+                .iter()
+                .cloned()
+                .collect(),
+        };
+        if tables.len() != saved.len() {
+            return Err(changed(&format!(
+                "the file now has {} [[light]] tables, the viewer saved {}",
+                tables.len(),
+                saved.len()
+            )));
+        }
+        for (i, (table, old)) in tables.iter().zip(saved).enumerate() {
+            let name = match table.get("name").and_then(Item::as_str) {
+                Some(n) => n.to_string(),
+                None => format!("light-{}", i + 1),
+            };
+            if name != old.desc.name {
+                return Err(changed(&format!(
+                    "light {} is now called \"{name}\", not \"{}\"",
+                    i + 1,
+                    old.desc.name
+                )));
+            }
+            self.known.insert(old.id, (old.desc.clone(), table.clone()));
+        }
+        if saved == current {
+            return Ok(text.to_string());
+        }
+        let mut out = ArrayOfTables::new();
+        // Where each table goes in the file: its own position while it keeps to the order of
+        // the list, else (a new light) right after the table before it.
+        let mut last_position = None;
+        for (k, l) in current.iter().enumerate() {
+            let mut table = match self.known.get(&l.id) {
+                Some((old, t)) => {
+                    let mut t = t.clone();
+                    write_light(&mut t, old, &l.desc, k);
+                    t
+                }
+                None => new_table(&l.desc, k),
+            };
+            match (table.position(), last_position) {
+                (Some(p), Some(q)) if p <= q => table.set_position(None),
+                (Some(p), _) => last_position = Some(p),
+                (None, _) => {}
+            }
+            out.push(table);
+        }
+        match doc.get_mut("light") {
+            Some(item) => *item = Item::ArrayOfTables(out),
+            None if !out.is_empty() => {
+                doc.insert("light", Item::ArrayOfTables(out));
+            }
+            None => {}
+        }
+        let text = doc.to_string();
+        self.last = Some((text.clone(), doc));
+        Ok(text)
+    }
+}
+
+/// A `[[light]]` table for a light the file does not have: every key the scene file reads for
+/// it, defaults left out except the pose.
+fn new_table(l: &LightDesc, index: usize) -> Table {
+    let mut t = Table::new();
+    t.decor_mut().set_prefix("\n");
+    if l.name != default_name(index) {
+        t.insert("name", Item::Value(Value::from(l.name.as_str())));
+    }
+    t.insert(l.source.key(), Item::Value(Value::from(l.source.path())));
+    t.insert("position", Item::Value(vector(l.position)));
+    t.insert("aim", Item::Value(vector(l.aim)));
+    t.insert("orient", Item::Value(vector(l.orient)));
+    if l.intensity != 1.0 {
+        t.insert("intensity", Item::Value(float(l.intensity)));
+    }
+    if let Some(c) = l.candela {
+        t.insert("candela", Item::Value(float(c)));
+    }
+    if let Some(k) = l.cct_k {
+        t.insert("cct_k", Item::Value(kelvin(k)));
+    }
+    if !l.enabled {
+        t.insert("enabled", Item::Value(Value::from(false)));
+    }
+    if !l.shadows {
+        t.insert("shadows", Item::Value(Value::from(false)));
+    }
+    t
+}
+
+/// The name the scene file gives light `index` (from 0) when its table has none.
+fn default_name(index: usize) -> String {
+    format!("light-{}", index + 1)
+}
+
+/// Whole kelvins are written as integers, the way people write them.
+fn kelvin(k: f64) -> Value {
+    if k.fract() == 0.0 {
+        Value::from(k as i64)
+    } else {
+        float(k)
+    }
+}
+
+fn write_light(t: &mut Table, old: &LightDesc, new: &LightDesc, index: usize) {
+    // A table without `name` is called by its place in the list, which deletions change.
+    let unnamed = t.get("name").is_none();
+    if new.name != old.name || (unnamed && new.name != default_name(index)) {
+        set(t, "name", Value::from(new.name.as_str()));
+    }
     if new.source != old.source {
         // One source key per light: drop the others (`photometry` is read like `ies`).
         for other in ["ldt", "ies", "photometry"] {
@@ -137,9 +267,7 @@ fn write_light(t: &mut Table, old: &LightDesc, new: &LightDesc) {
     }
     if new.cct_k != old.cct_k {
         match new.cct_k {
-            // Whole kelvins are written as integers, the way people write them.
-            Some(k) if k.fract() == 0.0 => set(t, "cct_k", Value::from(k as i64)),
-            Some(k) => set(t, "cct_k", float(k)),
+            Some(k) => set(t, "cct_k", kelvin(k)),
             None => {
                 t.remove("cct_k");
             }
@@ -185,8 +313,10 @@ position = [0.0, 2.6, 0.0]
 "#;
 
     fn lights() -> Vec<LightState> {
+        // Ids as a loaded scene gives them: the lights' places in the file.
         let mut b = light("b", 0);
         b.desc.cct_k = None;
+        b.id = 1;
         vec![light("a", 0), b]
     }
 
@@ -297,5 +427,104 @@ position = [0.0, 2.6, 0.0]
         assert!(out.ends_with("shadows = false\n"), "{out}");
         let desc = gonio_render::parse_scene(&out, "s.toml").unwrap();
         assert!(!desc.lights[0].shadows && !desc.lights[0].enabled);
+    }
+
+    fn loaded() -> Vec<LightState> {
+        lights()
+    }
+
+    #[test]
+    fn added_lights_get_new_tables_after_the_last_one() {
+        let old = loaded();
+        let mut new = old.clone();
+        let mut c = light("c", 0);
+        c.id = 2;
+        c.desc.source = LightSource::Ies("wallwasher.ies".into());
+        c.desc.position = [1.0, 2.7, -0.5];
+        c.desc.intensity = 0.5;
+        c.desc.cct_k = None;
+        new.push(c);
+        let out = write_lights(SCENE, "s.toml", &old, &new).unwrap();
+        let want = format!(
+            "{SCENE}\n[[light]]\nname = \"c\"\nies = \"wallwasher.ies\"\n\
+             position = [1.0, 2.7, -0.5]\naim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\n\
+             intensity = 0.5\n"
+        );
+        assert_eq!(out, want);
+        // The scene reads back with the new light as the viewer had it.
+        let desc = gonio_render::parse_scene(&out, "s.toml").unwrap();
+        assert_eq!(desc.lights.len(), 3);
+        let back = gonio_render::LightDesc {
+            location: None,
+            ..desc.lights[2].clone()
+        };
+        assert_eq!(back, new[2].desc);
+    }
+
+    #[test]
+    fn deleted_lights_lose_their_table_and_renamed_ones_get_their_name() {
+        let old = loaded();
+        let mut new = vec![old[1].clone()];
+        new[0].desc.name = "sofa".into();
+        let out = write_lights(SCENE, "s.toml", &old, &new).unwrap();
+        let want = r#"# My living room.
+[camera]
+position = [0.0, 1.7, 2.4]   # eye height
+look_at = [0.2, 0.8, -1.2]
+
+[[model]]
+path = "room.obj"
+
+# The second one.
+[[light]]
+name = "sofa"
+ies = "downlight.ies"
+aim = [0, -1, 0]
+position = [0.0, 2.6, 0.0]
+"#;
+        assert_eq!(out, want);
+        // Every light deleted: no [[light]] left, the rest as it was.
+        let out = write_lights(SCENE, "s.toml", &old, &[]).unwrap();
+        assert_eq!(out, SCENE.split("\n[[light]]").next().unwrap());
+    }
+
+    #[test]
+    fn a_deleted_light_saved_and_brought_back_is_written_back_as_it_was() {
+        let old = loaded();
+        let mut w = Writeback::new(SCENE);
+        // Delete a, save; copy b, save; then back to the loaded lights and save.
+        let only_b = vec![old[1].clone()];
+        let t1 = w.write(SCENE, "s.toml", &old, &only_b).unwrap();
+        assert!(!t1.contains("name = \"a\""));
+        let mut copy = old[1].clone();
+        copy.id = 2;
+        copy.desc.name = "b-2".into();
+        let b_and_copy = vec![old[1].clone(), copy];
+        let t2 = w.write(&t1, "s.toml", &only_b, &b_and_copy).unwrap();
+        assert_eq!(t2.matches("[[light]]").count(), 2);
+        let t3 = w.write(&t2, "s.toml", &b_and_copy, &old).unwrap();
+        assert_eq!(t3, SCENE, "byte for byte");
+        // A writer that never saw a's table (a new session) writes it anew, still first.
+        let mut fresh = Writeback::default();
+        let t4 = fresh.write(&t1, "s.toml", &only_b, &old).unwrap();
+        let names: Vec<String> = gonio_render::parse_scene(&t4, "s.toml")
+            .unwrap()
+            .lights
+            .into_iter()
+            .map(|l| l.name)
+            .collect();
+        assert_eq!(names, ["a", "b"], "{t4}");
+    }
+
+    #[test]
+    fn unnamed_lights_keep_their_name_when_a_light_before_them_goes() {
+        let text = "[camera]\nposition = [0, 1, 4]\nlook_at = [0, 1, 0]\n\
+                    [[light]]\nies = \"x.ies\"\nposition = [0, 2, 0]\naim = [0, -1, 0]\n\
+                    [[light]]\nies = \"x.ies\"\nposition = [1, 2, 0]\naim = [0, -1, 0]\n";
+        let mut old = vec![light("light-1", 0), light("light-2", 0)];
+        old[1].id = 1;
+        let out = write_lights(text, "s.toml", &old, &old[1..]).unwrap();
+        let desc = gonio_render::parse_scene(&out, "s.toml").unwrap();
+        assert_eq!(desc.lights[0].name, "light-2", "{out}");
     }
 }

@@ -2,7 +2,8 @@
 //! room (and the showroom in a full run): the precompute (patches, the transfer's rays, every
 //! light's solution), re-solving one moved light, recombining after a dimmer or colour change,
 //! `gonio calc` of 1,000 points with the final gather, the memory of the transfer and the
-//! solutions, and the frame time with the indirect light drawn ÷ without (alternate frames).
+//! solutions, the frame time with the indirect light drawn ÷ without (alternate frames), and
+//! one luminaire added as the viewer adds it (its frame, its interreflections).
 //!
 //! The goals are the interreflection issue's, on two cores and lavapipe: living room
 //! precompute ≤ 5 s, one light re-solved ≤ 0.25 s, recombining ≤ 1 ms, showroom precompute
@@ -63,6 +64,16 @@ pub struct IndirectRow {
     /// Laying recombined values out as the light map and writing it to the GPU (median), ms;
     /// 0 when not measured.
     pub upload_ms: f64,
+    /// Adding one luminaire in the viewer: the light buffer written with it and the frame
+    /// with its direct light (its shadow map included) rendered and waited for, ms; 0 when not
+    /// measured.
+    #[serde(default)]
+    pub add_frame_ms: f64,
+    /// Adding one luminaire: from the edit to its interreflections in, as the viewer's worker
+    /// does it (the other lights' solutions kept, the new one solved, recombined, the light map
+    /// written), ms; 0 when not measured.
+    #[serde(default)]
+    pub add_indirect_ms: f64,
 }
 
 /// The scenes of this run.
@@ -142,15 +153,18 @@ pub fn run(b: &mut Bench) -> Result<Vec<IndirectRow>> {
             frame_ratio: 0.0,
             frame_ms: [0.0; 2],
             upload_ms: 0.0,
+            add_frame_ms: 0.0,
+            add_indirect_ms: 0.0,
         };
         if path.contains("living-room") {
             row.calc_ms = calc_ms(&scene, &occluder, &ind, runs);
             (row.frame_ratio, row.frame_ms, row.upload_ms) = frame_ratio(b, &scene, &ind)?;
+            (row.add_frame_ms, row.add_indirect_ms) = add_luminaire(b, &scene, &occluder, &ind)?;
         }
         b.say(&format!(
             "indirect: {}: {} patches, {} rays in {:.0} ms, {} lights solved in {:.0} ms, one \
              re-solved in {:.0} ms, recombined in {:.2} ms, calc 1,000 points {:.0} ms, frame \
-             ratio {:.3}",
+             ratio {:.3}, one luminaire added: frame {:.0} ms, interreflections {:.0} ms",
             row.scene,
             row.patches,
             row.rays,
@@ -160,7 +174,9 @@ pub fn run(b: &mut Bench) -> Result<Vec<IndirectRow>> {
             row.resolve_ms,
             row.recombine_ms,
             row.calc_ms,
-            row.frame_ratio
+            row.frame_ratio,
+            row.add_frame_ms,
+            row.add_indirect_ms
         ));
         rows.push(row);
     }
@@ -213,6 +229,57 @@ fn frame_ratio(b: &mut Bench, scene: &Scene, ind: &Indirect) -> Result<(f64, [f6
     Ok((ms[1] / ms[0], ms, median(&mut upload)))
 }
 
+/// One luminaire added to the scene as the viewer adds it (a downlight mounted on the ceiling
+/// between the others, the distribution already in the texture array): the frame with its
+/// direct light, and the time until its interreflections are in. Wall clock, ms.
+fn add_luminaire(
+    b: &mut Bench,
+    scene: &Scene,
+    occluder: &Occluder,
+    ind: &Indirect,
+) -> Result<(f64, f64)> {
+    let config = b.config;
+    let renderer = &b.gpu.renderer;
+    let mut unshared = scene.clone();
+    unshared.mesh = ind.mesh().clone();
+    let mut gpu = renderer.upload(&unshared, config.fixed_ldt_size)?;
+    gpu.set_indirect_map(renderer, &ind.map())?;
+    gpu.set_indirect(renderer, &ind.vertex_irradiance(&scene.lights))?;
+    let (w, h) = config.scaling_size;
+    let target = renderer.create_target(w, h)?;
+    let frame = FrameSettings {
+        camera: scene.desc.camera,
+        shading: Shading::Physical,
+        ambient_cd_m2: scene.desc.render.ambient_cd_m2,
+        shadows: true,
+    };
+    // The scene as loaded, its shadow maps made.
+    gpu.set_lights(renderer, &scene.lights)?;
+    b.gpu.frame(&gpu, &frame, &target, Span::Frame)?;
+    let mut lights = scene.lights.clone();
+    let mut added = lights[0].clone();
+    added.name = "added".into();
+    added.position = [0.5, 2.7, 0.5];
+    lights.push(added);
+    let t = Instant::now();
+    gpu.set_lights(renderer, &lights)?;
+    b.gpu.frame(&gpu, &frame, &target, Span::Frame)?;
+    let frame_ms = t.elapsed().as_secs_f64() * 1e3;
+    // The worker's update: solutions kept where they fit, the stale one (the new light) solved.
+    let mut ind = ind.clone();
+    let t = Instant::now();
+    ind.follow(&lights);
+    for k in ind.stale(&lights) {
+        let s = ind.solve_light(occluder, &DirectLight::of(scene, &lights[k]));
+        ind.set_solution(k, &lights[k], s);
+    }
+    let values = ind.vertex_irradiance(&lights);
+    gpu.set_indirect(renderer, &values)?;
+    renderer.wait_idle()?;
+    let indirect_ms = t.elapsed().as_secs_f64() * 1e3;
+    Ok((frame_ms, indirect_ms))
+}
+
 pub fn markdown(s: &mut String, rows: &[IndirectRow]) {
     let _ = writeln!(s, "## Interreflections\n");
     let mut t = Table::new(
@@ -233,6 +300,8 @@ pub fn markdown(s: &mut String, rows: &[IndirectRow]) {
             ("calc 1,000 pts ms", R),
             ("frame ratio", R),
             ("light map upload ms", R),
+            ("add: frame ms", R),
+            ("add: indirect ms", R),
         ],
     );
     for r in rows {
@@ -252,6 +321,8 @@ pub fn markdown(s: &mut String, rows: &[IndirectRow]) {
             &format!("{:.0}", r.calc_ms),
             &f3(r.frame_ratio),
             &f3(r.upload_ms),
+            &format!("{:.0}", r.add_frame_ms),
+            &format!("{:.0}", r.add_indirect_ms),
         ]);
     }
     t.end();
@@ -259,7 +330,11 @@ pub fn markdown(s: &mut String, rows: &[IndirectRow]) {
         s,
         "\nGoals (two cores, lavapipe): living room precompute (transfer + solve) ≤ 5,000 ms, one \
          light ≤ 250 ms, recombine ≤ 1 ms, showroom precompute ≤ 60,000 ms, calc ≤ 1,000 ms, \
-         frame ratio ≤ 1.05. Frame times with ÷ without indirect: medians of alternate frames \
-         (physical shading, no shadows).\n"
+         frame ratio ≤ 1.05, one luminaire added: its interreflections in ≤ 250 ms. Frame times \
+         with ÷ without indirect: medians of alternate frames (physical shading, no shadows). \
+         *Add*: one downlight added to the living room as the viewer adds it: the light buffer \
+         written and the frame with its direct light (shadows on, its shadow map rendered), and \
+         the time until its interreflections are in (its solution alone, recombined, the light \
+         map written); one run, wall clock.\n"
     );
 }

@@ -199,3 +199,41 @@ fn the_renderers_values_are_the_averaged_sum_of_the_lights_after_any_dim_colour_
     ind.set_solution(1, &light, solution);
     check(&ind, &s.lights);
 }
+
+#[test]
+fn deleting_copying_and_restoring_lights_keeps_the_other_lights_solutions() {
+    // A viewer deletes the middle light of three, copies one and undoes the delete: only a light
+    // no solution was made for is solved again, and each light keeps its own solution.
+    let quads = box_quads([0.0; 3], [3.0, 2.5, 3.0]);
+    let s = scene(
+        &quads,
+        0.5,
+        &[
+            ([0.8, 2.3, 0.8], 80.0),
+            ([2.2, 2.3, 2.2], 40.0),
+            ([1.5, 2.3, 0.5], 60.0),
+        ],
+    );
+    let (mut ind, _) = prepare(&s, 0.5, 16);
+    let own: Vec<_> = ind.solutions().to_vec();
+    let (a, b, c) = (
+        s.lights[0].clone(),
+        s.lights[1].clone(),
+        s.lights[2].clone(),
+    );
+    // b deleted: c moves up to index 1 and takes its solution along.
+    ind.follow(&[a.clone(), c.clone()]);
+    assert!(ind.stale(&[a.clone(), c.clone()]).is_empty());
+    assert_eq!(ind.solutions(), &[own[0].clone(), own[2].clone()]);
+    // c copied to the end: the copy shares c's solution.
+    let list = [a.clone(), c.clone(), c.clone()];
+    ind.follow(&list);
+    assert!(ind.stale(&list).is_empty());
+    assert_eq!(ind.solutions()[2], own[2]);
+    // b back in the middle: b alone is stale (its solution was dropped), the others kept theirs.
+    let list = [a, b, c];
+    ind.follow(&list);
+    assert_eq!(ind.stale(&list), [1]);
+    assert_eq!(ind.solutions()[0], own[0]);
+    assert_eq!(ind.solutions()[2], own[2]);
+}

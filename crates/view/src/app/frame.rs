@@ -9,7 +9,7 @@ use winit::event_loop::ActiveEventLoop;
 
 use super::App;
 use crate::error::Error;
-use crate::ui::{self, Action, Model};
+use crate::ui::{self, Model};
 
 /// The 8-bit format of the viewport texture egui shows (egui expects gamma-encoded `Unorm`).
 const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -34,23 +34,15 @@ impl App {
             .handle_platform_output(&g.window, full.platform_output);
         let ppp = full.pixels_per_point;
 
-        for e in out.edits {
-            if let Err(err) = self.model.state.apply(e) {
-                self.model.status = Some((err.to_string(), true));
-            }
-        }
+        let pointer_down = g.ctx.input(|i| i.pointer.any_down());
+        self.apply_edits(out.edits, pointer_down);
         self.animating = out.animating;
         self.need_3d |= out.camera_moved || out.look_changed;
         for a in out.actions {
-            match a {
-                Action::Save => self.save(),
-                Action::Screenshot => self.f12(),
-                Action::LoadSource(i, p) => self.load_source(i, p),
-                Action::CatalogueFor(i) => self.catalogue_for(i),
-                Action::PickHit(k) => self.pick_hit(k),
-                Action::Unpick => self.unpick(),
-            }
+            self.act(a);
         }
+        self.model.edit.can_undo = self.history.can_undo();
+        self.model.edit.can_redo = self.history.can_redo();
 
         self.viewport(out.viewport, ppp)?;
         self.sync_lights()?;
@@ -155,8 +147,12 @@ impl App {
 
     /// The GPU's lights and the grid worker's request follow the edited lights (and the LDTs).
     fn sync_lights(&mut self) -> Result<(), Error> {
+        let dirty = self.model.state.take_dirty();
+        if dirty.list {
+            self.list_changed();
+        }
+        let lights_changed = dirty.lights;
         let g = self.gfx.as_mut().ok_or(Error::NotReady("no window"))?;
-        let lights_changed = self.model.state.take_dirty().lights;
         if lights_changed || self.gpu_shadows != self.model.look.shadows {
             g.gpu.set_lights(&g.renderer, &gpu_lights(&self.model))?;
             self.gpu_shadows = self.model.look.shadows;

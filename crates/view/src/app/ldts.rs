@@ -97,7 +97,15 @@ impl App {
         file: &Path,
         source: &LightSource,
     ) -> Result<usize, Error> {
-        match self.model.state.plan_layer(i, source, self.ldts.len()) {
+        let plan = match self.model.state.plan_layer(i, source, self.ldts.len()) {
+            // A scene's lights can be undone back to the distribution they had, so its layer
+            // is kept and the new one goes into a layer of its own.
+            LayerPlan::Replace(_) if matches!(self.launch, Launch::Scene(_)) => {
+                LayerPlan::Append(self.ldts.len())
+            }
+            p => p,
+        };
+        match plan {
             LayerPlan::Reuse(k) => Ok(k),
             LayerPlan::Replace(k) | LayerPlan::Append(k) => {
                 let ldt = session::read_distribution(file, self.ldt_size)?;

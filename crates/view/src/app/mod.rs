@@ -15,9 +15,11 @@
 //! when something changed, egui into the window); `panel` carries out the panel's actions (save,
 //! screenshots, the grids' results); `catalogue` keeps the catalogue's list and swaps its
 //! hits in; `ldts` takes in changed light distributions (the previewed
-//! file's reloads, a source picked in the panel, a catalogue hit picked or put back).
+//! file's reloads, a source picked in the panel, a catalogue hit picked or put back); `edits`
+//! carries out the light list's edits (add, aim at, copy, delete, undo, redo).
 
 mod catalogue;
+mod edits;
 mod event_loop;
 mod frame;
 mod ldts;
@@ -180,6 +182,14 @@ struct App {
     gpu_fast: bool,
     /// The catalogue's search thread (`--catalogue` only).
     catalogue: Option<CatalogueWorker>,
+    /// Undo and redo of the lights.
+    history: crate::edit::history::History,
+    /// Ctrl+S's writer, which remembers the tables of deleted lights.
+    writeback: crate::writeback::Writeback,
+    /// The scene's triangles for the view's clicks (scenes only).
+    picker: Option<crate::edit::picking::Picker>,
+    /// The ids of the lights when the list last changed.
+    list_ids: Vec<u64>,
 }
 
 /// Opens the window and runs until it is closed (or `--frames` are drawn).
@@ -194,10 +204,12 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         .as_deref()
         .map(gonio_catalogue::Catalogue::open)
         .transpose()?;
+    let mut writeback = crate::writeback::Writeback::default();
     let (mut scene, watched, title, can_save) = match &launch {
         Launch::Scene(path) => {
             let (scene, text) = session::load_scene(path, options.ldt_size)?;
             grids = gonio_calc::parse_grids(&text, &path.display().to_string())?;
+            writeback = crate::writeback::Writeback::new(&text);
             (scene, None, path.display().to_string(), true)
         }
         Launch::Preview(path) => {
@@ -242,6 +254,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         )?;
         state.mark_saved();
     }
+    let picker = can_save.then(|| crate::edit::picking::Picker::new(&scene.mesh));
     // Interreflections are prepared before the window opens (the transfer from the disk cache
     // when it was made before); the renderer then draws the scene's triangles unshared.
     let indirect = if scene.desc.render.indirect {
@@ -333,7 +346,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             .catalogue
             .as_ref()
             .map(|p| CataloguePanel::new(p.display().to_string())),
+        edit: crate::edit::panel::EditTools::default(),
     };
+    let list_ids = model.state.lights().iter().map(|l| l.id).collect();
     // The catalogue is searched off the UI thread from the start, for the first light.
     let catalogue = catalogue.map(|c| {
         let wake = proxy.clone();
@@ -385,6 +400,10 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         gpu_indirect: false,
         gpu_fast: false,
         catalogue,
+        history: crate::edit::history::History::default(),
+        writeback,
+        picker,
+        list_ids,
     };
     app.search_catalogue();
     event_loop.run_app(&mut app).map_err(|e| Error::Window {

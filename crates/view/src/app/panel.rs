@@ -64,7 +64,8 @@ impl App {
             return;
         };
         let file = path.display().to_string();
-        let result = session::save_scene(
+        let result = session::save_scene_with(
+            &mut self.writeback,
             &path,
             self.model.state.saved(),
             self.model.state.lights(),
