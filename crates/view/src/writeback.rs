@@ -527,4 +527,17 @@ position = [0.0, 2.6, 0.0]
         let desc = gonio_render::parse_scene(&out, "s.toml").unwrap();
         assert_eq!(desc.lights[0].name, "light-2", "{out}");
     }
+
+    #[test]
+    fn every_light_deleted_saved_and_brought_back_goes_back_before_the_grids() {
+        // The lights sit before a [[grid]]: with none left the file has no `light` key, and
+        // bringing them back must not put them after the grid.
+        let text = format!("{SCENE}\n[[grid]]\nname = \"floor\"\nheight = 0.0\n");
+        let old = loaded();
+        let mut w = Writeback::new(&text);
+        let none = w.write(&text, "s.toml", &old, &[]).unwrap();
+        assert!(!none.contains("[[light]]") && none.contains("[[grid]]"));
+        let back = w.write(&none, "s.toml", &[], &old).unwrap();
+        assert_eq!(back, text, "byte for byte");
+    }
 }
