@@ -705,4 +705,42 @@ pub(crate) mod tests {
         );
         assert_eq!(s.render_lights(), scene.lights);
     }
+
+    #[test]
+    fn added_and_copied_lights_get_new_ids_and_free_names_and_renames_are_checked() {
+        let mut s = state();
+        assert_eq!(
+            s.lights().iter().map(|l| l.id).collect::<Vec<_>>(),
+            [0, 1, 2]
+        );
+        let k = s.add(light("a", 0)).unwrap();
+        assert_eq!(
+            (k, s.lights()[k].id, s.lights()[k].desc.name.as_str()),
+            (3, 3, "a-2")
+        );
+        let ids = s.copy(&[0, 3]).unwrap();
+        assert_eq!(ids, [4, 5]);
+        let names: Vec<&str> = s.lights().iter().map(|l| l.desc.name.as_str()).collect();
+        assert_eq!(names, ["a", "b", "c", "a-2", "a-3", "a-2-2"]);
+        assert!(s.take_dirty().list);
+        // Renames: to a free name, not to another light's, not to nothing.
+        s.apply(Edit::Light(1, LightEdit::Name(" sofa ".into())))
+            .unwrap();
+        assert_eq!(s.lights()[1].desc.name, "sofa");
+        assert!(
+            s.apply(Edit::Light(1, LightEdit::Name("c".into())))
+                .is_err()
+        );
+        assert!(
+            s.apply(Edit::Light(1, LightEdit::Name("  ".into())))
+                .is_err()
+        );
+        // Deleting keeps solo on its light, or ends it with it.
+        s.apply(Edit::Solo(Some(2))).unwrap();
+        s.remove(&[0]).unwrap();
+        assert_eq!(s.solo(), Some(1), "c moved up");
+        s.remove(&[1]).unwrap();
+        assert_eq!(s.solo(), None);
+        assert!(s.remove(&[9]).is_err());
+    }
 }

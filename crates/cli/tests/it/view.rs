@@ -869,12 +869,8 @@ fn a_click_on_the_ceiling_adds_a_luminaire_where_the_pixels_ray_meets_it_and_it_
         .split(',')
         .map(|c| c.trim().parse().unwrap())
         .collect();
-    for k in 0..3 {
-        assert!(
-            (said[k] - new.position[k]).abs() <= 5e-5,
-            "{added} vs {:?}",
-            new.position
-        );
+    for (said, got) in said.iter().zip(new.position) {
+        assert!((said - got).abs() <= 5e-5, "{added} vs {:?}", new.position);
     }
     let out = dir.path().join("render.png");
     run(gonio(&x).arg("render").arg(&scene).arg("-o").arg(&out));
