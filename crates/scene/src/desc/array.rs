@@ -29,7 +29,7 @@
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::parse::{Ctx, LightKeys};
+use super::keys::{Ctx, LightKeys};
 use super::{LightDesc, MAX_LIGHTS, SceneDesc};
 use crate::arrangement;
 use crate::error::{Error, Location};

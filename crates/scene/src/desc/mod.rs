@@ -65,6 +65,7 @@
 
 mod array;
 mod check;
+mod keys;
 mod parse;
 #[cfg(test)]
 mod tests;

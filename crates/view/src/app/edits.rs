@@ -9,10 +9,10 @@ use gonio_render::{LightDesc, LightSource};
 
 use super::{App, Launch};
 use crate::edit::history::merge_key;
-use crate::edit::panel::AddSource;
 use crate::edit::picking::{aim_at, mount};
 use crate::state::{Edit, LightEdit, LightState};
 use crate::ui::Action;
+use crate::ui::edit::AddSource;
 use gonio_files::folder_of;
 
 impl App {

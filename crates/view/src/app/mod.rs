@@ -381,7 +381,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             .catalogue
             .as_ref()
             .map(|p| CataloguePanel::new(p.display().to_string())),
-        edit: crate::edit::panel::EditTools::default(),
+        edit: crate::ui::edit::EditTools::default(),
     };
     let list_ids = model.state.lights().iter().map(|l| l.id).collect();
     // The catalogue is searched off the UI thread from the start, for the first light.

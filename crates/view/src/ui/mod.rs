@@ -4,13 +4,15 @@
 //! [`Edit`] (validated by [`crate::state::ViewState::apply`]) or an [`Action`] for the frame loop.
 //! Camera input is applied directly, since it cannot be invalid.
 
+pub mod edit;
+
 use egui::{Color32, Key, Modifiers, Pos2, Rect, Sense, Stroke, Vec2};
 use gonio_render::false_colour::{Scale, format_lux};
 use gonio_render::{Exposure, Shading, ToneCurve};
 
+use self::edit::EditTools;
 use crate::camera::{CameraController, FlyKeys, NavMode};
 use crate::catalogue::CataloguePanel;
-use crate::edit::panel::EditTools;
 use crate::grid_view::{self, GridsPanel};
 use crate::polar::PolarCurves;
 use crate::state::{CCT_SLIDER_K, Edit, LightEdit, ViewState};
@@ -329,7 +331,7 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
             m.no_ui = !m.no_ui;
         }
     });
-    crate::edit::panel::keys(&ctx, m, &mut out);
+    edit::keys(&ctx, m, &mut out);
 
     if !m.no_ui {
         egui::Panel::right("panel")
@@ -355,7 +357,7 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
             );
         }
         grid_view::overlay(ui.painter(), rect, &m.camera.camera(), &m.grids);
-        let selecting = crate::edit::panel::viewport(ui, m, rect, &response, &mut out);
+        let selecting = edit::viewport(ui, m, rect, &response, &mut out);
         // Camera: left drag rotates (shift-drag selects), right or middle drag pans, the wheel
         // zooms.
         let rad_per_point = 0.005;
@@ -546,7 +548,7 @@ fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
         catalogue_panel(ui, m, out);
     }
 
-    crate::edit::panel::section(ui, m, out);
+    edit::section(ui, m, out);
 
     ui.separator();
     ui.horizontal(|ui| {

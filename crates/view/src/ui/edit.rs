@@ -8,9 +8,9 @@
 
 use egui::{Color32, Key, Modifiers, Pos2, Rect, Response, Stroke};
 
-use super::picking::{inside, light_points, nearest, pixel_under};
-use super::selection::Selection;
-use crate::ui::{Action, Model, UiOutput};
+use super::{Action, Model, UiOutput};
+use crate::edit::picking::{inside, light_points, nearest, pixel_under};
+use crate::edit::selection::Selection;
 
 /// What a click in the 3D view does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
