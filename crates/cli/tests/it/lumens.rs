@@ -94,6 +94,23 @@ fn a_painted_ldt_scaled_to_1500_lm_puts_1500_lm_onto_a_closed_box() {
     let got = flux_onto(&calc_json(&scene));
     assert!((got / own - 1.0).abs() < 0.01, "{got} lm vs {own}");
 
+    // The same painting carrying `GONIO_LUMENS=1500` instead of its candela scale: `gonio info`
+    // reports 1500 lm, and the box receives them with no scene key.
+    let bytes = std::fs::read(dir.path().join("spot.hdr")).unwrap();
+    let header_end = bytes.windows(2).position(|w| w == b"\n\n").unwrap();
+    let header = String::from_utf8(bytes[..header_end].to_vec()).unwrap();
+    assert!(header.contains("GONIO_CANDELA_SCALE=2000\n"), "{header}");
+    let header = header.replace("GONIO_CANDELA_SCALE=2000\n", "GONIO_LUMENS=1500\n");
+    let mut lumens_file = header.into_bytes();
+    lumens_file.extend_from_slice(&bytes[header_end..]);
+    std::fs::write(dir.path().join("spot.hdr"), lumens_file).unwrap();
+    let info = info_json(&dir.path().join("spot.hdr"))["total_flux_lm"]
+        .as_f64()
+        .unwrap();
+    assert!((info / 1500.0 - 1.0).abs() < 1e-3, "gonio info: {info} lm");
+    let got = flux_onto(&calc_json(&scene));
+    assert!((got / 1500.0 - 1.0).abs() < 0.01, "{got} lm onto the box");
+
     // Both keys: bad input naming the file, the line and both keys.
     std::fs::write(
         &scene,
