@@ -13,7 +13,7 @@
 //! term either way.
 
 use glam::DVec3;
-use gonio_radiosity::Indirect;
+use gonio_radiosity::{Field, Indirect};
 use gonio_raycast::{DirectLight, Occluder, RayCache};
 use gonio_scene::Scene;
 use rayon::prelude::*;
@@ -92,8 +92,28 @@ pub fn compute_with_indirect(
     indirect: &Indirect,
     rays: u32,
 ) -> GridResult {
+    compute_with_field(
+        scene,
+        occluder,
+        grid,
+        indirect,
+        &indirect.field(&scene.lights),
+        rays,
+    )
+}
+
+/// [`compute_with_indirect`] with the exitance `field` given: made from `indirect`'s patches
+/// for `scene`'s lights as they are, however it was combined (`gonio calc --fill` solves an
+/// array's members as one).
+pub fn compute_with_field(
+    scene: &Scene,
+    occluder: &Occluder,
+    grid: &Grid,
+    indirect: &Indirect,
+    field: &Field,
+    rays: u32,
+) -> GridResult {
     let mut result = compute(scene, occluder, grid);
-    let field = indirect.field(&scene.lights);
     let normal = DVec3::from(grid.normal);
     let mf = grid.maintenance_factor;
     let patches = indirect.patches();

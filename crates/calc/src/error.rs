@@ -47,4 +47,21 @@ pub enum Error {
         #[source]
         source: Option<Box<gonio_scene::Error>>,
     },
+    /// `--fill` cannot work on this array or grid: not a field, no requirement, a work plane the
+    /// lumen method cannot use.
+    #[error("{file}:{location}: {key}: {message}")]
+    Fill {
+        /// The scene file, as the caller named it.
+        file: String,
+        /// Where in the file.
+        location: Location,
+        /// The key (`array[0].kind`, `grid[1].required_lux`) the problem is about.
+        key: String,
+        /// What is wrong and what to do.
+        message: String,
+    },
+    /// A layout could not be made in the scene (a count the scene cannot hold, a member with
+    /// no ceiling above it).
+    #[error(transparent)]
+    Scene(#[from] gonio_scene::Error),
 }

@@ -11,6 +11,8 @@
 //!
 //! - [`compute_with_indirect`]: the same plus interreflections, a final gather over a
 //!   [`gonio_radiosity::Indirect`] solution.
+//! - [`fill::fill`]: the fewest luminaires of a field array that meet a grid's requirements,
+//!   from the lumen-method estimate to exact calculations around it.
 //!
 //! No ambient term; on the CPU and independent of the renderer's shadow maps, so each checks
 //! the other.
@@ -30,11 +32,12 @@
 
 mod compute;
 mod error;
+pub mod fill;
 mod grid;
 pub mod plot;
 mod stats;
 
-pub use compute::{GridResult, IndirectInfo, compute, compute_with_indirect};
+pub use compute::{GridResult, IndirectInfo, compute, compute_with_field, compute_with_indirect};
 pub use error::Error;
 pub use grid::{Grid, MAX_AUTO_SPACING, MAX_POINTS, auto_spacing, parse_grids};
 // The rays live in gonio-raycast (shared with gonio-radiosity); re-exported for the

@@ -52,6 +52,17 @@ pub struct Args {
     /// Print how the interreflections were prepared (patches, rays or the cache, bounces).
     #[arg(short, long)]
     pub verbose: bool,
+    /// Find the fewest luminaires of this field array (rows × columns, cells as square as the
+    /// rectangle allows) that meet the grid's required_lux and required_u0: the lumen-method
+    /// estimate, then exact calculations around it. Exits 3 when no layout passes.
+    #[arg(long, value_name = "ARRAY")]
+    pub fill: Option<String>,
+    /// The grid `--fill` must meet (by name; may be left out when the scene has one).
+    #[arg(long, value_name = "GRID", requires = "fill")]
+    pub grid: Option<String>,
+    /// With --fill: write the rows and columns found into the array's table of the scene file.
+    #[arg(long, requires = "fill")]
+    pub write: bool,
 }
 
 impl From<gonio_calc::Error> for Failure {

@@ -6,6 +6,7 @@ pub mod calc;
 pub mod catalogue;
 pub mod convert;
 mod failure;
+pub mod fill;
 pub mod indirect;
 pub mod info;
 pub mod new;

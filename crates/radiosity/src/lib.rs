@@ -257,6 +257,29 @@ impl Indirect {
         }
     }
 
+    /// Solves `lights` as one: their direct light summed (each at full output), then bounced
+    /// once. Every step is linear, so this is the sum of their own solutions (to the bounces'
+    /// tolerance) at the cost of one: for lights that are always switched and dimmed alike, such
+    /// as the members of an array while `gonio calc --fill` tries layouts.
+    pub fn solve_together(&self, occluder: &Occluder, lights: &[DirectLight<'_>]) -> LightSolution {
+        let mut direct = vec![0.0f32; self.transfer.sides()];
+        for light in lights {
+            for (d, e) in direct
+                .iter_mut()
+                .zip(solve::direct(&self.patches, occluder, light))
+            {
+                *d += e;
+            }
+        }
+        let (indirect, bounces) =
+            solve::bounce(&self.transfer, &self.rho, &direct, TOLERANCE, MAX_BOUNCES);
+        LightSolution {
+            direct,
+            indirect,
+            bounces,
+        }
+    }
+
     /// Puts in light `k`'s new solution, made for `light` (its state then); a `k` past the
     /// end appends.
     pub fn set_solution(&mut self, k: usize, light: &Light, solution: LightSolution) {

@@ -34,6 +34,7 @@ mod load;
 pub mod mesh;
 mod output;
 pub mod ray;
+mod resize;
 
 pub use assets::{AssetReader, MemoryAssets, normalise, sibling};
 pub use camera::{Basis, Camera, NEAR_M};

@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gonio_cli::{calc, catalogue, info, new, photometry_convert, render, report, view};
+use gonio_cli::{calc, catalogue, fill, info, new, photometry_convert, render, report, view};
 
 #[derive(Parser)]
 #[command(
@@ -70,6 +70,24 @@ fn main() -> ExitCode {
             }),
         ),
         Command::Render(args) => ("render", render::run(&args, &mut say("render")).map(ok)),
+        Command::Calc(args) if args.fill.is_some() => (
+            "calc",
+            fill::run(
+                &args,
+                args.fill.as_deref().unwrap_or_default(),
+                &mut say("calc"),
+                &mut |line| println!("{line}"),
+            )
+            .map(|outcome| {
+                print!("{}", outcome.text);
+                if outcome.all_pass {
+                    ExitCode::SUCCESS
+                } else {
+                    eprintln!("gonio calc: no layout meets the requirement");
+                    ExitCode::from(calc::EXIT_REQUIREMENT_FAILED)
+                }
+            }),
+        ),
         Command::Calc(args) => (
             "calc",
             calc::run(&args, &mut say("calc")).map(|outcome| {

@@ -12,6 +12,7 @@ use std::process::{Command, Output};
 mod calc;
 mod catalogue;
 mod eulumdat;
+mod fill;
 mod guide;
 mod ies2ldt;
 mod indirect;

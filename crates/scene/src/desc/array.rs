@@ -110,6 +110,8 @@ pub struct ArrayDesc {
     pub light: LightDesc,
     /// Where `height` is written, for the errors of lifting members onto the ceiling.
     pub height_location: Option<Location>,
+    /// Where `kind` is written, for errors about the arrangement (`gonio calc --fill`).
+    pub kind_location: Location,
 }
 
 impl ArrayDesc {
@@ -455,6 +457,7 @@ pub(super) fn parse_arrays(
                 .height
                 .as_ref()
                 .map(|h| Location::from_offset(cx.text, h.span().start)),
+            kind_location: Location::from_offset(cx.text, a.kind.span().start),
         };
         if lights.len() + array.len() > MAX_LIGHTS {
             return Err(cx.err(
