@@ -35,6 +35,7 @@
 
 mod calc;
 mod catalogue;
+mod fill;
 mod formats;
 mod harness;
 mod indirect;
@@ -78,7 +79,7 @@ pub struct Experiment {
 }
 
 /// Every experiment, in the order they run and their sections appear in report.md.
-pub const EXPERIMENTS: [Experiment; 9] = [
+pub const EXPERIMENTS: [Experiment; 10] = [
     Experiment {
         name: "paper",
         about: "the paper's ratio: goniometric ÷ point, 8 lights, 100k triangles, 1280×720; clustered and every light",
@@ -175,6 +176,12 @@ pub const EXPERIMENTS: [Experiment; 9] = [
                 office::markdown(s, &rows)
             })
         },
+    },
+    Experiment {
+        name: "fill",
+        about: "gonio calc --fill on an empty 12 × 8 m room: time to the answer, layouts computed",
+        run: |b, r| r.store("fill", &fill::run(b.config.quick)?),
+        markdown: |r, s| r.section("fill", |row: fill::FillRow| fill::markdown(s, &row)),
     },
 ];
 

@@ -77,6 +77,11 @@ pub struct RoomArgs {
     /// The uniformity Emin / Ē the work plane must reach (written into the grid).
     #[arg(long, value_name = "U0")]
     pub required_u0: Option<f64>,
+    /// A luminaire (IES, EULUMDAT or LDT image) to fill the room with: copied into DIR and
+    /// named by a field array on the ceiling (`luminaires`, rows × columns at a spacing of about
+    /// the mounting height), ready for `gonio calc --fill luminaires`. A rectangular room only.
+    #[arg(long, value_name = "FILE")]
+    pub luminaire: Option<PathBuf>,
     /// Replace room.toml, room.obj and room.mtl if they exist.
     #[arg(long)]
     pub force: bool,
@@ -227,11 +232,57 @@ pub fn room_of(a: &RoomArgs) -> Result<Room, Failure> {
         required_lux: a.required_lux,
         required_u0: a.required_u0,
         given_as,
+        luminaire: None,
     })
 }
 
+/// The `--luminaire` file: its bytes, the scene key its content calls for, and its name.
+fn luminaire_of(path: &std::path::Path) -> Result<(Vec<u8>, &'static str, String), Failure> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        bad(format!(
+            "--luminaire {}: cannot read it: {e}",
+            path.display()
+        ))
+    })?;
+    let key = match gonio_ldt::kind_of(&bytes) {
+        Ok(gonio_ldt::Kind::Photometry(_)) => "photometry",
+        Ok(gonio_ldt::Kind::Image(_)) => "ldt",
+        Err(e) => {
+            return Err(bad(format!(
+                "--luminaire {}: not an IES, EULUMDAT or LDT image file: {e}",
+                path.display()
+            )));
+        }
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .filter(|n| !n.contains('"') && !n.contains('\\'))
+        .ok_or_else(|| {
+            bad(format!(
+                "--luminaire {}: a file name the scene file can hold is needed",
+                path.display()
+            ))
+        })?;
+    Ok((bytes, key, name))
+}
+
 fn new_room(a: &RoomArgs) -> Result<String, Failure> {
-    let room = room_of(a)?;
+    let mut room = room_of(a)?;
+    let luminaire = match &a.luminaire {
+        None => None,
+        Some(_) if !room.is_rectangle() => {
+            return Err(bad(
+                "--luminaire fills a rectangle with a field array, so it needs a rectangular \
+                 room (--size); add [[light]] tables to this one instead",
+            ));
+        }
+        Some(path) => {
+            let (bytes, key, name) = luminaire_of(path)?;
+            room.luminaire = Some((key, name.clone()));
+            Some((path, bytes, name))
+        }
+    };
     let files = room.files().map_err(|room::NoWorkPlane| {
         bad(format!(
             "--border {}: no part of the floor is that far from every wall, so there is no \
@@ -241,11 +292,23 @@ fn new_room(a: &RoomArgs) -> Result<String, Failure> {
     })?;
     let dir = &a.dir;
     let path = |name: &str| dir.join(name);
-    let outputs = [
-        (room::MTL, files.mtl.as_str()),
-        (room::OBJ, files.obj.as_str()),
-        (room::SCENE, files.scene.as_str()),
+    let mut outputs = vec![
+        (room::MTL, files.mtl.as_bytes()),
+        (room::OBJ, files.obj.as_bytes()),
+        (room::SCENE, files.scene.as_bytes()),
     ];
+    // The luminaire is copied beside the scene, unless it is there already.
+    let same = |p: &std::path::Path, q: &std::path::Path| {
+        p.canonicalize()
+            .ok()
+            .is_some_and(|p| q.canonicalize().ok() == Some(p))
+    };
+    if let Some((source, bytes, name)) = &luminaire
+        && !same(source, &path(name))
+    {
+        outputs.insert(0, (name.as_str(), bytes.as_slice()));
+    }
+    let inputs: Vec<PathBuf> = a.luminaire.iter().cloned().collect();
     if !a.force {
         let existing: Vec<String> = outputs
             .iter()
@@ -262,24 +325,33 @@ fn new_room(a: &RoomArgs) -> Result<String, Failure> {
     }
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::Failed(format!("{}: cannot make the folder: {e}", dir.display())))?;
-    for (name, text) in outputs {
+    for (name, bytes) in outputs {
         // No-clobber without --force: a file that appeared since the check above is kept too.
-        crate::options::write_output(&path(name), text.as_bytes(), a.force, &[])?;
+        crate::options::write_output(&path(name), bytes, a.force, &inputs)?;
     }
     let scene = path(room::SCENE);
     let grids = match files.grids {
         1 => "a work-plane grid".to_string(),
         n => format!("a work plane of {n} grids"),
     };
+    let next = match &luminaire {
+        Some((_, _, name)) => format!(
+            "{name} fills it as the array `luminaires`\n\
+             next: gonio calc {s} --fill luminaires --write, then gonio view {s}",
+            s = scene.display()
+        ),
+        None => format!(
+            "next: add a [[light]] (an example is in the file), then gonio view {s} or gonio calc {s}",
+            s = scene.display()
+        ),
+    };
     Ok(format!(
-        "wrote {}, {} and {}: {} m² floor, {} m high, {grids} at {} m\n\
-         next: add a [[light]] (an example is in the file), then gonio view {s} or gonio calc {s}",
+        "wrote {}, {} and {}: {} m² floor, {} m high, {grids} at {} m\n{next}",
         scene.display(),
         path(room::OBJ).display(),
         path(room::MTL).display(),
         (room.area() * 100.0).round() / 100.0,
         room.height,
         a.work_plane,
-        s = scene.display(),
     ))
 }

@@ -37,6 +37,9 @@ pub struct Room {
     pub required_u0: Option<f64>,
     /// How the command line gave the room, for the files' headers (e.g. `--size 6x4x2.8`).
     pub given_as: String,
+    /// The luminaire of `--luminaire`: the scene key (`photometry` or `ldt`) and the file's
+    /// name beside the scene; the room then gets a field array of it on the ceiling.
+    pub luminaire: Option<(&'static str, String)>,
 }
 
 /// The three files' contents.
@@ -408,6 +411,13 @@ impl Room {
             &format!("\"{OBJ}\""),
             &format!("faces into the room; reflectances in {MTL}"),
         );
+        if let Some((key, file)) = &self.luminaire {
+            out += "\n";
+            out += &self.array(key, file);
+            out += "\n";
+            out += grids;
+            return out;
+        }
         out += "\n\
                 # No luminaires yet: gonio calc gives 0 lx and gonio render a black picture until\n\
                 # there is one. A [[light]] table per luminaire, for example (put the IES or\n\
@@ -440,6 +450,61 @@ impl Room {
         out += "\n";
         out += grids;
         out
+    }
+
+    /// The `[[array]]` of `--luminaire` (a rectangular room only): a field over the whole floor
+    /// on the ceiling, its cells as near square as the room allows at a spacing of about the
+    /// mounting height above the work plane (a spacing-to-height ratio of 1, where most
+    /// downlights give an even work plane), for `gonio calc --fill` to refine.
+    fn array(&self, key: &str, file: &str) -> String {
+        let (lo, hi) = triangulate::bounds(&self.floor);
+        let mounting = (self.height - self.work_plane).max(0.5);
+        let count = |d: f64| ((d / mounting).round() as usize).max(1);
+        let (columns, rows) = (count(hi[0] - lo[0]), count(hi[1] - lo[1]));
+        let mut out = format!(
+            "{:<COMMENT_AT$}# the luminaires: rows × columns over the floor\n",
+            "[[array]]"
+        );
+        out += &line(
+            "name",
+            "\"luminaires\"",
+            "its members are luminaires-1 … luminaires-N, row by row",
+        );
+        out += &line(
+            key,
+            &format!("\"{file}\""),
+            "the luminaire's file, beside this one",
+        );
+        out += &line("kind", "\"field\"", "each at the centre of its cell");
+        out += &line(
+            "rows",
+            &rows.to_string(),
+            "along z (gonio calc --fill finds the fewest that pass)",
+        );
+        out += &line("columns", &columns.to_string(), "along x");
+        out += &line(
+            "min",
+            &floats(&lo),
+            "x, z of the rectangle the cells fill: the floor",
+        );
+        out += &line("max", &floats(&hi), "…its opposite corner");
+        out += &line(
+            "height",
+            "\"ceiling\"",
+            "on the ceiling above each cell (or a y, metres)",
+        );
+        out += &line(
+            "aim",
+            "[0.0, -1.0, 0.0]",
+            "the main axis (θ = 0): straight down",
+        );
+        out += &line("intensity", "1.0", "the dimmer, the same for every member");
+        out
+    }
+
+    /// Whether the floor is an axis-aligned rectangle, the shape a field array fills.
+    pub fn is_rectangle(&self) -> bool {
+        rectangle(&self.floor).is_some()
     }
 }
 

@@ -278,3 +278,70 @@ count = 3
         "{err}"
     );
 }
+
+/// `gonio new room --luminaire`: the file copied beside the scene unchanged, and a field over
+/// the floor on the ceiling at a spacing of about the mounting height: 6 × 4 m under 2.8 m
+/// with the work plane at 0.8 m → 3 columns × 2 rows, at the cell centres by hand.
+#[test]
+fn a_room_with_a_luminaire_has_a_field_over_its_floor_ready_to_fill() {
+    let dir = tempfile::tempdir().unwrap();
+    let ies = repo().join("fixtures/scenes/office/downlight.ies");
+    let room = dir.path().join("office");
+    let out = gonio(&[
+        "new",
+        "room",
+        room.to_str().unwrap(),
+        "--size",
+        "6x4x2.8",
+        "--luminaire",
+        ies.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read(room.join("downlight.ies")).unwrap(),
+        std::fs::read(&ies).unwrap()
+    );
+    let scene = room.join("room.toml");
+    let out = gonio(&["calc", scene.to_str().unwrap(), "--json", "--direct-only"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let j = json_of(&out);
+    let positions: Vec<[f64; 3]> = j["luminaires"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| {
+            assert_eq!(l["array"], "luminaires");
+            let p = &l["position"];
+            [0, 1, 2].map(|k| p[k].as_f64().unwrap())
+        })
+        .collect();
+    let mut hand = Vec::new();
+    for z in [-1.0, 1.0] {
+        for x in [-2.0, 0.0, 2.0] {
+            hand.push([x, 2.8, z]);
+        }
+    }
+    assert_eq!(positions.len(), hand.len());
+    for (p, h) in positions.iter().zip(&hand) {
+        assert!(
+            (0..3).all(|k| (p[k] - h[k]).abs() < 1e-6),
+            "{p:?} against {h:?}"
+        );
+    }
+    // A field fills a rectangle: an L-shaped room is refused, nothing written.
+    let ell = dir.path().join("ell");
+    let out = gonio(&[
+        "new",
+        "room",
+        ell.to_str().unwrap(),
+        "--floor",
+        "-3,-2 3,-2 3,0 0,0 0,2 -3,2",
+        "--height",
+        "2.7",
+        "--luminaire",
+        ies.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("rectangular room"));
+    assert!(!ell.join("room.toml").exists());
+}
