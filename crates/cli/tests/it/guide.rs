@@ -42,6 +42,15 @@ impl Fence {
         words.next() == Some("sh") && words.any(|w| w == "run")
     }
 
+    /// Tagged `continue` (`sh,run,continue`): runs in the folder the runnable fence before it,
+    /// in the same file, left, so a page can walk through steps with prose between them.
+    fn continues(&self) -> bool {
+        self.info
+            .split([',', ' '])
+            .map(str::trim)
+            .any(|w| w == "continue")
+    }
+
     /// Shows commands as `$ ` lines (with their output after them).
     fn is_transcript(&self) -> bool {
         self.body.iter().any(|l| l.starts_with("$ "))
@@ -421,17 +430,32 @@ fn copy_dir(from: &Path, to: &Path) {
 
 /// Runs a fence's steps in a fresh folder with `fixtures/`; the problems found.
 fn run_fence(f: &Fence, bin_dir: &Path) -> Vec<String> {
+    run_fences(&[f], bin_dir)
+}
+
+/// Runs fences one after the other in one fresh folder with `fixtures/` (a fence and the
+/// `continue` fences after it); the problems found. A fence that fails stops the rest.
+fn run_fences(fences: &[&Fence], bin_dir: &Path) -> Vec<String> {
     let dir = tempfile::tempdir().unwrap();
     copy_dir(&repo().join("fixtures"), &dir.path().join("fixtures"));
     let path = std::env::join_paths(std::iter::once(bin_dir.to_path_buf()).chain(
         std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default()),
     ))
     .unwrap();
+    for f in fences {
+        let problems = run_fence_in(f, dir.path(), &path);
+        if !problems.is_empty() {
+            return problems;
+        }
+    }
+    Vec::new()
+}
+
+/// Runs a fence's steps in `dir` with `PATH` = `path`; the problems found.
+fn run_fence_in(f: &Fence, dir: &Path, path: &std::ffi::OsStr) -> Vec<String> {
     let mut problems = Vec::new();
     for (cmd, expected) in steps(f) {
-        let out = bash_command(dir.path(), &path, &cmd)
-            .output()
-            .expect("run bash");
+        let out = bash_command(dir, path, &cmd).output().expect("run bash");
         let stdout = String::from_utf8_lossy(&out.stdout);
         if !out.status.success() {
             problems.push(format!(
@@ -623,17 +647,18 @@ fn every_runnable_example_in_the_guide_runs_and_shows_its_output() {
         );
     }
     assert!(fences.len() >= 10, "only {} runnable fences", fences.len());
+    let groups = groups(&fences);
     // Two at a time: most of the time is the renders' adapter start-up.
-    let half = fences.len().div_ceil(2);
+    let half = groups.len().div_ceil(2);
     let problems: Vec<String> = std::thread::scope(|s| {
-        let runs: Vec<_> = fences
+        let runs: Vec<_> = groups
             .chunks(half)
             .map(|chunk| {
                 let bin_dir = &bin_dir;
                 s.spawn(move || {
                     chunk
                         .iter()
-                        .flat_map(|f| run_fence(f, bin_dir))
+                        .flat_map(|g| run_fences(g, bin_dir))
                         .collect::<Vec<_>>()
                 })
             })
@@ -643,7 +668,37 @@ fn every_runnable_example_in_the_guide_runs_and_shows_its_output() {
     assert!(problems.is_empty(), "{}", problems.join("\n\n"));
 }
 
+/// The runnable fences in groups that share a folder: each fence with the `continue` fences of
+/// the same file right after it.
+fn groups(fences: &[Fence]) -> Vec<Vec<&Fence>> {
+    let file = |f: &Fence| {
+        f.at.rsplit_once(':')
+            .map_or(f.at.clone(), |(a, _)| a.to_owned())
+    };
+    let mut out: Vec<Vec<&Fence>> = Vec::new();
+    for f in fences {
+        match out.last_mut() {
+            Some(g) if f.continues() && g.last().is_some_and(|p| file(p) == file(f)) => g.push(f),
+            _ => out.push(vec![f]),
+        }
+    }
+    out
+}
+
 // The checks themselves, on made-up text: each must catch what it is for.
+
+#[test]
+fn a_continue_fence_runs_where_the_one_before_left_and_others_start_afresh() {
+    let text = "```sh,run\necho hi > note\n```\n\n```sh,run,continue\n$ cat note\nhi\n```\n\n\
+                ```sh,run\ncat note\n```\n";
+    let fences = parse_markdown("t.md", text).fences;
+    let groups = groups(&fences);
+    assert_eq!(groups.iter().map(Vec::len).collect::<Vec<_>>(), [2, 1]);
+    let bin_dir = Path::new(env!("CARGO_BIN_EXE_gonio")).parent().unwrap();
+    assert!(run_fences(&groups[0], bin_dir).is_empty());
+    let fresh = run_fences(&groups[1], bin_dir);
+    assert!(fresh.len() == 1 && fresh[0].contains("exited"), "{fresh:?}");
+}
 
 #[test]
 fn an_unknown_flag_or_subcommand_is_caught_in_any_fence_and_inline_code() {
