@@ -1,0 +1,48 @@
+//! The state as the renderer takes it and gives it: a loaded scene's lights into the state,
+//! and the state into the renderer's lights and the GPU light buffer.
+
+use super::{LightState, ViewState};
+
+impl ViewState {
+    /// The state of a loaded scene: its lights as the file describes them, and the LDT layers
+    /// the loader assigned.
+    pub fn from_scene(scene: &gonio_render::Scene) -> ViewState {
+        let lights = scene
+            .desc
+            .lights
+            .iter()
+            .zip(&scene.lights)
+            .map(|(d, l)| {
+                let layer = l.ldt.unwrap_or(0);
+                LightState {
+                    desc: d.clone(),
+                    layer,
+                    // The loaded scale: the LDT's own, or the one `lumens` asked for.
+                    ldt_candela: l.candela_scale,
+                    id: 0,
+                }
+            })
+            .collect();
+        ViewState::new(lights)
+    }
+
+    /// The lights as the renderer sees them: solo and the master switch folded into `enabled`.
+    pub fn render_lights(&self) -> Vec<gonio_render::Light> {
+        self.lights
+            .iter()
+            .enumerate()
+            .map(|(i, l)| gonio_render::Light {
+                enabled: self.is_lit(i),
+                ..gonio_render::Light::from_desc(&l.desc, l.layer, l.ldt_candela)
+            })
+            .collect()
+    }
+
+    /// The contents of the GPU light buffer for the current state.
+    pub fn gpu_lights(&self) -> Vec<gonio_render::ResolvedLight> {
+        self.render_lights()
+            .iter()
+            .map(gonio_render::ResolvedLight::from_light)
+            .collect()
+    }
+}
