@@ -94,6 +94,17 @@ pub enum Error {
         #[source]
         source: Option<tobj::LoadError>,
     },
+    /// A glTF model could not be read: its JSON or GLB container, a buffer, an accessor, an
+    /// index, an extension it requires.
+    #[error("{file}: {path}: {message}")]
+    Gltf {
+        /// The model file.
+        file: String,
+        /// Where in its JSON (`meshes[3].primitives[0].indices`).
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
     /// An LDT image could not be decoded.
     #[error("{file}: invalid LDT: {source}")]
     Ldt {

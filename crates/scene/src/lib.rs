@@ -6,7 +6,8 @@
 //!
 //! - [`desc`]: the scene file (TOML) → a validated [`SceneDesc`], errors naming file/line/key;
 //!   its `[[array]]` tables become lights where [`arrangement`] puts them.
-//! - [`Scene::load`]: the description plus merged geometry ([`mesh`]) and the light
+//! - [`Scene::load`]: the description plus merged geometry ([`mesh`]: OBJ + MTL, and glTF 2.0
+//!   through `gltf_model`, told apart by content) and the light
 //!   distributions ([`ldt`]), read through an [`AssetReader`] (the library never touches the
 //!   file system); [`budget`] refuses a scene whose distributions could not fit a GPU before any
 //!   is baked.
@@ -27,6 +28,7 @@ pub mod desc;
 mod error;
 mod exposure;
 pub mod false_colour;
+mod gltf_model;
 mod image;
 pub mod indirect_map;
 pub mod ldt;
@@ -47,6 +49,7 @@ pub use desc::{
 pub use error::{Error, Location};
 pub use exposure::{auto_ev100, ev100_of, exposure_scale};
 pub use false_colour::FalseColour;
+pub use gltf_model::is_gltf;
 pub use image::{HdrImage, RenderedImage};
 pub use indirect_map::IndirectMap;
 pub use load::{BakeCache, Light, LoadStep, Scene, distribution_from_bytes, ldt_scale};

@@ -187,7 +187,12 @@ impl Scene {
             let bytes = assets
                 .read(&path)
                 .map_err(|e| missing("model", format!("model[{i}].path"), m.location, &path, e))?;
-            warnings.extend(mesh.add_obj(&bytes, &path, &m.transform, assets)?);
+            // The content decides: glTF (GLB or JSON), else OBJ.
+            warnings.extend(if crate::gltf_model::is_gltf(&bytes) {
+                mesh.add_gltf(&bytes, &path, &m.transform, assets)?
+            } else {
+                mesh.add_obj(&bytes, &path, &m.transform, assets)?
+            });
         }
         crate::desc::lift_to_ceilings(&mut desc, &mesh, file)?;
 

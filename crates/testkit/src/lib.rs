@@ -1,6 +1,6 @@
 //! What gonio's test suites share, written once: the repository's fixtures, the sorted names in
 //! a folder, corpus walks, relative differences, OBJ quads for scenes built in memory, the per-pixel check of
-//! a rendered frame against independent values, and (feature `render`) a renderer on the
+//! a rendered frame against independent values, glTF files written by hand ([`gltf`]), and (feature `render`) a renderer on the
 //! adapter CI uses and the floor point each pixel sees from the documented camera model.
 //!
 //! It exists because the same helpers had been copied into the tests of gonio-photometry,
@@ -11,6 +11,7 @@
 
 use std::path::{Path, PathBuf};
 
+pub mod gltf;
 #[cfg(feature = "render")]
 mod render;
 #[cfg(feature = "render")]

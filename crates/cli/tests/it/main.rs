@@ -13,6 +13,7 @@ mod calc;
 mod catalogue;
 mod eulumdat;
 mod fill;
+mod gltf;
 mod guide;
 mod ies2ldt;
 mod indirect;

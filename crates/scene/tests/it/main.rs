@@ -2,4 +2,5 @@
 //! loaded without a GPU.
 
 mod arrays;
+mod gltf;
 mod scene_files;

@@ -1,0 +1,554 @@
+//! glTF 2.0 models (`.gltf` with external or embedded buffers, and `.glb`) into the [`Mesh`],
+//! through the `gltf` crate's document and GLB container; every buffer is read through the
+//! scene's [`AssetReader`] (the library never opens a file).
+//!
+//! - Geometry: every mesh primitive of the default scene (the first scene when none is marked
+//!   default; every root node when there are no scenes), node transforms composed down the
+//!   hierarchy, then the `[[model]]` transform; indices of any width; triangle strips and fans
+//!   made triangles; points and lines skipped with a warning. Normals are the file's (by the
+//!   inverse transpose of the node's matrix), or face normals where it has none. A mirroring
+//!   node (negative determinant) keeps its faces' fronts by reversing their winding. glTF is
+//!   metres, +Y up and right-handed, as gonio.
+//! - Materials: the diffuse reflectance is `baseColorFactor` (linear, as glTF states it);
+//!   a `baseColorTexture` is not drawn yet (a warning says so); alpha `BLEND` and `MASK` are
+//!   drawn opaque with a warning; metallic-roughness (and `KHR_materials_specular`) becomes the
+//!   renderer's Blinn–Phong `Ks`/`Ns`, as an MTL gives them (see `specular`); emission is ignored with a note (luminaires are
+//!   gonio's lights). A primitive without a material gets glTF's default, white.
+//! - Bad input, each an [`Error::Gltf`] naming the file and the JSON path: JSON or GLB that
+//!   does not parse or validate, an unsupported `extensionsRequired`, a buffer that cannot be
+//!   read or is shorter than it says, an accessor that runs past its buffer view or a view past
+//!   its buffer, a sparse accessor, a missing `POSITION`, an index out of range, a coordinate
+//!   that is not finite or too far away. Nothing is added to the mesh unless the whole file
+//!   loads.
+
+use std::path::Path;
+
+use glam::{DMat3, DMat4, DVec3};
+use gltf::mesh::Mode;
+
+use crate::assets::{AssetReader, sibling};
+use crate::desc::Transform;
+use crate::error::Error;
+use crate::mesh::{MAX_COORDINATE_M, Material, MaterialOrigin, Mesh, Vertex};
+
+/// Extensions a file may require that gonio reads (or may ignore without changing geometry or
+/// diffuse reflectance).
+const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_emissive_strength", "KHR_texture_transform"];
+
+/// Whether `bytes` are glTF (a GLB container, or JSON): the content decides, never the name.
+pub fn is_gltf(bytes: &[u8]) -> bool {
+    if bytes.starts_with(b"glTF") {
+        return true;
+    }
+    let text = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    text.iter()
+        .find(|b| !b.is_ascii_whitespace())
+        .is_some_and(|&b| b == b'{')
+}
+
+/// One primitive's triangles, in world space, before they go into the mesh.
+struct Part {
+    material: Option<usize>,
+    positions: Vec<DVec3>,
+    normals: Option<Vec<DVec3>>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// Appends a glTF model (`bytes`, read from `path`; its external buffers are read through
+    /// `assets` relative to it), placed by `transform`; the warnings to show.
+    pub fn add_gltf(
+        &mut self,
+        bytes: &[u8],
+        path: &Path,
+        transform: &Transform,
+        assets: &dyn AssetReader,
+    ) -> Result<Vec<String>, Error> {
+        let file = assets.display(path);
+        let bad = |json_path: String, message: String| Error::Gltf {
+            file: file.clone(),
+            path: json_path,
+            message,
+        };
+        let container = |e: gltf::Error| match e {
+            gltf::Error::Validation(errors) => {
+                let (p, e) = &errors[0];
+                bad(p.to_string(), e.to_string())
+            }
+            other => bad("(file)".into(), other.to_string()),
+        };
+        // The extensions it requires first: the validation would only call one "unsupported".
+        let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(container)?;
+        for ext in unchecked.document.extensions_required() {
+            if !SUPPORTED_REQUIRED.contains(&ext) {
+                return Err(bad(
+                    "extensionsRequired".into(),
+                    format!("`{ext}` is required by the file and gonio does not read it"),
+                ));
+            }
+        }
+        let gltf = gltf::Gltf::from_slice(bytes).map_err(container)?;
+        let doc = &gltf.document;
+        let buffers = read_buffers(&gltf, path, assets, &bad)?;
+        check_views(doc, &buffers, &bad)?;
+        let mut warnings = Vec::new();
+        let mut parts = Vec::new();
+        let roots: Vec<gltf::Node<'_>> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+            Some(scene) => scene.nodes().collect(),
+            None => {
+                // No scene: the nodes no other node has as a child.
+                let children: Vec<usize> = doc
+                    .nodes()
+                    .flat_map(|n| n.children().map(|c| c.index()))
+                    .collect();
+                doc.nodes()
+                    .filter(|n| !children.contains(&n.index()))
+                    .collect()
+            }
+        };
+        let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> =
+            roots.into_iter().map(|n| (n, DMat4::IDENTITY, 0)).collect();
+        while let Some((node, parent, depth)) = stack.pop() {
+            if depth > 64 {
+                return Err(bad(
+                    format!("nodes[{}]", node.index()),
+                    "nodes nest more than 64 deep (a cycle?)".into(),
+                ));
+            }
+            let local =
+                DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+            let world = parent * local;
+            if let Some(mesh) = node.mesh() {
+                for (p, prim) in mesh.primitives().enumerate() {
+                    let at = format!("meshes[{}].primitives[{p}]", mesh.index());
+                    match part(&prim, &buffers, world, &at, &bad)? {
+                        Some(part) => parts.push(part),
+                        None => warnings.push(format!(
+                            "{file}: {at}: {:?} primitives are not surfaces; skipped",
+                            prim.mode()
+                        )),
+                    }
+                }
+            }
+            for child in node.children() {
+                stack.push((child, world, depth + 1));
+            }
+        }
+        // Materials, in the order first used.
+        let mut ours: Vec<(Option<usize>, u32)> = Vec::new();
+        let mut new_materials = Vec::new();
+        let mut origins = Vec::new();
+        for part in &parts {
+            if ours.iter().any(|(m, _)| *m == part.material) {
+                continue;
+            }
+            let index = (self.materials.len() + new_materials.len()) as u32;
+            ours.push((part.material, index));
+            let (material, origin, notes) = material(doc, part.material, &file);
+            warnings.extend(notes);
+            new_materials.push(material);
+            origins.push(Some(origin));
+        }
+        let mut vertices = Vec::new();
+        let mut indices = Vec::new();
+        for part in &parts {
+            let material = ours
+                .iter()
+                .find(|(m, _)| *m == part.material)
+                .map_or(0, |(_, k)| *k);
+            let place = |p: DVec3| DVec3::from(transform.point(p.to_array()));
+            let positions: Vec<DVec3> = part.positions.iter().map(|&p| place(p)).collect();
+            if let Some(c) = positions
+                .iter()
+                .flat_map(|p| p.to_array())
+                .find(|c| !c.is_finite() || c.abs() > MAX_COORDINATE_M)
+            {
+                return Err(bad(
+                    "accessors (POSITION)".into(),
+                    format!(
+                        "a vertex at {c:e} m (after the transforms) is not finite or farther than \
+                         {MAX_COORDINATE_M:e} m from the origin; scale the model or move it nearer"
+                    ),
+                ));
+            }
+            match &part.normals {
+                Some(normals) => {
+                    let first = vertices.len() as u32;
+                    for (p, n) in positions.iter().zip(normals) {
+                        let n = DVec3::from(transform.normal(n.to_array())).normalize_or_zero();
+                        vertices.push(Vertex {
+                            position: p.as_vec3().into(),
+                            normal: n.as_vec3().into(),
+                            material,
+                        });
+                    }
+                    indices.extend(part.triangles.iter().flatten().map(|&i| first + i));
+                }
+                None => {
+                    for t in &part.triangles {
+                        let [a, b, c] = t.map(|i| positions[i as usize]);
+                        let n = (b - a).cross(c - a).normalize_or_zero().as_vec3();
+                        let first = vertices.len() as u32;
+                        for p in [a, b, c] {
+                            vertices.push(Vertex {
+                                position: p.as_vec3().into(),
+                                normal: n.into(),
+                                material,
+                            });
+                        }
+                        indices.extend([first, first + 1, first + 2]);
+                    }
+                }
+            }
+        }
+        let base = self.vertices.len() as u32;
+        self.vertices.extend(vertices);
+        self.indices.extend(indices.into_iter().map(|i| base + i));
+        self.materials.extend(new_materials);
+        self.material_origins.extend(origins);
+        Ok(warnings)
+    }
+}
+
+/// Every buffer's bytes: the GLB's binary chunk, a `data:` URI, or a file beside the model.
+fn read_buffers(
+    gltf: &gltf::Gltf,
+    path: &Path,
+    assets: &dyn AssetReader,
+    bad: &dyn Fn(String, String) -> Error,
+) -> Result<Vec<Vec<u8>>, Error> {
+    let mut out = Vec::new();
+    for buffer in gltf.document.buffers() {
+        let at = format!("buffers[{}]", buffer.index());
+        let bytes = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                bad(
+                    at.clone(),
+                    "refers to the GLB's binary chunk, and the file has none".into(),
+                )
+            })?,
+            gltf::buffer::Source::Uri(uri) => {
+                if let Some(data) = uri.strip_prefix("data:") {
+                    let (_, payload) = data.split_once(";base64,").ok_or_else(|| {
+                        bad(format!("{at}.uri"), "a data: URI that is not base64".into())
+                    })?;
+                    base64(payload).ok_or_else(|| {
+                        bad(
+                            format!("{at}.uri"),
+                            "the base64 data does not decode".into(),
+                        )
+                    })?
+                } else {
+                    let file = sibling(path, Path::new(&percent_decoded(uri)));
+                    assets.read(&file).map_err(|e| {
+                        bad(
+                            format!("{at}.uri"),
+                            format!("cannot read {}: {e}", assets.display(&file)),
+                        )
+                    })?
+                }
+            }
+        };
+        if bytes.len() < buffer.length() {
+            return Err(bad(
+                format!("{at}.byteLength"),
+                format!(
+                    "the file says {} bytes and the buffer holds {}",
+                    buffer.length(),
+                    bytes.len()
+                ),
+            ));
+        }
+        out.push(bytes);
+    }
+    Ok(out)
+}
+
+/// Checks that every buffer view lies inside its buffer and every accessor inside its view,
+/// before anything is read (the reader would otherwise stop short without saying where).
+fn check_views(
+    doc: &gltf::Document,
+    buffers: &[Vec<u8>],
+    bad: &dyn Fn(String, String) -> Error,
+) -> Result<(), Error> {
+    for view in doc.views() {
+        let end = view.offset().checked_add(view.length());
+        let len = buffers.get(view.buffer().index()).map_or(0, Vec::len);
+        if end.is_none_or(|e| e > len) {
+            return Err(bad(
+                format!("bufferViews[{}]", view.index()),
+                format!(
+                    "bytes {} to {} run past its buffer of {len} bytes",
+                    view.offset(),
+                    view.offset().saturating_add(view.length())
+                ),
+            ));
+        }
+    }
+    for accessor in doc.accessors() {
+        let at = format!("accessors[{}]", accessor.index());
+        if accessor.sparse().is_some() {
+            return Err(bad(at, "sparse accessors are not supported".into()));
+        }
+        let Some(view) = accessor.view() else {
+            return Err(bad(at, "an accessor without a bufferView".into()));
+        };
+        let size = accessor.size();
+        let stride = view.stride().unwrap_or(size);
+        let end = accessor.count().checked_sub(1).and_then(|n| {
+            n.checked_mul(stride)
+                .and_then(|s| s.checked_add(accessor.offset()))
+                .and_then(|s| s.checked_add(size))
+        });
+        if end.is_none_or(|e| e > view.length()) {
+            return Err(bad(
+                at,
+                format!(
+                    "{} elements of {size} bytes from byte {} run past its bufferView of {} bytes",
+                    accessor.count(),
+                    accessor.offset(),
+                    view.length()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// One primitive's triangles in the node's world space; `None` for points and lines.
+fn part(
+    prim: &gltf::Primitive<'_>,
+    buffers: &[Vec<u8>],
+    world: DMat4,
+    at: &str,
+    bad: &dyn Fn(String, String) -> Error,
+) -> Result<Option<Part>, Error> {
+    let mode = prim.mode();
+    if !matches!(
+        mode,
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    ) {
+        return Ok(None);
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let positions: Vec<DVec3> = reader
+        .read_positions()
+        .ok_or_else(|| {
+            bad(
+                format!("{at}.attributes.POSITION"),
+                "missing: a surface needs positions".into(),
+            )
+        })?
+        .map(|p| world.transform_point3(DVec3::from(p.map(f64::from))))
+        .collect();
+    let n = positions.len();
+    let order: Vec<u32> = match reader.read_indices() {
+        Some(i) => i.into_u32().collect(),
+        None => (0..n as u32).collect(),
+    };
+    if let Some(&i) = order.iter().find(|&&i| i as usize >= n) {
+        return Err(bad(
+            format!("{at}.indices"),
+            format!("index {i} is out of range: the primitive has {n} vertices"),
+        ));
+    }
+    let mut triangles: Vec<[u32; 3]> = match mode {
+        Mode::TriangleStrip => (2..order.len())
+            .map(|k| {
+                if k % 2 == 0 {
+                    [order[k - 2], order[k - 1], order[k]]
+                } else {
+                    [order[k - 1], order[k - 2], order[k]]
+                }
+            })
+            .collect(),
+        Mode::TriangleFan => (2..order.len())
+            .map(|k| [order[0], order[k - 1], order[k]])
+            .collect(),
+        _ => order.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+    };
+    let linear = DMat3::from_mat4(world);
+    if linear.determinant() < 0.0 {
+        for t in &mut triangles {
+            t.swap(1, 2);
+        }
+    }
+    let inverse_transpose = linear.inverse().transpose();
+    let normals = reader.read_normals().map(|ns| {
+        ns.map(|v| (inverse_transpose * DVec3::from(v.map(f64::from))).normalize_or_zero())
+            .collect::<Vec<DVec3>>()
+    });
+    // A zero or broken normal would make the shader's normalize() NaN: face normals instead.
+    let normals =
+        normals.filter(|ns| ns.len() == n && ns.iter().all(|v| v.is_finite() && *v != DVec3::ZERO));
+    Ok(Some(Part {
+        material: prim.material().index(),
+        positions,
+        normals,
+        triangles,
+    }))
+}
+
+/// gonio's material for glTF material `index` (`None`: glTF's default), its origin, and notes.
+fn material(
+    doc: &gltf::Document,
+    index: Option<usize>,
+    file: &str,
+) -> (Material, MaterialOrigin, Vec<String>) {
+    let mut notes = Vec::new();
+    let (kd, ks, ns, name) = match index.and_then(|k| doc.materials().nth(k)) {
+        // glTF's default material: white, metallic 1, roughness 1 (the broadest lobe).
+        None => (
+            [1.0f32; 3],
+            [1.0; 3],
+            1.0,
+            "the default material".to_string(),
+        ),
+        Some(m) => {
+            let name = match m.name() {
+                Some(n) => format!("materials[{}] `{n}`", index.unwrap_or(0)),
+                None => format!("materials[{}]", index.unwrap_or(0)),
+            };
+            let pbr = m.pbr_metallic_roughness();
+            let [r, g, b, _] = pbr.base_color_factor();
+            if pbr.base_color_texture().is_some() {
+                notes.push(format!(
+                    "{file}: {name}: its baseColorTexture is not drawn yet; the surface reflects \
+                     its baseColorFactor"
+                ));
+            }
+            match m.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => {}
+                gltf::material::AlphaMode::Blend => notes.push(format!(
+                    "{file}: {name}: alphaMode BLEND is drawn opaque (gonio has no transmission)"
+                )),
+                gltf::material::AlphaMode::Mask => notes.push(format!(
+                    "{file}: {name}: alphaMode MASK is drawn opaque (no cut-outs yet)"
+                )),
+            }
+            if m.emissive_factor() != [0.0; 3] {
+                notes.push(format!(
+                    "{file}: {name}: its emission is ignored (luminaires are the scene's lights)"
+                ));
+            }
+            let kd = [r, g, b].map(|c| c.clamp(0.0, 1.0));
+            let (ks, ns) = specular(&m, kd);
+            (kd, ks, ns, name)
+        }
+    };
+    let material = Material {
+        kd,
+        ns,
+        ks,
+        _pad: 0.0,
+    };
+    let origin = MaterialOrigin {
+        file: file.to_string(),
+        name,
+        kd_line: None,
+    };
+    (material, origin, notes)
+}
+
+/// The renderer's Blinn–Phong specular term (`Ks`, `Ns`, as an MTL gives them) of a
+/// metallic-roughness material: the reflectance at normal incidence F0 = 0.04 for a dielectric
+/// (scaled by `KHR_materials_specular`'s factor and colour), the base colour for a metal,
+/// mixed by `metallicFactor`; the exponent of the Blinn–Phong lobe that matches the
+/// microfacet lobe of roughness r, α = r², Ns = 2/α² − 2 (Walter et al. 2007), 1 to 10⁴.
+fn specular(m: &gltf::Material<'_>, kd: [f32; 3]) -> ([f32; 3], f32) {
+    let pbr = m.pbr_metallic_roughness();
+    let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
+    let (factor, colour) = m.specular().map_or((1.0, [1.0; 3]), |s| {
+        (s.specular_factor(), s.specular_color_factor())
+    });
+    let ks = std::array::from_fn(|c| {
+        let dielectric = 0.04 * factor * colour[c];
+        (dielectric + metallic * (kd[c] - dielectric)).clamp(0.0, 1.0)
+    });
+    let alpha = pbr.roughness_factor().clamp(0.0, 1.0).powi(2).max(1e-3);
+    let ns = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0);
+    (ks, ns)
+}
+
+/// A URI's percent-escapes decoded (`My%20Room.bin`), for a file name.
+fn percent_decoded(uri: &str) -> String {
+    let bytes = uri.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut k = 0;
+    while k < bytes.len() {
+        let hex = |c: u8| (c as char).to_digit(16);
+        if bytes[k] == b'%'
+            && let (Some(h), Some(l)) = (
+                bytes.get(k + 1).copied().and_then(hex),
+                bytes.get(k + 2).copied().and_then(hex),
+            )
+        {
+            out.push((h * 16 + l) as u8);
+            k += 3;
+        } else {
+            out.push(bytes[k]);
+            k += 1;
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Standard base64 (padding optional, whitespace skipped); `None` for anything else.
+fn base64(text: &str) -> Option<Vec<u8>> {
+    let value = |c: u8| match c {
+        b'A'..=b'Z' => Some(c - b'A'),
+        b'a'..=b'z' => Some(c - b'a' + 26),
+        b'0'..=b'9' => Some(c - b'0' + 52),
+        b'+' => Some(62),
+        b'/' => Some(63),
+        _ => None,
+    };
+    let mut out = Vec::with_capacity(text.len() * 3 / 4);
+    let (mut acc, mut bits) = (0u32, 0u32);
+    for c in text.bytes().filter(|c| !c.is_ascii_whitespace()) {
+        if c == b'=' {
+            break;
+        }
+        acc = (acc << 6) | u32::from(value(c)?);
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push((acc >> bits) as u8);
+            acc &= (1 << bits) - 1;
+        }
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_and_percent_escapes_decode_as_the_rfcs_say() {
+        // RFC 4648's test vectors.
+        for (plain, coded) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(coded).unwrap(), plain.as_bytes(), "{coded}");
+        }
+        assert_eq!(base64("Zm9v!"), None);
+        assert_eq!(percent_decoded("My%20Room.bin"), "My Room.bin");
+        assert_eq!(percent_decoded("100%"), "100%");
+    }
+
+    #[test]
+    fn the_content_says_gltf_not_the_name() {
+        assert!(is_gltf(b"glTF\x02\0\0\0"));
+        assert!(is_gltf(b" \n{\"asset\":{}}"));
+        assert!(is_gltf(b"\xef\xbb\xbf{}"));
+        assert!(!is_gltf(b"v 0 0 0\n"));
+        assert!(!is_gltf(b"# {comment}\n"));
+    }
+}

@@ -1,0 +1,244 @@
+//! glTF models: node hierarchies composed as the specification's matrices say (by hand), the
+//! living room as glTF equal to it as OBJ (converted here from the OBJ's triangles and Kd),
+//! strips and fans, and each bad input refused naming the JSON path, nothing half-loaded.
+
+use gonio_scene::{Error, MemoryAssets, Scene};
+use gonio_testkit::gltf::{GltfWriter, Prim, glb_of_mesh};
+
+/// A scene of one model, `model.gltf` (or whatever `path` says) with `bytes`.
+fn load(path: &str, bytes: Vec<u8>, transform: &str) -> Result<Scene, Error> {
+    let mut assets = MemoryAssets::new();
+    assets.insert(path, bytes);
+    let text = format!(
+        "[camera]\nposition = [0.0, 1.0, 5.0]\nlook_at = [0.0, 0.0, 0.0]\n\
+         [[model]]\npath = \"{path}\"\n{transform}"
+    );
+    Scene::load(&text, "scene.toml", &assets)
+}
+
+fn triangle() -> Prim {
+    Prim {
+        positions: vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        ..Prim::default()
+    }
+}
+
+/// Translation (1, 0, 0) ∘ rotation 90° about +y (quaternion [0, sin 45°, 0, cos 45°]) ∘ scale 2,
+/// on three levels, then the model's own translation (0, 0, 1). By hand: scale 2; the rotation
+/// takes (x, y, z) to (z, y, −x); then x + 1; then z + 1.
+#[test]
+fn node_transforms_compose_down_the_hierarchy_then_the_model_transform() {
+    let mut w = GltfWriter::new();
+    let mesh = w.mesh(&[triangle()]);
+    let leaf = w.node(r#""scale":[2.0,2.0,2.0]"#, Some(mesh), &[]);
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let middle = w.node(&format!(r#""rotation":[0.0,{s},0.0,{s}]"#), None, &[leaf]);
+    let root = w.node(r#""translation":[1.0,0.0,0.0]"#, None, &[middle]);
+    let text = w.gltf_embedded(&[root]);
+    let scene = load(
+        "model.gltf",
+        text.into_bytes(),
+        "transform = { translate = [0.0, 0.0, 1.0] }",
+    )
+    .unwrap();
+    let hand = [[1.0, 0.0, -1.0], [1.0, 2.0, 1.0], [3.0, 0.0, 1.0]];
+    assert_eq!(scene.mesh.triangle_count(), 1);
+    for (v, h) in scene.mesh.vertices.iter().zip(hand) {
+        for k in 0..3 {
+            assert!(
+                (f64::from(v.position[k]) - h[k]).abs() < 1e-6,
+                "{:?} against {h:?}",
+                v.position
+            );
+        }
+    }
+    // No normals in the file: the face's, (b − a) × (c − a) normalised, by hand (1, 1, 1)/√3
+    // turned by the rotation to (1, 1, −1)/√3.
+    let n = scene.mesh.vertices[0].normal;
+    let r = 1.0 / 3f32.sqrt();
+    assert!((n[0] - r).abs() < 1e-6 && (n[1] - r).abs() < 1e-6 && (n[2] + r).abs() < 1e-6);
+}
+
+#[test]
+fn a_mirroring_node_keeps_the_faces_front() {
+    let mut w = GltfWriter::new();
+    let mesh = w.mesh(&[triangle()]);
+    let root = w.node(r#""scale":[-1.0,1.0,1.0]"#, Some(mesh), &[]);
+    let scene = load("m.glb", w.glb(&[root]), "").unwrap();
+    // Mirrored in x the face's normal (1, 1, 1)/√3 becomes (−1, 1, 1)/√3 only if the winding is
+    // reversed with it; kept, it would point the other way.
+    let n = scene.mesh.vertices[0].normal;
+    assert!(n[0] < 0.0 && n[1] > 0.0 && n[2] > 0.0, "{n:?}");
+}
+
+/// The living room's OBJ, loaded, written back as glTF: a primitive per run of triangles of one
+/// material, with its positions, normals and Kd as baseColorFactor. Both scenes must have the
+/// same triangles with the same reflectances, vertex for vertex.
+#[test]
+fn the_living_room_as_gltf_is_the_living_room_as_obj() {
+    let dir = gonio_testkit::repo().join("fixtures/scenes/living-room");
+    let mut assets = MemoryAssets::new();
+    for f in ["living-room.obj", "living-room.mtl"] {
+        assets.insert(f, std::fs::read(dir.join(f)).unwrap());
+    }
+    let text = "[camera]\nposition = [0.0, 1.0, 5.0]\nlook_at = [0.0, 0.0, 0.0]\n\
+                [[model]]\npath = \"living-room.obj\"\n";
+    let obj = Scene::load(text, "scene.toml", &assets).unwrap().mesh;
+    let vertices: Vec<_> = obj
+        .vertices
+        .iter()
+        .map(|v| (v.position, v.normal, v.material))
+        .collect();
+    let materials: Vec<_> = obj.materials.iter().map(|m| (m.kd, m.ks, m.ns)).collect();
+    let glb = glb_of_mesh(&vertices, &obj.indices, &materials);
+    let gltf = load("living-room.glb", glb, "").unwrap().mesh;
+    assert_eq!(gltf.triangle_count(), obj.triangle_count());
+    let corner =
+        |m: &gonio_scene::Mesh, t: usize, c: usize| m.vertices[m.indices[3 * t + c] as usize];
+    for t in 0..obj.triangle_count() {
+        for c in 0..3 {
+            let (a, b) = (corner(&obj, t, c), corner(&gltf, t, c));
+            assert_eq!(a.position, b.position, "triangle {t}");
+            for k in 0..3 {
+                assert!((a.normal[k] - b.normal[k]).abs() < 1e-6, "triangle {t}");
+            }
+            let (ma, mb) = (
+                obj.materials[a.material as usize],
+                gltf.materials[b.material as usize],
+            );
+            assert_eq!(ma.kd, mb.kd, "triangle {t}");
+            for k in 0..3 {
+                assert!(
+                    (ma.ks[k] - mb.ks[k]).abs() < 1e-6,
+                    "triangle {t}: {ma:?} {mb:?}"
+                );
+            }
+            assert!(
+                (ma.ns / mb.ns - 1.0).abs() < 1e-4,
+                "triangle {t}: {ma:?} {mb:?}"
+            );
+        }
+    }
+}
+
+/// A strip of four vertices is two triangles, the second's winding swapped (the specification's
+/// rule), and a fan of four is two triangles round the first vertex; points are skipped with a
+/// warning.
+#[test]
+fn strips_and_fans_are_triangles_and_points_are_skipped() {
+    let quad = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+    ];
+    let mut w = GltfWriter::new();
+    let strip = Prim {
+        positions: quad.clone(),
+        mode: Some(5),
+        ..Prim::default()
+    };
+    let fan = Prim {
+        positions: vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ],
+        mode: Some(6),
+        ..Prim::default()
+    };
+    let points = Prim {
+        positions: quad,
+        mode: Some(0),
+        ..Prim::default()
+    };
+    let mesh = w.mesh(&[strip, fan, points]);
+    let root = w.node("", Some(mesh), &[]);
+    let scene = load("m.gltf", w.gltf_embedded(&[root]).into_bytes(), "").unwrap();
+    assert_eq!(scene.mesh.triangle_count(), 4);
+    // Every face of both faces +z (counter-clockwise seen from +z).
+    for v in &scene.mesh.vertices {
+        assert!((v.normal[2] - 1.0).abs() < 1e-6, "{:?}", v.normal);
+    }
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("primitives[2]") && w.contains("skipped")),
+        "{:?}",
+        scene.warnings
+    );
+}
+
+fn refused(path: &str, bytes: Vec<u8>) -> (String, String) {
+    match load(path, bytes, "") {
+        Err(Error::Gltf { path, message, .. }) => (path, message),
+        Err(other) => panic!("another error: {other}"),
+        Ok(_) => panic!("loaded"),
+    }
+}
+
+#[test]
+fn bad_gltf_is_refused_naming_the_json_path() {
+    let mut w = GltfWriter::new();
+    let mesh = w.mesh(&[Prim {
+        indices: Some(vec![0, 1, 2]),
+        ..triangle()
+    }]);
+    let root = w.node("", Some(mesh), &[]);
+    let glb = w.glb(&[root]);
+
+    // Truncated: the container says more bytes than there are.
+    let (p, m) = refused("m.glb", glb[..glb.len() - 8].to_vec());
+    assert!(!m.is_empty(), "{p}: {m}");
+
+    // A buffer in a file that is not there.
+    let text = w.json(Some("missing.bin"), w.bin().len(), &[root]);
+    let (p, m) = refused("m.gltf", text.into_bytes());
+    assert_eq!(p, "buffers[0].uri");
+    assert!(m.contains("missing.bin"), "{m}");
+
+    // A buffer shorter than it says: the views and accessors run past it.
+    let mut assets = MemoryAssets::new();
+    assets.insert("m.gltf", w.json(Some("short.bin"), w.bin().len(), &[root]));
+    assets.insert("short.bin", w.bin()[..w.bin().len() - 4].to_vec());
+    let text = "[camera]\nposition = [0.0, 1.0, 5.0]\nlook_at = [0.0, 0.0, 0.0]\n\
+                [[model]]\npath = \"m.gltf\"\n";
+    match Scene::load(text, "scene.toml", &assets) {
+        Err(Error::Gltf { path, .. }) => assert_eq!(path, "buffers[0].byteLength"),
+        other => panic!("{other:?}"),
+    }
+
+    // An index out of range.
+    let mut w2 = GltfWriter::new();
+    let mesh = w2.mesh(&[Prim {
+        indices: Some(vec![0, 1, 7]),
+        ..triangle()
+    }]);
+    let root2 = w2.node("", Some(mesh), &[]);
+    let (p, m) = refused("m.glb", w2.glb(&[root2]));
+    assert_eq!(p, "meshes[0].primitives[0].indices");
+    assert!(m.contains("index 7"), "{m}");
+
+    // An accessor that runs past its view: a count larger than the view holds.
+    let text = w.gltf_embedded(&[root]).replacen(
+        r#""count":3,"type":"VEC3""#,
+        r#""count":30,"type":"VEC3""#,
+        1,
+    );
+    let (p, m) = refused("m.gltf", text.into_bytes());
+    assert_eq!(p, "accessors[0]", "{m}");
+
+    // A required extension gonio does not read.
+    let mut w3 = w.clone();
+    w3.extra
+        .push(r#""extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"]"#.into());
+    let (p, m) = refused("m.glb", w3.glb(&[root]));
+    assert_eq!(p, "extensionsRequired");
+    assert!(m.contains("KHR_draco_mesh_compression"), "{m}");
+
+    // Not JSON at all (but starting like it).
+    let (_, m) = refused("m.gltf", b"{ \"asset\": ".to_vec());
+    assert!(!m.is_empty());
+}
