@@ -242,3 +242,64 @@ fn bad_gltf_is_refused_naming_the_json_path() {
     let (_, m) = refused("m.gltf", b"{ \"asset\": ".to_vec());
     assert!(!m.is_empty());
 }
+
+/// Every file of `fixtures/gltf/` (written by hand from the specification, see its
+/// SOURCES.md): each valid one loads with finite triangles, each invalid one is refused naming
+/// the JSON path its SOURCES.md says.
+#[test]
+fn the_gltf_fixtures_load_or_are_refused_where_they_are_wrong() {
+    let root = gonio_testkit::repo().join("fixtures/gltf");
+    let folder = |kind: &str| {
+        let dir = root.join(kind);
+        let mut assets = MemoryAssets::new();
+        let mut models = Vec::new();
+        for name in gonio_testkit::file_names(&dir) {
+            assets.insert(name.as_str(), std::fs::read(dir.join(&name)).unwrap());
+            if name.ends_with(".gltf") || name.ends_with(".glb") {
+                models.push(name);
+            }
+        }
+        (assets, models)
+    };
+    let scene_of = |model: &str| {
+        format!(
+            "[camera]\nposition = [0.0, 1.0, 5.0]\nlook_at = [0.0, 0.0, 0.0]\n\
+             [[model]]\npath = \"{model}\"\n"
+        )
+    };
+    let (assets, models) = folder("valid");
+    assert!(models.len() >= 5, "{models:?}");
+    for m in &models {
+        let scene =
+            Scene::load(&scene_of(m), "scene.toml", &assets).unwrap_or_else(|e| panic!("{m}: {e}"));
+        assert!(scene.mesh.triangle_count() >= 1, "{m}");
+        assert!(
+            scene.mesh.vertices.iter().all(|v| v
+                .position
+                .iter()
+                .chain(&v.normal)
+                .all(|c| c.is_finite())),
+            "{m}"
+        );
+    }
+    let expected = [
+        ("truncated.glb", "(file)"),
+        ("index-out-of-range.gltf", "meshes[0].primitives[0].indices"),
+        ("accessor-past-view.gltf", "accessors[0]"),
+        ("missing-buffer.gltf", "buffers[0].uri"),
+        ("required-extension.gltf", "extensionsRequired"),
+        ("not-json.gltf", "(file)"),
+        ("buffer-short.gltf", "buffers[0].byteLength"),
+    ];
+    let (assets, models) = folder("invalid");
+    assert_eq!(models.len(), expected.len(), "{models:?}");
+    for (m, want) in expected {
+        match Scene::load(&scene_of(m), "scene.toml", &assets) {
+            Err(Error::Gltf { file, path, .. }) => {
+                assert!(file.contains(m), "{file}");
+                assert_eq!(path, want, "{m}");
+            }
+            other => panic!("{m}: {other:?}"),
+        }
+    }
+}
