@@ -9,14 +9,15 @@
 //!   inverse transpose of the node's matrix), or face normals where it has none. A mirroring
 //!   node (negative determinant) keeps its faces' fronts by reversing their winding. glTF is
 //!   metres, +Y up and right-handed, as gonio.
-//! - Materials: the diffuse reflectance is `baseColorFactor` (linear, as glTF states it);
-//!   a `baseColorTexture` is not drawn yet (a warning says so); alpha `BLEND` and `MASK` are
+//! - Materials: the diffuse reflectance is `baseColorFactor` (linear, as glTF states it), times
+//!   the mean of its `baseColorTexture` (sRGB-decoded) where it has one: textures are not drawn
+//!   per texel yet (a warning says so), but a surface reflects what its texture does on average; alpha `BLEND` and `MASK` are
 //!   drawn opaque with a warning; metallic-roughness (and `KHR_materials_specular`) becomes the
 //!   renderer's Blinn–Phong `Ks`/`Ns`, as an MTL gives them (see `specular`); emission is ignored with a note (luminaires are
 //!   gonio's lights). A primitive without a material gets glTF's default, white.
 //! - Bad input, each an [`Error::Gltf`] naming the file and the JSON path: JSON or GLB that
 //!   does not parse or validate, an unsupported `extensionsRequired`, a buffer that cannot be
-//!   read or is shorter than it says, an accessor that runs past its buffer view or a view past
+//!   read or is shorter than it says, an image that cannot be read or decoded, an accessor that runs past its buffer view or a view past
 //!   its buffer, a sparse accessor, a missing `POSITION`, an index out of range, a coordinate
 //!   that is not finite or too far away. Nothing is added to the mesh unless the whole file
 //!   loads.
@@ -144,7 +145,13 @@ impl Mesh {
             }
             let index = (self.materials.len() + new_materials.len()) as u32;
             ours.push((part.material, index));
-            let (material, origin, notes) = material(doc, part.material, &file);
+            let images = Images {
+                buffers: &buffers,
+                path,
+                assets,
+                bad: &bad,
+            };
+            let (material, origin, notes) = material(doc, part.material, &file, &images)?;
             warnings.extend(notes);
             new_materials.push(material);
             origins.push(Some(origin));
@@ -389,12 +396,74 @@ fn part(
     }))
 }
 
+/// Where a material's images are read from.
+struct Images<'a> {
+    buffers: &'a [Vec<u8>],
+    path: &'a Path,
+    assets: &'a dyn AssetReader,
+    bad: &'a dyn Fn(String, String) -> Error,
+}
+
+impl Images<'_> {
+    /// The mean linear colour of `image` (its 8-bit values sRGB-decoded, as glTF says base
+    /// colour textures are): what a surface textured with it reflects on average.
+    fn mean(&self, image: &gltf::image::Image<'_>) -> Result<[f32; 3], Error> {
+        let at = format!("images[{}]", image.index());
+        let bytes: Vec<u8> = match image.source() {
+            gltf::image::Source::View { view, .. } => self
+                .buffers
+                .get(view.buffer().index())
+                .and_then(|b| b.get(view.offset()..view.offset() + view.length()))
+                .map(<[u8]>::to_vec)
+                .ok_or_else(|| (self.bad)(at.clone(), "its bufferView is out of range".into()))?,
+            gltf::image::Source::Uri { uri, .. } => {
+                if let Some(data) = uri.strip_prefix("data:") {
+                    let payload = data.split_once(";base64,").map(|(_, p)| p);
+                    payload.and_then(base64).ok_or_else(|| {
+                        (self.bad)(format!("{at}.uri"), "a data: URI that is not base64".into())
+                    })?
+                } else {
+                    let file = sibling(self.path, Path::new(&percent_decoded(uri)));
+                    self.assets.read(&file).map_err(|e| {
+                        (self.bad)(
+                            format!("{at}.uri"),
+                            format!("cannot read {}: {e}", self.assets.display(&file)),
+                        )
+                    })?
+                }
+            }
+        };
+        let decoded = image::load_from_memory(&bytes)
+            .map_err(|e| (self.bad)(at.clone(), format!("the image does not decode: {e}")))?
+            .to_rgb8();
+        let n = (decoded.width() as usize * decoded.height() as usize).max(1);
+        let mut sum = [0.0f64; 3];
+        for p in decoded.pixels() {
+            for (s, &v) in sum.iter_mut().zip(&p.0) {
+                *s += srgb_to_linear(v);
+            }
+        }
+        Ok(sum.map(|s| (s / n as f64) as f32))
+    }
+}
+
+/// The sRGB transfer function's inverse (IEC 61966-2-1) of an 8-bit value.
+fn srgb_to_linear(v: u8) -> f64 {
+    let c = f64::from(v) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 /// gonio's material for glTF material `index` (`None`: glTF's default), its origin, and notes.
 fn material(
     doc: &gltf::Document,
     index: Option<usize>,
     file: &str,
-) -> (Material, MaterialOrigin, Vec<String>) {
+    images: &Images<'_>,
+) -> Result<(Material, MaterialOrigin, Vec<String>), Error> {
     let mut notes = Vec::new();
     let (kd, ks, ns, name) = match index.and_then(|k| doc.materials().nth(k)) {
         // glTF's default material: white, metallic 1, roughness 1 (the broadest lobe).
@@ -410,11 +479,15 @@ fn material(
                 None => format!("materials[{}]", index.unwrap_or(0)),
             };
             let pbr = m.pbr_metallic_roughness();
-            let [r, g, b, _] = pbr.base_color_factor();
-            if pbr.base_color_texture().is_some() {
+            let [mut r, mut g, mut b, _] = pbr.base_color_factor();
+            if let Some(info) = pbr.base_color_texture() {
+                // Until textures are drawn per texel, the surface reflects the texture's mean
+                // (times the factor): a dark carpet then reflects as little light as it should.
+                let [mr, mg, mb] = images.mean(&info.texture().source())?;
+                (r, g, b) = (r * mr, g * mg, b * mb);
                 notes.push(format!(
-                    "{file}: {name}: its baseColorTexture is not drawn yet; the surface reflects \
-                     its baseColorFactor"
+                    "{file}: {name}: its baseColorTexture is not drawn per texel yet; the surface \
+                     reflects the texture's mean colour times baseColorFactor"
                 ));
             }
             match m.alpha_mode() {
@@ -447,7 +520,7 @@ fn material(
         name,
         kd_line: None,
     };
-    (material, origin, notes)
+    Ok((material, origin, notes))
 }
 
 /// The renderer's Blinn–Phong specular term (`Ks`, `Ns`, as an MTL gives them) of a

@@ -29,6 +29,7 @@ pub struct GltfWriter {
     meshes: Vec<String>,
     materials: Vec<String>,
     nodes: Vec<String>,
+    images: Vec<String>,
     /// Extra top-level members, written as given (e.g. `"extensionsRequired": ["X"]`).
     pub extra: Vec<String>,
 }
@@ -98,6 +99,23 @@ impl GltfWriter {
             self.extra
                 .push(r#""extensionsUsed":["KHR_materials_specular"]"#.to_string());
         }
+        self.materials.len() - 1
+    }
+
+    /// A texture of these encoded image bytes (in a buffer view, with `mime`); its index.
+    pub fn texture(&mut self, bytes: &[u8], mime: &str) -> usize {
+        let view = self.view(bytes);
+        self.images
+            .push(format!(r#"{{"bufferView":{view},"mimeType":"{mime}"}}"#));
+        self.images.len() - 1
+    }
+
+    /// A matte material of linear `factor` times texture `texture`'s colour; its index.
+    pub fn material_textured(&mut self, name: &str, factor: [f32; 3], texture: usize) -> usize {
+        let [r, g, b] = factor;
+        self.materials.push(format!(
+            r#"{{"name":"{name}","pbrMetallicRoughness":{{"baseColorFactor":[{r:?},{g:?},{b:?},1.0],"baseColorTexture":{{"index":{texture}}},"metallicFactor":0.0}}}}"#
+        ));
         self.materials.len() - 1
     }
 
@@ -178,6 +196,14 @@ impl GltfWriter {
         ];
         if !self.materials.is_empty() {
             members.push(format!(r#""materials":[{}]"#, self.materials.join(",")));
+        }
+        if !self.images.is_empty() {
+            // One texture per image, in the same order.
+            let textures: Vec<String> = (0..self.images.len())
+                .map(|k| format!(r#"{{"source":{k}}}"#))
+                .collect();
+            members.push(format!(r#""images":[{}]"#, self.images.join(",")));
+            members.push(format!(r#""textures":[{}]"#, textures.join(",")));
         }
         members.extend(self.extra.iter().cloned());
         format!("{{{}}}", members.join(","))

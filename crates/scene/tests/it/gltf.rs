@@ -303,3 +303,40 @@ fn the_gltf_fixtures_load_or_are_refused_where_they_are_wrong() {
         }
     }
 }
+
+/// A floor textured with two sRGB texels, 50 and 200, under a factor of 0.8: until textures are
+/// drawn per texel it reflects the texture's mean, decoded by IEC 61966-2-1 by hand:
+/// 50 → 0.031896, 200 → 0.577580, so Kd = 0.8 × (0.031896 + 0.577580) / 2 = 0.243790.
+/// A texture that does not decode is refused naming the image.
+#[test]
+fn a_textured_surface_reflects_its_texture_s_mean_and_a_broken_image_is_refused() {
+    let mut png = Vec::new();
+    image::RgbImage::from_fn(2, 1, |x, _| image::Rgb([if x == 0 { 50 } else { 200 }; 3]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let floor = |w: &mut GltfWriter, material: usize| {
+        let mesh = w.mesh(&[Prim {
+            material: Some(material),
+            ..triangle()
+        }]);
+        w.node("", Some(mesh), &[])
+    };
+    let mut w = GltfWriter::new();
+    let t = w.texture(&png, "image/png");
+    let m = w.material_textured("carpet", [0.8; 3], t);
+    let root = floor(&mut w, m);
+    let scene = load("m.glb", w.glb(&[root]), "").unwrap();
+    let kd = scene.mesh.materials[scene.mesh.vertices[0].material as usize].kd;
+    for c in kd {
+        assert!((c - 0.243_790).abs() < 2e-6, "{kd:?}");
+    }
+    assert!(scene.warnings.iter().any(|w| w.contains("mean colour")));
+
+    let mut w = GltfWriter::new();
+    let t = w.texture(b"not a picture", "image/png");
+    let m = w.material_textured("broken", [1.0; 3], t);
+    let root = floor(&mut w, m);
+    let (p, m) = refused("m.glb", w.glb(&[root]));
+    assert_eq!(p, "images[0]");
+    assert!(m.contains("does not decode"), "{m}");
+}
