@@ -433,27 +433,8 @@ impl Images<'_> {
                 }
             }
         };
-        let decoded = image::load_from_memory(&bytes)
-            .map_err(|e| (self.bad)(at.clone(), format!("the image does not decode: {e}")))?
-            .to_rgb8();
-        let n = (decoded.width() as usize * decoded.height() as usize).max(1);
-        let mut sum = [0.0f64; 3];
-        for p in decoded.pixels() {
-            for (s, &v) in sum.iter_mut().zip(&p.0) {
-                *s += srgb_to_linear(v);
-            }
-        }
-        Ok(sum.map(|s| (s / n as f64) as f32))
-    }
-}
-
-/// The sRGB transfer function's inverse (IEC 61966-2-1) of an 8-bit value.
-fn srgb_to_linear(v: u8) -> f64 {
-    let c = f64::from(v) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
+        crate::texture::mean_colour(&bytes)
+            .map_err(|e| (self.bad)(at.clone(), format!("the image does not decode: {e}")))
     }
 }
 

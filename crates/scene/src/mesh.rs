@@ -188,7 +188,33 @@ impl Mesh {
         };
         let base = self.materials.len() as u32;
         for m in &materials {
-            let kd = m.diffuse.unwrap_or([0.8; 3]).map(|c| c.clamp(0.0, 1.0));
+            let mut kd = m.diffuse.unwrap_or([0.8; 3]).map(|c| c.clamp(0.0, 1.0));
+            if let Some(texture) = m.diffuse_texture.as_deref().filter(|t| !t.is_empty()) {
+                // Until textures are drawn per texel, the surface reflects the texture's mean.
+                let path = sibling(obj_path, Path::new(texture));
+                match assets
+                    .read(&path)
+                    .map_err(|e| e.to_string())
+                    .and_then(|bytes| {
+                        crate::texture::mean_colour(&bytes).map_err(|e| e.to_string())
+                    }) {
+                    Ok(mean) => {
+                        kd = std::array::from_fn(|c| kd[c] * mean[c]);
+                        warnings.push(format!(
+                            "{}: material `{}`: its map_Kd is not drawn per texel yet; the \
+                             surface reflects the texture's mean colour times Kd",
+                            assets.display(obj_path),
+                            m.name
+                        ));
+                    }
+                    Err(e) => warnings.push(format!(
+                        "{}: material `{}`: map_Kd {}: {e}; using Kd alone",
+                        assets.display(obj_path),
+                        m.name,
+                        assets.display(&path)
+                    )),
+                }
+            }
             let ks = m.specular.unwrap_or([0.0; 3]).map(|c| c.clamp(0.0, 1.0));
             let ns = m.shininess.unwrap_or(1.0).clamp(1.0, 10000.0);
             self.materials.push(Material {

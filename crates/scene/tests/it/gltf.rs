@@ -340,3 +340,36 @@ fn a_textured_surface_reflects_its_texture_s_mean_and_a_broken_image_is_refused(
     assert_eq!(p, "images[0]");
     assert!(m.contains("does not decode"), "{m}");
 }
+
+/// OBJ's `map_Kd` takes the same path: Kd 0.8 with the two-texel texture reflects
+/// 0.8 × (0.031896 + 0.577580) / 2; a texture that is not there is a warning, Kd alone.
+#[test]
+fn an_obj_map_kd_reflects_the_texture_s_mean_too() {
+    let mut png = Vec::new();
+    image::RgbImage::from_fn(2, 1, |x, _| image::Rgb([if x == 0 { 50 } else { 200 }; 3]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 0 -1\nusemtl carpet\nf 1 2 3\n";
+    for (texture, want) in [("tex.png", 0.243_790f32), ("gone.png", 0.8)] {
+        let mut assets = MemoryAssets::new();
+        assets.insert("m.obj", obj);
+        assets.insert(
+            "m.mtl",
+            format!("newmtl carpet\nKd 0.8 0.8 0.8\nmap_Kd {texture}\n"),
+        );
+        assets.insert("tex.png", png.clone());
+        let text = "[camera]\nposition = [0.0, 1.0, 5.0]\nlook_at = [0.0, 0.0, 0.0]\n\
+                    [[model]]\npath = \"m.obj\"\n";
+        let scene = Scene::load(text, "scene.toml", &assets).unwrap();
+        let kd = scene.mesh.materials[scene.mesh.vertices[0].material as usize].kd;
+        assert!(
+            kd.iter().all(|c| (c - want).abs() < 2e-6),
+            "{texture}: {kd:?}"
+        );
+        assert!(
+            scene.warnings.iter().any(|w| w.contains("map_Kd")),
+            "{:?}",
+            scene.warnings
+        );
+    }
+}
