@@ -55,7 +55,11 @@ pub struct Args {
     /// Find the fewest luminaires of this field array (rows × columns, cells as square as the
     /// rectangle allows) that meet the grid's required_lux and required_u0: the lumen-method
     /// estimate, then exact calculations around it. Exits 3 when no layout passes.
-    #[arg(long, value_name = "ARRAY")]
+    #[arg(
+        long,
+        value_name = "ARRAY",
+        conflicts_with_all = ["per_light", "csv", "plot", "check"]
+    )]
     pub fill: Option<String>,
     /// The grid `--fill` must meet (by name; may be left out when the scene has one).
     #[arg(long, value_name = "GRID", requires = "fill")]
