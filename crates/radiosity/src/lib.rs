@@ -247,14 +247,7 @@ impl Indirect {
     /// with [`Indirect::set_solution`]. Does not change `self`, so a viewer can run it on a
     /// thread of its own.
     pub fn solve_light(&self, occluder: &Occluder, light: &DirectLight<'_>) -> LightSolution {
-        let direct = solve::direct(&self.patches, occluder, light);
-        let (indirect, bounces) =
-            solve::bounce(&self.transfer, &self.rho, &direct, TOLERANCE, MAX_BOUNCES);
-        LightSolution {
-            direct,
-            indirect,
-            bounces,
-        }
+        self.solve_together(occluder, std::slice::from_ref(light))
     }
 
     /// Solves `lights` as one: their direct light summed (each at full output), then bounced
@@ -262,12 +255,14 @@ impl Indirect {
     /// tolerance) at the cost of one: for lights that are always switched and dimmed alike, such
     /// as the members of an array while `gonio calc --fill` tries layouts.
     pub fn solve_together(&self, occluder: &Occluder, lights: &[DirectLight<'_>]) -> LightSolution {
-        let mut direct = vec![0.0f32; self.transfer.sides()];
-        for light in lights {
-            for (d, e) in direct
-                .iter_mut()
-                .zip(solve::direct(&self.patches, occluder, light))
-            {
+        let mut parts = lights
+            .iter()
+            .map(|light| solve::direct(&self.patches, occluder, light));
+        let mut direct = parts
+            .next()
+            .unwrap_or_else(|| vec![0.0f32; self.transfer.sides()]);
+        for part in parts {
+            for (d, e) in direct.iter_mut().zip(part) {
                 *d += e;
             }
         }

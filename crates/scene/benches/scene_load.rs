@@ -31,6 +31,22 @@ fn assets(dir: &Path) -> MemoryAssets {
     assets
 }
 
+/// `copies` of a model added side by side, 3 m apart along x, by `add`.
+fn merged(
+    copies: usize,
+    add: impl Fn(&mut Mesh, &Transform) -> Result<Vec<String>, gonio_scene::Error>,
+) -> Mesh {
+    let mut m = Mesh::new();
+    for k in 0..copies {
+        let t = Transform {
+            translate: [k as f64 * 3.0, 0.0, 0.0],
+            ..Transform::default()
+        };
+        add(&mut m, &t).unwrap();
+    }
+    black_box(m)
+}
+
 fn load(c: &mut Criterion) {
     let mut g = c.benchmark_group("scene_load");
     g.sample_size(10);
@@ -60,16 +76,9 @@ fn load(c: &mut Criterion) {
     g.throughput(Throughput::Elements(triangles as u64));
     g.bench_function(format!("{copies} sedans ({triangles} triangles)"), |b| {
         b.iter(|| {
-            let mut m = Mesh::new();
-            for k in 0..copies {
-                let t = Transform {
-                    translate: [k as f64 * 3.0, 0.0, 0.0],
-                    ..Transform::default()
-                };
-                m.add_obj(black_box(&obj), Path::new("sedan.obj"), &t, &assets)
-                    .unwrap();
-            }
-            black_box(m)
+            merged(copies, |m, t| {
+                m.add_obj(black_box(&obj), Path::new("sedan.obj"), t, &assets)
+            })
         })
     });
     g.finish();
@@ -94,16 +103,9 @@ fn load(c: &mut Criterion) {
     g.throughput(Throughput::Elements(triangles as u64));
     g.bench_function(format!("{copies} sedans ({triangles} triangles)"), |b| {
         b.iter(|| {
-            let mut m = Mesh::new();
-            for k in 0..copies {
-                let t = Transform {
-                    translate: [k as f64 * 3.0, 0.0, 0.0],
-                    ..Transform::default()
-                };
-                m.add_gltf(black_box(&glb), Path::new("sedan.glb"), &t, &assets)
-                    .unwrap();
-            }
-            black_box(m)
+            merged(copies, |m, t| {
+                m.add_gltf(black_box(&glb), Path::new("sedan.glb"), t, &assets)
+            })
         })
     });
     g.finish();
