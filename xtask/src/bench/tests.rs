@@ -188,6 +188,10 @@ fn quick_bench_writes_a_report_of_the_documented_shape() {
     }
     assert_eq!(indirect[0]["lights"], 8);
     check_office(&json["office"]);
+    // The fill: a layout found in the quick room, after at least the layout estimated.
+    let fill = &json["fill"];
+    assert!(fill["layouts"].as_u64().unwrap_or(0) >= 1, "{fill}");
+    assert!(fill["found"].is_array(), "{fill}");
     let catalogue = json["catalogue"].as_str().expect("the catalogue section");
     assert!(catalogue.contains("files/s"), "{catalogue}");
     assert_eq!(json["paper"]["lights"], 8);
@@ -317,6 +321,7 @@ fn the_command_line_picks_experiments_by_name_and_by_the_old_flags() {
         "indirect",
         "catalogue",
         "office",
+        "fill",
     ];
     assert_eq!(runs(&[]), all);
     assert_eq!(runs(&["--quick"]), all);
@@ -338,7 +343,8 @@ fn the_command_line_picks_experiments_by_name_and_by_the_old_flags() {
             "formats",
             "indirect",
             "catalogue",
-            "office"
+            "office",
+            "fill"
         ]
     );
     assert_eq!(
@@ -350,7 +356,8 @@ fn the_command_line_picks_experiments_by_name_and_by_the_old_flags() {
             "formats",
             "indirect",
             "catalogue",
-            "office"
+            "office",
+            "fill"
         ]
     );
     assert_eq!(runs(&["--only", "office"]), ["office"]);
