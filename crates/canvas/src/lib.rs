@@ -6,6 +6,7 @@
 //! buffer), so callers draw in place without copying. It does what those pictures need and no
 //! more: filled rectangles with opacity, antialiased polylines (solid or dashed), copying one
 //! image into another, and antialiased TrueType text with measuring so labels can be laid out.
+//! [`sheet`] lays square pictures and text lines out as a contact sheet.
 //! The SVG twins of those pictures share the text pieces in [`svg`] (escaping, colours, points).
 //! Scales and labels share their numbers: [`nice_ceil`] and [`nice_step`] for round maxima and
 //! steps, [`significant`] for how many decimals a label prints.
@@ -23,6 +24,7 @@
 //! files or panics on its input.
 
 mod number;
+pub mod sheet;
 mod stroke;
 pub mod svg;
 mod text;
