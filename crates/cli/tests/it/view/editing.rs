@@ -3,7 +3,7 @@
 
 use std::path::Path;
 use std::sync::mpsc::Receiver;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use super::*;
 
@@ -45,16 +45,7 @@ fn view_and_focus(
             .arg(&shot),
     );
     let log = lines(&mut child.0);
-    let end = Instant::now() + Duration::from_secs(120);
-    while !shot.exists() {
-        assert!(Instant::now() < end, "no first frame");
-        assert!(child.0.try_wait().unwrap().is_none(), "gonio view exited");
-        std::thread::sleep(Duration::from_millis(100));
-    }
-    let unique = dir.file_name().unwrap().to_str().unwrap().to_string();
-    let id = xdotool(x, &["search", "--name", &unique]);
-    let id = id.lines().next().unwrap().trim().to_string();
-    xdotool(x, &["windowfocus", "--sync", &id]);
+    let id = first_frame_and_focus(x, &mut child, &shot, dir);
     (child, log, id)
 }
 
@@ -75,6 +66,7 @@ fn keys(x: &XDisplay, log: &Receiver<String>, keys: &[&str], said: &str) {
 
 #[test]
 fn a_click_on_the_ceiling_adds_a_luminaire_where_the_pixels_ray_meets_it_and_it_saves() {
+    let _focus = focus();
     let x = XDisplay::get();
     let dir = tempfile::tempdir().unwrap();
     let scene = box_room(dir.path());
@@ -180,6 +172,7 @@ fn a_click_on_the_ceiling_adds_a_luminaire_where_the_pixels_ray_meets_it_and_it_
 
 #[test]
 fn copy_delete_and_undo_back_to_the_start_give_the_scene_file_byte_for_byte() {
+    let _focus = focus();
     let x = XDisplay::get();
     let dir = tempfile::tempdir().unwrap();
     let scene = box_room(dir.path());

@@ -262,3 +262,31 @@ fn xdotool(x: &XDisplay, args: &[&str]) -> String {
     );
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// Waits up to two minutes for a viewer's first frame (its `--screenshot` file `shot`) and
+/// focuses its window, found by the name of the test's folder `dir` (in the title, as the
+/// scene's path is); returns the window id.
+fn first_frame_and_focus(x: &XDisplay, child: &mut KillOnDrop, shot: &Path, dir: &Path) -> String {
+    let end = Instant::now() + Duration::from_secs(120);
+    while !shot.exists() {
+        assert!(Instant::now() < end, "no first frame");
+        assert!(child.0.try_wait().unwrap().is_none(), "gonio view exited");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let unique = dir.file_name().unwrap().to_str().unwrap().to_string();
+    let id = xdotool(x, &["search", "--name", &unique]);
+    let id = id.lines().next().unwrap().trim().to_string();
+    xdotool(x, &["windowfocus", "--sync", &id]);
+    id
+}
+
+/// The keyboard focus of the test's display, for a test that types or clicks into its window:
+/// on one shared display (`xvfb-run`) two such tests at once would take the focus from each
+/// other, and keys would reach the other test's window.
+fn focus() -> std::sync::MutexGuard<'static, ()> {
+    static FOCUS: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    // A test that failed holding it leaves nothing to repair.
+    FOCUS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}

@@ -2,8 +2,6 @@
 //! fixed look, the viewport at the scene's size beside the panel, F12 and Ctrl+S, a new room,
 //! bad input refused.
 
-use std::time::{Duration, Instant};
-
 use super::*;
 
 #[test]
@@ -186,6 +184,7 @@ fn the_panel_leaves_the_viewport_at_the_scene_size_and_aspect() {
 
 #[test]
 fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
+    let _focus = focus();
     let x = XDisplay::get();
     let dir = copy_of_fixture_scene("test-room");
     let scene = dir.path().join("test-room.toml");
@@ -200,23 +199,8 @@ fn f12_saves_png_and_exr_and_ctrl_s_without_edits_leaves_the_scene_alone() {
             .arg(&shot),
     );
     let log = lines(&mut child.0);
-    let end = Instant::now() + Duration::from_secs(120);
-    while !shot.exists() {
-        assert!(Instant::now() < end, "no first frame");
-        assert!(child.0.try_wait().unwrap().is_none(), "gonio view exited");
-        std::thread::sleep(Duration::from_millis(100));
-    }
     // The title names the scene's path, which is unique to this test's folder.
-    let unique = dir
-        .path()
-        .file_name()
-        .unwrap()
-        .to_str()
-        .unwrap()
-        .to_string();
-    let id = xdotool(&x, &["search", "--name", &unique]);
-    let id = id.lines().next().unwrap().trim().to_string();
-    xdotool(&x, &["windowfocus", "--sync", &id]);
+    first_frame_and_focus(&x, &mut child, &shot, dir.path());
     xdotool(&x, &["key", "--clearmodifiers", "F12"]);
     let line = wait_for_line(&log, "wrote ");
     let files: Vec<String> = file_names(dir.path())
