@@ -45,16 +45,20 @@ fn index(dir: &Path, out: &Path) -> serde_json::Value {
 
 /// `gonio catalogue search CAT --like LIKE -n N --json`, parsed.
 fn search(cat: &Path, like: &Path, n: usize) -> serde_json::Value {
-    json(&gonio(&[
+    json(&run_search(cat, like, &["-n", &n.to_string(), "--json"]))
+}
+
+/// `gonio catalogue search CAT --like LIKE ARGS…`, run to the end.
+fn run_search(cat: &Path, like: &Path, args: &[&str]) -> std::process::Output {
+    let mut all = vec![
         "catalogue",
         "search",
         cat.to_str().unwrap(),
         "--like",
         like.to_str().unwrap(),
-        "-n",
-        &n.to_string(),
-        "--json",
-    ]))
+    ];
+    all.extend_from_slice(args);
+    gonio(&all)
 }
 
 /// The file names of every row, through a search that keeps them all.
@@ -79,15 +83,8 @@ fn rows(cat: &Path, like: &Path) -> Vec<String> {
 
 /// The hits of a search for `like`, as JSON.
 fn hits(cat: &Path, like: &Path) -> Vec<serde_json::Value> {
-    let v = json(&gonio(&[
-        "catalogue",
-        "search",
-        cat.to_str().unwrap(),
-        "--like",
-        like.to_str().unwrap(),
-        "--json",
-    ]));
-    v["hits"].as_array().unwrap().clone()
+    // Ten, the default of `-n`.
+    search(cat, like, 10)["hits"].as_array().unwrap().clone()
 }
 
 /// The `paths` of a hit, relative to `dir`.
@@ -129,13 +126,7 @@ fn two_copies_of_one_file_are_one_hit_with_both_paths_through_a_reindex() {
     assert_eq!(found[0]["path"], found[0]["paths"][0]);
     assert_eq!(paths_of(&found[1], &lights), ["flood.ies"]);
     // The table names the hit once.
-    let o = gonio(&[
-        "catalogue",
-        "search",
-        cat.to_str().unwrap(),
-        "--like",
-        query.to_str().unwrap(),
-    ]);
+    let o = run_search(&cat, &query, &[]);
     let table = String::from_utf8_lossy(&o.stdout).into_owned();
     assert_eq!(table.matches("spot.ies").count(), 1, "{table}");
     assert!(table.contains("(+1 copy)"), "{table}");
@@ -212,17 +203,11 @@ fn search_filters_ranks_and_draws_a_contact_sheet() {
     let query = tmp.path().join("q.ies");
     std::fs::write(&query, cone(24.0, 300.0, 1.0)).unwrap();
     let sheet = tmp.path().join("hits.png");
-    let o = gonio(&[
-        "catalogue",
-        "search",
-        cat.to_str().unwrap(),
-        "--like",
-        query.to_str().unwrap(),
-        "--watts",
-        "..20",
-        "--sheet",
-        sheet.to_str().unwrap(),
-    ]);
+    let o = run_search(
+        &cat,
+        &query,
+        &["--watts", "..20", "--sheet", sheet.to_str().unwrap()],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8(o.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
