@@ -34,6 +34,16 @@ const LEAF: u32 = 1 << 31;
 /// No triangle remembered.
 const NONE: u32 = u32::MAX;
 
+/// What a visit of one triangle tells the walk through the hierarchy.
+enum Leaf {
+    /// Stop: the answer is found.
+    Stop,
+    /// Go on.
+    Go,
+    /// Go on, to boxes crossed before this distance only.
+    Nearer(f32),
+}
+
 struct Triangle {
     a: DVec3,
     e1: DVec3,
@@ -212,29 +222,53 @@ impl Occluder {
         // miss that box, and can: every triangle lies PAD inside each box that holds it.
         let o = from.as_vec3();
         let inv = (DVec3::ONE / dir).as_vec3();
-        let far32 = far as f32;
-        let stack = &mut cache.stack;
+        let mut found = NONE;
+        self.walk(&mut cache.stack, o, inv, far as f32, |t| {
+            if t != last && hits(t) {
+                found = t;
+                Leaf::Stop
+            } else {
+                Leaf::Go
+            }
+        });
+        if found == NONE {
+            return false;
+        }
+        if let Some(l) = cache.last.get_mut(slot) {
+            *l = found;
+        }
+        true
+    }
+
+    /// Visits, depth first, the triangles in the boxes that the ray from `o` with inverse
+    /// direction `inv` crosses before `far`; `leaf` says whether to go on, and may bring `far`
+    /// nearer.
+    fn walk(
+        &self,
+        stack: &mut Vec<u32>,
+        o: Vec3,
+        inv: Vec3,
+        mut far: f32,
+        mut leaf: impl FnMut(u32) -> Leaf,
+    ) {
         stack.clear();
         stack.push(self.root);
         while let Some(r) = stack.pop() {
             if r & LEAF != 0 {
-                let t = r & !LEAF;
-                if t != last && hits(t) {
-                    if let Some(l) = cache.last.get_mut(slot) {
-                        *l = t;
-                    }
-                    return true;
+                match leaf(r & !LEAF) {
+                    Leaf::Stop => return,
+                    Leaf::Go => {}
+                    Leaf::Nearer(f) => far = f,
                 }
                 continue;
             }
             let n = &self.nodes[r as usize];
             for k in 0..2 {
-                if crosses(n.lo[k], n.hi[k], o, inv, far32) {
+                if crosses(n.lo[k], n.hi[k], o, inv, far) {
                     stack.push(n.child[k]);
                 }
             }
         }
-        false
     }
 }
 
@@ -255,18 +289,13 @@ impl Occluder {
         let o = from.as_vec3();
         let inv = (DVec3::ONE / dir).as_vec3();
         let mut best: Option<Hit> = None;
-        let mut limit = far;
-        let stack = &mut cache.stack;
-        stack.clear();
-        stack.push(self.root);
-        while let Some(r) = stack.pop() {
-            if r & LEAF != 0 {
-                let t = r & !LEAF;
-                if let Some((s, u, v, front)) = self.triangles[t as usize].intersect(from, dir)
-                    && s > near
-                    && s < limit
-                {
-                    limit = s;
+        // The box test in f32 with the current limit grown a little, so rounding never drops a
+        // box that holds a nearer hit.
+        let grown = |limit: f64| (limit as f32) * (1.0 + 1e-5) + PAD;
+        self.walk(&mut cache.stack, o, inv, grown(far), |t| {
+            let limit = best.as_ref().map_or(far, |h| h.distance);
+            match self.triangles[t as usize].intersect(from, dir) {
+                Some((s, u, v, front)) if s > near && s < limit => {
                     best = Some(Hit {
                         triangle: t,
                         distance: s,
@@ -274,19 +303,11 @@ impl Occluder {
                         v,
                         front,
                     });
+                    Leaf::Nearer(grown(s))
                 }
-                continue;
+                _ => Leaf::Go,
             }
-            let n = &self.nodes[r as usize];
-            // The box test in f32 with the current limit grown a little, so rounding never
-            // drops a box that holds a nearer hit.
-            let far32 = (limit as f32) * (1.0 + 1e-5) + PAD;
-            for k in 0..2 {
-                if crosses(n.lo[k], n.hi[k], o, inv, far32) {
-                    stack.push(n.child[k]);
-                }
-            }
-        }
+        });
         best
     }
 }
