@@ -152,7 +152,9 @@ pub fn compute(scene: &Scene, occluder: &Occluder, grid: &Grid) -> GridResult {
                 sources
                     .iter()
                     .enumerate()
-                    .map(|(k, s)| mf * s.illuminance(occluder, cache, k, DVec3::from(p), normal))
+                    .map(|(k, s)| {
+                        mf * s.illuminance(occluder, cache, k, DVec3::from(p), normal, s.dimming())
+                    })
                     .collect()
             },
         )

@@ -52,7 +52,7 @@ pub fn direct(patches: &Patches, occluder: &Occluder, light: &DirectLight<'_>) -
                     let sum: f64 = SAMPLES
                         .iter()
                         .map(|&(u, v)| {
-                            light.illuminance_at(occluder, cache, 0, patch.point(u, v), n, 1.0)
+                            light.illuminance(occluder, cache, 0, patch.point(u, v), n, 1.0)
                         })
                         .sum();
                     sides[k] = sum / SAMPLES.len() as f64;

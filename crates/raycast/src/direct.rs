@@ -25,7 +25,8 @@ pub fn point_illuminance(
     p: DVec3,
     normal: DVec3,
 ) -> f64 {
-    DirectLight::of(scene, light).illuminance(occluder, &mut RayCache::new(1), 0, p, normal)
+    let d = DirectLight::of(scene, light);
+    d.illuminance(occluder, &mut RayCache::new(1), 0, p, normal, d.dimming())
 }
 
 /// A light as a calculation needs it, worked out once rather than per point.
@@ -59,37 +60,19 @@ impl<'a> DirectLight<'a> {
         self.pos
     }
 
-    /// [`point_illuminance`], with light `slot` of `cache` for the shadow ray; 0 for a light
-    /// that is off.
-    pub fn illuminance(
-        &self,
-        occluder: &Occluder,
-        cache: &mut RayCache,
-        slot: usize,
-        p: DVec3,
-        normal: DVec3,
-    ) -> f64 {
-        if !self.light.enabled {
-            return 0.0;
+    /// The dimming the light's switch and dimmer give it: its intensity, 0 when it is off.
+    pub fn dimming(&self) -> f64 {
+        if self.light.enabled {
+            self.light.intensity
+        } else {
+            0.0
         }
-        self.unoccluded_lit(occluder, cache, slot, p, normal, self.light.intensity)
     }
 
-    /// The illuminance at `p` facing `normal` with the light on at dimming `intensity`
-    /// (whatever its switch and dimmer say): what interreflection solutions are made of.
-    pub fn illuminance_at(
-        &self,
-        occluder: &Occluder,
-        cache: &mut RayCache,
-        slot: usize,
-        p: DVec3,
-        normal: DVec3,
-        intensity: f64,
-    ) -> f64 {
-        self.unoccluded_lit(occluder, cache, slot, p, normal, intensity)
-    }
-
-    fn unoccluded_lit(
+    /// The illuminance at `p` facing `normal` with the light at `dimming` (its own is
+    /// [`DirectLight::dimming`]; interreflection solutions are made of lights on at 1), with
+    /// light `slot` of `cache` for the shadow ray.
+    pub fn illuminance(
         &self,
         occluder: &Occluder,
         cache: &mut RayCache,

@@ -72,7 +72,7 @@ fn far_field(
         let (mut near, mut far, mut count) = (0.0, 0.0, 0);
         for (k, s) in sources.iter().enumerate() {
             let w = near_weight((s.position() - p).length(), reach);
-            let e = s.illuminance(occluder, cache, k, p, DVec3::Y);
+            let e = s.illuminance(occluder, cache, k, p, DVec3::Y, s.dimming());
             near += w * e;
             far += (1.0 - w) * e;
             count += usize::from(w > 0.0);

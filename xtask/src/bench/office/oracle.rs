@@ -78,7 +78,7 @@ fn oracle(scene: &Scene, occluder: &Occluder, spacing: f64) -> OracleRow {
                 let mut shares: Vec<f64> = sources
                     .iter()
                     .enumerate()
-                    .map(|(k, s)| s.illuminance(occluder, cache, k, p, DVec3::Y))
+                    .map(|(k, s)| s.illuminance(occluder, cache, k, p, DVec3::Y, s.dimming()))
                     .collect();
                 let e: f64 = shares.iter().sum();
                 let needed = ORACLE_TOLERANCES
