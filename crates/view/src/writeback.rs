@@ -467,21 +467,14 @@ position = [0.0, 2.6, 0.0]
         let mut new = vec![old[1].clone()];
         new[0].desc.name = "sofa".into();
         let out = write_lights(SCENE, "s.toml", &old, &new).unwrap();
-        let want = r#"# My living room.
-[camera]
-position = [0.0, 1.7, 2.4]   # eye height
-look_at = [0.2, 0.8, -1.2]
-
-[[model]]
-path = "room.obj"
-
-# The second one.
-[[light]]
-name = "sofa"
-ies = "downlight.ies"
-aim = [0, -1, 0]
-position = [0.0, 2.6, 0.0]
-"#;
+        // The file without a's table, b's name changed and nothing else.
+        let a = SCENE.find("[[light]]\nname = \"a\"").unwrap();
+        let b = SCENE.find("# The second one.").unwrap();
+        let want = format!("{}{}", &SCENE[..a], &SCENE[b..]).replacen(
+            "name = \"b\"",
+            "name = \"sofa\"",
+            1,
+        );
         assert_eq!(out, want);
         // Every light deleted: no [[light]] left, the rest as it was.
         let out = write_lights(SCENE, "s.toml", &old, &[]).unwrap();
