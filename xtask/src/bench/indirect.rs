@@ -16,7 +16,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use gonio_radiosity::{DEFAULT_GATHER_RAYS, Indirect, Settings, Stage};
 use gonio_raycast::{DirectLight, Occluder};
-use gonio_render::{FrameSettings, Scene, Shading};
+use gonio_render::{FrameSettings, GpuScene, Renderer, Scene, Shading};
 use serde::{Deserialize, Serialize};
 
 use super::harness::gpu::Span;
@@ -202,10 +202,7 @@ fn frame_ratio(b: &mut Bench, scene: &Scene, ind: &Indirect) -> Result<(f64, [f6
     let config = b.config;
     let renderer = &b.gpu.renderer;
     let direct = renderer.upload(scene, config.fixed_ldt_size)?;
-    let mut unshared = scene.clone();
-    unshared.mesh = ind.mesh().clone();
-    let mut with = renderer.upload(&unshared, config.fixed_ldt_size)?;
-    with.set_indirect_map(renderer, &ind.map())?;
+    let mut with = upload_with_map(renderer, scene, ind, config.fixed_ldt_size)?;
     let values = ind.vertex_irradiance(&scene.lights);
     let mut upload = Vec::new();
     for _ in 0..5 {
@@ -216,10 +213,9 @@ fn frame_ratio(b: &mut Bench, scene: &Scene, ind: &Indirect) -> Result<(f64, [f6
     let (w, h) = config.scaling_size;
     let target = renderer.create_target(w, h)?;
     let frame = FrameSettings {
-        camera: scene.desc.camera,
         shading: Shading::Physical,
-        ambient_cd_m2: scene.desc.render.ambient_cd_m2,
         shadows: false,
+        ..FrameSettings::from_desc(&scene.desc)
     };
     let uploaded = [&direct, &with];
     let timed = alternate(config.warmup, config.scaling_frames.max(1), |m| {
@@ -227,6 +223,21 @@ fn frame_ratio(b: &mut Bench, scene: &Scene, ind: &Indirect) -> Result<(f64, [f6
     })?;
     let ms = timed.ms();
     Ok((ms[1] / ms[0], ms, median(&mut upload)))
+}
+
+/// `scene` uploaded on the interreflections' own mesh (the vertices the light map is made for)
+/// with the map set.
+fn upload_with_map(
+    renderer: &Renderer,
+    scene: &Scene,
+    ind: &Indirect,
+    ldt_size: u32,
+) -> Result<GpuScene> {
+    let mut unshared = scene.clone();
+    unshared.mesh = ind.mesh().clone();
+    let mut gpu = renderer.upload(&unshared, ldt_size)?;
+    gpu.set_indirect_map(renderer, &ind.map())?;
+    Ok(gpu)
 }
 
 /// One luminaire added to the scene as the viewer adds it (a downlight mounted on the ceiling
@@ -240,18 +251,14 @@ fn add_luminaire(
 ) -> Result<(f64, f64)> {
     let config = b.config;
     let renderer = &b.gpu.renderer;
-    let mut unshared = scene.clone();
-    unshared.mesh = ind.mesh().clone();
-    let mut gpu = renderer.upload(&unshared, config.fixed_ldt_size)?;
-    gpu.set_indirect_map(renderer, &ind.map())?;
+    let mut gpu = upload_with_map(renderer, scene, ind, config.fixed_ldt_size)?;
     gpu.set_indirect(renderer, &ind.vertex_irradiance(&scene.lights))?;
     let (w, h) = config.scaling_size;
     let target = renderer.create_target(w, h)?;
     let frame = FrameSettings {
-        camera: scene.desc.camera,
         shading: Shading::Physical,
-        ambient_cd_m2: scene.desc.render.ambient_cd_m2,
         shadows: true,
+        ..FrameSettings::from_desc(&scene.desc)
     };
     // The scene as loaded, its shadow maps made.
     gpu.set_lights(renderer, &scene.lights)?;
