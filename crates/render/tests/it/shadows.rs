@@ -68,21 +68,9 @@ fn occluded(tris: &[[DVec3; 3]], p: DVec3, n: DVec3, light: DVec3) -> bool {
 }
 
 /// Per pixel: (GPU lux, reference lux with occlusion, reference lux without), for light `k`
-/// (the only one on), whose intensity is `intensity(world direction from the light)`.
+/// (the only one on) of `scene`, uploaded as `gpu`, whose intensity is `intensity(world
+/// direction from the light)`.
 fn compare(
-    r: &Renderer,
-    scene: &Scene,
-    frame: &FrameSettings,
-    (w, h): (u32, u32),
-    k: usize,
-    intensity: &dyn Fn(DVec3) -> f64,
-) -> Vec<(u32, u32, f64, f64, f64)> {
-    let gpu = r.upload(scene, scene.desc.render.ldt_size).unwrap();
-    compare_on(r, &gpu, scene, frame, (w, h), k, intensity)
-}
-
-/// [`compare`] on a scene already uploaded as `gpu` (with `scene`'s lights).
-fn compare_on(
     r: &Renderer,
     gpu: &GpuScene,
     scene: &Scene,
@@ -209,7 +197,8 @@ fn table_and_box_against_the_ray_cast(r: &Renderer) {
         let theta = d.dot(s).clamp(-1.0, 1.0).acos();
         dist.intensity(theta, d.dot(side).atan2(d.dot(o)))
     };
-    let rows = compare(r, &scene, &frame, (128, 96), 0, &intensity);
+    let gpu = r.upload(&scene, scene.desc.render.ldt_size).unwrap();
+    let rows = compare(r, &gpu, &scene, &frame, (128, 96), 0, &intensity);
     assert_matches_ray_cast(&rows, 300, 0.99, "the IES downlight");
     let max = rows.iter().map(|r| r.3).fold(0.0, f64::max);
     // Without shadows the same pixels are lit: the test sees the difference.
@@ -217,7 +206,7 @@ fn table_and_box_against_the_ray_cast(r: &Renderer) {
         shadows: false,
         ..frame
     };
-    let rows = compare(r, &scene, &unshadowed, (128, 96), 0, &intensity);
+    let rows = compare(r, &gpu, &scene, &unshadowed, (128, 96), 0, &intensity);
     let lit_umbra = rows
         .iter()
         .filter(|r| r.4 >= 0.05 * max && r.3 < 0.02 * r.4 && r.2 > 0.5 * r.4)
@@ -470,7 +459,7 @@ fn lights_of_three_sizes_in_one_atlas_each_cast_the_ray_cast_shadow() {
         }
         gpu.set_lights(&r, &one.lights).unwrap();
         let cd = one.lights[k].candela_scale;
-        let rows = compare_on(&r, gpu, &one, &frame, (128, 96), k, &|_| cd);
+        let rows = compare(&r, gpu, &one, &frame, (128, 96), k, &|_| cd);
         assert_matches_ray_cast(&rows, 100, 0.95, what);
     };
     for k in 0..3 {
