@@ -120,7 +120,7 @@ fn zonal(scene: &Scene, light: &Light) -> (ZonalFractions, f64) {
     let source = DirectLight::of(scene, light);
     let nothing = Occluder::new(&Mesh::new());
     let mut cache = RayCache::new(1);
-    let dimming = if light.enabled { light.intensity } else { 0.0 };
+    let dimming = source.dimming();
     let (steps_g, steps_p) = (360usize, 144usize);
     let (dg, dp) = (
         std::f64::consts::PI / steps_g as f64,
@@ -136,7 +136,7 @@ fn zonal(scene: &Scene, light: &Light) -> (ZonalFractions, f64) {
             let dir = DVec3::new(g.sin() * p.cos(), -g.cos(), g.sin() * p.sin());
             // At 1 m, facing the light, E = I.
             let at = source.position() + dir;
-            ring += source.illuminance_at(&nothing, &mut cache, 0, at, -dir, dimming);
+            ring += source.illuminance(&nothing, &mut cache, 0, at, -dir, dimming);
         }
         zones[(i * 18) / steps_g] += ring * dp * g.sin() * dg;
     }
