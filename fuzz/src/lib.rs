@@ -9,6 +9,12 @@
 //!
 //! The scene target reads a *bundle*: the scene TOML followed by the files it names, each after
 //! a line `#@file NAME` (see [`split_bundle`]; `cargo xtask fuzz` writes the seeds).
+//!
+//! [`cache`] and [`catalogue`] are the harnesses of the interreflection cache and catalogue
+//! targets, which turn an input into a file starting from a valid one.
+
+pub mod cache;
+pub mod catalogue;
 
 use gonio_ldt::Ldt;
 use gonio_photometry::{Distribution, Summary};

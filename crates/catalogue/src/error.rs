@@ -67,6 +67,44 @@ pub enum Error {
         /// The format this crate reads ([`crate::index::FORMAT_VERSION`]).
         expected: &'static str,
     },
+    /// A database holding what gonio never writes (a trigger, a view, an extra table or
+    /// index, a changed column): refused before any row is read, nothing in it run.
+    #[error("{}: refused: {what}; not a catalogue as gonio writes it (index the folders again into a new file)", path.display())]
+    Refused {
+        /// The database.
+        path: PathBuf,
+        /// What is wrong, naming the object.
+        what: String,
+    },
+    /// SQLite found the file's pages or records inconsistent, or a value longer than any gonio
+    /// writes (refused before it was allocated).
+    #[error("{}: {what} is damaged or crafted: {source}", path.display())]
+    Malformed {
+        /// The database.
+        path: PathBuf,
+        /// Where: the schema or a table.
+        what: String,
+        /// SQLite's error.
+        #[source]
+        source: rusqlite::Error,
+    },
+    /// A stored value whose declared length is not what gonio writes there, found before the
+    /// value is read (so a declared gigabyte is never allocated).
+    #[error("{}: row {id} of table `{table}` declares a {bytes}-byte `{column}`; gonio writes {expected} there", path.display())]
+    BadLength {
+        /// The database.
+        path: PathBuf,
+        /// The table.
+        table: &'static str,
+        /// The column.
+        column: &'static str,
+        /// The row id (the block number in `coarse_blocks`).
+        id: i64,
+        /// The length declared.
+        bytes: i64,
+        /// What gonio writes there.
+        expected: String,
+    },
     /// A row whose stored shape has the wrong size.
     #[error("{}: row {id} holds a damaged shape descriptor: index the folders again", path.display())]
     Damaged {
@@ -93,7 +131,18 @@ pub enum Error {
 impl Error {
     /// Whether the user's input caused it (exit 2), rather than the system (exit 1).
     pub fn is_bad_input(&self) -> bool {
-        !matches!(self, Error::Sql { .. })
+        match self {
+            // A damaged or oversized database is the input's fault too.
+            Error::Sql { source } => matches!(
+                source.sqlite_error_code(),
+                Some(
+                    rusqlite::ErrorCode::DatabaseCorrupt
+                        | rusqlite::ErrorCode::TooBig
+                        | rusqlite::ErrorCode::NotADatabase
+                )
+            ),
+            _ => true,
+        }
     }
 }
 

@@ -25,7 +25,7 @@
 
 use std::path::{Path, PathBuf};
 
-use rusqlite::{Connection, OpenFlags, OptionalExtension, params};
+use rusqlite::{Connection, OptionalExtension, params};
 
 use crate::descriptor::{Coarse, Shape};
 
@@ -36,7 +36,7 @@ pub const FORMAT_VERSION: &str = "rings48-harmonics12-sub3-phi48-v1; rows per co
 
 use crate::{Entry, Error};
 
-const SCHEMA: &str = "
+pub(crate) const SCHEMA: &str = "
 CREATE TABLE catalogue_meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE files (path TEXT PRIMARY KEY, hash TEXT NOT NULL, error TEXT);
 CREATE TABLE luminaires (
@@ -108,6 +108,8 @@ impl IndexWriter {
         // A fresh file renamed into place afterwards: no journal needed for atomicity.
         // 16 KiB pages hold seven 2.2 KB descriptors (4 KiB pages one each, wasting half);
         // a fresh file renamed into place afterwards needs no journal for atomicity.
+        // Fenced like a reader: `keep_from` attaches the old index, which may not be ours.
+        crate::fence::fence(&conn)?;
         conn.execute_batch(
             "PRAGMA page_size = 16384; PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;",
         )?;
@@ -129,7 +131,10 @@ impl IndexWriter {
         if paths.is_empty() {
             return Ok(0);
         }
-        let uri = format!("file:{}?mode=ro", uri_path(old));
+        // Checked as a search would check it (no trigger, view or extra table; gonio's
+        // schema and format), so the copy below reads only what gonio wrote.
+        drop(Catalogue::open(old)?);
+        let uri = format!("file:{}?mode=ro&immutable=1", uri_path(old));
         self.conn
             .execute("CREATE TEMP TABLE keep (path TEXT PRIMARY KEY)", [])?;
         {
@@ -253,21 +258,14 @@ impl IndexWriter {
                 }
             }
         }
-        self.conn.execute_batch(
-            "CREATE INDEX luminaires_path ON luminaires(path);
-             CREATE INDEX files_hash ON files(hash);
-             CREATE INDEX luminaires_lumens ON luminaires(lumens, beam_c0, beam_c90, watts, cct);
-             CREATE INDEX luminaires_beam ON luminaires(beam_c0, beam_c90, lumens, watts, cct);
-             CREATE INDEX luminaires_watts ON luminaires(watts, lumens, beam_c0, beam_c90, cct);
-             CREATE INDEX luminaires_cct ON luminaires(cct, lumens, beam_c0, beam_c90, watts);
-             COMMIT",
-        )?;
+        self.conn.execute_batch(crate::fence::INDEXES)?;
+        self.conn.execute_batch("COMMIT")?;
         self.conn.close().map_err(|(_, e)| Error::from(e))
     }
 }
 
 /// A path as the body of a `file:` URI (`?` and `#` escaped, so any file name works).
-fn uri_path(path: &Path) -> String {
+pub(crate) fn uri_path(path: &Path) -> String {
     let s = path.to_string_lossy();
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
@@ -311,36 +309,15 @@ impl Catalogue {
                 ),
             });
         }
-        let conn = Connection::open_with_flags(
-            path,
-            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
-        )
-        .map_err(|source| Error::Open {
+        let conn = crate::fence::open_read_only(path).map_err(|source| Error::Open {
             path: path.to_path_buf(),
             source,
         })?;
-        let not_db = |e: rusqlite::Error| match e.sqlite_error_code() {
-            Some(rusqlite::ErrorCode::NotADatabase) => Error::NotSqlite {
-                path: path.to_path_buf(),
-            },
-            _ => Error::Open {
-                path: path.to_path_buf(),
-                source: e,
-            },
-        };
-        let has_meta: Option<i64> = conn
-            .query_row(
-                "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'catalogue_meta'",
-                [],
-                |r| r.get(0),
-            )
-            .optional()
-            .map_err(not_db)?;
-        if has_meta.is_none() {
-            return Err(Error::NotACatalogue {
-                path: path.to_path_buf(),
-            });
-        }
+        // No trigger or view anywhere, `catalogue_meta` as gonio writes it; then its format
+        // row (another format has other tables: that is a re-index, not an attack); then the
+        // rest of the schema, before any other row is read.
+        crate::fence::check_schema(&conn, path, true)?;
+        let malformed = |e| crate::fence::malformed(path, "table `catalogue_meta`", e);
         let found: Option<String> = conn
             .query_row(
                 "SELECT value FROM catalogue_meta WHERE key = 'descriptor'",
@@ -348,7 +325,7 @@ impl Catalogue {
                 |r| r.get(0),
             )
             .optional()
-            .map_err(not_db)?;
+            .map_err(malformed)?;
         match found {
             Some(v) if v == FORMAT_VERSION => {}
             other => {
@@ -359,10 +336,11 @@ impl Catalogue {
                 });
             }
         }
+        crate::fence::check_schema(&conn, path, false)?;
         // SQLite's own page cache (8 MiB) rather than a memory map: a search streams the blocks
         // once, so memory stays bounded whatever the catalogue's size.
         conn.execute_batch("PRAGMA cache_size = -8192;")
-            .map_err(not_db)?;
+            .map_err(malformed)?;
         Ok(Catalogue {
             conn,
             path: path.to_path_buf(),
@@ -399,6 +377,7 @@ impl Catalogue {
 
     /// The stored shape of row `id`.
     pub fn shape(&self, id: i64) -> Result<Shape, Error> {
+        crate::search::check_length(&self.conn, &self.path, "shapes", "descriptor", id)?;
         let (blob, flux): (Vec<u8>, f64) = self.conn.query_row(
             "SELECT s.descriptor, l.shape_flux FROM shapes s JOIN luminaires l ON l.id = s.id \
              WHERE s.id = ?1",
@@ -413,6 +392,7 @@ impl Catalogue {
 
     /// The stored coarse summary of row `id`.
     pub fn coarse(&self, id: i64) -> Result<Coarse, Error> {
+        crate::search::check_length(&self.conn, &self.path, "luminaires", "coarse", id)?;
         let blob: Vec<u8> =
             self.conn
                 .query_row("SELECT coarse FROM luminaires WHERE id = ?1", [id], |r| {

@@ -9,6 +9,8 @@
 //!   rotation about the main axis and, when asked, a reflection, with the best scale;
 //! - [`index`]: the SQLite index ([`IndexWriter`] writes a new one, [`Catalogue`] opens one
 //!   read-only), one row per luminaire, readable with `sqlite3`;
+//! - `fence`: how a catalogue someone else made is opened (read-only, immutable, defensive,
+//!   untrusted schema, bounded values) and its schema checked before a row is read;
 //! - [`search`]: [`Catalogue::search`], SQL `WHERE` filters then ranking of the streamed rows.
 //!
 //! It takes bytes and database paths; walking folders, printing and renaming files into place
@@ -17,11 +19,13 @@
 pub mod descriptor;
 pub mod entry;
 mod error;
+mod fence;
 pub mod index;
 pub mod search;
 
 pub use descriptor::{Match, Shape};
 pub use entry::{Entry, Source, describe, query_shape, read_source};
 pub use error::Error;
+pub use fence::MAX_VALUE_BYTES;
 pub use index::{Catalogue, IndexWriter, KnownFile, content_hash};
 pub use search::{Filters, Hit, Range, SearchOptions, SearchStats};

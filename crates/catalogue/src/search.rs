@@ -12,7 +12,7 @@
 use std::collections::BinaryHeap;
 use std::str::FromStr;
 
-use rusqlite::params_from_iter;
+use rusqlite::{OptionalExtension, params_from_iter};
 
 use crate::Error;
 use crate::descriptor::{self, Match, Shape};
@@ -228,6 +228,7 @@ impl Catalogue {
                     break;
                 }
             }
+            check_length(&self.conn, &self.path, "shapes", "descriptor", id)?;
             let blob: Vec<u8> = fetch.query_row([id], |r| r.get(0))?;
             descriptor::decode_into(&blob, &mut coefficients).ok_or(Error::Damaged {
                 path: self.path.clone(),
@@ -326,6 +327,17 @@ fn scan(
             conn.query_row("SELECT coalesce(max(id), 0) FROM luminaires", [], |r| {
                 r.get(0)
             })?;
+        // Ids are numbered from 1 as rows are added, so the largest is near the row count; a
+        // larger one would make the bitset allocate for nothing.
+        let count: i64 = conn.query_row("SELECT count(*) FROM luminaires", [], |r| r.get(0))?;
+        if max_id > 4 * count + 4096 {
+            return Err(Error::Refused {
+                path: path.to_path_buf(),
+                what: format!(
+                    "table `luminaires` numbers a row {max_id} among {count} rows, which gonio never does"
+                ),
+            });
+        }
         let mut bits = vec![0u64; max_id.max(0) as usize / 64 + 1];
         let mut stmt = conn.prepare(&format!("SELECT id FROM luminaires{clause}"))?;
         let mut rows = stmt.query(params_from_iter(values.iter()))?;
@@ -347,6 +359,7 @@ fn scan(
         }
     };
     let stride = 4 * qc.len();
+    check_blocks(conn, path, stride)?;
     let mut stmt =
         conn.prepare_cached("SELECT block, ids, fluxes, coarse FROM coarse_blocks ORDER BY block")?;
     let mut rows = stmt.query([])?;
@@ -404,6 +417,75 @@ fn scan(
         out.candidates.retain(|c| c.0 <= threshold);
     }
     Ok(out)
+}
+
+/// Checks the declared length of `column` in row `id` of `table` (without reading the value)
+/// against what gonio writes there.
+pub(crate) fn check_length(
+    conn: &rusqlite::Connection,
+    path: &std::path::Path,
+    table: &'static str,
+    column: &'static str,
+    id: i64,
+) -> Result<(), Error> {
+    let expected = match column {
+        "descriptor" => 2 * descriptor::coefficient_count(),
+        _ => 8 * descriptor::RINGS,
+    };
+    let bytes: Option<i64> = conn
+        .prepare_cached(&format!(
+            "SELECT length({column}) FROM {table} WHERE id = ?1"
+        ))?
+        .query_row([id], |r| r.get(0))
+        .optional()?;
+    match bytes {
+        Some(b) if b != expected as i64 => Err(Error::BadLength {
+            path: path.to_path_buf(),
+            table,
+            column,
+            id,
+            bytes: b,
+            expected: format!("{expected} bytes"),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Checks the declared lengths of every search block before one is read: at most
+/// [`crate::index::BLOCK`] rows each, and the three blobs of one block agreeing. `length()` of
+/// a blob reads only its row's header, not its pages.
+fn check_blocks(
+    conn: &rusqlite::Connection,
+    path: &std::path::Path,
+    stride: usize,
+) -> Result<(), Error> {
+    let mut stmt = conn.prepare_cached(
+        "SELECT block, length(ids), length(fluxes), length(coarse) FROM coarse_blocks",
+    )?;
+    let mut rows = stmt.query([])?;
+    while let Some(r) = rows.next()? {
+        let block: i64 = r.get(0)?;
+        let lens: [Option<i64>; 3] = [r.get(1)?, r.get(2)?, r.get(3)?];
+        let k = lens[0].unwrap_or(-1) / 8;
+        let limit = crate::index::BLOCK as i64;
+        let want = [8 * k, 8 * k, stride as i64 * k];
+        for (j, (have, want)) in lens.iter().zip(want).enumerate() {
+            let have = have.unwrap_or(-1);
+            if !(0..=limit).contains(&k) || have != want {
+                let column = ["ids", "fluxes", "coarse"][j];
+                let per_row = [8, 8, stride][j];
+                return Err(Error::BadLength {
+                    path: path.to_path_buf(),
+                    table: "coarse_blocks",
+                    column,
+                    id: block,
+                    bytes: have,
+                    expected: format!("{per_row} bytes for each of its rows, at most {limit}"),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Squared lower and upper distance bounds between the query's coarse summary and a stored one

@@ -88,6 +88,11 @@ pub fn prepare(
         b.finish_and_clear();
     }
     let indirect = indirect?;
+    if let Some(why) = &indirect.report().cache_refused {
+        log(format!(
+            "note: the cached interreflection transfer was refused ({why}): cast again and re-cached"
+        ));
+    }
     for w in &indirect.report().warnings {
         log(format!("warning: {w}"));
     }

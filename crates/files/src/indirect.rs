@@ -48,7 +48,10 @@ pub fn prepare(
 ) -> Result<Indirect, gonio_radiosity::Error> {
     let settings = settings(scene)?;
     let dir = cache.then(cache_dir).flatten();
-    let load = |name: &str| dir.as_ref().and_then(|d| std::fs::read(d.join(name)).ok());
+    let load = |name: &str, limit: u64| {
+        dir.as_ref()
+            .and_then(|d| read_at_most(&d.join(name), limit))
+    };
     let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
         let Some(d) = &dir else { return Ok(()) };
         std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
@@ -65,6 +68,18 @@ pub fn prepare(
         dir.is_some().then_some(&disk),
         progress,
     )
+}
+
+/// The first `limit` + 1 bytes of `path` (all of a file no longer than `limit`; one byte more
+/// tells the reader the file is too long), so a cache file of any size is never read whole.
+fn read_at_most(path: &std::path::Path, limit: u64) -> Option<Vec<u8>> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).ok()?;
+    let mut bytes = Vec::new();
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .ok()?;
+    Some(bytes)
 }
 
 /// What a preparation did, in the words `-v` prints: patches, rays or the cache, bounces,

@@ -6,10 +6,15 @@
 //! writes (atomically) and reads, under the name [`cache_name`] gives.
 //!
 //! A file is `GONIORAD`, the format version, the key (a 64-bit FNV-1a hash of everything the
-//! transfer depends on), the counts, an FNV-1a checksum of the payload, then the payload
-//! (row offsets, receiving sides, weights; little-endian). Reading checks every one of them,
-//! every offset and index and every weight, so a stale, truncated or edited file is refused
-//! with a reason, never trusted and never a panic.
+//! transfer depends on), the counts, an FNV-1a checksum of the header and the payload, then the
+//! payload (row offsets, receiving sides, weights; little-endian). Reading checks every one of
+//! them, every offset and index and every weight, so a stale, truncated or edited file is
+//! refused with a reason, never trusted and never a panic.
+//!
+//! Every length in the header is bounded by the patches it must match before anything is
+//! allocated: the sides are the patches' two each, a side stores at most one entry per ray it
+//! casts, so no file over [`max_cache_bytes`] can be whole; a front end reads no more than that
+//! (one byte more, which the reader refuses as padded), whatever the file's size.
 
 use gonio_scene::Mesh;
 
@@ -19,7 +24,8 @@ use crate::settings::Settings;
 use crate::transfer::Transfer;
 
 const MAGIC: &[u8; 8] = b"GONIORAD";
-const VERSION: u32 = 1;
+/// 2: the checksum covers the header too (in 1 a flipped bit in the ray count went unseen).
+const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 8 + 8 + 4 + 8;
 
 /// 64-bit FNV-1a.
@@ -64,6 +70,20 @@ pub fn cache_key(mesh: &Mesh, settings: &Settings) -> u64 {
     h.0
 }
 
+/// The checksum of a file: FNV-1a of everything but the checksum field itself.
+fn checksum(header: &[u8], payload: &[u8]) -> u64 {
+    Fnv::new().bytes(&header[..40]).bytes(payload).0
+}
+
+/// The largest whole file for `patches` cast with `rays` rays per full-size side: the header,
+/// the row offsets and at most `rays` (target, weight) pairs per side. A front end reads no
+/// more than one byte past it.
+pub fn max_cache_bytes(patches: &Patches, rays: u32) -> u64 {
+    let sides = 2 * patches.len() as u64;
+    let words = (sides + 1).saturating_add(sides.saturating_mul(2 * u64::from(rays)));
+    words.saturating_mul(4).saturating_add(HEADER as u64)
+}
+
 /// The file name a front end stores the transfer under for `key`.
 pub fn cache_name(key: u64) -> String {
     format!("transfer-{key:016x}.bin")
@@ -90,14 +110,19 @@ impl Transfer {
         out.extend((self.sides as u64).to_le_bytes());
         out.extend((self.targets.len() as u64).to_le_bytes());
         out.extend(self.rays_per_side.to_le_bytes());
-        out.extend(Fnv::new().bytes(&payload).0.to_le_bytes());
+        out.extend(checksum(&out, &payload).to_le_bytes());
         out.extend(payload);
         out
     }
 
     /// Reads a transfer written by [`Transfer::to_bytes`], if it is whole, unedited, for `key`
-    /// and for `patches`.
-    pub fn from_bytes(bytes: &[u8], key: u64, patches: &Patches) -> Result<Transfer, Error> {
+    /// and for `patches` cast with `rays` rays per full-size side.
+    pub fn from_bytes(
+        bytes: &[u8],
+        key: u64,
+        patches: &Patches,
+        rays: u32,
+    ) -> Result<Transfer, Error> {
         let bad = |why: &str| Error::Cache(why.to_string());
         if bytes.len() < HEADER || &bytes[..8] != MAGIC {
             return Err(bad("not a gonio transfer file"));
@@ -112,10 +137,17 @@ impl Transfer {
         }
         let sides = u64_at(20);
         let entries = u64_at(28);
-        let rays = u32_at(36);
-        let checksum = u64_at(40);
+        let stored_rays = u32_at(36);
+        let stored_checksum = u64_at(40);
         if sides != 2 * patches.len() as u64 {
             return Err(bad("made for another number of patches"));
+        }
+        if stored_rays != rays {
+            return Err(bad("made with another number of rays per patch"));
+        }
+        // A side stores at most one entry per ray it casts.
+        if entries > sides.saturating_mul(u64::from(rays)) {
+            return Err(bad("it claims more entries than its rays can make"));
         }
         let expected = (sides + 1)
             .checked_add(2 * entries)
@@ -125,7 +157,7 @@ impl Transfer {
             return Err(bad("truncated or padded"));
         }
         let payload = &bytes[HEADER..];
-        if Fnv::new().bytes(payload).0 != checksum {
+        if checksum(bytes, payload) != stored_checksum {
             return Err(bad("its checksum does not match (edited or damaged)"));
         }
         let (sides, entries) = (sides as usize, entries as usize);
@@ -136,7 +168,10 @@ impl Transfer {
         let weights: Vec<f32> = (0..entries)
             .map(|k| f32::from_bits(word(sides + 1 + entries + k)))
             .collect();
-        let monotone = offsets.windows(2).all(|w| w[0] <= w[1]);
+        // Rows in order, none longer than the rays its side casts.
+        let monotone = offsets
+            .windows(2)
+            .all(|w| w[0] <= w[1] && w[1] - w[0] <= rays);
         if offsets[0] != 0 || !monotone || offsets[sides] as usize != entries {
             return Err(bad("its rows are out of order"));
         }
@@ -151,7 +186,7 @@ impl Transfer {
             offsets,
             targets,
             weights,
-            rays_per_side: rays,
+            rays_per_side: stored_rays,
             rays_cast: 0,
         })
     }

@@ -32,7 +32,7 @@ use gonio_raycast::{DirectLight, Occluder};
 use gonio_scene::{IndirectMap, Light, Mesh, Scene};
 use rayon::prelude::*;
 
-pub use cache::{cache_key, cache_name};
+pub use cache::{cache_key, cache_name, max_cache_bytes};
 pub use error::Error;
 pub use gather::{DEFAULT_GATHER_RAYS, Field};
 pub use patches::{Located, Patch, Patches};
@@ -48,8 +48,10 @@ pub type Save<'a> = &'a dyn Fn(&str, &[u8]) -> Result<(), String>;
 
 /// Where a cached transfer is read from and written to: the front end's files.
 pub struct Cache<'a> {
-    /// The bytes stored under a name, if any.
-    pub load: &'a dyn Fn(&str) -> Option<Vec<u8>>,
+    /// The bytes stored under a name, if any, read no further than the limit given plus one
+    /// byte (a whole file is never longer: a longer one is refused as padded, never read
+    /// whole).
+    pub load: &'a dyn Fn(&str, u64) -> Option<Vec<u8>>,
     /// Stores bytes under a name.
     pub save: Save<'a>,
 }
@@ -135,9 +137,9 @@ impl Indirect {
         let name = cache_name(key);
         let mut transfer = None;
         if let Some(c) = cache
-            && let Some(bytes) = (c.load)(&name)
+            && let Some(bytes) = (c.load)(&name, max_cache_bytes(&patches, settings.rays_per_patch))
         {
-            match Transfer::from_bytes(&bytes, key, &patches) {
+            match Transfer::from_bytes(&bytes, key, &patches, settings.rays_per_patch) {
                 Ok(t) => transfer = Some(t),
                 Err(e) => report.cache_refused = Some(e.to_string()),
             }
