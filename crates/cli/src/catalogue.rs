@@ -242,7 +242,19 @@ fn index(args: &IndexArgs, say: &mut dyn FnMut(String)) -> Result<String, Failur
         let io = |e: CatalogueError| std::io::Error::other(e);
         let mut w = IndexWriter::create(tmp).map_err(io)?;
         // Copied rows keep their ids, so they go in before any new row takes one.
-        kept_rows = w.keep_from(&args.output, &kept).map_err(io)?;
+        // The old index's rows are its input: a damaged or crafted one is bad input (exit 2),
+        // and it stays as it was.
+        kept_rows = match w.keep_from(&args.output, &kept) {
+            Ok(n) => n,
+            Err(e) => {
+                if e.is_bad_input() {
+                    failure = Some(Failure::BadInput(format!(
+                        "{e}; refusing to replace it with a catalogue"
+                    )));
+                }
+                return Err(io(e));
+            }
+        };
         // Pass 2: the changed files in parallel chunks, each written before the next is read,
         // so the entries waiting to be written stay few whatever the catalogue's size.
         for chunk in changed.chunks(256) {

@@ -114,3 +114,19 @@ pub fn summary(indirect: &Indirect) -> String {
         r.memory_bytes as f64 / (1 << 20) as f64
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cache_file_is_read_no_further_than_one_byte_past_its_limit() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("transfer.bin");
+        std::fs::write(&p, vec![7u8; 1000]).unwrap();
+        assert_eq!(read_at_most(&p, 10).unwrap().len(), 11);
+        assert_eq!(read_at_most(&p, 999).unwrap().len(), 1000);
+        assert_eq!(read_at_most(&p, 5000).unwrap().len(), 1000);
+        assert!(read_at_most(&dir.path().join("none"), 10).is_none());
+    }
+}

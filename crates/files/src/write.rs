@@ -180,6 +180,35 @@ mod tests {
         assert_eq!(file_names(dir.path()), ["a.toml", "b.png"]);
     }
 
+    #[test]
+    fn two_writers_of_one_file_at_once_leave_one_whole_file() {
+        // As two processes caching the same interreflection transfer do: different lengths, so
+        // a mix of the two would show.
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("transfer.bin");
+        let (a, b) = (vec![0xaa_u8; 300_000], vec![0x55_u8; 200_000]);
+        std::thread::scope(|s| {
+            for bytes in [&a, &b] {
+                let p = &p;
+                s.spawn(move || {
+                    for _ in 0..20 {
+                        write_atomic(p, bytes).unwrap();
+                    }
+                });
+            }
+            s.spawn(|| {
+                for _ in 0..200 {
+                    if let Ok(seen) = fs::read(&p) {
+                        assert!(seen == a || seen == b, "a mixed file: {} bytes", seen.len());
+                    }
+                }
+            });
+        });
+        let last = fs::read(&p).unwrap();
+        assert!(last == a || last == b);
+        assert_eq!(file_names(dir.path()), ["transfer.bin"]);
+    }
+
     #[cfg(unix)]
     #[test]
     fn a_new_file_is_readable_by_others_and_a_replaced_one_keeps_its_permissions() {

@@ -31,8 +31,16 @@ use seeds::seed;
 use stats::parse_stats;
 
 /// The targets in `fuzz/Cargo.toml`, in the order they run.
-pub const TARGETS: [&str; 7] = [
-    "ies", "eulumdat", "tilt", "ldt_hdr", "ldt_exr", "ldt_png", "scene",
+pub const TARGETS: [&str; 9] = [
+    "ies",
+    "eulumdat",
+    "tilt",
+    "ldt_hdr",
+    "ldt_exr",
+    "ldt_png",
+    "scene",
+    "radiosity_cache",
+    "catalogue",
 ];
 
 /// Seconds per target when `--seconds` is not given.
@@ -64,7 +72,7 @@ after another, and prints executions, coverage and crashes per target. Needs the
 toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Each run is appended to fuzz/log.tsv;
 --summary totals that log per target as a Markdown table.
 
-targets: ies eulumdat tilt ldt_hdr ldt_exr ldt_png scene
+targets: ies eulumdat tilt ldt_hdr ldt_exr ldt_png scene radiosity_cache catalogue
 ";
 
 /// What the command line asks for.

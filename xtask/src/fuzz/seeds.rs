@@ -1,6 +1,6 @@
 //! The seeds of each target's corpus: the fixtures of its kind, small LDTs painted here in all
-//! three formats, the IES fixtures' tilt data, and scene bundles (a scene file with the files it
-//! names, see [`bundle`]).
+//! three formats, the IES fixtures' tilt data, scene bundles (a scene file with the files it
+//! names, see [`bundle`]), and the one-byte mode seeds of the cache and catalogue harnesses.
 
 use std::path::{Path, PathBuf};
 
@@ -103,6 +103,14 @@ fn seeds(root: &Path, target: &str) -> Result<Vec<(String, Vec<u8>)>> {
             out
         }
         "scene" => scene_seeds(root)?,
+        // These harnesses build their valid file themselves (`fuzz/src/cache.rs`,
+        // `fuzz/src/catalogue.rs`); a seed's first byte picks how the rest edits it.
+        "radiosity_cache" => vec![
+            ("raw".into(), vec![0]),
+            ("restamped".into(), vec![1]),
+            ("valid".into(), vec![2]),
+        ],
+        "catalogue" => vec![("raw".into(), vec![0]), ("valid".into(), vec![1])],
         other => bail!("no seeds for target `{other}`"),
     })
 }

@@ -13,6 +13,7 @@ mod calc;
 mod catalogue;
 mod eulumdat;
 mod guide;
+mod hostile;
 mod ies2ldt;
 mod indirect;
 mod info;
