@@ -145,6 +145,12 @@ fn the_transfer_is_cached_and_a_damaged_or_stale_cache_is_recomputed() {
     std::fs::write(&files[0], &bytes[..bytes.len() / 2]).unwrap();
     let (third, after) = run();
     assert!(third.contains("cached copy refused"), "{third}");
+    // Said without -v too: a note, not a warning (nothing is wrong with the result).
+    assert!(
+        third.contains("note: the cached interreflection transfer was refused (")
+            && third.contains("truncated or padded): cast again and re-cached"),
+        "{third}"
+    );
     assert_eq!(after, figures);
     assert_eq!(std::fs::read(&files[0]).unwrap(), bytes);
     // Another material: another key, so rays are cast again.
@@ -158,6 +164,37 @@ fn the_transfer_is_cached_and_a_damaged_or_stale_cache_is_recomputed() {
         fourth.contains("rays cast") && !fourth.contains("refused"),
         "{fourth}"
     );
+}
+
+#[test]
+fn two_runs_caching_one_transfer_at_once_leave_one_whole_cache() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let scene = cube(dir.path(), 0.5, FLOOR);
+    let p = scene.to_str().unwrap();
+    let spawn = || {
+        crate::gonio_command()
+            .args(["calc", p, "--json", "-v"])
+            .env("GONIO_CACHE_DIR", &cache)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (one, two) = (spawn(), spawn());
+    let outs: Vec<Output> = [one, two]
+        .into_iter()
+        .map(|c| c.wait_with_output().unwrap())
+        .collect();
+    for o in &outs {
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(o));
+    }
+    assert_eq!(outs[0].stdout, outs[1].stdout);
+    // One file, whole: the next run takes it.
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+    let o = gonio(&["calc", p, "--json", "-v"], &cache);
+    assert!(stderr(&o).contains("read from the cache"), "{}", stderr(&o));
+    assert_eq!(o.stdout, outs[0].stdout);
 }
 
 /// The mean luminance (Rec. 709) of an OpenEXR file's pixels.
