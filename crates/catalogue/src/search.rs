@@ -297,6 +297,14 @@ impl Catalogue {
     }
 }
 
+/// The ids passing a search's filters.
+enum Allowed {
+    /// Bit `id` set, for ids up to a few times the row count.
+    Bits(Vec<u64>),
+    /// Sorted, for ids far past it.
+    Sorted(Vec<i64>),
+}
+
 /// What the stream of a search kept.
 struct Partial {
     rows: usize,
@@ -320,43 +328,46 @@ fn scan(
     filters: &Filters,
 ) -> Result<Partial, Error> {
     let (clause, values) = filters.sql();
-    let allowed: Option<Vec<u64>> = if clause.is_empty() {
+    let allowed: Option<Allowed> = if clause.is_empty() {
         None
     } else {
         let max_id: i64 =
             conn.query_row("SELECT coalesce(max(id), 0) FROM luminaires", [], |r| {
                 r.get(0)
             })?;
-        // Ids are numbered from 1 as rows are added, so the largest is near the row count; a
-        // larger one would make the bitset allocate for nothing.
         let count: i64 = conn.query_row("SELECT count(*) FROM luminaires", [], |r| r.get(0))?;
-        if max_id > 4 * count + 4096 {
-            return Err(Error::Refused {
-                path: path.to_path_buf(),
-                what: format!(
-                    "table `luminaires` numbers a row {max_id} among {count} rows, which gonio never does"
-                ),
-            });
-        }
-        let mut bits = vec![0u64; max_id.max(0) as usize / 64 + 1];
         let mut stmt = conn.prepare(&format!("SELECT id FROM luminaires{clause}"))?;
         let mut rows = stmt.query(params_from_iter(values.iter()))?;
-        while let Some(r) = rows.next()? {
-            let id: i64 = r.get(0)?;
-            if (0..=max_id).contains(&id) {
-                bits[id as usize / 64] |= 1 << (id % 64);
+        // Ids are numbered from 1 as rows are added, so the largest is near the row count and a
+        // bitset over them is small; ids far past the count (many files dropped since, or a
+        // crafted id of 2^62) are kept as a sorted list instead, as long as the rows.
+        if max_id <= 4 * count + 4096 {
+            let mut bits = vec![0u64; max_id.max(0) as usize / 64 + 1];
+            while let Some(r) = rows.next()? {
+                let id: i64 = r.get(0)?;
+                if (0..=max_id).contains(&id) {
+                    bits[id as usize / 64] |= 1 << (id % 64);
+                }
             }
+            Some(Allowed::Bits(bits))
+        } else {
+            let mut ids = Vec::new();
+            while let Some(r) = rows.next()? {
+                ids.push(r.get::<_, i64>(0)?);
+            }
+            ids.sort_unstable();
+            Some(Allowed::Sorted(ids))
         }
-        Some(bits)
     };
     let passes = |id: i64| match &allowed {
         None => true,
-        Some(bits) => {
+        Some(Allowed::Bits(bits)) => {
             id >= 0
                 && bits
                     .get(id as usize / 64)
                     .is_some_and(|w| w >> (id % 64) & 1 == 1)
         }
+        Some(Allowed::Sorted(ids)) => ids.binary_search(&id).is_ok(),
     };
     let stride = 4 * qc.len();
     check_blocks(conn, path, stride)?;

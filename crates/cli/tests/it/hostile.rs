@@ -267,6 +267,42 @@ fn a_catalogue_of_a_format_from_the_future_is_refused_by_search() {
 }
 
 #[test]
+fn a_row_id_far_past_the_row_count_is_searched_without_allocating_for_it() {
+    // A filtered search marks the rows passing the filter in a bitset as long as the largest
+    // id: one of 2^62 would ask for 2^56 words. The row is found all the same.
+    let dir = tempfile::tempdir().unwrap();
+    let (db, like) = valid(dir.path());
+    let far = "4611686018427387904";
+    tamper(
+        &db,
+        &format!("UPDATE luminaires SET id = {far}; UPDATE shapes SET id = {far};"),
+    );
+    // The search blocks list ids too: gonio's reader takes them from there.
+    let conn = Connection::open(&db).unwrap();
+    let mut ids: Vec<u8> = conn
+        .query_row("SELECT ids FROM coarse_blocks", [], |r| r.get(0))
+        .unwrap();
+    ids.copy_from_slice(&far.parse::<i64>().unwrap().to_le_bytes());
+    conn.execute("UPDATE coarse_blocks SET ids = ?1", [ids])
+        .unwrap();
+    drop(conn);
+    let out = gonio(&[
+        "catalogue",
+        "search",
+        db.to_str().unwrap(),
+        "--like",
+        like.to_str().unwrap(),
+        "--lumens",
+        "1..",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = v.to_string();
+    assert!(text.contains(far), "{text}");
+}
+
+#[test]
 fn extension_loading_is_off_in_a_catalogue_connection() {
     // Nothing in the SQL gonio runs loads an extension, but a view or trigger could try:
     // those are refused, and the function itself is off.
