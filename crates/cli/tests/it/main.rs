@@ -15,6 +15,7 @@ mod eulumdat;
 mod fill;
 mod gltf;
 mod guide;
+mod hostile;
 mod ies2ldt;
 mod indirect;
 mod info;
