@@ -137,7 +137,29 @@ pub fn check_ldt(ldt: &Ldt) {
 /// What a loaded scene hands the GPU is well formed: every index points at a vertex, every
 /// light at an LDT, and the numbers that go into the light buffer are finite.
 pub fn check_scene(scene: &Scene) {
-    let mesh = &scene.mesh;
+    check_mesh(&scene.mesh);
+    for light in &scene.lights {
+        let index = light.ldt.expect("a loaded light has its LDT");
+        assert!(index < scene.ldts.len(), "light LDT index {index}");
+        let (s, o, p) = light.frame();
+        for v in [s, o, p, light.position] {
+            assert!(v.iter().all(|c| c.is_finite()), "light frame {v:?}");
+        }
+        assert!(ok(light.intensity), "light intensity {}", light.intensity);
+        assert!(
+            light.candela_scale.is_finite() && light.candela_scale >= 0.0,
+            "candela scale {}",
+            light.candela_scale
+        );
+    }
+    for ldt in &scene.ldts {
+        check_ldt(ldt);
+    }
+}
+
+/// What every mesh a reader accepted must be: whole triangles, indices and materials in range,
+/// finite materials.
+pub fn check_mesh(mesh: &gonio_render::Mesh) {
     assert_eq!(mesh.indices.len() % 3, 0, "index count not a multiple of 3");
     assert!(
         mesh.indices
@@ -159,23 +181,6 @@ pub fn check_scene(scene: &Scene) {
     }
     // Vertex positions are not checked here: NaN or huge OBJ coordinates are issue 15's
     // limits part (a clear error naming file and line), not a reader crash.
-    for ldt in &scene.ldts {
-        check_ldt(ldt);
-    }
-    for light in &scene.lights {
-        let index = light.ldt.expect("a loaded light has its LDT");
-        assert!(index < scene.ldts.len(), "light LDT index {index}");
-        let (s, o, p) = light.frame();
-        for v in [s, o, p, light.position] {
-            assert!(v.iter().all(|c| c.is_finite()), "light frame {v:?}");
-        }
-        assert!(ok(light.intensity), "light intensity {}", light.intensity);
-        assert!(
-            light.candela_scale.is_finite() && light.candela_scale >= 0.0,
-            "candela scale {}",
-            light.candela_scale
-        );
-    }
 }
 
 /// The line that starts each bundled file: `#@file NAME`, at the start of a line.

@@ -31,7 +31,7 @@ use seeds::seed;
 use stats::parse_stats;
 
 /// The targets in `fuzz/Cargo.toml`, in the order they run.
-pub const TARGETS: [&str; 9] = [
+pub const TARGETS: [&str; 10] = [
     "ies",
     "eulumdat",
     "tilt",
@@ -41,6 +41,7 @@ pub const TARGETS: [&str; 9] = [
     "scene",
     "radiosity_cache",
     "catalogue",
+    "gltf",
 ];
 
 /// Seconds per target when `--seconds` is not given.
@@ -72,7 +73,7 @@ after another, and prints executions, coverage and crashes per target. Needs the
 toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Each run is appended to fuzz/log.tsv;
 --summary totals that log per target as a Markdown table.
 
-targets: ies eulumdat tilt ldt_hdr ldt_exr ldt_png scene radiosity_cache catalogue
+targets: ies eulumdat tilt ldt_hdr ldt_exr ldt_png scene radiosity_cache catalogue gltf
 ";
 
 /// What the command line asks for.

@@ -111,6 +111,8 @@ fn seeds(root: &Path, target: &str) -> Result<Vec<(String, Vec<u8>)>> {
             ("valid".into(), vec![2]),
         ],
         "catalogue" => vec![("raw".into(), vec![0]), ("valid".into(), vec![1])],
+        // The hand-written glTF fixtures, valid and refused (see fixtures/gltf/SOURCES.md).
+        "gltf" => read_all(files_with(&fixtures.join("gltf"), &["gltf", "glb"])?)?,
         other => bail!("no seeds for target `{other}`"),
     })
 }
