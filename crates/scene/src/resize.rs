@@ -66,6 +66,13 @@ impl Scene {
         {
             (*r, *c) = (rows, columns);
         }
+        // The holes of detached members stay where they were, while the field has them.
+        let a = &mut self.desc.arrays[array];
+        let len = a.len();
+        a.exclude.retain(|&k| k < len);
+        if a.exclude.len() >= len {
+            a.exclude.clear();
+        }
         // What every member shares: the loaded distribution and its candela scale.
         let (ldt, scale) = (self.lights[first].ldt, self.lights[first].candela_scale);
         let members = self.desc.arrays[array].members(array);

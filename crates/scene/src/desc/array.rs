@@ -16,6 +16,7 @@
 //! # circle: centre = [x, z], radius = R, count = N, height = …
 //! # aim (default [0, -1, 0]), orient, intensity, candela or lumens, cct_k, enabled, shadows: as
 //! # [[light]], the same for every member
+//! # exclude = [3]               # members left out (by number): detached into [[light]] tables
 //! ```
 //!
 //! Each array becomes [`ArrayDesc::len`] [`LightDesc`]s appended to the scene's lights after the
@@ -112,10 +113,14 @@ pub struct ArrayDesc {
     pub height_location: Option<Location>,
     /// Where `kind` is written, for errors about the arrangement (`gonio calc --fill`).
     pub kind_location: Location,
+    /// The members left out, by index from 0 (`exclude = [k, …]` writes them from 1): the holes
+    /// a member detached into a `[[light]]` of its own leaves. Sorted, no repeats, each below
+    /// [`ArrayDesc::len`].
+    pub exclude: Vec<usize>,
 }
 
 impl ArrayDesc {
-    /// How many members the array has.
+    /// How many places the arrangement has (members, excluded ones included).
     pub fn len(&self) -> usize {
         match self.kind {
             ArrayKind::Field { rows, columns, .. } => rows * columns,
@@ -164,11 +169,12 @@ impl ArrayDesc {
         }
     }
 
-    /// The members as lights, array `array` of its scene.
+    /// The members as lights, array `array` of its scene, the excluded ones left out.
     pub fn members(&self, array: usize) -> Vec<LightDesc> {
         self.positions()
             .into_iter()
             .enumerate()
+            .filter(|(index, _)| !self.exclude.contains(index))
             .map(|(index, position)| LightDesc {
                 name: self.member_name(index),
                 position,
@@ -195,37 +201,61 @@ impl ArrayDesc {
 pub fn lift_to_ceilings(desc: &mut SceneDesc, mesh: &Mesh, file: &str) -> Result<(), Error> {
     for light in &mut desc.lights {
         let Some(m) = light.member else { continue };
-        let array = &desc.arrays[m.array];
-        let Some(Height::Ceiling {
-            search_from,
-            offset,
-        }) = array.height()
-        else {
-            continue;
-        };
-        let [x, _, z] = light.position;
-        let from = search_from.or_else(|| arrangement::default_search_from(mesh));
-        let hit = from.and_then(|y0| arrangement::ceiling_above(mesh, x, z, y0));
-        let Some(y) = hit else {
-            let start = from.map_or_else(
-                || "(the scene has no geometry)".into(),
-                |y| format!("from y = {y}"),
-            );
-            return Err(Error::Scene {
-                file: file.to_string(),
-                location: array
-                    .height_location
-                    .unwrap_or(Location { line: 1, column: 1 }),
-                key: format!("array[{}].height", m.array),
-                message: format!(
-                    "{} (member {} at x = {x}, z = {z}): no surface above it to lift it onto, searching upward {start}",
-                    light.name,
-                    m.index + 1,
-                ),
-            });
-        };
-        light.position[1] = y - offset;
+        lift_member(light, &desc.arrays[m.array], mesh, file)?;
     }
+    Ok(())
+}
+
+/// Array `array`'s members (of index `index` in its scene) as lights, each lifted onto the
+/// ceiling of `mesh` for `height = "ceiling"` (as [`lift_to_ceilings`]): what an array edited in
+/// the viewer is re-expanded into.
+pub fn placed_members(
+    array: &ArrayDesc,
+    index: usize,
+    mesh: &Mesh,
+    file: &str,
+) -> Result<Vec<LightDesc>, Error> {
+    let mut members = array.members(index);
+    for m in &mut members {
+        lift_member(m, array, mesh, file)?;
+    }
+    Ok(members)
+}
+
+/// Sets the y of `light`, a member of `array`, when the array stands on the ceiling.
+fn lift_member(light: &mut LightDesc, array: &ArrayDesc, mesh: &Mesh, file: &str) -> Result<(), Error> {
+    let Some(m) = light.member else {
+        return Ok(());
+    };
+    let Some(Height::Ceiling {
+        search_from,
+        offset,
+    }) = array.height()
+    else {
+        return Ok(());
+    };
+    let [x, _, z] = light.position;
+    let from = search_from.or_else(|| arrangement::default_search_from(mesh));
+    let hit = from.and_then(|y0| arrangement::ceiling_above(mesh, x, z, y0));
+    let Some(y) = hit else {
+        let start = from.map_or_else(
+            || "(the scene has no geometry)".into(),
+            |y| format!("from y = {y}"),
+        );
+        return Err(Error::Scene {
+            file: file.to_string(),
+            location: array
+                .height_location
+                .unwrap_or(Location { line: 1, column: 1 }),
+            key: format!("array[{}].height", m.array),
+            message: format!(
+                "{} (member {} at x = {x}, z = {z}): no surface above it to lift it onto, searching upward {start}",
+                light.name,
+                m.index + 1,
+            ),
+        });
+    };
+    light.position[1] = y - offset;
     Ok(())
 }
 
@@ -258,6 +288,7 @@ pub(super) struct RawArray {
     cct_k: Option<Spanned<f64>>,
     enabled: Option<bool>,
     shadows: Option<bool>,
+    exclude: Option<Spanned<Vec<Spanned<i64>>>>,
 }
 
 /// The keys each kind takes (besides the light's own), the first ones required.
@@ -458,7 +489,10 @@ pub(super) fn parse_arrays(
                 .as_ref()
                 .map(|h| Location::from_offset(cx.text, h.span().start)),
             kind_location: Location::from_offset(cx.text, a.kind.span().start),
+            exclude: Vec::new(),
         };
+        let mut array = array;
+        array.exclude = exclude(cx, a, &table, array.len())?;
         if lights.len() + array.len() > MAX_LIGHTS {
             return Err(cx.err(
                 need(count_key),
@@ -488,6 +522,39 @@ pub(super) fn parse_arrays(
         arrays.push(array);
     }
     Ok(arrays)
+}
+
+/// The members `exclude` leaves out, as indices from 0: each a member number in 1..=`len`, not
+/// every member.
+fn exclude(cx: &Ctx<'_>, a: &RawArray, table: &str, len: usize) -> Result<Vec<usize>, Error> {
+    let Some(list) = &a.exclude else {
+        return Ok(Vec::new());
+    };
+    let key = format!("{table}.exclude");
+    let mut out = Vec::with_capacity(list.get_ref().len());
+    for k in list.get_ref() {
+        let n = cx.integer(k, &key, 1, len as i64).map_err(|_| {
+            cx.err(
+                k.span().start,
+                key.clone(),
+                format!(
+                    "{} names no member: the array has members 1 to {len}",
+                    k.get_ref()
+                ),
+            )
+        })?;
+        out.push(n as usize - 1);
+    }
+    out.sort_unstable();
+    out.dedup();
+    if out.len() >= len {
+        return Err(cx.err(
+            list.span().start,
+            key,
+            format!("every one of the {len} members is excluded: an array needs a member"),
+        ));
+    }
+    Ok(out)
 }
 
 /// The `height` of a field or circle, with `search_from` and `ceiling_offset` only for

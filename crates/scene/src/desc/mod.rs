@@ -70,7 +70,7 @@ mod parse;
 #[cfg(test)]
 mod tests;
 
-pub use array::{ArrayDesc, ArrayKind, ArrayMember, Height, lift_to_ceilings};
+pub use array::{ArrayDesc, ArrayKind, ArrayMember, Height, lift_to_ceilings, placed_members};
 pub use check::{MakeError, SpanCheck};
 pub use parse::parse_scene;
 

@@ -235,3 +235,47 @@ fn an_array_that_would_pass_the_light_limit_is_refused_at_its_count() {
         "{e}"
     );
 }
+
+#[test]
+fn an_excluded_member_leaves_a_hole_and_a_bad_exclusion_names_its_line_and_key() {
+    let keys = "kind = \"field\"\nrows = 2\ncolumns = 2\nmin = [0.0, 0.0]\nmax = [2.0, 2.0]\nheight = 3.0\n";
+    // Member 2 (row 1, column 2) left out, written twice: the other three stay where they
+    // were, with their own numbers (cells of 1 m: centres at 0.5 and 1.5).
+    let text = scene(&array("f", &format!("{keys}exclude = [2, 2]")));
+    let desc = parse_scene(&text, "s.toml").unwrap();
+    assert_eq!(desc.arrays[0].exclude, [1]);
+    let members: Vec<(&str, [f64; 3])> = desc.lights[1..]
+        .iter()
+        .map(|l| (l.name.as_str(), l.position))
+        .collect();
+    assert_eq!(members.len(), 3);
+    for ((name, at), (want_name, want)) in members.iter().zip([
+        ("f-1", [0.5, 3.0, 0.5]),
+        ("f-3", [0.5, 3.0, 1.5]),
+        ("f-4", [1.5, 3.0, 1.5]),
+    ]) {
+        assert_eq!(*name, want_name);
+        assert_at(*at, want, name);
+    }
+    assert_eq!(desc.lights[2].member, Some(ArrayMember { array: 0, index: 2 }));
+    // The hole's name is free for a [[light]] of its own.
+    let detached = format!(
+        "{text}\n[[light]]\nname = \"f-2\"\nies = \"x.ies\"\nposition = [1.5, 3.0, 0.5]\naim = [0, -1, 0]\n"
+    );
+    assert_eq!(parse_scene(&detached, "s.toml").unwrap().lights.len(), 5);
+    // The exclude line: the scene's 7 lines, a blank one, then the array's name, ies and keys.
+    let line = text.lines().count() + 1;
+    for (list, says) in [
+        ("[5]", "5 names no member: the array has members 1 to 4"),
+        ("[0]", "0 names no member"),
+        ("[1, 2, 3, 4]", "every one of the 4 members is excluded"),
+    ] {
+        let bad = scene(&array("f", &format!("{keys}exclude = {list}")));
+        let e = parse_scene(&bad, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.contains(&format!("s.toml:{}:", line - 1)) && e.contains("array[0].exclude"),
+            "{e}"
+        );
+        assert!(e.contains(says), "{e}");
+    }
+}
