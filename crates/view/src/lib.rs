@@ -7,6 +7,7 @@
 //!
 //! - [`state`]: the lights as edited, validated edits, solo and master switch, GPU layer plans.
 //! - [`writeback`]: the edited lights written into the scene's TOML keeping comments and order.
+//!   [`writeback_arrays`]: the edited arrays into their `[[array]]` tables, and Ctrl+S's whole writer.
 //! - [`watch`]: a file watched with notify, debounced, keeping the last good value on a bad save.
 //! - [`polar`]: the luminaire's polar diagram (C0–C180, C90–C270) for the panel.
 //! - [`camera`]: orbit and fly navigation producing the renderer's camera model.
@@ -38,6 +39,7 @@ pub mod ui;
 pub mod watch;
 pub mod worker;
 pub mod writeback;
+pub mod writeback_arrays;
 
 pub use app::{Launch, Logger, Options, Report, run};
 pub use error::Error;

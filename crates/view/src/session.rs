@@ -44,9 +44,33 @@ pub fn save_scene_with(
     current: &[crate::state::LightState],
     backup: bool,
 ) -> Result<bool, Error> {
+    save_text(path, backup, |text, file| {
+        writer.write(text, file, saved, current)
+    })
+}
+
+/// Ctrl+S of the whole state, lights and arrays: [`save_scene_with`] through `writer`, which
+/// writes the `[[array]]` tables too.
+pub fn save_state(
+    writer: &mut crate::writeback_arrays::SceneWriter,
+    path: &Path,
+    state: &crate::state::ViewState,
+    backup: bool,
+) -> Result<bool, Error> {
+    save_text(path, backup, |text, file| writer.write(text, file, state))
+}
+
+/// Re-reads the scene file at `path`, turns its text into the new one by `write` (given the
+/// text and the file's name), and writes that atomically when it differs, after a backup if
+/// `backup`; returns whether the file changed.
+fn save_text(
+    path: &Path,
+    backup: bool,
+    write: impl FnOnce(&str, &str) -> Result<String, Error>,
+) -> Result<bool, Error> {
     let file = path.display().to_string();
     let text = read_scene_text(path)?;
-    let new = writer.write(&text, &file, saved, current)?;
+    let new = write(&text, &file)?;
     if new == text {
         return Ok(false);
     }

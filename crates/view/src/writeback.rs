@@ -28,17 +28,17 @@ use crate::state::LightState;
 /// luminaire, and it keeps `0.30000000000000004` out of a file people read.
 const DECIMALS: i32 = 6;
 
-fn round(x: f64) -> f64 {
+pub(crate) fn round(x: f64) -> f64 {
     let k = 10f64.powi(DECIMALS);
     let r = (x * k).round() / k;
     if r == 0.0 { 0.0 } else { r }
 }
 
-fn float(x: f64) -> Value {
+pub(crate) fn float(x: f64) -> Value {
     Value::from(round(x))
 }
 
-fn vector(v: [f64; 3]) -> Value {
+pub(crate) fn vector(v: [f64; 3]) -> Value {
     let mut a = Array::new();
     for c in v {
         a.push(round(c));
@@ -47,7 +47,7 @@ fn vector(v: [f64; 3]) -> Value {
 }
 
 /// Sets `key` in `table` to `value`, keeping the old value's surrounding whitespace and comment.
-fn set(table: &mut Table, key: &str, mut value: Value) {
+pub(crate) fn set(table: &mut Table, key: &str, mut value: Value) {
     if let Some(Item::Value(old)) = table.get(key) {
         *value.decor_mut() = old.decor().clone();
     }
@@ -102,6 +102,15 @@ impl Writeback {
         saved: &[LightState],
         current: &[LightState],
     ) -> Result<String, Error> {
+        // Array members are written by their `[[array]]` (`crate::writeback_arrays`); a
+        // detached member is a light of its own.
+        let tables_only = |ls: &[LightState]| -> Vec<LightState> {
+            ls.iter()
+                .filter(|l| l.desc.member.is_none())
+                .cloned()
+                .collect()
+        };
+        let (saved, current) = (&tables_only(saved)[..], &tables_only(current)[..]);
         let mut doc: DocumentMut = match &self.last {
             Some((t, d)) if t == text => d.clone(),
             _ => text
@@ -229,7 +238,9 @@ fn kelvin(k: f64) -> Value {
     }
 }
 
-fn write_light(t: &mut Table, old: &LightDesc, new: &LightDesc, index: usize) {
+/// Rewrites in `t` the keys of a light that changed from `old` to `new` (light `index` of the
+/// file, for its default name); an `[[array]]`'s light keys are written so too.
+pub(crate) fn write_light(t: &mut Table, old: &LightDesc, new: &LightDesc, index: usize) {
     // A table without `name` is called by its place in the list, which deletions change.
     let unnamed = t.get("name").is_none();
     if new.name != old.name || (unnamed && new.name != default_name(index)) {

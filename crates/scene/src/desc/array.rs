@@ -223,7 +223,12 @@ pub fn placed_members(
 }
 
 /// Sets the y of `light`, a member of `array`, when the array stands on the ceiling.
-fn lift_member(light: &mut LightDesc, array: &ArrayDesc, mesh: &Mesh, file: &str) -> Result<(), Error> {
+fn lift_member(
+    light: &mut LightDesc,
+    array: &ArrayDesc,
+    mesh: &Mesh,
+    file: &str,
+) -> Result<(), Error> {
     let Some(m) = light.member else {
         return Ok(());
     };

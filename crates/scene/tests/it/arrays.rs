@@ -257,7 +257,10 @@ fn an_excluded_member_leaves_a_hole_and_a_bad_exclusion_names_its_line_and_key()
         assert_eq!(*name, want_name);
         assert_at(*at, want, name);
     }
-    assert_eq!(desc.lights[2].member, Some(ArrayMember { array: 0, index: 2 }));
+    assert_eq!(
+        desc.lights[2].member,
+        Some(ArrayMember { array: 0, index: 2 })
+    );
     // The hole's name is free for a [[light]] of its own.
     let detached = format!(
         "{text}\n[[light]]\nname = \"f-2\"\nies = \"x.ies\"\nposition = [1.5, 3.0, 0.5]\naim = [0, -1, 0]\n"

@@ -23,7 +23,7 @@ impl App {
         if edits.is_empty() {
             return;
         }
-        let before = self.model.state.lights().to_vec();
+        let before = self.model.state.snapshot();
         let mut all = Vec::new();
         for e in edits {
             match e {
@@ -43,13 +43,14 @@ impl App {
                 self.model.status = Some((err.to_string(), true));
             }
         }
-        self.history.record(before, self.model.state.lights(), key);
+        self.history
+            .record(before, &self.model.state.snapshot(), key);
     }
 
     /// Carries out one action of the panel or the view; each that changes the lights is one
     /// undo step.
     pub(super) fn act(&mut self, a: Action) {
-        let before = self.model.state.lights().to_vec();
+        let before = self.model.state.snapshot();
         match a {
             Action::Undo => return self.undo(),
             Action::Redo => return self.redo(),
@@ -64,11 +65,12 @@ impl App {
             Action::Copy => self.copy_selected(),
             Action::Delete => self.delete_selected(),
         }
-        self.history.record(before, self.model.state.lights(), None);
+        self.history
+            .record(before, &self.model.state.snapshot(), None);
     }
 
     fn undo(&mut self) {
-        match self.history.undo(self.model.state.lights()) {
+        match self.history.undo(&self.model.state.snapshot()) {
             Some(s) => {
                 self.model.state.restore(s);
                 self.status(
@@ -81,7 +83,7 @@ impl App {
     }
 
     fn redo(&mut self) {
-        match self.history.redo(self.model.state.lights()) {
+        match self.history.redo(&self.model.state.snapshot()) {
             Some(s) => {
                 self.model.state.restore(s);
                 self.status(

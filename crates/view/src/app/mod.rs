@@ -188,8 +188,8 @@ struct App {
     catalogue: Option<CatalogueWorker>,
     /// Undo and redo of the lights.
     history: crate::edit::history::History,
-    /// Ctrl+S's writer, which remembers the tables of deleted lights.
-    writeback: crate::writeback::Writeback,
+    /// Ctrl+S's writer, which remembers the tables of deleted lights and loaded arrays.
+    writeback: crate::writeback_arrays::SceneWriter,
     /// The scene's triangles for the view's clicks (scenes only).
     picker: Option<crate::edit::picking::Picker>,
     /// The ids of the lights when the list last changed.
@@ -208,12 +208,12 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         .as_deref()
         .map(gonio_catalogue::Catalogue::open)
         .transpose()?;
-    let mut writeback = crate::writeback::Writeback::default();
+    let mut writeback = crate::writeback_arrays::SceneWriter::default();
     let (mut scene, watched, title, can_save) = match &launch {
         Launch::Scene(path) => {
             let (scene, text) = session::load_scene(path, options.ldt_size)?;
             grids = gonio_calc::parse_grids(&text, &path.display().to_string())?;
-            writeback = crate::writeback::Writeback::new(&text);
+            writeback = crate::writeback_arrays::SceneWriter::new(&text);
             (scene, None, path.display().to_string(), true)
         }
         Launch::Preview(path) => {

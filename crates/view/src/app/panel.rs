@@ -65,11 +65,10 @@ impl App {
             return;
         };
         let file = path.display().to_string();
-        let result = session::save_scene_with(
+        let result = session::save_state(
             &mut self.writeback,
             &path,
-            self.model.state.saved(),
-            self.model.state.lights(),
+            &self.model.state,
             !self.backup_written,
         );
         if result.as_ref().is_ok_and(|changed| *changed) {

@@ -1,12 +1,12 @@
 //! Undo and redo (Ctrl+Z, Ctrl+Shift+Z) of every edit of the lights, back to the scene as loaded.
 //!
-//! The history holds whole states of the light list: lights are small (a few hundred bytes
-//! each), so a copy per step is simpler and safer than inverting each kind of edit, and it covers
-//! additions, deletions and source swaps alike. A drag of a slider or a field sends one edit per
+//! The history holds whole states of the light list and the arrays ([`Snapshot`]): lights are
+//! small (a few hundred bytes each), so a copy per step is simpler and safer than inverting each
+//! kind of edit, and it covers additions, deletions, source swaps and arrays rearranged alike. A drag of a slider or a field sends one edit per
 //! frame; the frame loop gives such edits a [`MergeKey`] (the same gesture on the same lights)
 //! and consecutive steps with the same key become one, so one undo takes back the whole drag.
 
-use crate::state::{Edit, LightEdit, LightState};
+use crate::state::{ArrayEdit, Edit, LightEdit, Snapshot};
 
 /// Most steps kept; the oldest go first.
 pub const LIMIT: usize = 1000;
@@ -16,7 +16,7 @@ pub const LIMIT: usize = 1000;
 pub type MergeKey = (u64, &'static str, Vec<usize>);
 
 struct Step {
-    before: Vec<LightState>,
+    before: Snapshot,
     key: Option<MergeKey>,
 }
 
@@ -24,14 +24,14 @@ struct Step {
 #[derive(Default)]
 pub struct History {
     undo: Vec<Step>,
-    redo: Vec<Vec<LightState>>,
+    redo: Vec<Snapshot>,
 }
 
 impl History {
     /// Records that the lights went from `before` to `after`. Nothing when they are equal; merged
     /// into the last step when both carry the same `key`. A new step clears the redo stack.
-    pub fn record(&mut self, before: Vec<LightState>, after: &[LightState], key: Option<MergeKey>) {
-        if before == after {
+    pub fn record(&mut self, before: Snapshot, after: &Snapshot, key: Option<MergeKey>) {
+        if before == *after {
             return;
         }
         self.redo.clear();
@@ -48,17 +48,17 @@ impl History {
     }
 
     /// The state before the last step, given the `current` one (which redo then brings back).
-    pub fn undo(&mut self, current: &[LightState]) -> Option<Vec<LightState>> {
+    pub fn undo(&mut self, current: &Snapshot) -> Option<Snapshot> {
         let step = self.undo.pop()?;
-        self.redo.push(current.to_vec());
+        self.redo.push(current.clone());
         Some(step.before)
     }
 
     /// The state the last undo left, given the `current` one (which undo then brings back).
-    pub fn redo(&mut self, current: &[LightState]) -> Option<Vec<LightState>> {
+    pub fn redo(&mut self, current: &Snapshot) -> Option<Snapshot> {
         let next = self.redo.pop()?;
         self.undo.push(Step {
-            before: current.to_vec(),
+            before: current.clone(),
             key: None,
         });
         Some(next)
@@ -81,7 +81,10 @@ impl History {
             .iter()
             .map(|s| &s.before)
             .chain(&self.redo)
-            .any(|ls| ls.iter().any(|l| l.layer == layer))
+            .any(|s| {
+                s.lights.iter().any(|l| l.layer == layer)
+                    || s.arrays.iter().any(|a| a.layer == layer)
+            })
     }
 }
 
@@ -91,7 +94,20 @@ pub fn merge_key(press: u64, edits: &[Edit]) -> Option<MergeKey> {
     let mut kind = None;
     let mut lights = Vec::new();
     for e in edits {
-        let Edit::Light(i, le) = e else { return None };
+        let (i, le) = match e {
+            Edit::Light(i, le) => (i, le),
+            // An array's drag (its rectangle, its height, its dimmer) is one step too.
+            Edit::Array(a, ArrayEdit::Arrange(_)) => {
+                if kind.is_some_and(|x| x != "arrange") {
+                    return None;
+                }
+                kind = Some("arrange");
+                lights.push(*a);
+                continue;
+            }
+            Edit::Array(a, ArrayEdit::Light(le)) => (a, le),
+            _ => return None,
+        };
         let k = match le {
             LightEdit::Enabled(_) => "enabled",
             LightEdit::Shadows(_) => "shadows",
@@ -126,52 +142,52 @@ mod tests {
 
     /// Applies `edits` to `s` as the frame loop does: state before, edits, record.
     fn frame(s: &mut ViewState, h: &mut History, edits: Vec<Edit>, key: Option<MergeKey>) {
-        let before = s.lights().to_vec();
+        let before = s.snapshot();
         for e in edits {
             s.apply(e).unwrap();
         }
-        h.record(before, s.lights(), key);
+        h.record(before, &s.snapshot(), key);
     }
 
     #[test]
     fn undo_walks_back_to_the_loaded_state_and_redo_forward_again() {
         let mut s = ViewState::new(vec![light("a", 0), light("b", 0)]);
-        let loaded = s.lights().to_vec();
+        let loaded = s.snapshot();
         let mut h = History::default();
-        assert!(!h.can_undo() && h.undo(s.lights()).is_none());
+        assert!(!h.can_undo() && h.undo(&s.snapshot()).is_none());
         frame(
             &mut s,
             &mut h,
             vec![Edit::Light(0, LightEdit::Intensity(0.5))],
             None,
         );
-        let before = s.lights().to_vec();
+        let before = s.snapshot();
         s.copy(&[0, 1]).unwrap();
-        h.record(before, s.lights(), None);
-        let before = s.lights().to_vec();
+        h.record(before, &s.snapshot(), None);
+        let before = s.snapshot();
         s.remove(&[1]).unwrap();
-        h.record(before, s.lights(), None);
+        h.record(before, &s.snapshot(), None);
         // a, a-2, b-2: the names show which light is which.
         let names: Vec<&str> = s.lights().iter().map(|l| l.desc.name.as_str()).collect();
         assert_eq!(names, ["a", "a-2", "b-2"]);
-        let end = s.lights().to_vec();
+        let end = s.snapshot();
         // Undo: before the delete (4 lights), before the copy (2), before the dimming (2).
         for want in [4, 2, 2] {
-            let back = h.undo(s.lights()).unwrap();
+            let back = h.undo(&s.snapshot()).unwrap();
             s.restore(back);
             assert_eq!(s.lights().len(), want);
         }
-        assert_eq!(s.lights(), loaded.as_slice(), "back to the scene as loaded");
+        assert_eq!(s.snapshot(), loaded, "back to the scene as loaded");
         assert!(!s.is_modified());
-        assert!(h.undo(s.lights()).is_none(), "nothing before the load");
+        assert!(h.undo(&s.snapshot()).is_none(), "nothing before the load");
         for _ in 0..3 {
-            let fwd = h.redo(s.lights()).unwrap();
+            let fwd = h.redo(&s.snapshot()).unwrap();
             s.restore(fwd);
         }
-        assert_eq!(s.lights(), end.as_slice());
+        assert_eq!(s.snapshot(), end);
         assert!(!h.can_redo());
         // A new edit after an undo drops what could have been redone.
-        let back = h.undo(s.lights()).unwrap();
+        let back = h.undo(&s.snapshot()).unwrap();
         s.restore(back);
         frame(
             &mut s,
@@ -202,9 +218,9 @@ mod tests {
         let key = merge_key(2, &edits);
         frame(&mut s, &mut h, edits, key);
         assert_eq!(intensities(&s), [0.2, 0.5]);
-        s.restore(h.undo(s.lights()).unwrap());
+        s.restore(h.undo(&s.snapshot()).unwrap());
         assert_eq!(intensities(&s), [0.5, 0.5]);
-        s.restore(h.undo(s.lights()).unwrap());
+        s.restore(h.undo(&s.snapshot()).unwrap());
         assert_eq!(intensities(&s), [1.0, 1.0], "the whole first drag at once");
         assert!(!h.can_undo());
         // Mixed kinds never merge; an unchanged state records nothing.
@@ -219,7 +235,7 @@ mod tests {
             None
         );
         assert_eq!(merge_key(3, &[Edit::Solo(Some(0))]), None);
-        h.record(s.lights().to_vec(), s.lights(), None);
+        h.record(s.snapshot(), &s.snapshot(), None);
         assert!(!h.can_undo());
     }
 
@@ -227,10 +243,10 @@ mod tests {
     fn layers_kept_for_undo_are_known() {
         let mut s = ViewState::new(vec![light("a", 3)]);
         let mut h = History::default();
-        let before = s.lights().to_vec();
+        let before = s.snapshot();
         s.set_source(0, gonio_render::LightSource::Ldt("x.exr".into()), 4, 1.0)
             .unwrap();
-        h.record(before, s.lights(), None);
+        h.record(before, &s.snapshot(), None);
         assert!(h.uses_layer(3), "undo brings layer 3 back");
         assert!(!h.uses_layer(4), "only the current state uses layer 4");
     }

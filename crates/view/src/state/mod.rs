@@ -8,8 +8,11 @@
 //! master switch applied) and rewrites the GPU light buffer only when [`ViewState::take_dirty`]
 //! says so. All of this is plain data and is unit-tested without a window or a GPU.
 
+mod arrays;
 mod light_edit;
 mod renderer;
+
+pub use self::arrays::{ArrayEdit, ArrayState, Snapshot};
 
 use gonio_render::{LightDesc, LightSource};
 
@@ -75,6 +78,8 @@ pub enum Edit {
     Solo(Option<usize>),
     /// Switch every light on or off (their own switches).
     AllEnabled(bool),
+    /// A change to array `index` (every member with it).
+    Array(usize, ArrayEdit),
 }
 
 /// What the frame loop must send to the GPU.
@@ -96,6 +101,11 @@ pub struct ViewState {
     dirty: Dirty,
     /// The id the next added light gets.
     next_id: u64,
+    /// The scene's `[[array]]`s as edited, and as last loaded or saved.
+    arrays: Vec<ArrayState>,
+    saved_arrays: Vec<ArrayState>,
+    /// What a `height = "ceiling"` array's members are lifted onto.
+    ceilings: arrays::Ceilings,
 }
 
 impl ViewState {
@@ -113,7 +123,18 @@ impl ViewState {
                 lights: true,
                 list: true,
             },
+            arrays: Vec::new(),
+            saved_arrays: Vec::new(),
+            ceilings: arrays::Ceilings::default(),
         }
+    }
+
+    /// A state holding `lights` and the `arrays` their members come from, as loaded.
+    pub fn with_arrays(lights: Vec<LightState>, arrays: Vec<ArrayState>) -> ViewState {
+        let mut s = ViewState::new(lights);
+        s.saved_arrays = arrays.clone();
+        s.arrays = arrays;
+        s
     }
 
     /// The index of the light with this id, if it is there.
@@ -133,21 +154,26 @@ impl ViewState {
             .unwrap_or_default()
     }
 
-    /// Adds `light` at the end of the list, with a fresh id, and a name made unique; returns its
-    /// index.
+    /// Adds `light` after the last light that is no array member (the end of the list without
+    /// arrays), with a fresh id, and a name made unique; returns its index. A copy of a member
+    /// is a light of its own.
     pub fn add(&mut self, mut light: LightState) -> Result<usize, Error> {
         if light.desc.name.is_empty() {
             return Err(Error::Edit("a light needs a name".into()));
         }
         light.desc.name = self.unique_name(&light.desc.name);
+        light.desc.member = None;
         light.id = self.next_id;
         self.next_id += 1;
-        self.lights.push(light);
+        let at = self.end_of_tables();
+        let solo = self.solo.map(|s| self.lights[s].id);
+        self.lights.insert(at, light);
+        self.solo = solo.and_then(|id| self.index_of(id));
         self.dirty = Dirty {
             lights: true,
             list: true,
         };
-        Ok(self.lights.len() - 1)
+        Ok(at)
     }
 
     /// Copies the lights at `indices` (same pose and settings, `NAME-2`-style names) to the end
@@ -163,11 +189,13 @@ impl ViewState {
             .collect()
     }
 
-    /// Deletes the lights at `indices` (solo ends when its light goes).
+    /// Deletes the lights at `indices` (solo ends when its light goes); a deleted array member
+    /// leaves a hole in its array (refused if it would leave it no member).
     pub fn remove(&mut self, indices: &[usize]) -> Result<(), Error> {
         for &i in indices {
             self.light_at(i)?;
         }
+        self.exclude_deleted(indices)?;
         let gone: Vec<u64> = indices.iter().map(|&i| self.lights[i].id).collect();
         let solo = self.solo.map(|s| self.lights[s].id);
         self.lights.retain(|l| !gone.contains(&l.id));
@@ -179,8 +207,11 @@ impl ViewState {
         Ok(())
     }
 
-    /// Puts back a list of lights as it was (undo, redo): solo follows its light if it is there.
-    pub fn restore(&mut self, lights: Vec<LightState>) {
+    /// Puts back the lights and arrays as they were (undo, redo): solo follows its light if it
+    /// is there.
+    pub fn restore(&mut self, snapshot: Snapshot) {
+        let Snapshot { lights, arrays } = snapshot;
+        self.arrays = arrays;
         let solo = self.solo.map(|s| self.lights[s].id);
         self.next_id = self
             .next_id
@@ -210,14 +241,15 @@ impl ViewState {
         &self.saved
     }
 
-    /// True when the lights differ from the saved scene.
+    /// True when the lights or arrays differ from the saved scene.
     pub fn is_modified(&self) -> bool {
-        self.lights != self.saved
+        self.lights != self.saved || self.arrays != self.saved_arrays
     }
 
-    /// Records that the current lights have been written to the scene file.
+    /// Records that the current lights and arrays have been written to the scene file.
     pub fn mark_saved(&mut self) {
         self.saved = self.lights.clone();
+        self.saved_arrays = self.arrays.clone();
     }
 
     /// The soloed light, if any.
@@ -257,15 +289,23 @@ impl ViewState {
                     self.dirty.lights = true;
                 }
             }
+            Edit::Array(a, e) => return self.apply_array(a, e),
             Edit::AllEnabled(on) => {
                 for l in &mut self.lights {
                     l.desc.enabled = on;
+                }
+                for a in &mut self.arrays {
+                    a.desc.light.enabled = on;
                 }
                 self.solo = None;
                 self.dirty.lights = true;
             }
             Edit::Light(i, e) => {
                 light(i)?;
+                // A member is edited with its array, as one.
+                if let Some(m) = self.lights[i].desc.member {
+                    return self.apply_array(m.array, ArrayEdit::Light(e));
+                }
                 if let LightEdit::Name(name) = &e {
                     let name = name.trim();
                     if name.is_empty() {
@@ -364,5 +404,7 @@ pub enum LayerPlan {
     Append(usize),
 }
 
+#[cfg(test)]
+pub(crate) mod array_tests;
 #[cfg(test)]
 pub(crate) mod tests;

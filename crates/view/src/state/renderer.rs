@@ -1,7 +1,7 @@
 //! The state as the renderer takes it and gives it: a loaded scene's lights into the state,
 //! and the state into the renderer's lights and the GPU light buffer.
 
-use super::{LightState, ViewState};
+use super::{ArrayState, LightState, ViewState};
 
 impl ViewState {
     /// The state of a loaded scene: its lights as the file describes them, and the LDT layers
@@ -22,8 +22,42 @@ impl ViewState {
                     id: 0,
                 }
             })
-            .collect();
-        ViewState::new(lights)
+            .collect::<Vec<LightState>>();
+        let arrays = scene
+            .desc
+            .arrays
+            .iter()
+            .enumerate()
+            .map(|(a, desc)| {
+                let first = scene
+                    .desc
+                    .lights
+                    .iter()
+                    .position(|l| l.member.is_some_and(|m| m.array == a));
+                let (layer, ldt_candela) = first.map_or((0, 1.0), |i| {
+                    (
+                        scene.lights[i].ldt.unwrap_or(0),
+                        scene.lights[i].candela_scale,
+                    )
+                });
+                ArrayState {
+                    desc: desc.clone(),
+                    layer,
+                    ldt_candela,
+                }
+            })
+            .collect::<Vec<_>>();
+        let ceiling = arrays.iter().any(|a| {
+            matches!(
+                a.desc.height(),
+                Some(gonio_render::scene::Height::Ceiling { .. })
+            )
+        });
+        let mut state = ViewState::with_arrays(lights, arrays);
+        if ceiling {
+            state.set_mesh(std::sync::Arc::new(scene.mesh.clone()));
+        }
+        state
     }
 
     /// The lights as the renderer sees them: solo and the master switch folded into `enabled`.
