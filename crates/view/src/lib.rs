@@ -28,6 +28,7 @@ pub mod camera;
 pub mod catalogue;
 pub mod edit;
 pub mod error;
+pub mod fill;
 pub mod grid_view;
 pub mod grids;
 pub mod lumens;

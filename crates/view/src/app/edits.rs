@@ -64,6 +64,7 @@ impl App {
             Action::AimAt(px) => self.aim_selected_at(px),
             Action::Copy => self.copy_selected(),
             Action::Delete => self.delete_selected(),
+            Action::Fill(a) => self.fill(a),
         }
         self.history
             .record(before, &self.model.state.snapshot(), None);

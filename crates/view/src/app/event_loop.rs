@@ -38,6 +38,7 @@ impl ApplicationHandler<UserEvent> for App {
             UserEvent::FileChanged => self.poll_watch(),
             UserEvent::GridsComputed => self.take_grids(),
             UserEvent::CatalogueSearched => self.take_catalogue(),
+            UserEvent::FillStep => self.take_fill(),
         }
         if let Some(g) = &self.gfx {
             g.window.request_redraw();

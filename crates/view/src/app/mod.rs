@@ -16,11 +16,13 @@
 //! screenshots, the grids' results); `catalogue` keeps the catalogue's list and swaps its
 //! hits in; `ldts` takes in changed light distributions (the previewed
 //! file's reloads, a source picked in the panel, a catalogue hit picked or put back); `edits`
-//! carries out the light list's edits (add, aim at, copy, delete, undo, redo).
+//! carries out the light list's edits (add, aim at, copy, delete, undo, redo); `fill` runs the
+//! Fill button's search and applies its answer.
 
 mod catalogue;
 mod edits;
 mod event_loop;
+mod fill;
 mod frame;
 mod ldts;
 mod panel;
@@ -132,6 +134,8 @@ enum UserEvent {
     GridsComputed,
     /// The catalogue worker finished a search.
     CatalogueSearched,
+    /// The fill's thread told a step.
+    FillStep,
 }
 
 struct Gfx {
@@ -194,6 +198,11 @@ struct App {
     picker: Option<crate::edit::picking::Picker>,
     /// The ids of the lights when the list last changed.
     list_ids: Vec<u64>,
+    /// The Fill button's thread, started at its first press.
+    fill_worker: Option<crate::fill::FillWorker>,
+    /// The scene's triangles as loaded (not subdivided for the interreflections), for the Fill
+    /// button's search (scenes with a field array only).
+    fill_mesh: Option<Arc<gonio_render::Mesh>>,
 }
 
 /// Opens the window and runs until it is closed (or `--frames` are drawn).
@@ -382,6 +391,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             .as_ref()
             .map(|p| CataloguePanel::new(p.display().to_string())),
         edit: crate::ui::edit::EditTools::default(),
+        fill: crate::ui::FillPanel::default(),
     };
     let list_ids = model.state.lights().iter().map(|l| l.id).collect();
     // The catalogue is searched off the UI thread from the start, for the first light.
@@ -405,6 +415,12 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             Ok::<_, Error>(w)
         })
         .transpose()?;
+    let has_field = scene
+        .desc
+        .arrays
+        .iter()
+        .any(|a| matches!(a.kind, gonio_render::scene::ArrayKind::Field { .. }));
+    let fill_mesh = (has_field && can_save).then(|| Arc::new(scene.mesh.clone()));
     if let Some(ind) = &indirect {
         scene.mesh = ind.mesh().clone();
     }
@@ -443,6 +459,8 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         writeback,
         picker,
         list_ids,
+        fill_worker: None,
+        fill_mesh,
     };
     app.search_catalogue();
     event_loop.run_app(&mut app).map_err(|e| Error::Window {

@@ -97,6 +97,9 @@ pub fn keys(ctx: &egui::Context, m: &mut Model, out: &mut UiOutput) {
         if i.consume_key(Modifiers::COMMAND, Key::D) {
             out.actions.push(Action::Copy);
         }
+        if i.consume_key(Modifiers::COMMAND, Key::F) {
+            out.actions.push(Action::Fill(None));
+        }
         if i.consume_key(Modifiers::COMMAND, Key::A) {
             m.edit.selection.set(m.state.lights().iter().map(|l| l.id));
         }

@@ -5,6 +5,7 @@
 //! Camera input is applied directly, since it cannot be invalid.
 
 mod angles;
+mod array;
 mod catalogue;
 pub mod edit;
 mod light;
@@ -16,6 +17,7 @@ use gonio_render::false_colour::Scale;
 use gonio_render::{Exposure, Shading, ToneCurve};
 
 pub use self::angles::{aim_angles, aim_from_angles, orient_from_roll, roll_angle};
+pub use self::array::FillPanel;
 use self::edit::EditTools;
 pub use self::widgets::polar_plot;
 use crate::camera::{CameraController, FlyKeys, NavMode};
@@ -136,6 +138,8 @@ pub struct Model {
     pub catalogue: Option<CataloguePanel>,
     /// Adding, selecting, copying, deleting; undo.
     pub edit: EditTools,
+    /// The Fill button's search.
+    pub fill: FillPanel,
 }
 
 /// The largest rectangle of aspect ratio `aspect` (width / height) centred in `area`.
@@ -178,6 +182,9 @@ pub enum Action {
     Undo,
     /// Do again what undo took back.
     Redo,
+    /// Fill this field array (`None`: the selected light's, else the first field) to the grid
+    /// chosen: the fewest rows × columns that meet its requirements.
+    Fill(Option<usize>),
 }
 
 /// What one UI pass produced.

@@ -1,9 +1,10 @@
 //! The side panel: the status line, what `gonio preview` watches, the View and Camera sections,
-//! the grids, the catalogue, the Edit section and the light list.
+//! the grids, the catalogue, the Edit section and the light list (each array one item).
 
 use egui::Color32;
 use gonio_render::{Exposure, Shading, ToneCurve};
 
+use super::array::array_panel;
 use super::catalogue::catalogue_panel;
 use super::light::light_panel;
 use super::widgets::{legend, polar_plot};
@@ -168,7 +169,13 @@ pub(super) fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
         out.actions.push(Action::Screenshot);
     }
 
+    // An array's members are one item, the array's.
     for i in 0..m.state.lights().len() {
-        light_panel(ui, m, i, out);
+        if m.state.lights()[i].desc.member.is_none() {
+            light_panel(ui, m, i, out);
+        }
+    }
+    for a in 0..m.state.arrays().len() {
+        array_panel(ui, m, a, out);
     }
 }
