@@ -345,3 +345,105 @@ fn a_room_with_a_luminaire_has_a_field_over_its_floor_ready_to_fill() {
     assert!(stderr(&out).contains("rectangular room"));
     assert!(!ell.join("room.toml").exists());
 }
+
+/// The viewer's Fill button runs the search on the scene as the viewer holds it (here after an
+/// unsaved edit of the array: the search starts from one member whatever the counts), and its
+/// answer, applied and saved with Ctrl+S's writer, is the file `gonio calc --fill --write` makes.
+#[test]
+fn the_viewer_s_fill_finds_what_gonio_calc_fill_finds_and_saves_the_same_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["--size", "6x4x2.8", "--required-lux", "300"];
+    let scene = room(dir.path(), &args, FIELD);
+    let s = scene.to_str().unwrap();
+    let original = std::fs::read_to_string(&scene).unwrap();
+    let out = gonio(&["calc", s, "--fill", "downlights", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let j = json_of(&out);
+    let cli: Vec<(u64, u64, f64, bool)> = j["tried"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            (
+                t["rows"].as_u64().unwrap(),
+                t["columns"].as_u64().unwrap(),
+                t["e_avg"].as_f64().unwrap(),
+                t["pass"].as_bool().unwrap(),
+            )
+        })
+        .collect();
+
+    // The viewer's side, in process: the scene as `gonio view` loads it, the array edited.
+    use gonio_view::fill::{FillEvent, FillRequest, run, scene_now};
+    use gonio_view::state::{ArrayEdit, Edit, ViewState};
+    let (loaded, text) = gonio_view::session::load_scene(&scene, None).unwrap();
+    let grids = gonio_calc::parse_grids(&text, s).unwrap();
+    let mut state = ViewState::from_scene(&loaded);
+    let arrange = |rows, columns, state: &ViewState| {
+        let gonio_render::scene::ArrayKind::Field {
+            min, max, height, ..
+        } = state.arrays()[0].desc.kind
+        else {
+            panic!("a field")
+        };
+        Edit::Array(
+            0,
+            ArrayEdit::Arrange(gonio_render::scene::ArrayKind::Field {
+                rows,
+                columns,
+                min,
+                max,
+                height,
+            }),
+        )
+    };
+    state.apply(arrange(3, 3, &state)).unwrap();
+    assert_eq!(state.lights().len(), 9);
+    let req = FillRequest {
+        scene: scene_now(&loaded, &state, &loaded.ldts),
+        file: s.to_string(),
+        array: 0,
+        grid: (grids[0].clone(), 0),
+    };
+    let mut told = 0;
+    let fill = run(&req, &mut |e| {
+        told += usize::from(matches!(e, FillEvent::Tried(_)))
+    })
+    .unwrap();
+    assert_eq!(told, fill.tried.len(), "each layout told as computed");
+    let viewer: Vec<(u64, u64, f64, bool)> = fill
+        .tried
+        .iter()
+        .map(|t| {
+            let l = t.layout;
+            (l.rows as u64, l.columns as u64, t.stats.e_avg, t.pass)
+        })
+        .collect();
+    assert_eq!(viewer.len(), cli.len(), "{viewer:?} vs {cli:?}");
+    for (v, c) in viewer.iter().zip(&cli) {
+        assert_eq!((v.0, v.1, v.3), (c.0, c.1, c.3));
+        assert!(
+            (v.2 - c.2).abs() <= 1e-9 * c.2.abs().max(1.0),
+            "{v:?} vs {c:?}"
+        );
+    }
+    let found = fill.found.expect("a layout passes").layout;
+    assert_eq!(
+        (found.rows as u64, found.columns as u64),
+        (
+            j["found"]["rows"].as_u64().unwrap(),
+            j["found"]["columns"].as_u64().unwrap()
+        )
+    );
+    // Applied and saved: the file --write makes, byte for byte.
+    state
+        .apply(arrange(found.rows, found.columns, &state))
+        .unwrap();
+    let mut writer = gonio_view::writeback_arrays::SceneWriter::new(&original);
+    assert!(gonio_view::session::save_state(&mut writer, &scene, &state, false).unwrap());
+    let viewer_file = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&scene, &original).unwrap();
+    let out = gonio(&["calc", s, "--fill", "downlights", "--write"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(viewer_file, std::fs::read_to_string(&scene).unwrap());
+}
