@@ -1079,3 +1079,41 @@ fn copy_delete_and_undo_back_to_the_start_give_the_scene_file_byte_for_byte() {
     key(&x, "ctrl+shift+z");
     wait_for_line(&log, "redo: 2 lights");
 }
+
+#[test]
+fn ctrl_f_fills_a_field_array_as_gonio_calc_fill_does_and_ctrl_s_saves_the_same_file() {
+    let x = XDisplay::get();
+    let dir = tempfile::tempdir().unwrap();
+    let ies = dir.path().join("downlight.ies");
+    std::fs::copy(repo().join("fixtures/scenes/office/downlight.ies"), &ies).unwrap();
+    let room = dir.path().join("fillroom");
+    run(gonio(&x)
+        .args(["new", "room"])
+        .arg(&room)
+        .args(["--size", "4x3x2.6", "--required-lux", "900", "--luminaire"])
+        .arg(&ies));
+    let scene = room.join("room.toml");
+    let original = std::fs::read_to_string(&scene).unwrap();
+    // What `gonio calc --fill --write` makes of the same file, on a copy beside it.
+    let expected = room.join("expected.toml");
+    std::fs::write(&expected, &original).unwrap();
+    run(gonio(&x)
+        .arg("calc")
+        .arg(&expected)
+        .args(["--fill", "luminaires", "--write"]));
+    let want = std::fs::read_to_string(&expected).unwrap();
+    assert_ne!(want, original, "the fill changes the counts");
+
+    let (_child, log, _) = view_and_focus(&x, &room, &scene);
+    key(&x, "ctrl+f");
+    let answer = wait_for_line(&log, "luminaires pass (");
+    key(&x, "ctrl+s");
+    wait_for_line(&log, "saved ");
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), want, "{answer}");
+    // One undo takes the fill back: saved, the file as it was.
+    key(&x, "ctrl+z");
+    wait_for_line(&log, "undo: ");
+    key(&x, "ctrl+s");
+    wait_for_line(&log, "saved ");
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), original);
+}

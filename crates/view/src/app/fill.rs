@@ -12,6 +12,9 @@ impl App {
     /// Starts filling field array `which` (`None`: the selected light's array, else the first
     /// field) to the grid the panel chose (the first with requirements).
     pub(super) fn fill(&mut self, which: Option<usize>) {
+        if self.model.fill.running {
+            return self.status("fill: a search is running already", false);
+        }
         let s = &self.model.state;
         let is_field = |a: usize| {
             s.arrays()
@@ -45,9 +48,7 @@ impl App {
                 true,
             );
         };
-        let (Launch::Scene(path), Some(scene), Some(mesh)) =
-            (&self.launch, &self.scene, &self.fill_mesh)
-        else {
+        let (Launch::Scene(path), Some(loaded)) = (&self.launch, &self.fill_base) else {
             return;
         };
         if self.fill_worker.is_none() {
@@ -59,10 +60,8 @@ impl App {
                 Err(e) => return self.status(e.to_string(), true),
             }
         }
-        let mut loaded = scene.clone();
-        loaded.mesh = (**mesh).clone();
         let req = FillRequest {
-            scene: scene_now(&loaded, &self.model.state, &self.ldts),
+            scene: scene_now(loaded, &self.model.state, &self.ldts),
             file: path.display().to_string(),
             array: a,
             grid: (grids[g].clone(), g),

@@ -200,9 +200,9 @@ struct App {
     list_ids: Vec<u64>,
     /// The Fill button's thread, started at its first press.
     fill_worker: Option<crate::fill::FillWorker>,
-    /// The scene's triangles as loaded (not subdivided for the interreflections), for the Fill
-    /// button's search (scenes with a field array only).
-    fill_mesh: Option<Arc<gonio_render::Mesh>>,
+    /// The scene as loaded (its triangles not subdivided for the interreflections), for the
+    /// Fill button's search (scenes with a field array only; the window takes `scene`).
+    fill_base: Option<Box<Scene>>,
 }
 
 /// Opens the window and runs until it is closed (or `--frames` are drawn).
@@ -420,7 +420,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         .arrays
         .iter()
         .any(|a| matches!(a.kind, gonio_render::scene::ArrayKind::Field { .. }));
-    let fill_mesh = (has_field && can_save).then(|| Arc::new(scene.mesh.clone()));
+    let fill_base = (has_field && can_save).then(|| Box::new(scene.clone()));
     if let Some(ind) = &indirect {
         scene.mesh = ind.mesh().clone();
     }
@@ -460,7 +460,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         picker,
         list_ids,
         fill_worker: None,
-        fill_mesh,
+        fill_base,
     };
     app.search_catalogue();
     event_loop.run_app(&mut app).map_err(|e| Error::Window {
