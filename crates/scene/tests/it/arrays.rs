@@ -2,7 +2,8 @@
 //! named and ordered as documented, copy the array's light keys, and a `height = "ceiling"`
 //! array is lifted onto a sloped ceiling where a ray cast by hand meets it.
 
-use gonio_scene::{ArrayMember, Error, MAX_LIGHTS, MemoryAssets, Scene, parse_scene};
+use gonio_scene::desc::placed_members;
+use gonio_scene::{ArrayKind, ArrayMember, Error, MAX_LIGHTS, MemoryAssets, Scene, parse_scene};
 
 const CAMERA: &str = "[camera]\nposition = [0.0, 1.6, 4.0]\nlook_at = [0.0, 1.0, 0.0]\n";
 
@@ -281,4 +282,27 @@ fn an_excluded_member_leaves_a_hole_and_a_bad_exclusion_names_its_line_and_key()
         );
         assert!(e.contains(says), "{e}");
     }
+}
+
+#[test]
+fn a_ceiling_field_re_expanded_with_more_columns_lands_on_the_slope_again_keeping_its_holes() {
+    let scene = sloped(&ceiling_pair("up", 2.0, "exclude = [1]")).unwrap();
+    assert_eq!(scene.lights.len(), 1, "up-1 left out");
+    let mut a = scene.desc.arrays[0].clone();
+    if let ArrayKind::Field { columns, .. } = &mut a.kind {
+        *columns = 4;
+    }
+    let m = placed_members(&a, 0, &scene.mesh, "sloped.toml").unwrap();
+    // Cells 1 m wide over x −2…2: centres −0.5, 0.5, 1.5 (member 1 at −1.5 still left out),
+    // each on the ceiling y = 2.6 + 0.2 x.
+    let names: Vec<&str> = m.iter().map(|l| l.name.as_str()).collect();
+    assert_eq!(names, ["up-2", "up-3", "up-4"]);
+    for (l, x) in m.iter().zip([-0.5, 0.5, 1.5]) {
+        assert_at(l.position, [x, 2.6 + 0.2 * x, 0.0], &l.name);
+    }
+    // The same through the loaded scene, as `gonio calc --fill` resizes it: the hole stays.
+    let mut resized = scene.clone();
+    resized.resize_field(0, 1, 4, "sloped.toml").unwrap();
+    let got: Vec<[f64; 3]> = resized.lights.iter().map(|l| l.position).collect();
+    assert_eq!(got, m.iter().map(|l| l.position).collect::<Vec<_>>());
 }
