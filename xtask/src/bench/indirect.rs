@@ -159,7 +159,14 @@ pub fn run(b: &mut Bench) -> Result<Vec<IndirectRow>> {
         if path.contains("living-room") {
             row.calc_ms = calc_ms(&scene, &occluder, &ind, runs);
             (row.frame_ratio, row.frame_ms, row.upload_ms) = frame_ratio(b, &scene, &ind)?;
-            (row.add_frame_ms, row.add_indirect_ms) = add_luminaire(b, &scene, &occluder, &ind)?;
+            let (faces, next_ms);
+            (row.add_frame_ms, row.add_indirect_ms, faces, next_ms) =
+                add_luminaire(b, &scene, &occluder, &ind)?;
+            b.say(&format!(
+                "indirect: {}: the frame with the added luminaire rendered {faces} shadow faces \
+                 in {:.0} ms, the next frame took {next_ms:.0} ms",
+                row.scene, row.add_frame_ms
+            ));
         }
         b.say(&format!(
             "indirect: {}: {} patches, {} rays in {:.0} ms, {} lights solved in {:.0} ms, one \
@@ -231,13 +238,15 @@ fn frame_ratio(b: &mut Bench, scene: &Scene, ind: &Indirect) -> Result<(f64, [f6
 
 /// One luminaire added to the scene as the viewer adds it (a downlight mounted on the ceiling
 /// between the others, the distribution already in the texture array): the frame with its
-/// direct light, and the time until its interreflections are in. Wall clock, ms.
+/// direct light, and the time until its interreflections are in (wall clock, ms); how many
+/// shadow-map faces that frame rendered (the new light's alone, when the others' maps are
+/// kept), and the next frame's time (ms).
 fn add_luminaire(
     b: &mut Bench,
     scene: &Scene,
     occluder: &Occluder,
     ind: &Indirect,
-) -> Result<(f64, f64)> {
+) -> Result<(f64, f64, usize, f64)> {
     let config = b.config;
     let renderer = &b.gpu.renderer;
     let mut unshared = scene.clone();
@@ -265,6 +274,12 @@ fn add_luminaire(
     gpu.set_lights(renderer, &lights)?;
     b.gpu.frame(&gpu, &frame, &target, Span::Frame)?;
     let frame_ms = t.elapsed().as_secs_f64() * 1e3;
+    let faces = gpu.shadow_faces_rendered();
+    // The next frame, nothing left to render into the shadow maps: what the first one costs
+    // beyond a frame is the new light's faces.
+    let t = Instant::now();
+    b.gpu.frame(&gpu, &frame, &target, Span::Frame)?;
+    let next_ms = t.elapsed().as_secs_f64() * 1e3;
     // The worker's update: solutions kept where they fit, the stale one (the new light) solved.
     let mut ind = ind.clone();
     let t = Instant::now();
@@ -277,7 +292,7 @@ fn add_luminaire(
     gpu.set_indirect(renderer, &values)?;
     renderer.wait_idle()?;
     let indirect_ms = t.elapsed().as_secs_f64() * 1e3;
-    Ok((frame_ms, indirect_ms))
+    Ok((frame_ms, indirect_ms, faces, next_ms))
 }
 
 pub fn markdown(s: &mut String, rows: &[IndirectRow]) {

@@ -1,6 +1,6 @@
 //! Shadows against an independent reference: a CPU ray cast written here (Möller–Trumbore over
 //! the scene's triangles, no shadow-map code), plus the acne, contact, wall and caching rules,
-//! lights at several sizes in one atlas, the budget that leaves lights unshadowed, and 4,096
+//! a light added rendering its own faces alone, lights at several sizes in one atlas, the budget that leaves lights unshadowed, and 4,096
 //! shadowed lights at the default settings.
 
 use crate::common::*;
@@ -397,6 +397,34 @@ fn shadow_maps_are_rendered_again_only_when_a_light_moves() {
     gpu.set_lights(&r, &scene.lights).unwrap();
     r.render(&gpu, &unshadowed, &target);
     assert_eq!(gpu.shadow_faces_rendered(), 0);
+}
+
+#[test]
+fn a_light_added_renders_its_own_faces_alone_and_the_picture_of_a_fresh_upload() {
+    // Faces of 256² in an 8 MiB budget: pages of 1024² (2048² would take 16 MiB), two at
+    // most; a cube is 6 · 256² = 384 Ki texels, so two lights fill one page and a third needs
+    // the second page: the atlas grows.
+    let mut scene = lights_over_a_slab(2, 1.0);
+    scene.lights.truncate(2);
+    scene.desc.render.shadow_map_size = 256;
+    scene.desc.render.shadow_budget_mb = 8;
+    let r = renderer();
+    let mut gpu = r.upload(&scene, 16).unwrap();
+    let settings = frame(&scene, Shading::Physical);
+    r.render_image(&gpu, &settings, &out(48)).unwrap();
+    assert_eq!(gpu.shadow_faces_rendered(), 2 * 6);
+    // A third light at the end of the list, as the viewer adds one.
+    scene.lights.push(downlight("added", [0.3, 2.5, 0.4], 10.0));
+    gpu.set_lights(&r, &scene.lights).unwrap();
+    let added = r.render_image(&gpu, &settings, &out(48)).unwrap();
+    assert_eq!(gpu.shadow_faces_rendered(), 6, "only the new light's faces");
+    // The scene uploaded afresh with the three lights: the same picture, texel for texel.
+    let fresh = r.upload(&scene, 16).unwrap();
+    let want = r.render_image(&fresh, &settings, &out(48)).unwrap();
+    assert_eq!(fresh.shadow_faces_rendered(), 3 * 6);
+    let (a, w) = (&added.illuminance.pixels, &want.illuminance.pixels);
+    let differ = a.iter().zip(w).filter(|(a, w)| a != w).count();
+    assert_eq!((a.len(), differ), (w.len(), 0), "pixels that differ");
 }
 
 /// `n` × `n` isotropic 10 cd lights (one shared LDT) `pitch` metres apart, centred, 2.5 m up,

@@ -5,9 +5,9 @@
 //!
 //! The members stay in the light list, where the renderer, the grids and the interreflections
 //! take them as any light; the array's own description ([`ArrayState`]) says how they stand and
-//! is what Ctrl+S writes into the `[[array]]` table. The list keeps the order a reload gives:
-//! the `[[light]]` tables first (a detached member joins them at their end), then each array's
-//! members, together and in order.
+//! is what Ctrl+S writes into the `[[array]]` table. Each array's members stay together and in
+//! order; a detached member joins the lights of their own at the end of the `[[light]]` tables
+//! (where a reload puts it).
 
 use std::sync::Arc;
 
@@ -111,8 +111,8 @@ impl ViewState {
             .collect()
     }
 
-    /// Where a light that is no member goes so the list keeps a reload's order: after the last
-    /// light that is no member.
+    /// Where a detached member goes, as a reload puts it: after the last light that is no
+    /// member.
     pub(super) fn end_of_tables(&self) -> usize {
         self.lights
             .iter()

@@ -154,9 +154,10 @@ impl ViewState {
             .unwrap_or_default()
     }
 
-    /// Adds `light` after the last light that is no array member (the end of the list without
-    /// arrays), with a fresh id, and a name made unique; returns its index. A copy of a member
-    /// is a light of its own.
+    /// Adds `light` at the end of the list, with a fresh id, and a name made unique; returns its
+    /// index. A copy of a member is a light of its own. (At the end, after any array's
+    /// members, although a reload lists it before them: the other lights keep their indices,
+    /// so their shadow maps stay where they are and only the new one is rendered.)
     pub fn add(&mut self, mut light: LightState) -> Result<usize, Error> {
         if light.desc.name.is_empty() {
             return Err(Error::Edit("a light needs a name".into()));
@@ -165,15 +166,12 @@ impl ViewState {
         light.desc.member = None;
         light.id = self.next_id;
         self.next_id += 1;
-        let at = self.end_of_tables();
-        let solo = self.solo.map(|s| self.lights[s].id);
-        self.lights.insert(at, light);
-        self.solo = solo.and_then(|id| self.index_of(id));
+        self.lights.push(light);
         self.dirty = Dirty {
             lights: true,
             list: true,
         };
-        Ok(at)
+        Ok(self.lights.len() - 1)
     }
 
     /// Copies the lights at `indices` (same pose and settings, `NAME-2`-style names) to the end

@@ -221,11 +221,18 @@ impl ShadowMaps {
         let state = self.state.get_mut().unwrap_or_else(|p| p.into_inner());
         let mut rebind = false;
         if plan.pages > self.page_capacity || plan.page != self.page {
-            (self.texture, self.page_views) = create_atlas(ctx, plan.page, plan.pages);
+            let (texture, page_views) = create_atlas(ctx, plan.page, plan.pages);
+            if plan.page == self.page {
+                // More pages of the same size (a light added): the faces rendered so far are
+                // copied over and kept, rather than every light's map rendered again.
+                copy_pages(ctx, &self.texture, &texture, plan.page, self.page_capacity);
+            } else {
+                // Pages of another size hold no face.
+                state.cubes.clear();
+            }
+            (self.texture, self.page_views) = (texture, page_views);
             self.page_capacity = plan.pages;
             self.page = plan.page;
-            // A new atlas holds no face.
-            state.cubes.clear();
             rebind = true;
         }
         let slots: Vec<usize> = (0..plan.placements.len())
@@ -244,16 +251,20 @@ impl ShadowMaps {
         if rebind {
             self.bind_group = bind_group(ctx, &self.texture, &self.sampler, &self.faces);
         }
-        // A light keeps its rendered faces where its tiles did not move.
-        let mut kept: Vec<Option<Cube>> = vec![None; plan.placements.len()];
-        for c in state.cubes.drain(..).flatten() {
-            if let Some(k) = kept.get_mut(c.light) {
-                *k = Some(c);
-            }
-        }
+        // A tile keeps its rendered faces for the light that has it now, which `update` keeps
+        // while that light stands where they were rendered from: a light whose tiles did not
+        // move keeps its faces even when lights added before it shift its index (the viewer
+        // adds a light before an array's members).
+        let mut kept: Vec<Cube> = state.cubes.drain(..).flatten().collect();
         state.cubes = slots
             .iter()
-            .map(|&light| kept[light].filter(|c| Some(c.placement) == plan.placements[light]))
+            .map(|&light| {
+                let p = plan.placements[light]?;
+                let k = kept.iter().position(|c| c.placement == p)?;
+                let mut c = kept.swap_remove(k);
+                c.light = light;
+                Some(c)
+            })
             .collect();
         let mut assignment = vec![-1; plan.placements.len()];
         for (k, &light) in slots.iter().enumerate() {
@@ -366,6 +377,31 @@ fn faces_buffer(ctx: &GpuContext, records: usize) -> wgpu::Buffer {
     })
 }
 
+/// Copies the first `pages` pages of `page²` texels of atlas `from` into atlas `to`.
+fn copy_pages(ctx: &GpuContext, from: &wgpu::Texture, to: &wgpu::Texture, page: u32, pages: u32) {
+    let mut encoder = ctx
+        .device()
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("shadow atlas grown"),
+        });
+    let at = |texture| wgpu::TexelCopyTextureInfo {
+        texture,
+        mip_level: 0,
+        origin: wgpu::Origin3d::ZERO,
+        aspect: wgpu::TextureAspect::All,
+    };
+    encoder.copy_texture_to_texture(
+        at(from),
+        at(to),
+        wgpu::Extent3d {
+            width: page,
+            height: page,
+            depth_or_array_layers: pages,
+        },
+    );
+    ctx.queue().submit([encoder.finish()]);
+}
+
 /// An atlas of `pages` pages of `page²` texels, every page cleared to "nothing there".
 fn create_atlas(
     ctx: &GpuContext,
@@ -383,7 +419,11 @@ fn create_atlas(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: SHADOW_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        // Copied from and into when the atlas grows by pages (`copy_pages`).
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
     let page_views: Vec<wgpu::TextureView> = (0..pages)

@@ -113,11 +113,15 @@ pub fn plan(
             sizes[i] /= 2;
         }
     }
-    // Largest first (the rank order), one after the other: every offset is then a multiple of
-    // the tile's area, so no tile straddles a page and powers of two leave no gap.
+    // Largest first, one after the other: every offset is then a multiple of the tile's area, so
+    // no tile straddles a page and powers of two leave no gap. Among equal sizes in the lights'
+    // order, not their rank: a light added at the end of the list then leaves every other
+    // light's tiles, and the faces rendered into them, where they were.
+    let mut placed: Vec<(usize, u32)> = order.iter().copied().zip(sizes.iter().copied()).collect();
+    placed.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
     let mut placements = vec![None; shadowed.len()];
     let mut offset = 0;
-    for (&light, &size) in order.iter().zip(&sizes) {
+    for &(light, size) in &placed {
         placements[light] = Some(Placement { size, offset });
         offset += cube_texels(size);
     }
@@ -294,6 +298,18 @@ mod tests {
         assert_eq!(p.sizes(), vec![256, 512, 256, 512]);
         // A size that is not a power of two is rounded down to one.
         assert_eq!(plan_of(1000, 512, &[1.0]).sizes(), vec![512]);
+    }
+
+    #[test]
+    fn a_light_added_at_the_end_leaves_every_other_lights_tiles_where_they_were() {
+        // Room for all at 1024²: the new light, the brightest, does not push the others along.
+        let before = plan_of(1024, 192, &[1.0, 3.0, 2.0]);
+        let after = plan_of(1024, 192, &[1.0, 3.0, 2.0, 5.0]);
+        assert_eq!(&after.placements[..3], &before.placements[..]);
+        // Offsets 0, 1, 2 cubes of 6 · 1024² texels in the lights' order, the new one fourth.
+        let cube = 6 * 1024 * 1024;
+        let offsets: Vec<u64> = after.placements.iter().map(|p| p.unwrap().offset).collect();
+        assert_eq!(offsets, [0, cube, 2 * cube, 3 * cube]);
     }
 
     #[test]
