@@ -152,7 +152,7 @@ impl ShadowMaps {
             ..Default::default()
         });
         let plan = plan_for(ctx, settings, lights, shadowed);
-        let (texture, page_views) = create_atlas(ctx, plan.page, plan.pages);
+        let (texture, page_views) = create_atlas(ctx, plan.page, plan.pages, 0);
         let faces = faces_buffer(ctx, 1);
         let bind_group = bind_group(ctx, &texture, &sampler, &faces);
         let mut maps = ShadowMaps {
@@ -221,13 +221,15 @@ impl ShadowMaps {
         let state = self.state.get_mut().unwrap_or_else(|p| p.into_inner());
         let mut rebind = false;
         if plan.pages > self.page_capacity || plan.page != self.page {
-            let (texture, page_views) = create_atlas(ctx, plan.page, plan.pages);
-            if plan.page == self.page {
-                // More pages of the same size (a light added): the faces rendered so far are
-                // copied over and kept, rather than every light's map rendered again.
-                copy_pages(ctx, &self.texture, &texture, plan.page, self.page_capacity);
+            // More pages of the same size (a light added): the faces rendered so far are copied
+            // over and kept, rather than every light's map rendered again; only the new pages
+            // are cleared. Pages of another size hold no face.
+            let grown = plan.page == self.page;
+            let old = if grown { self.page_capacity } else { 0 };
+            let (texture, page_views) = create_atlas(ctx, plan.page, plan.pages, old);
+            if grown {
+                copy_pages(ctx, &self.texture, &texture, plan.page, old);
             } else {
-                // Pages of another size hold no face.
                 state.cubes.clear();
             }
             (self.texture, self.page_views) = (texture, page_views);
@@ -402,11 +404,13 @@ fn copy_pages(ctx: &GpuContext, from: &wgpu::Texture, to: &wgpu::Texture, page: 
     ctx.queue().submit([encoder.finish()]);
 }
 
-/// An atlas of `pages` pages of `page²` texels, every page cleared to "nothing there".
+/// An atlas of `pages` pages of `page²` texels, every page from `clear_from` on cleared to
+/// "nothing there" (the ones before are copied into by `copy_pages`).
 fn create_atlas(
     ctx: &GpuContext,
     page: u32,
     pages: u32,
+    clear_from: u32,
 ) -> (wgpu::Texture, Vec<wgpu::TextureView>) {
     let texture = ctx.device().create_texture(&wgpu::TextureDescriptor {
         label: Some("shadow atlas"),
@@ -444,7 +448,7 @@ fn create_atlas(
         .create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("shadow clear"),
         });
-    for view in &page_views {
+    for view in page_views.iter().skip(clear_from as usize) {
         let _ = page_pass(&mut encoder, view, wgpu::LoadOp::Clear(1.0));
     }
     ctx.queue().submit([encoder.finish()]);
