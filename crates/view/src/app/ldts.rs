@@ -145,13 +145,7 @@ impl App {
             }
         };
         let cd = self.ldts[layer].meta.candela_scale;
-        // A member's distribution is its array's: every member takes it.
-        let member = self.model.state.lights().get(i).and_then(|l| l.desc.member);
-        let set = match member {
-            Some(m) => self.model.state.set_array_source(m.array, src, layer, cd),
-            None => self.model.state.set_source(i, src, layer, cd),
-        };
-        match set {
+        match self.model.state.set_source(i, src, layer, cd) {
             Ok(()) => {
                 self.status(
                     format!("{}: now {path}", self.model.state.lights()[i].desc.name),

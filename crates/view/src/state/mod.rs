@@ -336,8 +336,8 @@ impl ViewState {
         Ok(())
     }
 
-    /// Points light `i` at another distribution already uploaded in `layer`, whose own candela
-    /// scale is `ldt_candela`.
+    /// Points light `i` (its array, for a member) at another distribution already uploaded in
+    /// `layer`, whose own candela scale is `ldt_candela`.
     pub fn set_source(
         &mut self,
         i: usize,
@@ -346,6 +346,11 @@ impl ViewState {
         ldt_candela: f64,
     ) -> Result<(), Error> {
         let n = self.lights.len();
+        // A member's distribution is its array's: every member takes it (a file picked, a
+        // catalogue hit swapped in or put back).
+        if let Some(m) = self.lights.get(i).and_then(|l| l.desc.member) {
+            return self.set_array_source(m.array, source, layer, ldt_candela);
+        }
         let l = self
             .lights
             .get_mut(i)

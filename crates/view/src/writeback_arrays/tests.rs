@@ -111,3 +111,42 @@ fn a_file_whose_arrays_changed_meanwhile_is_not_overwritten() {
     let gone = SCENE.replace("[[array]]", "[[arra]]");
     assert!(SceneWriter::default().write(&gone, "s.toml", &s).is_err());
 }
+
+#[test]
+fn an_arrays_distribution_swapped_goes_to_every_member_and_into_its_table() {
+    let mut s = state_of(SCENE);
+    // Through a member, as the panel's file row and a catalogue pick do it.
+    let member = s.members_of(0)[2];
+    s.set_source(
+        member,
+        gonio_render::LightSource::from_path("y.ies"),
+        3,
+        500.0,
+    )
+    .unwrap();
+    for &i in &s.members_of(0) {
+        let l = &s.lights()[i];
+        assert_eq!(
+            (l.desc.source.path(), l.layer, l.ldt_candela),
+            ("y.ies", 3, 500.0)
+        );
+    }
+    assert_eq!(
+        s.lights()[0].desc.source.path(),
+        "x.ies",
+        "the lamp is no member"
+    );
+    let out = SceneWriter::new(SCENE).write(SCENE, "s.toml", &s).unwrap();
+    let desc = gonio_render::parse_scene(&out, "s.toml").unwrap();
+    let sources: Vec<&str> = desc.lights.iter().map(|l| l.source.path()).collect();
+    assert_eq!(
+        sources,
+        [
+            "x.ies", "y.ies", "y.ies", "y.ies", "y.ies", "y.ies", "y.ies"
+        ]
+    );
+    assert!(
+        out.contains("name = \"down\"        # the downlights"),
+        "{out}"
+    );
+}
