@@ -16,6 +16,7 @@
 
 use std::path::Path;
 
+use rusqlite::OptionalExtension as _;
 use rusqlite::config::DbConfig;
 use rusqlite::limits::Limit;
 use rusqlite::{Connection, OpenFlags};
@@ -61,7 +62,7 @@ pub(crate) fn fence(conn: &Connection) -> rusqlite::Result<()> {
 
 /// Opens `path` read-only and immutable, fenced.
 pub(crate) fn open_read_only(path: &Path) -> rusqlite::Result<Connection> {
-    let uri = format!("file:{}?mode=ro&immutable=1", crate::index::uri_path(path));
+    let uri = format!("file:{}?mode=ro&immutable=1", uri_path(path));
     let conn = Connection::open_with_flags(
         uri,
         OpenFlags::SQLITE_OPEN_READ_ONLY
@@ -97,7 +98,7 @@ fn columns(conn: &Connection, table: &str) -> rusqlite::Result<Vec<(String, Stri
 /// The schema gonio writes, read from a fresh in-memory database made with it.
 fn expected() -> Result<Connection, Error> {
     let conn = Connection::open_in_memory()?;
-    conn.execute_batch(crate::index::SCHEMA)?;
+    conn.execute_batch(SCHEMA)?;
     conn.execute_batch(INDEXES)?;
     Ok(conn)
 }
@@ -225,4 +226,86 @@ pub(crate) fn check_schema(conn: &Connection, path: &Path, meta_only: bool) -> R
         return Err(refuse(format!("it has no {} `{}`", missing.0, missing.1)));
     }
     Ok(())
+}
+
+pub(crate) const SCHEMA: &str = "
+CREATE TABLE catalogue_meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE files (path TEXT PRIMARY KEY, hash TEXT NOT NULL, error TEXT);
+CREATE TABLE luminaires (
+    id INTEGER PRIMARY KEY,
+    path TEXT NOT NULL,
+    lamp_set INTEGER,
+    hash TEXT NOT NULL,
+    format TEXT NOT NULL,
+    manufacturer TEXT,
+    luminaire TEXT,
+    number TEXT,
+    lumens REAL NOT NULL,
+    max_candela REAL NOT NULL,
+    beam_c0 REAL NOT NULL,
+    beam_c90 REAL NOT NULL,
+    field_c0 REAL NOT NULL,
+    field_c90 REAL NOT NULL,
+    downward REAL,
+    watts REAL,
+    efficacy REAL,
+    cct REAL,
+    symmetry TEXT NOT NULL,
+    shape_flux REAL NOT NULL,
+    coarse BLOB NOT NULL
+);
+CREATE TABLE shapes (id INTEGER PRIMARY KEY, descriptor BLOB NOT NULL);
+CREATE TABLE coarse_blocks (
+    block INTEGER PRIMARY KEY,
+    ids BLOB NOT NULL,
+    fluxes BLOB NOT NULL,
+    coarse BLOB NOT NULL
+);
+";
+
+/// A path as the body of a `file:` URI (`?` and `#` escaped, so any file name works).
+pub(crate) fn uri_path(path: &Path) -> String {
+    let s = path.to_string_lossy();
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '?' => out.push_str("%3f"),
+            '#' => out.push_str("%23"),
+            '%' => out.push_str("%25"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Checks the declared length of `column` in row `id` of `table` (without reading the value)
+/// against what gonio writes there.
+pub(crate) fn check_length(
+    conn: &rusqlite::Connection,
+    path: &std::path::Path,
+    table: &'static str,
+    column: &'static str,
+    id: i64,
+) -> Result<(), Error> {
+    let expected = match column {
+        "descriptor" => 2 * crate::descriptor::coefficient_count(),
+        _ => 8 * crate::descriptor::RINGS,
+    };
+    let bytes: Option<i64> = conn
+        .prepare_cached(&format!(
+            "SELECT length({column}) FROM {table} WHERE id = ?1"
+        ))?
+        .query_row([id], |r| r.get(0))
+        .optional()?;
+    match bytes {
+        Some(b) if b != expected as i64 => Err(Error::BadLength {
+            path: path.to_path_buf(),
+            table,
+            column,
+            id,
+            bytes: b,
+            expected: format!("{expected} bytes"),
+        }),
+        _ => Ok(()),
+    }
 }

@@ -36,41 +36,6 @@ pub const FORMAT_VERSION: &str = "rings48-harmonics12-sub3-phi48-v1; rows per co
 
 use crate::{Entry, Error};
 
-pub(crate) const SCHEMA: &str = "
-CREATE TABLE catalogue_meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE files (path TEXT PRIMARY KEY, hash TEXT NOT NULL, error TEXT);
-CREATE TABLE luminaires (
-    id INTEGER PRIMARY KEY,
-    path TEXT NOT NULL,
-    lamp_set INTEGER,
-    hash TEXT NOT NULL,
-    format TEXT NOT NULL,
-    manufacturer TEXT,
-    luminaire TEXT,
-    number TEXT,
-    lumens REAL NOT NULL,
-    max_candela REAL NOT NULL,
-    beam_c0 REAL NOT NULL,
-    beam_c90 REAL NOT NULL,
-    field_c0 REAL NOT NULL,
-    field_c90 REAL NOT NULL,
-    downward REAL,
-    watts REAL,
-    efficacy REAL,
-    cct REAL,
-    symmetry TEXT NOT NULL,
-    shape_flux REAL NOT NULL,
-    coarse BLOB NOT NULL
-);
-CREATE TABLE shapes (id INTEGER PRIMARY KEY, descriptor BLOB NOT NULL);
-CREATE TABLE coarse_blocks (
-    block INTEGER PRIMARY KEY,
-    ids BLOB NOT NULL,
-    fluxes BLOB NOT NULL,
-    coarse BLOB NOT NULL
-);
-";
-
 /// Rows per `coarse_blocks` row.
 pub const BLOCK: usize = 256;
 
@@ -113,7 +78,7 @@ impl IndexWriter {
         conn.execute_batch(
             "PRAGMA page_size = 16384; PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;",
         )?;
-        conn.execute_batch(SCHEMA)?;
+        conn.execute_batch(crate::fence::SCHEMA)?;
         conn.execute_batch("BEGIN")?;
         conn.execute(
             "INSERT INTO catalogue_meta VALUES ('descriptor', ?1), ('gonio', ?2)",
@@ -134,7 +99,7 @@ impl IndexWriter {
         // Checked as a search would check it (no trigger, view or extra table; gonio's
         // schema and format), so the copy below reads only what gonio wrote.
         drop(Catalogue::open(old)?);
-        let uri = format!("file:{}?mode=ro&immutable=1", uri_path(old));
+        let uri = format!("file:{}?mode=ro&immutable=1", crate::fence::uri_path(old));
         self.conn
             .execute("CREATE TEMP TABLE keep (path TEXT PRIMARY KEY)", [])?;
         {
@@ -264,21 +229,6 @@ impl IndexWriter {
     }
 }
 
-/// A path as the body of a `file:` URI (`?` and `#` escaped, so any file name works).
-pub(crate) fn uri_path(path: &Path) -> String {
-    let s = path.to_string_lossy();
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '?' => out.push_str("%3f"),
-            '#' => out.push_str("%23"),
-            '%' => out.push_str("%25"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 /// What an existing index knows about one file.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct KnownFile {
@@ -377,7 +327,7 @@ impl Catalogue {
 
     /// The stored shape of row `id`.
     pub fn shape(&self, id: i64) -> Result<Shape, Error> {
-        crate::search::check_length(&self.conn, &self.path, "shapes", "descriptor", id)?;
+        crate::fence::check_length(&self.conn, &self.path, "shapes", "descriptor", id)?;
         let (blob, flux): (Vec<u8>, f64) = self.conn.query_row(
             "SELECT s.descriptor, l.shape_flux FROM shapes s JOIN luminaires l ON l.id = s.id \
              WHERE s.id = ?1",
@@ -392,7 +342,7 @@ impl Catalogue {
 
     /// The stored coarse summary of row `id`.
     pub fn coarse(&self, id: i64) -> Result<Coarse, Error> {
-        crate::search::check_length(&self.conn, &self.path, "luminaires", "coarse", id)?;
+        crate::fence::check_length(&self.conn, &self.path, "luminaires", "coarse", id)?;
         let blob: Vec<u8> =
             self.conn
                 .query_row("SELECT coarse FROM luminaires WHERE id = ?1", [id], |r| {

@@ -12,7 +12,7 @@
 use std::collections::BinaryHeap;
 use std::str::FromStr;
 
-use rusqlite::{OptionalExtension, params_from_iter};
+use rusqlite::params_from_iter;
 
 use crate::Error;
 use crate::descriptor::{self, Match, Shape};
@@ -228,7 +228,7 @@ impl Catalogue {
                     break;
                 }
             }
-            check_length(&self.conn, &self.path, "shapes", "descriptor", id)?;
+            crate::fence::check_length(&self.conn, &self.path, "shapes", "descriptor", id)?;
             let blob: Vec<u8> = fetch.query_row([id], |r| r.get(0))?;
             descriptor::decode_into(&blob, &mut coefficients).ok_or(Error::Damaged {
                 path: self.path.clone(),
@@ -428,38 +428,6 @@ fn scan(
         out.candidates.retain(|c| c.0 <= threshold);
     }
     Ok(out)
-}
-
-/// Checks the declared length of `column` in row `id` of `table` (without reading the value)
-/// against what gonio writes there.
-pub(crate) fn check_length(
-    conn: &rusqlite::Connection,
-    path: &std::path::Path,
-    table: &'static str,
-    column: &'static str,
-    id: i64,
-) -> Result<(), Error> {
-    let expected = match column {
-        "descriptor" => 2 * descriptor::coefficient_count(),
-        _ => 8 * descriptor::RINGS,
-    };
-    let bytes: Option<i64> = conn
-        .prepare_cached(&format!(
-            "SELECT length({column}) FROM {table} WHERE id = ?1"
-        ))?
-        .query_row([id], |r| r.get(0))
-        .optional()?;
-    match bytes {
-        Some(b) if b != expected as i64 => Err(Error::BadLength {
-            path: path.to_path_buf(),
-            table,
-            column,
-            id,
-            bytes: b,
-            expected: format!("{expected} bytes"),
-        }),
-        _ => Ok(()),
-    }
 }
 
 /// Checks the declared lengths of every search block before one is read: at most
