@@ -78,6 +78,31 @@ impl Mesh {
             }
             other => bad("(file)".into(), other.to_string()),
         };
+        // A GLB's 12-byte header first: the gltf crate subtracts the header from the length it
+        // declares without checking (found by fuzzing: fixtures/gltf/invalid/).
+        if bytes.starts_with(b"glTF") {
+            let declared = bytes
+                .get(8..12)
+                .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+            match declared {
+                None => {
+                    return Err(bad(
+                        "(file)".into(),
+                        format!("{} bytes: shorter than a GLB's 12-byte header", bytes.len()),
+                    ));
+                }
+                Some(n) if n < 12 || n > bytes.len() => {
+                    return Err(bad(
+                        "(file)".into(),
+                        format!(
+                            "the GLB header says the file is {n} bytes and it is {}",
+                            bytes.len()
+                        ),
+                    ));
+                }
+                Some(_) => {}
+            }
+        }
         // The extensions it requires first: the validation would only call one "unsupported".
         let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(container)?;
         for ext in unchecked.document.extensions_required() {

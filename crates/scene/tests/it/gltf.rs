@@ -290,6 +290,7 @@ fn the_gltf_fixtures_load_or_are_refused_where_they_are_wrong() {
         ("required-extension.gltf", "extensionsRequired"),
         ("not-json.gltf", "(file)"),
         ("buffer-short.gltf", "buffers[0].byteLength"),
+        ("glb-length-below-header.glb", "(file)"),
     ];
     let (assets, models) = folder("invalid");
     assert_eq!(models.len(), expected.len(), "{models:?}");
