@@ -111,11 +111,7 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     } else {
         None
     };
-    let rays = scene
-        .desc
-        .indirect
-        .gather_rays
-        .unwrap_or(gonio_radiosity::DEFAULT_GATHER_RAYS);
+    let rays = gonio_files::indirect::gather_rays(&scene);
     let results: Vec<GridResult> = grids
         .iter()
         .map(|g| match &indirect {

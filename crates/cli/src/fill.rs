@@ -62,11 +62,7 @@ pub fn run(
     } else {
         None
     };
-    let rays = base
-        .desc
-        .indirect
-        .gather_rays
-        .unwrap_or(gonio_radiosity::DEFAULT_GATHER_RAYS);
+    let rays = gonio_files::indirect::gather_rays(&base);
     let grid = &grids[g];
     let method = if indirect.is_some() {
         "direct + interreflections"

@@ -27,6 +27,15 @@ pub fn cache_dir() -> Option<PathBuf> {
     Some(base.join("gonio").join("radiosity"))
 }
 
+/// The final-gather rays per calculation point: `[indirect] gather_rays`, else gonio's default.
+pub fn gather_rays(scene: &Scene) -> u32 {
+    scene
+        .desc
+        .indirect
+        .gather_rays
+        .unwrap_or(gonio_radiosity::DEFAULT_GATHER_RAYS)
+}
+
 /// The settings `scene`'s `[indirect]` table asks for (defaults from its geometry).
 pub fn settings(scene: &Scene) -> Result<Settings, gonio_radiosity::Error> {
     let i = &scene.desc.indirect;

@@ -58,13 +58,9 @@ impl Scene {
                 others + rows * columns
             )));
         }
-        if let ArrayKind::Field {
-            rows: r,
-            columns: c,
-            ..
-        } = &mut self.desc.arrays[array].kind
-        {
-            (*r, *c) = (rows, columns);
+        let kind = &mut self.desc.arrays[array].kind;
+        if let Some(k) = kind.with_counts(rows, columns) {
+            *kind = k;
         }
         // The holes of detached members stay where they were, while the field has them.
         let a = &mut self.desc.arrays[array];

@@ -78,11 +78,7 @@ pub fn run(req: &FillRequest, progress: &mut dyn FnMut(FillEvent)) -> Result<Fil
     } else {
         None
     };
-    let rays = base
-        .desc
-        .indirect
-        .gather_rays
-        .unwrap_or(gonio_radiosity::DEFAULT_GATHER_RAYS);
+    let rays = gonio_files::indirect::gather_rays(&base);
     let job = FillJob {
         base: &base,
         file: &req.file,

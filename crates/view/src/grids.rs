@@ -295,11 +295,7 @@ impl Worker {
                     &self.occluder,
                     g,
                     ind,
-                    scene
-                        .desc
-                        .indirect
-                        .gather_rays
-                        .unwrap_or(gonio_radiosity::DEFAULT_GATHER_RAYS),
+                    gonio_files::indirect::gather_rays(scene),
                 ),
                 _ => compute(scene, &self.occluder, g),
             })

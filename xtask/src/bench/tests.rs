@@ -204,20 +204,17 @@ fn quick_bench_writes_a_report_of_the_documented_shape() {
         assert_eq!(rows.len(), want, "{key}");
         rows.iter().for_each(check);
     }
-    let lights: Vec<u64> = json["lights"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["lights"].as_u64().unwrap())
-        .collect();
-    assert_eq!(lights, [1, 3]);
-    let sizes: Vec<u64> = json["ldt_size"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["ldt_size"].as_u64().unwrap())
-        .collect();
-    assert_eq!(sizes, [16, 64]);
+    // Each scaling table's own column: the lights and LDT sizes of the quick run.
+    let column = |key: &str| -> Vec<u64> {
+        json[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r[key].as_u64().unwrap())
+            .collect()
+    };
+    assert_eq!(column("lights"), [1, 3]);
+    assert_eq!(column("ldt_size"), [16, 64]);
     // The 10k row really has at least 10,000 triangles; the 0 row is the untouched room.
     let tris = &json["triangles"].as_array().unwrap();
     assert!(tris[1]["triangles"].as_u64().unwrap() >= 10_000);

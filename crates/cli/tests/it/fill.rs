@@ -65,18 +65,7 @@ fn passes_with(scene: &Path, rows: usize, columns: usize) -> bool {
 #[test]
 fn the_layout_found_passes_and_one_row_or_one_column_fewer_fails() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = room(
-        dir.path(),
-        &[
-            "--size",
-            "6x4x2.8",
-            "--required-lux",
-            "500",
-            "--required-u0",
-            "0.6",
-        ],
-        FIELD,
-    );
+    let scene = room(dir.path(), &crate::new::OFFICE, FIELD);
     let s = scene.to_str().unwrap();
     let out = gonio(&["calc", s, "--fill", "downlights", "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));

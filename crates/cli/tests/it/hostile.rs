@@ -127,17 +127,24 @@ fn declare_descriptor_length(db: &Path, declared: u64) {
     assert_eq!(seen as u64, declared, "the crafted record reads as meant");
 }
 
-/// Search and index on the crafted `db`: both exit 2 naming `what`, and the file is left as
-/// it was.
-fn refused(db: &Path, like: &Path, what: &[&str]) {
-    let before = std::fs::read(db).unwrap();
-    let out = gonio(&[
+/// `gonio catalogue search DB --like LIKE MORE…`, to the end.
+fn search(db: &Path, like: &Path, more: &[&str]) -> std::process::Output {
+    let mut args = vec![
         "catalogue",
         "search",
         db.to_str().unwrap(),
         "--like",
         like.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(more);
+    gonio(&args)
+}
+
+/// Search and index on the crafted `db`: both exit 2 naming `what`, and the file is left as
+/// it was.
+fn refused(db: &Path, like: &Path, what: &[&str]) {
+    let before = std::fs::read(db).unwrap();
+    let out = search(db, like, &[]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "search: {err}");
     for w in what {
@@ -219,13 +226,7 @@ fn a_descriptor_declared_a_gigabyte_long_is_refused_before_it_is_read() {
     let dir = tempfile::tempdir().unwrap();
     let (db, like) = valid(dir.path());
     declare_descriptor_length(&db, 1_000_000_000);
-    let out = gonio(&[
-        "catalogue",
-        "search",
-        db.to_str().unwrap(),
-        "--like",
-        like.to_str().unwrap(),
-    ]);
+    let out = search(&db, &like, &[]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -251,13 +252,7 @@ fn a_catalogue_of_a_format_from_the_future_is_refused_by_search() {
         "UPDATE catalogue_meta SET value = 'rings96-harmonics24-v9; from the future' \
          WHERE key = 'descriptor';",
     );
-    let out = gonio(&[
-        "catalogue",
-        "search",
-        db.to_str().unwrap(),
-        "--like",
-        like.to_str().unwrap(),
-    ]);
+    let out = search(&db, &like, &[]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -286,16 +281,7 @@ fn a_row_id_far_past_the_row_count_is_searched_without_allocating_for_it() {
     conn.execute("UPDATE coarse_blocks SET ids = ?1", [ids])
         .unwrap();
     drop(conn);
-    let out = gonio(&[
-        "catalogue",
-        "search",
-        db.to_str().unwrap(),
-        "--like",
-        like.to_str().unwrap(),
-        "--lumens",
-        "1..",
-        "--json",
-    ]);
+    let out = search(&db, &like, &["--lumens", "1..", "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let text = v.to_string();

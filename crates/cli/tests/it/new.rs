@@ -10,6 +10,16 @@ use crate::{gonio, repo, stderr};
 
 type V3 = [f64; 3];
 
+/// A 6 × 4 × 2.8 m office required to reach 500 lx and U0 0.6 (EN 12464-1's office).
+pub const OFFICE: [&str; 6] = [
+    "--size",
+    "6x4x2.8",
+    "--required-lux",
+    "500",
+    "--required-u0",
+    "0.6",
+];
+
 fn sub(a: V3, b: V3) -> V3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
@@ -218,17 +228,7 @@ fn assert_renderer_sees_it_from_inside(scene: &Path, inside: &dyn Fn(V3) -> bool
 #[test]
 fn a_rectangular_room_is_closed_faces_inwards_and_measures_its_size() {
     let dir = tempfile::tempdir().unwrap();
-    let (scene, obj, mtl) = new_room(
-        dir.path(),
-        &[
-            "--size",
-            "6x4x2.8",
-            "--required-lux",
-            "500",
-            "--required-u0",
-            "0.6",
-        ],
-    );
+    let (scene, obj, mtl) = new_room(dir.path(), &OFFICE);
     let o = read_obj(&obj);
     o.assert_closed();
     // 6 × 4 × 2.8 = 67.2 m³, negative: the faces point into the room.

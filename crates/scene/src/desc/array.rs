@@ -119,6 +119,25 @@ pub struct ArrayDesc {
     pub exclude: Vec<usize>,
 }
 
+impl ArrayKind {
+    /// This field with `rows` × `columns` cells over the same rectangle at the same height;
+    /// `None` for a line or a circle, which have no rows and columns.
+    pub fn with_counts(self, rows: usize, columns: usize) -> Option<ArrayKind> {
+        match self {
+            ArrayKind::Field {
+                min, max, height, ..
+            } => Some(ArrayKind::Field {
+                rows,
+                columns,
+                min,
+                max,
+                height,
+            }),
+            ArrayKind::Line { .. } | ArrayKind::Circle { .. } => None,
+        }
+    }
+}
+
 impl ArrayDesc {
     /// How many places the arrangement has (members, excluded ones included).
     pub fn len(&self) -> usize {

@@ -125,24 +125,18 @@ impl App {
                 return self.status(format!("fill: {e}"), true);
             }
         };
-        let Some(ArrayKind::Field {
-            min, max, height, ..
-        }) = self.model.state.arrays().get(a).map(|x| x.desc.kind)
+        let (rows, columns) = (t.layout.rows, t.layout.columns);
+        let Some(kind) = self
+            .model
+            .state
+            .arrays()
+            .get(a)
+            .and_then(|x| x.desc.kind.with_counts(rows, columns))
         else {
             return;
         };
-        let (rows, columns) = (t.layout.rows, t.layout.columns);
         let before = self.model.state.snapshot();
-        let edit = Edit::Array(
-            a,
-            ArrayEdit::Arrange(ArrayKind::Field {
-                rows,
-                columns,
-                min,
-                max,
-                height,
-            }),
-        );
+        let edit = Edit::Array(a, ArrayEdit::Arrange(kind));
         if let Err(e) = self.model.state.apply(edit) {
             return self.status(format!("fill: {e}"), true);
         }

@@ -3,6 +3,7 @@
 
 use super::*;
 use gonio_render::scene::ArrayKind;
+use gonio_render::{ArrayDesc, LightDesc};
 
 /// A scene with one light and a 2 × 3 field of downlights over x −3…3, z −2…2 at y = 2.8,
 /// spelled as people write it (integers, comments).
@@ -36,25 +37,20 @@ height = 0.0
 /// The state a viewer loading `text` starts from (every light in layer 0, 1000 cd at LDT 1).
 pub(crate) fn state_of(text: &str) -> ViewState {
     let desc = gonio_render::parse_scene(text, "s.toml").unwrap();
-    let lights = desc
-        .lights
-        .iter()
-        .map(|d| LightState {
-            desc: d.clone(),
-            layer: 0,
-            ldt_candela: 1000.0,
-            id: 0,
-        })
-        .collect();
-    let arrays = desc
-        .arrays
-        .iter()
-        .map(|a| ArrayState {
-            desc: a.clone(),
-            layer: 0,
-            ldt_candela: 1000.0,
-        })
-        .collect();
+    let (layer, ldt_candela) = (0, 1000.0);
+    let light = |d: &LightDesc| LightState {
+        desc: d.clone(),
+        layer,
+        ldt_candela,
+        id: 0,
+    };
+    let lights = desc.lights.iter().map(light).collect();
+    let array = |a: &ArrayDesc| ArrayState {
+        desc: a.clone(),
+        layer,
+        ldt_candela,
+    };
+    let arrays = desc.arrays.iter().map(array).collect();
     ViewState::with_arrays(lights, arrays)
 }
 
@@ -70,22 +66,8 @@ pub(crate) fn assert_at(got: [f64; 3], want: [f64; 3], what: &str) {
 
 /// Array 0 made `rows` × `columns`, everything else as it was.
 pub(crate) fn resized(s: &ViewState, rows: usize, columns: usize) -> Edit {
-    let ArrayKind::Field {
-        min, max, height, ..
-    } = s.arrays()[0].desc.kind
-    else {
-        panic!("a field")
-    };
-    Edit::Array(
-        0,
-        ArrayEdit::Arrange(ArrayKind::Field {
-            rows,
-            columns,
-            min,
-            max,
-            height,
-        }),
-    )
+    let kind = s.arrays()[0].desc.kind.with_counts(rows, columns);
+    Edit::Array(0, ArrayEdit::Arrange(kind.expect("a field")))
 }
 
 #[test]
