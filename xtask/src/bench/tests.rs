@@ -330,32 +330,13 @@ fn the_command_line_picks_experiments_by_name_and_by_the_old_flags() {
         runs(&["--only-indirect", "--only-catalogue"]),
         ["indirect", "catalogue"]
     );
-    assert_eq!(
-        runs(&["--no-shadows"]),
-        [
-            "paper",
-            "scaling",
-            "calc",
-            "lookup",
-            "formats",
-            "indirect",
-            "catalogue",
-            "office",
-            "fill"
-        ]
-    );
+    // Every experiment but those left out, in the table's order.
+    let all_but =
+        |out: &[&str]| -> Vec<&str> { all.iter().copied().filter(|n| !out.contains(n)).collect() };
+    assert_eq!(runs(&["--no-shadows"]), all_but(&["shadows"]));
     assert_eq!(
         runs(&["--skip", "lookup,scaling", "--quick"]),
-        [
-            "paper",
-            "shadows",
-            "calc",
-            "formats",
-            "indirect",
-            "catalogue",
-            "office",
-            "fill"
-        ]
+        all_but(&["lookup", "scaling"])
     );
     assert_eq!(runs(&["--only", "office"]), ["office"]);
     let err = parse(root, &args(&["--only", "paper,nope"])).unwrap_err();
