@@ -113,6 +113,27 @@ impl Mesh {
                 ));
             }
         }
+        // The validation reads each primitive's POSITION accessor by index before it checks
+        // the index (found by fuzzing: it panicked): every attribute's accessor is checked here.
+        let root = unchecked.document.as_json();
+        for (m, mesh) in root.meshes.iter().enumerate() {
+            for (p, prim) in mesh.primitives.iter().enumerate() {
+                if let Some(index) = prim
+                    .attributes
+                    .values()
+                    .find(|i| i.value() >= root.accessors.len())
+                {
+                    return Err(bad(
+                        format!("meshes[{m}].primitives[{p}].attributes"),
+                        format!(
+                            "accessor {} does not exist: the file has {}",
+                            index.value(),
+                            root.accessors.len()
+                        ),
+                    ));
+                }
+            }
+        }
         let gltf = gltf::Gltf::from_slice(bytes).map_err(container)?;
         let doc = &gltf.document;
         let buffers = read_buffers(&gltf, path, assets, &bad)?;

@@ -291,6 +291,10 @@ fn the_gltf_fixtures_load_or_are_refused_where_they_are_wrong() {
         ("not-json.gltf", "(file)"),
         ("buffer-short.gltf", "buffers[0].byteLength"),
         ("glb-length-below-header.glb", "(file)"),
+        (
+            "attribute-accessor-missing.gltf",
+            "meshes[0].primitives[0].attributes",
+        ),
     ];
     let (assets, models) = folder("invalid");
     assert_eq!(models.len(), expected.len(), "{models:?}");
