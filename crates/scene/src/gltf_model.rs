@@ -348,6 +348,14 @@ fn check_views(
         };
         let size = accessor.size();
         let stride = view.stride().unwrap_or(size);
+        if stride < size {
+            return Err(bad(
+                at,
+                format!(
+                    "its bufferView's byteStride {stride} is less than its {size}-byte elements"
+                ),
+            ));
+        }
         let end = accessor.count().checked_sub(1).and_then(|n| {
             n.checked_mul(stride)
                 .and_then(|s| s.checked_add(accessor.offset()))
@@ -382,6 +390,46 @@ fn part(
         Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
     ) {
         return Ok(None);
+    }
+    // The reader takes positions and normals as three floats and indices as unsigned
+    // integers; an accessor of another type is refused, not read as if it were one.
+    use gltf::accessor::{DataType, Dimensions};
+    let vec3 = |a: &gltf::Accessor<'_>| {
+        a.dimensions() == Dimensions::Vec3 && a.data_type() == DataType::F32
+    };
+    for (semantic, accessor) in prim.attributes() {
+        let needs_vec3 = matches!(
+            semantic,
+            gltf::Semantic::Positions | gltf::Semantic::Normals
+        );
+        if needs_vec3 && !vec3(&accessor) {
+            return Err(bad(
+                format!("{at}.attributes.{}", semantic.to_string()),
+                format!(
+                    "accessors[{}] is {:?} of {:?}; positions and normals are VEC3 of floats",
+                    accessor.index(),
+                    accessor.dimensions(),
+                    accessor.data_type()
+                ),
+            ));
+        }
+    }
+    if let Some(accessor) = prim.indices()
+        && !(accessor.dimensions() == Dimensions::Scalar
+            && matches!(
+                accessor.data_type(),
+                DataType::U8 | DataType::U16 | DataType::U32
+            ))
+    {
+        return Err(bad(
+            format!("{at}.indices"),
+            format!(
+                "accessors[{}] is {:?} of {:?}; indices are SCALAR unsigned integers",
+                accessor.index(),
+                accessor.dimensions(),
+                accessor.data_type()
+            ),
+        ));
     }
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let positions: Vec<DVec3> = reader

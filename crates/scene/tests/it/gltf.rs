@@ -295,6 +295,10 @@ fn the_gltf_fixtures_load_or_are_refused_where_they_are_wrong() {
             "attribute-accessor-missing.gltf",
             "meshes[0].primitives[0].attributes",
         ),
+        (
+            "position-not-vec3.gltf",
+            "meshes[0].primitives[0].attributes.POSITION",
+        ),
     ];
     let (assets, models) = folder("invalid");
     assert_eq!(models.len(), expected.len(), "{models:?}");
