@@ -27,10 +27,15 @@ use std::path::Path;
 use glam::{DMat3, DMat4, DVec3};
 use gltf::mesh::Mode;
 
-use crate::assets::{AssetReader, sibling};
+use crate::assets::AssetReader;
 use crate::desc::Transform;
 use crate::error::Error;
-use crate::mesh::{MAX_COORDINATE_M, Material, MaterialOrigin, Mesh, Vertex};
+use crate::mesh::{MAX_COORDINATE_M, Mesh, Vertex};
+
+mod material;
+mod uri;
+
+use material::{Images, material};
 
 /// Extensions a file may require that gonio reads (or may ignore without changing geometry or
 /// diffuse reflectance).
@@ -281,25 +286,7 @@ fn read_buffers(
                 )
             })?,
             gltf::buffer::Source::Uri(uri) => {
-                if let Some(data) = uri.strip_prefix("data:") {
-                    let (_, payload) = data.split_once(";base64,").ok_or_else(|| {
-                        bad(format!("{at}.uri"), "a data: URI that is not base64".into())
-                    })?;
-                    base64(payload).ok_or_else(|| {
-                        bad(
-                            format!("{at}.uri"),
-                            "the base64 data does not decode".into(),
-                        )
-                    })?
-                } else {
-                    let file = sibling(path, Path::new(&percent_decoded(uri)));
-                    assets.read(&file).map_err(|e| {
-                        bad(
-                            format!("{at}.uri"),
-                            format!("cannot read {}: {e}", assets.display(&file)),
-                        )
-                    })?
-                }
+                uri::read(uri, path, assets, &format!("{at}.uri"), bad)?
             }
         };
         if bytes.len() < buffer.length() {
@@ -490,206 +477,9 @@ fn part(
     }))
 }
 
-/// Where a material's images are read from.
-struct Images<'a> {
-    buffers: &'a [Vec<u8>],
-    path: &'a Path,
-    assets: &'a dyn AssetReader,
-    bad: &'a dyn Fn(String, String) -> Error,
-}
-
-impl Images<'_> {
-    /// The mean linear colour of `image` (its 8-bit values sRGB-decoded, as glTF says base
-    /// colour textures are): what a surface textured with it reflects on average.
-    fn mean(&self, image: &gltf::image::Image<'_>) -> Result<[f32; 3], Error> {
-        let at = format!("images[{}]", image.index());
-        let bytes: Vec<u8> = match image.source() {
-            gltf::image::Source::View { view, .. } => self
-                .buffers
-                .get(view.buffer().index())
-                .and_then(|b| b.get(view.offset()..view.offset() + view.length()))
-                .map(<[u8]>::to_vec)
-                .ok_or_else(|| (self.bad)(at.clone(), "its bufferView is out of range".into()))?,
-            gltf::image::Source::Uri { uri, .. } => {
-                if let Some(data) = uri.strip_prefix("data:") {
-                    let payload = data.split_once(";base64,").map(|(_, p)| p);
-                    payload.and_then(base64).ok_or_else(|| {
-                        (self.bad)(format!("{at}.uri"), "a data: URI that is not base64".into())
-                    })?
-                } else {
-                    let file = sibling(self.path, Path::new(&percent_decoded(uri)));
-                    self.assets.read(&file).map_err(|e| {
-                        (self.bad)(
-                            format!("{at}.uri"),
-                            format!("cannot read {}: {e}", self.assets.display(&file)),
-                        )
-                    })?
-                }
-            }
-        };
-        crate::texture::mean_colour(&bytes)
-            .map_err(|e| (self.bad)(at.clone(), format!("the image does not decode: {e}")))
-    }
-}
-
-/// gonio's material for glTF material `index` (`None`: glTF's default), its origin, and notes.
-fn material(
-    doc: &gltf::Document,
-    index: Option<usize>,
-    file: &str,
-    images: &Images<'_>,
-) -> Result<(Material, MaterialOrigin, Vec<String>), Error> {
-    let mut notes = Vec::new();
-    let (kd, ks, ns, name) = match index.and_then(|k| doc.materials().nth(k)) {
-        // glTF's default material: white, metallic 1, roughness 1 (the broadest lobe).
-        None => (
-            [1.0f32; 3],
-            [1.0; 3],
-            1.0,
-            "the default material".to_string(),
-        ),
-        Some(m) => {
-            let name = match m.name() {
-                Some(n) => format!("materials[{}] `{n}`", index.unwrap_or(0)),
-                None => format!("materials[{}]", index.unwrap_or(0)),
-            };
-            let pbr = m.pbr_metallic_roughness();
-            let [mut r, mut g, mut b, _] = pbr.base_color_factor();
-            if let Some(info) = pbr.base_color_texture() {
-                // Until textures are drawn per texel, the surface reflects the texture's mean
-                // (times the factor): a dark carpet then reflects as little light as it should.
-                let [mr, mg, mb] = images.mean(&info.texture().source())?;
-                (r, g, b) = (r * mr, g * mg, b * mb);
-                notes.push(format!(
-                    "{file}: {name}: its baseColorTexture is not drawn per texel yet; the surface \
-                     reflects the texture's mean colour times baseColorFactor"
-                ));
-            }
-            match m.alpha_mode() {
-                gltf::material::AlphaMode::Opaque => {}
-                gltf::material::AlphaMode::Blend => notes.push(format!(
-                    "{file}: {name}: alphaMode BLEND is drawn opaque (gonio has no transmission)"
-                )),
-                gltf::material::AlphaMode::Mask => notes.push(format!(
-                    "{file}: {name}: alphaMode MASK is drawn opaque (no cut-outs yet)"
-                )),
-            }
-            if m.emissive_factor() != [0.0; 3] {
-                notes.push(format!(
-                    "{file}: {name}: its emission is ignored (luminaires are the scene's lights)"
-                ));
-            }
-            let kd = [r, g, b].map(|c| c.clamp(0.0, 1.0));
-            let (ks, ns) = specular(&m, kd);
-            (kd, ks, ns, name)
-        }
-    };
-    let material = Material {
-        kd,
-        ns,
-        ks,
-        _pad: 0.0,
-    };
-    let origin = MaterialOrigin {
-        file: file.to_string(),
-        name,
-        kd_line: None,
-    };
-    Ok((material, origin, notes))
-}
-
-/// The renderer's Blinn–Phong specular term (`Ks`, `Ns`, as an MTL gives them) of a
-/// metallic-roughness material: the reflectance at normal incidence F0 = 0.04 for a dielectric
-/// (scaled by `KHR_materials_specular`'s factor and colour), the base colour for a metal,
-/// mixed by `metallicFactor`; the exponent of the Blinn–Phong lobe that matches the
-/// microfacet lobe of roughness r, α = r², Ns = 2/α² − 2 (Walter et al. 2007), 1 to 10⁴.
-fn specular(m: &gltf::Material<'_>, kd: [f32; 3]) -> ([f32; 3], f32) {
-    let pbr = m.pbr_metallic_roughness();
-    let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
-    let (factor, colour) = m.specular().map_or((1.0, [1.0; 3]), |s| {
-        (s.specular_factor(), s.specular_color_factor())
-    });
-    let ks = std::array::from_fn(|c| {
-        let dielectric = 0.04 * factor * colour[c];
-        (dielectric + metallic * (kd[c] - dielectric)).clamp(0.0, 1.0)
-    });
-    let alpha = pbr.roughness_factor().clamp(0.0, 1.0).powi(2).max(1e-3);
-    let ns = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0);
-    (ks, ns)
-}
-
-/// A URI's percent-escapes decoded (`My%20Room.bin`), for a file name.
-fn percent_decoded(uri: &str) -> String {
-    let bytes = uri.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut k = 0;
-    while k < bytes.len() {
-        let hex = |c: u8| (c as char).to_digit(16);
-        if bytes[k] == b'%'
-            && let (Some(h), Some(l)) = (
-                bytes.get(k + 1).copied().and_then(hex),
-                bytes.get(k + 2).copied().and_then(hex),
-            )
-        {
-            out.push((h * 16 + l) as u8);
-            k += 3;
-        } else {
-            out.push(bytes[k]);
-            k += 1;
-        }
-    }
-    String::from_utf8_lossy(&out).into_owned()
-}
-
-/// Standard base64 (padding optional, whitespace skipped); `None` for anything else.
-fn base64(text: &str) -> Option<Vec<u8>> {
-    let value = |c: u8| match c {
-        b'A'..=b'Z' => Some(c - b'A'),
-        b'a'..=b'z' => Some(c - b'a' + 26),
-        b'0'..=b'9' => Some(c - b'0' + 52),
-        b'+' => Some(62),
-        b'/' => Some(63),
-        _ => None,
-    };
-    let mut out = Vec::with_capacity(text.len() * 3 / 4);
-    let (mut acc, mut bits) = (0u32, 0u32);
-    for c in text.bytes().filter(|c| !c.is_ascii_whitespace()) {
-        if c == b'=' {
-            break;
-        }
-        acc = (acc << 6) | u32::from(value(c)?);
-        bits += 6;
-        if bits >= 8 {
-            bits -= 8;
-            out.push((acc >> bits) as u8);
-            acc &= (1 << bits) - 1;
-        }
-    }
-    Some(out)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn base64_and_percent_escapes_decode_as_the_rfcs_say() {
-        // RFC 4648's test vectors.
-        for (plain, coded) in [
-            ("", ""),
-            ("f", "Zg=="),
-            ("fo", "Zm8="),
-            ("foo", "Zm9v"),
-            ("foob", "Zm9vYg=="),
-            ("fooba", "Zm9vYmE="),
-            ("foobar", "Zm9vYmFy"),
-        ] {
-            assert_eq!(base64(coded).unwrap(), plain.as_bytes(), "{coded}");
-        }
-        assert_eq!(base64("Zm9v!"), None);
-        assert_eq!(percent_decoded("My%20Room.bin"), "My Room.bin");
-        assert_eq!(percent_decoded("100%"), "100%");
-    }
 
     #[test]
     fn the_content_says_gltf_not_the_name() {

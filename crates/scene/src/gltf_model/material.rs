@@ -1,0 +1,123 @@
+//! A glTF material as gonio's: `baseColorFactor` (times its texture's mean colour) as Kd, and
+//! metallic-roughness as the renderer's Blinn–Phong Ks/Ns; notes for what is not drawn.
+
+use std::path::Path;
+
+use crate::assets::AssetReader;
+use crate::error::Error;
+use crate::mesh::{Material, MaterialOrigin};
+
+/// Where a material's images are read from.
+pub(super) struct Images<'a> {
+    pub(super) buffers: &'a [Vec<u8>],
+    pub(super) path: &'a Path,
+    pub(super) assets: &'a dyn AssetReader,
+    pub(super) bad: &'a dyn Fn(String, String) -> Error,
+}
+
+impl Images<'_> {
+    /// The mean linear colour of `image` (its 8-bit values sRGB-decoded, as glTF says base
+    /// colour textures are): what a surface textured with it reflects on average.
+    fn mean(&self, image: &gltf::image::Image<'_>) -> Result<[f32; 3], Error> {
+        let at = format!("images[{}]", image.index());
+        let bytes: Vec<u8> = match image.source() {
+            gltf::image::Source::View { view, .. } => self
+                .buffers
+                .get(view.buffer().index())
+                .and_then(|b| b.get(view.offset()..view.offset() + view.length()))
+                .map(<[u8]>::to_vec)
+                .ok_or_else(|| (self.bad)(at.clone(), "its bufferView is out of range".into()))?,
+            gltf::image::Source::Uri { uri, .. } => {
+                super::uri::read(uri, self.path, self.assets, &format!("{at}.uri"), self.bad)?
+            }
+        };
+        crate::texture::mean_colour(&bytes)
+            .map_err(|e| (self.bad)(at.clone(), format!("the image does not decode: {e}")))
+    }
+}
+
+/// gonio's material for glTF material `index` (`None`: glTF's default), its origin, and notes.
+pub(super) fn material(
+    doc: &gltf::Document,
+    index: Option<usize>,
+    file: &str,
+    images: &Images<'_>,
+) -> Result<(Material, MaterialOrigin, Vec<String>), Error> {
+    let mut notes = Vec::new();
+    let (kd, ks, ns, name) = match index.and_then(|k| doc.materials().nth(k)) {
+        // glTF's default material: white, metallic 1, roughness 1 (the broadest lobe).
+        None => (
+            [1.0f32; 3],
+            [1.0; 3],
+            1.0,
+            "the default material".to_string(),
+        ),
+        Some(m) => {
+            let name = match m.name() {
+                Some(n) => format!("materials[{}] `{n}`", index.unwrap_or(0)),
+                None => format!("materials[{}]", index.unwrap_or(0)),
+            };
+            let pbr = m.pbr_metallic_roughness();
+            let [mut r, mut g, mut b, _] = pbr.base_color_factor();
+            if let Some(info) = pbr.base_color_texture() {
+                // Until textures are drawn per texel, the surface reflects the texture's mean
+                // (times the factor): a dark carpet then reflects as little light as it should.
+                let [mr, mg, mb] = images.mean(&info.texture().source())?;
+                (r, g, b) = (r * mr, g * mg, b * mb);
+                notes.push(format!(
+                    "{file}: {name}: its baseColorTexture is not drawn per texel yet; the surface \
+                     reflects the texture's mean colour times baseColorFactor"
+                ));
+            }
+            match m.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => {}
+                gltf::material::AlphaMode::Blend => notes.push(format!(
+                    "{file}: {name}: alphaMode BLEND is drawn opaque (gonio has no transmission)"
+                )),
+                gltf::material::AlphaMode::Mask => notes.push(format!(
+                    "{file}: {name}: alphaMode MASK is drawn opaque (no cut-outs yet)"
+                )),
+            }
+            if m.emissive_factor() != [0.0; 3] {
+                notes.push(format!(
+                    "{file}: {name}: its emission is ignored (luminaires are the scene's lights)"
+                ));
+            }
+            let kd = [r, g, b].map(|c| c.clamp(0.0, 1.0));
+            let (ks, ns) = specular(&m, kd);
+            (kd, ks, ns, name)
+        }
+    };
+    let material = Material {
+        kd,
+        ns,
+        ks,
+        _pad: 0.0,
+    };
+    let origin = MaterialOrigin {
+        file: file.to_string(),
+        name,
+        kd_line: None,
+    };
+    Ok((material, origin, notes))
+}
+
+/// The renderer's Blinn–Phong specular term (`Ks`, `Ns`, as an MTL gives them) of a
+/// metallic-roughness material: the reflectance at normal incidence F0 = 0.04 for a dielectric
+/// (scaled by `KHR_materials_specular`'s factor and colour), the base colour for a metal,
+/// mixed by `metallicFactor`; the exponent of the Blinn–Phong lobe that matches the
+/// microfacet lobe of roughness r, α = r², Ns = 2/α² − 2 (Walter et al. 2007), 1 to 10⁴.
+fn specular(m: &gltf::Material<'_>, kd: [f32; 3]) -> ([f32; 3], f32) {
+    let pbr = m.pbr_metallic_roughness();
+    let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
+    let (factor, colour) = m.specular().map_or((1.0, [1.0; 3]), |s| {
+        (s.specular_factor(), s.specular_color_factor())
+    });
+    let ks = std::array::from_fn(|c| {
+        let dielectric = 0.04 * factor * colour[c];
+        (dielectric + metallic * (kd[c] - dielectric)).clamp(0.0, 1.0)
+    });
+    let alpha = pbr.roughness_factor().clamp(0.0, 1.0).powi(2).max(1e-3);
+    let ns = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0);
+    (ks, ns)
+}
