@@ -12,7 +12,8 @@
 //! - [`compute_with_indirect`]: the same plus interreflections, a final gather over a
 //!   [`gonio_radiosity::Indirect`] solution.
 //! - [`observer_ugr`]: the unified glare rating (CIE 117) at an `[[observer]]` of the scene,
-//!   from the scene's own luminaires, with [`indirect_at_eye`] for its background luminance.
+//!   from the scene's own luminaires, with [`indirect_at_eye`] for its background luminance;
+//!   [`observers::rate`] rates every observer of a scene.
 //! - [`fill::fill`]: the fewest luminaires of a field array that meet a grid's requirements,
 //!   from the lumen-method estimate to exact calculations around it.
 //!
@@ -37,6 +38,7 @@ mod error;
 pub mod fill;
 mod glare;
 mod grid;
+pub mod observers;
 pub mod plot;
 mod stats;
 

@@ -128,8 +128,8 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
             None => compute(&scene, &occluder, g),
         })
         .collect();
-    let areas = crate::observers::areas(&scene, &assets);
-    let rated = crate::observers::rate(
+    let areas = gonio_calc::observers::areas(&scene, &assets);
+    let rated = gonio_calc::observers::rate(
         &scene,
         &occluder,
         observers,
@@ -411,7 +411,7 @@ struct Report<'a> {
     grids: &'a [Grid],
     results: &'a [GridResult],
     per_light: bool,
-    observers: &'a [crate::observers::Rated],
+    observers: &'a [gonio_calc::observers::Rated],
     areas: &'a [Option<gonio_calc::LuminousArea>],
 }
 
@@ -480,7 +480,7 @@ impl Report<'_> {
                     && self.observers.iter().all(|o| o.pass() != Some(false))
             }),
             "grids": grids,
-            "observers_method": crate::observers::METHOD,
+            "observers_method": gonio_calc::observers::METHOD,
             "observers": crate::observers::json(scene, self.observers, self.areas),
         })
     }
@@ -573,7 +573,7 @@ impl Report<'_> {
                 "\nGlare ({} observer{}): {}.",
                 self.observers.len(),
                 if self.observers.len() == 1 { "" } else { "s" },
-                crate::observers::METHOD
+                gonio_calc::observers::METHOD
             );
             crate::observers::text(scene, self.observers, self.areas, &mut s);
         }

@@ -1,6 +1,8 @@
 //! How the calculation grids look in the viewer: the panel's figures per grid (Ē, Emin, U0,
 //! PASS/FAIL against the scene's requirements) and the grids drawn over the 3D view, each cell
-//! in the false colour of its value with the grid's outline and name.
+//! in the false colour of its value with the grid's outline and name; beside them the glare at
+//! each `[[observer]]` (UGR, PASS/FAIL against `max_ugr`), its eye and line of sight drawn in
+//! the view.
 //!
 //! The overlay is drawn by egui over the rendered picture, projected with the same camera
 //! model, so it costs no 3D frame and is never hidden by the geometry it sits on (a work plane
@@ -8,9 +10,11 @@
 
 use egui::{Color32, Pos2, Rect, Stroke};
 use glam::{DVec3, Vec4};
+use gonio_calc::observers::Rated;
 use gonio_calc::{Grid, GridResult};
 use gonio_render::false_colour::{FalseColour, Scale, format_lux};
 use gonio_render::{Camera, NEAR_M};
+use gonio_scene::desc::ObserverDesc;
 
 /// The grids of the scene and their latest results.
 #[derive(Debug, Default)]
@@ -19,6 +23,10 @@ pub struct GridsPanel {
     pub grids: Vec<Grid>,
     /// The latest results, one per grid, once the first computation is done.
     pub results: Option<Vec<GridResult>>,
+    /// The scene's `[[observer]]`s, in file order (empty: no glare section is shown).
+    pub observers: Vec<ObserverDesc>,
+    /// Their latest ratings, computed with the grids.
+    pub ratings: Option<Vec<Rated>>,
     /// A newer computation is running: the figures shown are one edit old.
     pub pending: bool,
     /// How long the latest computation took, ms.
@@ -52,8 +60,61 @@ pub fn summary(grid: &Grid, r: &GridResult) -> String {
     line
 }
 
-/// The panel's section: one block per grid, and the overlay switch.
+/// One observer's figures as the panel writes them: the UGR (as `gonio calc` prints it), the
+/// limit, and how many luminaires it counts.
+pub fn observer_summary(o: &Rated) -> String {
+    let limit = o
+        .desc
+        .max_ugr
+        .map_or(String::new(), |m| format!(" (required ≤ {m})"));
+    let n = o.result.terms.len();
+    format!(
+        "UGR {}{limit} · {n} luminaire{} counted",
+        o.ugr_text(),
+        if n == 1 { "" } else { "s" }
+    )
+}
+
+/// The panel's glare section: one block per observer.
+fn observers_panel(ui: &mut egui::Ui, p: &GridsPanel) {
+    if p.observers.is_empty() {
+        return;
+    }
+    ui.separator();
+    ui.strong(format!(
+        "Glare at observers ({}), CIE 117",
+        p.observers.len()
+    ));
+    let Some(ratings) = &p.ratings else {
+        ui.label("computing…");
+        return;
+    };
+    for o in ratings {
+        ui.horizontal(|ui| {
+            ui.label(&o.desc.name);
+            verdict(ui, o.pass());
+        });
+        ui.small(observer_summary(o));
+    }
+}
+
+/// PASS or FAIL in colour, or nothing without a requirement.
+fn verdict(ui: &mut egui::Ui, pass: Option<bool>) {
+    match pass {
+        Some(true) => ui.colored_label(PASS, "PASS"),
+        Some(false) => ui.colored_label(FAIL, "FAIL"),
+        None => ui.label(""),
+    };
+}
+
+/// The panel's sections: one block per grid with the overlay switch, then the observers.
 pub fn panel(ui: &mut egui::Ui, p: &mut GridsPanel) {
+    grids_panel(ui, p);
+    observers_panel(ui, p);
+}
+
+/// The grids' section: one block per grid, and the overlay switch.
+fn grids_panel(ui: &mut egui::Ui, p: &mut GridsPanel) {
     if p.grids.is_empty() {
         return;
     }
@@ -70,11 +131,7 @@ pub fn panel(ui: &mut egui::Ui, p: &mut GridsPanel) {
             for (g, r) in p.grids.iter().zip(results) {
                 ui.horizontal(|ui| {
                     ui.label(format!("{} ({} points)", g.name, r.lux.len()));
-                    match r.pass {
-                        Some(true) => ui.colored_label(PASS, "PASS"),
-                        Some(false) => ui.colored_label(FAIL, "FAIL"),
-                        None => ui.label(""),
-                    };
+                    verdict(ui, r.pass);
                 });
                 ui.small(summary(g, r));
             }
@@ -121,16 +178,45 @@ pub fn project(view_proj: &glam::Mat4, rect: Rect, p: DVec3) -> Option<Pos2> {
     ))
 }
 
-/// Draws every grid with results over the 3D view in `rect`, seen by `camera`.
+/// Draws every grid with results over the 3D view in `rect`, seen by `camera`, and each
+/// observer's eye with its line of sight (half a metre of it).
 pub fn overlay(painter: &egui::Painter, rect: Rect, camera: &Camera, p: &GridsPanel) {
-    let Some(results) = p.results.as_ref().filter(|_| p.show) else {
+    if !p.show {
         return;
-    };
+    }
     let w = rect.width().max(1.0).round() as u32;
     let h = rect.height().max(1.0).round() as u32;
     let vp = camera.view_proj(w, h);
     let at = |q: DVec3| project(&vp, rect, q);
     let painter = painter.with_clip_rect(rect);
+    for (k, o) in p.observers.iter().enumerate() {
+        let eye = DVec3::from(o.position);
+        let (Some(e), Some(t)) = (at(eye), at(eye + DVec3::from(o.direction) * 0.5)) else {
+            continue;
+        };
+        let pass = p
+            .ratings
+            .as_ref()
+            .and_then(|r| r.get(k))
+            .and_then(Rated::pass);
+        let colour = match pass {
+            Some(true) => PASS,
+            Some(false) => FAIL,
+            None => Color32::WHITE,
+        };
+        painter.circle_stroke(e, 5.0, Stroke::new(2.0, colour));
+        painter.arrow(e, t - e, Stroke::new(1.5, colour));
+        painter.text(
+            e + egui::vec2(7.0, -7.0),
+            egui::Align2::LEFT_BOTTOM,
+            &o.name,
+            egui::FontId::proportional(13.0),
+            colour,
+        );
+    }
+    let Some(results) = p.results.as_ref() else {
+        return;
+    };
     for (g, r) in p.grids.iter().zip(results) {
         let scale = scale_of(r);
         let (o, u, v) = (DVec3::from(g.origin), DVec3::from(g.u), DVec3::from(g.v));

@@ -21,20 +21,32 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use gonio_calc::{Grid, GridResult, Occluder, compute, compute_with_indirect};
+use gonio_calc::observers::{Rated, per_light, rate};
+use gonio_calc::{Grid, GridResult, LuminousArea, Occluder, compute, compute_with_indirect};
 use gonio_radiosity::Indirect;
 use gonio_render::ldt::Ldt;
 use gonio_render::{Light, Mesh, Scene};
+use gonio_scene::desc::ObserverDesc;
 
 use crate::error::Error;
 use crate::worker::{Latest, Publish};
+
+/// The scene's distributions as the worker needs them: the LDTs and, per LDT, the luminous
+/// area its file states (what the glare at the observers is rated over).
+#[derive(Debug, Clone, Default)]
+pub struct Distributions {
+    /// The LDTs, by layer.
+    pub ldts: Vec<Ldt>,
+    /// Per layer, the file's luminous area (`None`: an LDT image or a file stating none).
+    pub areas: Vec<Option<LuminousArea>>,
+}
 
 /// What the worker is asked to compute.
 struct Request {
     generation: u64,
     lights: Vec<Light>,
-    /// The LDTs, when they changed since the last request.
-    ldts: Option<Vec<Ldt>>,
+    /// The distributions, when they changed since the last request.
+    ldts: Option<Distributions>,
     /// Whether interreflections are on in the view.
     indirect: bool,
     sent: Instant,
@@ -66,6 +78,9 @@ pub struct Computed {
     pub compute_time: Duration,
     /// Whether the figures include the interreflections (else direct light only).
     pub interreflections: bool,
+    /// Per `[[observer]]`, in the scene file's order: its glare rating (not rated without
+    /// interreflections, as in `gonio calc`).
+    pub observers: Vec<Rated>,
 }
 
 /// What the worker publishes: the interreflections of a request first, its grids after them.
@@ -77,6 +92,8 @@ enum Output {
 /// The grids and the thread that computes them.
 pub struct GridWorker {
     grids: Arc<Vec<Grid>>,
+    /// Whether the scene has observers (rated with the grids, so computed without grids too).
+    has_observers: bool,
     worker: Latest<Request, Output>,
     /// The newest interreflections taken from the worker and not yet handed out.
     fresh_indirect: Option<IndirectComputed>,
@@ -90,17 +107,21 @@ impl GridWorker {
     /// Starts the worker for `grids` of `scene` (its geometry, LDTs and lights as loaded; the
     /// occluder is built on the worker, not here). `wake` is called from the worker after each
     /// computation, to make the frame loop look at [`GridWorker::poll`]. Nothing is computed
-    /// until the first [`GridWorker::request`]. With `indirect` (made for `scene`, whose mesh
+    /// until the first [`GridWorker::request`]. `observers` are rated with every computation of
+    /// the grids, over `areas` (the luminous area per LDT layer, as [`Distributions`] has it). With `indirect` (made for `scene`, whose mesh
     /// must be the one it was made from, not its unshared render mesh) the worker keeps the
     /// interreflections up to date too ([`GridWorker::poll_indirect`]). The system's error when
     /// no thread can be started.
     pub fn start(
         scene: &Scene,
         grids: Vec<Grid>,
+        observers: Vec<ObserverDesc>,
+        areas: Vec<Option<LuminousArea>>,
         indirect: Option<Indirect>,
         wake: impl Fn() + Send + 'static,
     ) -> Result<GridWorker, Error> {
         let grids = Arc::new(grids);
+        let has_observers = !observers.is_empty();
         // The worker's scene: no render description is read by the calculation, and the
         // geometry is only needed for the occluder, so the mesh goes there and not into it.
         let mut own = Some((
@@ -113,16 +134,20 @@ impl GridWorker {
             },
             scene.mesh.clone(),
             indirect,
+            observers,
+            areas,
         ));
         let mut worker: Option<Worker> = None;
         let g = grids.clone();
         let serve = move |req: Request, out: &Publish<'_, Request, Output>| {
             // The occluder is built on the worker, at its first request.
-            if let Some((scene, mesh, indirect)) = own.take() {
+            if let Some((scene, mesh, indirect, observers, areas)) = own.take() {
                 worker = Some(Worker {
                     scene,
                     occluder: Occluder::new(&mesh),
                     indirect,
+                    observers,
+                    areas,
                 });
             }
             if let Some(w) = &mut worker {
@@ -142,6 +167,7 @@ impl GridWorker {
             })?;
         Ok(GridWorker {
             grids,
+            has_observers,
             worker,
             fresh_indirect: None,
             unseen_grids: false,
@@ -155,9 +181,9 @@ impl GridWorker {
         &self.grids
     }
 
-    /// Asks for the grids under `lights` (and `ldts`, when they changed), with
-    /// interreflections or not. Returns at once.
-    pub fn request(&mut self, lights: Vec<Light>, ldts: Option<Vec<Ldt>>, indirect: bool) {
+    /// Asks for the grids and observers under `lights` (and `ldts`, when the distributions
+    /// changed), with interreflections or not. Returns at once.
+    pub fn request(&mut self, lights: Vec<Light>, ldts: Option<Distributions>, indirect: bool) {
         let generation = self.worker.generation() + 1;
         self.worker.request(Request {
             generation,
@@ -224,7 +250,7 @@ impl GridWorker {
     /// Whether a request newer than [`GridWorker::latest`] is still being computed.
     pub fn pending(&self) -> bool {
         self.worker.failure().is_none()
-            && !self.grids.is_empty()
+            && (!self.grids.is_empty() || self.has_observers)
             && self.latest.as_ref().map_or(0, |c| c.generation) < self.worker.generation()
     }
 
@@ -258,14 +284,19 @@ struct Worker {
     scene: Scene,
     occluder: Occluder,
     indirect: Option<Indirect>,
+    /// The scene's `[[observer]]`s, rated with the grids.
+    observers: Vec<ObserverDesc>,
+    /// The luminous area of each LDT layer, for the observers.
+    areas: Vec<Option<LuminousArea>>,
 }
 
 impl Worker {
     /// Computes one request and publishes its interreflections, then its grids.
     fn serve(&mut self, mut req: Request, grids: &[Grid], out: &Publish<'_, Request, Output>) {
         let ldts_changed = req.ldts.is_some();
-        if let Some(ldts) = req.ldts.take() {
-            self.scene.ldts = ldts;
+        if let Some(d) = req.ldts.take() {
+            self.scene.ldts = d.ldts;
+            self.areas = d.areas;
         }
         self.scene.lights = req.lights;
         let with_indirect = req.indirect && self.indirect.is_some();
@@ -280,7 +311,7 @@ impl Worker {
                 latency: req.sent.elapsed(),
             }));
         }
-        if grids.is_empty() {
+        if grids.is_empty() && self.observers.is_empty() {
             return;
         }
         let started = Instant::now();
@@ -298,12 +329,23 @@ impl Worker {
                 _ => compute(scene, &self.occluder, g),
             })
             .collect();
+        // The glare as `gonio calc` rates it: the background from the same solution, and no
+        // rating without one.
+        let observers = rate(
+            scene,
+            &self.occluder,
+            self.observers.clone(),
+            &per_light(&scene.lights, &self.areas),
+            self.indirect.as_ref().filter(|_| with_indirect),
+            gonio_files::indirect::gather_rays(scene),
+        );
         out.send(Output::Grids(Computed {
             generation: req.generation,
             results,
             latency: req.sent.elapsed(),
             compute_time: started.elapsed(),
             interreflections: with_indirect,
+            observers,
         }));
     }
 }
@@ -369,7 +411,7 @@ spacing = 1.0
     #[test]
     fn the_worker_computes_what_the_calculation_gives_for_the_lights_it_was_sent() {
         let (scene, grids) = scene();
-        let mut w = GridWorker::start(&scene, grids, None, || {}).unwrap();
+        let mut w = GridWorker::start(&scene, grids, Vec::new(), Vec::new(), None, || {}).unwrap();
         assert!(
             w.latest().is_none() && !w.pending(),
             "nothing before a request"
@@ -456,7 +498,15 @@ spacing = 0.6
             |s: &Scene| Indirect::prepare(s, &occluder, settings(s), None, &|_| {}).unwrap();
         let ind = prepare(&scene);
         assert_eq!(ind.solutions().len(), 1, "the array is one group");
-        let mut w = GridWorker::start(&scene, grids.clone(), Some(ind), || {}).unwrap();
+        let mut w = GridWorker::start(
+            &scene,
+            grids.clone(),
+            Vec::new(),
+            Vec::new(),
+            Some(ind),
+            || {},
+        )
+        .unwrap();
         // Member 2 moved toward a corner, as a drag in the viewer leaves it.
         let mut moved = scene.clone();
         moved.lights[1].position = [1.2, 2.5, 1.2];
@@ -484,9 +534,70 @@ spacing = 0.6
     }
 
     #[test]
+    fn the_worker_rates_the_observers_for_the_lights_and_areas_it_was_sent() {
+        // The floor and one isotropic 1,000 cd light whose file states a 0.6 m square opening,
+        // 2 m up; an observer's eye 1.2 m up, 2 m in front of it, looking level towards it.
+        let ies = "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 1 1 2 0.6 0.6 0\n1 1 0\n0 90 180\n0\n\
+                   1000 1000 1000\n";
+        let text = SCENE.replace("iso.ies", "panel.ies")
+            + "[[observer]]\nname = \"desk\"\nposition = [0, 1.2, 2]\ndirection = [0, 0, -1]\n";
+        let mut assets = MemoryAssets::new();
+        assets
+            .insert(
+                "floor.obj",
+                "v -2 0 2\nv 2 0 2\nv 2 0 -2\nv -2 0 -2\nf 1 2 3 4\n",
+            )
+            .insert("panel.ies", ies);
+        let (scene, grids) = loaded(&text, "s.toml", &assets);
+        let observers = gonio_scene::desc::parse_observers(&text, "s.toml").unwrap();
+        let areas = gonio_calc::observers::layer_areas(&scene, &assets);
+        let mut w = GridWorker::start(&scene, grids, observers, areas, None, || {}).unwrap();
+        let rated = |w: &mut GridWorker, lights: Vec<Light>, d: Option<Distributions>| {
+            w.request(lights, d, false);
+            assert!(w.wait(Duration::from_secs(30)));
+            w.latest().unwrap().observers[0].clone()
+        };
+        let o = rated(&mut w, scene.lights.clone(), None);
+        // Without interreflections the background is unknown: listed, not rated, as in calc.
+        assert!(!o.rated && o.pass().is_none(), "{}", o.ugr_text());
+        // By hand: the light is 0.8 m up and 2 m ahead, so d² = 4.64 and the eye is
+        // γ = acos(0.8 / √4.64) from the light's axis; L = I / (A cos γ), ω = A cos γ / d².
+        let cos_g = 0.8 / 4.64f64.sqrt();
+        let (lum, omega) = (1000.0 / (0.36 * cos_g), 0.36 * cos_g / 4.64);
+        let t = &o.result.terms;
+        assert_eq!(t.len(), 1, "{:?}", o.result.not_counted);
+        assert!(
+            (t[0].luminance / lum - 1.0).abs() < 0.01,
+            "L {} against {lum}",
+            t[0].luminance
+        );
+        assert!(
+            (t[0].solid_angle / omega - 1.0).abs() < 1e-3,
+            "ω {}",
+            t[0].solid_angle
+        );
+        // A file stating no area (as an LDT image): the light cannot be rated.
+        let none = Distributions {
+            ldts: scene.ldts.clone(),
+            areas: vec![None],
+        };
+        let o = rated(&mut w, scene.lights.clone(), Some(none));
+        assert_eq!(o.result.not_counted, [(0, gonio_calc::NotCounted::NoArea)]);
+        // Its area back, and the light switched off in the viewer: not counted, as off.
+        let back = Distributions {
+            ldts: scene.ldts.clone(),
+            areas: gonio_calc::observers::layer_areas(&scene, &assets),
+        };
+        let mut off = scene.lights.clone();
+        off[0].enabled = false;
+        let o = rated(&mut w, off, Some(back));
+        assert_eq!(o.result.not_counted, [(0, gonio_calc::NotCounted::Off)]);
+    }
+
+    #[test]
     fn a_burst_of_requests_ends_on_the_newest() {
         let (scene, grids) = scene();
-        let mut w = GridWorker::start(&scene, grids, None, || {}).unwrap();
+        let mut w = GridWorker::start(&scene, grids, Vec::new(), Vec::new(), None, || {}).unwrap();
         let mut lights = scene.lights.clone();
         for k in 1..=50 {
             lights[0].intensity = f64::from(k) / 50.0;

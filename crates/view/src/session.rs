@@ -103,19 +103,42 @@ pub fn load_scene(path: &Path, ldt_size: Option<u32>) -> Result<(Scene, String),
     Ok((scene, text))
 }
 
+/// A distribution file as read for swapping a light's LDT.
+#[derive(Debug, Clone)]
+pub struct Distribution {
+    /// Its LDT.
+    pub ldt: Ldt,
+    /// The luminous opening a photometric file states ([`Opening::Point`] for an LDT image),
+    /// which the grids spread the light over, as a loaded scene's lights do.
+    pub opening: gonio_render::Opening,
+    /// The luminous area the glare at the observers is rated over (the opening, or the
+    /// luminaire's outline; see [`gonio_calc::luminous_area`]).
+    pub area: Option<gonio_calc::LuminousArea>,
+}
+
 /// Reads and decodes a distribution file (an LDT image or an IES file, baked at `ldt_size`), for
 /// swapping a light's LDT.
-pub fn read_distribution(path: &Path, ldt_size: u32) -> Result<Ldt, Error> {
+pub fn read_distribution(path: &Path, ldt_size: u32) -> Result<Distribution, Error> {
     let bytes = std::fs::read(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         what: "the distribution file",
         source,
     })?;
-    Ok(gonio_render::distribution_from_bytes(
-        &bytes,
-        &path.display().to_string(),
-        ldt_size,
-    )?)
+    let ldt = gonio_render::distribution_from_bytes(&bytes, &path.display().to_string(), ldt_size)?;
+    // An LDT image is no photometric file: it states no opening (as the scene loader has it).
+    let photometry = matches!(
+        gonio_ldt::kind_of(&bytes),
+        Ok(gonio_ldt::Kind::Photometry(_))
+    )
+    .then(|| gonio_photometry::read(&bytes).ok())
+    .flatten();
+    Ok(Distribution {
+        ldt,
+        opening: photometry
+            .as_ref()
+            .map_or(gonio_render::Opening::Point, |p| p.opening()),
+        area: photometry.and(gonio_calc::luminous_area(&bytes)),
+    })
 }
 
 /// The built-in test room with its one luminaire lit by `ldt` (candela from the LDT's metadata).

@@ -189,9 +189,10 @@ impl App {
                 group: None,
             },
             layer,
-            // The viewer bakes a picked file without reading its opening: a point until the
-            // scene is loaded again.
-            opening: gonio_render::Opening::Point,
+            opening: self
+                .model
+                .state
+                .opening_of(layer, gonio_render::LightSize::File),
             ldt_candela: self.ldts[layer].meta.candela_scale,
             id: 0,
         };

@@ -9,6 +9,7 @@ use winit::event_loop::ActiveEventLoop;
 
 use super::App;
 use crate::error::Error;
+use crate::grids::Distributions;
 use crate::ui::{self, Model};
 
 /// The 8-bit format of the viewport texture egui shows (egui expects gamma-encoded `Unorm`).
@@ -170,7 +171,10 @@ impl App {
         if let Some(w) = &mut self.grids
             && (lights_changed || self.grid_ldts_stale || toggled)
         {
-            let ldts = std::mem::take(&mut self.grid_ldts_stale).then(|| self.ldts.clone());
+            let ldts = std::mem::take(&mut self.grid_ldts_stale).then(|| Distributions {
+                ldts: self.ldts.clone(),
+                areas: self.layer_areas.clone(),
+            });
             w.request(self.model.state.render_lights(), ldts, indirect);
             self.model.grids.pending = true;
             if indirect && self.model.indirect_available {

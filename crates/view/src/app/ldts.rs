@@ -82,6 +82,13 @@ impl App {
         self.model.layer_flux[layer] = crate::lumens::flux_per_candela(&ldt);
         let grow = layer >= self.ldts.len();
         self.grid_ldts_stale = true;
+        // Known only for a file read by `layer_for`, which sets it after this.
+        self.layer_areas
+            .resize(self.ldts.len().max(layer + 1), None);
+        self.layer_areas[layer] = None;
+        self.model
+            .state
+            .set_layer_opening(layer, gonio_render::Opening::Point);
         if grow {
             self.ldts.push(ldt);
         } else {
@@ -124,8 +131,10 @@ impl App {
         match plan {
             LayerPlan::Reuse(k) => Ok(k),
             LayerPlan::Replace(k) | LayerPlan::Append(k) => {
-                let ldt = session::read_distribution(file, self.ldt_size)?;
-                self.install_ldt(k, ldt);
+                let d = session::read_distribution(file, self.ldt_size)?;
+                self.install_ldt(k, d.ldt);
+                self.layer_areas[k] = d.area;
+                self.model.state.set_layer_opening(k, d.opening);
                 Ok(k)
             }
         }

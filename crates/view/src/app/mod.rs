@@ -176,6 +176,8 @@ struct App {
     grids: Option<GridWorker>,
     /// An LDT changed since the grids were last asked for.
     grid_ldts_stale: bool,
+    /// Per LDT layer, the luminous area its file states (for the observers' glare).
+    layer_areas: Vec<Option<gonio_calc::LuminousArea>>,
     /// The global shadow switch the GPU's lights were last written with.
     gpu_shadows: bool,
     /// The shadow budget's warning last shown (lights it left unshadowed), if any.
@@ -211,6 +213,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
     // needing a display).
     let waker: Arc<OnceLock<EventLoopProxy<UserEvent>>> = Arc::new(OnceLock::new());
     let mut grids = Vec::new();
+    let mut observers = Vec::new();
+    // The luminous area each distribution's file states, by LDT layer (the observers' glare).
+    let mut layer_areas = Vec::new();
     // A bad catalogue is bad input, said before anything else is loaded.
     let catalogue = options
         .catalogue
@@ -222,6 +227,13 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         Launch::Scene(path) => {
             let (scene, text) = session::load_scene(path, options.ldt_size)?;
             grids = gonio_calc::parse_grids(&text, &path.display().to_string())?;
+            observers = gonio_scene::desc::parse_observers(&text, &path.display().to_string())?;
+            if !observers.is_empty() {
+                layer_areas = gonio_calc::observers::layer_areas(
+                    &scene,
+                    &gonio_files::FsAssets::beside(path),
+                );
+            }
             writeback = crate::writeback_arrays::SceneWriter::new(&text);
             (scene, None, path.display().to_string(), true)
         }
@@ -383,6 +395,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         aspect: size.0 as f32 / size.1 as f32,
         grids: GridsPanel {
             grids: grids.clone(),
+            observers: observers.clone(),
             show: true,
             ..Default::default()
         },
@@ -405,12 +418,20 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         .transpose()?;
     // The grids are computed off the UI thread from the start; each result wakes the loop.
     // It keeps the interreflections up to date too, from the scene's own mesh.
-    let grid_worker = (!grids.is_empty() || indirect.is_some())
+    let grid_worker = (!grids.is_empty() || !observers.is_empty() || indirect.is_some())
         .then(|| {
             let wake = proxy.clone();
-            let mut w = GridWorker::start(&scene, grids, indirect.clone(), move || {
-                let _ = wake.send_event(UserEvent::GridsComputed);
-            })?;
+            let areas = layer_areas.clone();
+            let mut w = GridWorker::start(
+                &scene,
+                grids,
+                observers,
+                areas,
+                indirect.clone(),
+                move || {
+                    let _ = wake.send_event(UserEvent::GridsComputed);
+                },
+            )?;
             w.request(model.state.render_lights(), None, model.look.indirect);
             Ok::<_, Error>(w)
         })
@@ -448,6 +469,7 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
         animating: false,
         grids: grid_worker,
         grid_ldts_stale: false,
+        layer_areas,
         gpu_shadows: false,
         shadow_warning: None,
         indirect_values,

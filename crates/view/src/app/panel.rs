@@ -52,6 +52,7 @@ impl App {
         {
             let p = &mut self.model.grids;
             p.results = Some(c.results.clone());
+            p.ratings = Some(c.observers.clone());
             p.compute_ms = c.compute_time.as_secs_f64() * 1e3;
             p.latency_ms = c.latency.as_secs_f64() * 1e3;
             p.interreflections = c.interreflections;

@@ -29,7 +29,7 @@ pub struct ArrayState {
     /// The candela of an LDT value of 1.0 the members were loaded with (the file's, or the
     /// scale `lumens` asked for).
     pub ldt_candela: f64,
-    /// The members' luminous opening, as loaded (a point once given another file).
+    /// The members' luminous opening: their file's, or a point with `size = "point"`.
     pub opening: gonio_render::Opening,
 }
 
@@ -312,14 +312,14 @@ impl ViewState {
         ldt_candela: f64,
     ) -> Result<(), Error> {
         self.array_at(a)?;
+        let opening = self.opening_of(layer, self.arrays[a].desc.light.size);
         let s = &mut self.arrays[a];
         s.desc.light.source = source.clone();
-        let point = gonio_render::Opening::Point;
-        (s.layer, s.ldt_candela, s.opening) = (layer, ldt_candela, point);
+        (s.layer, s.ldt_candela, s.opening) = (layer, ldt_candela, opening);
         for i in self.members_of(a) {
             let l = &mut self.lights[i];
             l.desc.source = source.clone();
-            (l.layer, l.ldt_candela, l.opening) = (layer, ldt_candela, point);
+            (l.layer, l.ldt_candela, l.opening) = (layer, ldt_candela, opening);
         }
         self.dirty.lights = true;
         Ok(())

@@ -33,9 +33,8 @@ pub struct LightState {
     pub layer: usize,
     /// The LDT's own candela scale (its metadata; 1.0 when absent).
     pub ldt_candela: f64,
-    /// The luminous opening the calculations spread it over, as loaded (the file's, or a point
-    /// with `size = "point"`); a point for a light added or given another file in the viewer,
-    /// until the scene is loaded again.
+    /// The luminous opening the calculations spread it over: its file's, or a point with
+    /// `size = "point"` (a file given in the viewer too: [`ViewState::set_layer_opening`]).
     pub opening: gonio_render::Opening,
     /// Which light this is across edits (not in the file): the n loaded lights are 0..n, each
     /// added or copied one gets the next number. Undo, the selection and Ctrl+S follow a light
@@ -110,6 +109,9 @@ pub struct ViewState {
     saved_arrays: Vec<ArrayState>,
     /// What a `height = "ceiling"` array's members are lifted onto.
     ceilings: arrays::Ceilings,
+    /// The luminous opening each LDT layer's file states, where known (else a point): what a
+    /// light given that layer's file spreads its light over.
+    layer_openings: Vec<gonio_render::Opening>,
 }
 
 impl ViewState {
@@ -130,6 +132,30 @@ impl ViewState {
             arrays: Vec::new(),
             saved_arrays: Vec::new(),
             ceilings: arrays::Ceilings::default(),
+            layer_openings: Vec::new(),
+        }
+    }
+
+    /// Says that LDT layer `layer` holds a file stating `opening` (a point for an LDT image):
+    /// lights given that layer from now on spread their light over it.
+    pub fn set_layer_opening(&mut self, layer: usize, opening: gonio_render::Opening) {
+        if self.layer_openings.len() <= layer {
+            self.layer_openings
+                .resize(layer + 1, gonio_render::Opening::Point);
+        }
+        self.layer_openings[layer] = opening;
+    }
+
+    /// The opening of a light of `size` showing layer `layer`'s file: the file's, unless the
+    /// light says `size = "point"`, as a loaded scene's lights have it.
+    pub fn opening_of(&self, layer: usize, size: gonio_render::LightSize) -> gonio_render::Opening {
+        match size {
+            gonio_render::LightSize::Point => gonio_render::Opening::Point,
+            gonio_render::LightSize::File => self
+                .layer_openings
+                .get(layer)
+                .copied()
+                .unwrap_or(gonio_render::Opening::Point),
         }
     }
 
@@ -355,6 +381,8 @@ impl ViewState {
         if let Some(m) = self.lights.get(i).and_then(|l| l.desc.member) {
             return self.set_array_source(m.array, source, layer, ldt_candela);
         }
+        let size = self.lights.get(i).map(|l| l.desc.size).unwrap_or_default();
+        let opening = self.opening_of(layer, size);
         let l = self
             .lights
             .get_mut(i)
@@ -362,7 +390,7 @@ impl ViewState {
         l.desc.source = source;
         l.layer = layer;
         l.ldt_candela = ldt_candela;
-        l.opening = gonio_render::Opening::Point;
+        l.opening = opening;
         self.dirty.lights = true;
         Ok(())
     }

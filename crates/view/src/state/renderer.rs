@@ -58,6 +58,12 @@ impl ViewState {
             )
         });
         let mut state = ViewState::with_arrays(lights, arrays);
+        // Each file's own opening, from a light that keeps it (not `size = "point"`).
+        for (d, l) in scene.desc.lights.iter().zip(&scene.lights) {
+            if let (Some(k), gonio_render::LightSize::File) = (l.ldt, d.size) {
+                state.set_layer_opening(k, l.opening);
+            }
+        }
         if ceiling {
             state.set_mesh(std::sync::Arc::new(scene.mesh.clone()));
         }

@@ -275,7 +275,7 @@ fn added_and_copied_lights_get_new_ids_and_free_names_and_renames_are_checked() 
 }
 
 #[test]
-fn lights_keep_their_files_opening_for_the_grids_until_given_another_file() {
+fn lights_take_their_files_opening_for_the_grids_and_size_point_keeps_a_point() {
     // A 1.2 m × 0.1 m strip (LM-63 metres: width 0.1, length 1.2): the grids the viewer
     // computes spread it over the strip, as gonio calc does.
     let ies =
@@ -296,8 +296,21 @@ fn lights_keep_their_files_opening_for_the_grids_until_given_another_file() {
         |s: &ViewState| -> Vec<_> { s.render_lights().iter().map(|l| l.opening).collect() };
     assert_eq!(openings(&s), [strip, gonio_render::Opening::Point]);
     assert_eq!(s.render_lights(), scene.lights);
-    // Another file: its opening is not read by the viewer, so a point until reloaded.
-    s.set_source(0, LightSource::Ldt("a.hdr".into()), 0, 700.0)
+    // An LDT image in a new layer states no opening: a point.
+    s.set_source(0, LightSource::Ldt("a.hdr".into()), 1, 700.0)
         .unwrap();
     assert_eq!(openings(&s), [gonio_render::Opening::Point; 2]);
+    // A file read into layer 2 that states a 0.3 m disc: the light given it spreads its light
+    // over the disc; the one that says `size = "point"` stays a point.
+    let disc = gonio_render::Opening::Disc { diameter: 0.3 };
+    s.set_layer_opening(2, disc);
+    s.set_source(0, LightSource::Photometry("disc.ies".into()), 2, 500.0)
+        .unwrap();
+    s.set_source(1, LightSource::Photometry("disc.ies".into()), 2, 500.0)
+        .unwrap();
+    assert_eq!(openings(&s), [disc, gonio_render::Opening::Point]);
+    // Back to the scene's file: its strip again, known from the load.
+    s.set_source(0, LightSource::Photometry("lin.ies".into()), 0, 700.0)
+        .unwrap();
+    assert_eq!(openings(&s)[0], strip);
 }
