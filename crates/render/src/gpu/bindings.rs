@@ -5,7 +5,7 @@
 //! | [`GROUP_VIEW`] = 0 | every pass (camera, later each shadow-map face) | the view record, dynamic offset |
 //! | [`GROUP_SCENE`] = 1 | lights are edited | scene parameters, lights, materials, cluster lists, surface textures |
 //! | [`GROUP_LDT`] = 2 | an LDT is swapped or the array is rebuilt | LDT array, its sampler |
-//! | [`GROUP_SHADOW`] = 3 | the atlas is resized | depth atlas, comparison sampler, face records |
+//! | [`GROUP_SHADOW`] = 3 | the atlas is resized | depth atlas, comparison sampler, cube records |
 //! | [`GROUP_DISPLAY`] = 0 | every display (its own pipeline) | parameters, luminance, illuminance |
 //!
 //! The constants below are the only place the numbers are written: [`wgsl_slots`] turns them

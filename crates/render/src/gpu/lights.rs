@@ -36,7 +36,7 @@ pub struct ResolvedLight {
     pub cos_reach: f32,
     /// O × S.
     pub side: [f32; 3],
-    /// The light's slot in the shadow atlas (six face records), −1 when it casts no shadow (the
+    /// The light's slot in the shadow atlas (its cube record), −1 when it casts no shadow (the
     /// GPU scene fills it in).
     pub shadow_slot: i32,
     /// Candela per channel for an LDT value of 1.

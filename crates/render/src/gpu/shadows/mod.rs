@@ -110,7 +110,7 @@ struct State {
 pub(crate) struct ShadowMaps {
     settings: ShadowSettings,
     plan: Plan,
-    /// Light → slot (its six face records and view slots), −1 for a light that casts no shadow.
+    /// Light → slot (its cube record and six view slots), −1 for a light that casts no shadow.
     assignment: Vec<i32>,
     /// Slot → light.
     slots: Vec<usize>,
@@ -241,7 +241,7 @@ impl ShadowMaps {
             .filter(|&i| plan.placements[i].is_some())
             .collect();
         let records = plan.records(&slots);
-        if (records.len() * 16) as u64 > self.faces.size() {
+        if (records.len() * 4) as u64 > self.faces.size() {
             self.faces = faces_buffer(ctx, records.len());
             rebind = true;
         }
@@ -369,11 +369,11 @@ fn plan_for(
     )
 }
 
-/// A storage buffer for `records` face records.
+/// A storage buffer for `records` cube records.
 fn faces_buffer(ctx: &GpuContext, records: usize) -> wgpu::Buffer {
     ctx.device().create_buffer(&wgpu::BufferDescriptor {
         label: Some("shadow faces"),
-        size: 16 * records.max(1) as u64,
+        size: 4 * records.max(1) as u64,
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     })

@@ -232,25 +232,24 @@ impl Plan {
         ))
     }
 
-    /// The face records the shader reads (`shadow_faces` in `shadow_atlas.wgsl`): six per
-    /// slot, slot k for light `slots[k]`, each (u₀, v₀, size, page) with u₀, v₀ and size as
-    /// fractions of the page; one zero record when there are none.
-    pub(super) fn records(&self, slots: &[usize]) -> Vec<[f32; 4]> {
-        let page = self.page as f32;
-        let mut records = Vec::with_capacity(6 * slots.len().max(1));
-        for p in slots.iter().filter_map(|&l| self.placements[l]) {
-            for f in 0..6 {
-                let t = self.tile(p, f);
-                records.push([
-                    t.x as f32 / page,
-                    t.y as f32 / page,
-                    t.size as f32 / page,
-                    t.page as f32,
-                ]);
-            }
-        }
+    /// The cube records the shader reads (`shadow_cubes` in `shadow_atlas.wgsl`): one per
+    /// slot, slot k for light `slots[k]`: log2 of its face size in the top 4 bits and the index
+    /// of its first face among tiles of that size (offset / size²) in the low 28, from which
+    /// [`Plan::tile`]'s arithmetic finds each face; one zero record when there are none.
+    pub(super) fn records(&self, slots: &[usize]) -> Vec<u32> {
+        let mut records: Vec<u32> = slots
+            .iter()
+            .filter_map(|&l| self.placements[l])
+            .map(|p| {
+                let index = p.offset / (u64::from(p.size) * u64::from(p.size));
+                // Faces are 16…8192 texels wide, and the largest budget (64 GiB, 2^34 texels)
+                // holds 2^26 tiles of the smallest, 16².
+                debug_assert!(p.size.is_power_of_two() && index < 1 << 28);
+                (p.size.trailing_zeros() << 28) | index as u32
+            })
+            .collect();
         if records.is_empty() {
-            records.push([0.0; 4]);
+            records.push(0);
         }
         records
     }
