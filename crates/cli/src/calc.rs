@@ -9,7 +9,7 @@
 //! `[render] indirect = false` asks for direct light alone, which gives the direct figures
 //! exactly.
 //!
-//! `--report FILE.html` writes the project report from the same run
+//! `--report FILE.html` (or `FILE.pdf`) writes the project report from the same run
 //! ([`crate::project_report`]).
 
 use std::fmt::Write as _;
@@ -71,9 +71,10 @@ pub struct Args {
     #[arg(long, requires = "fill")]
     pub write: bool,
     /// Write the project report, one HTML page (`FILE.html`, with its picture `FILE.png`
-    /// beside it): the picture, the luminaire schedule, the power density, every grid and
-    /// observer, and how each number was computed.
-    #[arg(long, value_name = "FILE.html", conflicts_with = "fill")]
+    /// beside it) or, by the `.pdf` extension, A4 PDF pages (`FILE.pdf`, the picture inside):
+    /// the picture, the luminaire schedule, the power density, every grid and observer, and
+    /// how each number was computed.
+    #[arg(long, value_name = "FILE.html|FILE.pdf", conflicts_with = "fill")]
     pub report: Option<PathBuf>,
 }
 
@@ -163,14 +164,7 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     }
 
     if let Some(path) = &args.report {
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-        if !ext.eq_ignore_ascii_case("html") {
-            return Err(Failure::BadInput(format!(
-                "--report {}: expected a .html file (the report is one HTML page; PDF is not \
-                 written yet)",
-                path.display()
-            )));
-        }
+        report_format(path)?;
     }
     let report = Report {
         file: &file_name,
@@ -206,8 +200,18 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
     })
 }
 
-/// Writes the project report `path` (HTML) and its picture beside it (`path` with `.png`),
-/// neither over an input.
+/// The format `--report`'s extension asks for: `true` for PDF, `false` for HTML.
+fn report_format(path: &std::path::Path) -> Result<bool, Failure> {
+    crate::options::by_extension(
+        path,
+        &[("html", false), ("htm", false), ("pdf", true)],
+        "--report",
+        ".html (one page, its picture beside it) or .pdf (A4 pages, the picture inside)",
+    )
+}
+
+/// Writes the project report `path`: HTML with its picture beside it (`path` with `.png`), or
+/// one PDF with the picture inside; never over an input.
 fn write_project_report(
     path: &std::path::Path,
     report: &Report<'_>,
@@ -216,10 +220,12 @@ fn write_project_report(
     inputs: &[PathBuf],
     log: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>, Failure> {
-    use crate::project_report::{Parts, page, picture, schedule};
+    use crate::project_report::{Parts, page, pdf, picture, schedule};
+    let is_pdf = report_format(path)?;
     let png_path = path.with_extension("png");
-    for p in [path, png_path.as_path()] {
-        crate::options::refuse_overwriting_inputs(p, inputs)?;
+    crate::options::refuse_overwriting_inputs(path, inputs)?;
+    if !is_pdf {
+        crate::options::refuse_overwriting_inputs(&png_path, inputs)?;
     }
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| {
@@ -245,26 +251,34 @@ fn write_project_report(
     let mut written = Vec::new();
     let picture = match picture(report.scene, indirect) {
         Ok(png) => {
-            gonio_files::write_atomic(&png_path, &png)
-                .map_err(|e| Failure::Failed(e.to_string()))?;
-            written.push(png_path.clone());
-            Ok(png_path
+            if !is_pdf {
+                gonio_files::write_atomic(&png_path, &png)
+                    .map_err(|e| Failure::Failed(e.to_string()))?;
+                written.push(png_path.clone());
+            }
+            let name = png_path
                 .file_name()
-                .map_or(String::new(), |n| n.to_string_lossy().into_owned()))
+                .map_or(String::new(), |n| n.to_string_lossy().into_owned());
+            Ok((name, png))
         }
         Err(why) => {
             log(format!("warning: the report has no picture: {why}"));
             Err(why)
         }
     };
-    let html = page(&Parts {
+    let parts = Parts {
         title: report.file,
         json: &json,
         plots: &plots,
         schedule: &rows,
         picture,
-    });
-    gonio_files::write_atomic(path, html.as_bytes()).map_err(|e| Failure::Failed(e.to_string()))?;
+    };
+    let bytes = if is_pdf {
+        pdf(&parts).map_err(|e| Failure::Failed(e.to_string()))?
+    } else {
+        page(&parts).into_bytes()
+    };
+    gonio_files::write_atomic(path, &bytes).map_err(|e| Failure::Failed(e.to_string()))?;
     written.push(path.to_path_buf());
     Ok(written)
 }

@@ -1,6 +1,8 @@
-//! `gonio calc SCENE --report FILE.html`: the project report a designer hands to a client.
+//! `gonio calc SCENE --report FILE.html|FILE.pdf`: the project report a designer hands to a
+//! client.
 //!
-//! One HTML page: the scene's name and picture, the luminaire schedule (each photometric file:
+//! One HTML page, or the same as an A4 PDF (gonio-datasheet's PDF writer over the same blocks,
+//! the picture embedded): the scene's name and picture, the luminaire schedule (each photometric file:
 //! manufacturer, product, flux, watts, how many, its polar diagram), the lighting power density
 //! per grid, per grid its plot and numbers against its requirements, per observer its UGR, and
 //! how every number was computed. Every number on the page is taken from the object
@@ -8,9 +10,8 @@
 //! the plots are the SVGs `--plot` writes and the polar diagrams the data sheet's.
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 
-use gonio_canvas::svg::escape;
+use gonio_datasheet::doc::{Block, Cell, Figure, Table};
 use gonio_render::{LightSource, Scene};
 use serde_json::Value;
 
@@ -141,120 +142,152 @@ pub struct Parts<'a> {
     pub plots: &'a [String],
     /// The luminaire schedule.
     pub schedule: &'a [ScheduleRow],
-    /// The picture's file name beside the page, or why there is none.
-    pub picture: Result<String, String>,
+    /// The picture: its file name beside the HTML page and its PNG bytes, or why there is none.
+    pub picture: Result<(String, Vec<u8>), String>,
 }
 
-/// The page.
+const CSS: &str = "body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}\
+table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;\
+padding:3px 8px;text-align:left}td.n{text-align:right}.pass{color:#060;\
+font-weight:bold}.fail{color:#b00;font-weight:bold}figure{margin:0}\
+svg{max-width:100%;height:auto}";
+
+/// The page as HTML.
 pub fn page(p: &Parts<'_>) -> String {
+    gonio_datasheet::doc::html(&format!("{} — lighting report", p.title), CSS, &blocks(p))
+}
+
+/// The report as a PDF (the same blocks as the HTML page, the picture embedded).
+pub fn pdf(p: &Parts<'_>) -> Result<Vec<u8>, gonio_datasheet::Error> {
+    gonio_datasheet::pdf::render(&format!("{} — lighting report", p.title), &blocks(p))
+}
+
+fn para(text: String) -> Block {
+    Block::Para { class: None, text }
+}
+
+/// The report's blocks, in reading order.
+fn blocks(p: &Parts<'_>) -> Vec<Block> {
     let j = p.json;
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
-         <title>{t} — lighting report</title>\n<style>\
-         body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}\
-         table{{border-collapse:collapse;margin:0.5em 0}}td,th{{border:1px solid #bbb;\
-         padding:3px 8px;text-align:left}}td.n{{text-align:right}}.pass{{color:#060;\
-         font-weight:bold}}.fail{{color:#b00;font-weight:bold}}figure{{margin:0}}\
-         svg{{max-width:100%;height:auto}}</style></head><body>\n\
-         <h1>{t}</h1>\n<p>Lighting report by gonio calc: {} lights ({} on), {} triangles.</p>\n",
-        j["lights"],
-        j["lights_on"],
-        j["triangles"],
-        t = escape(p.title)
-    );
+    let mut s = vec![
+        Block::Title(p.title.to_string()),
+        para(format!(
+            "Lighting report by gonio calc: {} lights ({} on), {} triangles.",
+            j["lights"], j["lights_on"], j["triangles"]
+        )),
+    ];
     match &p.picture {
-        Ok(file) => {
-            let _ = writeln!(
-                s,
-                "<figure><img src=\"{}\" alt=\"the scene from its camera\" style=\"max-width:100%\">\
-                 <figcaption>The scene from its own camera (gonio render).</figcaption></figure>",
-                escape(file)
-            );
-        }
-        Err(why) => {
-            let _ = writeln!(s, "<p>No picture: {}.</p>", escape(why));
-        }
+        Ok((file, png)) => s.push(Block::Image {
+            src: file.clone(),
+            png: png.clone(),
+            alt: "the scene from its camera".into(),
+            caption: "The scene from its own camera (gonio render).".into(),
+        }),
+        Err(why) => s.push(para(format!("No picture: {why}."))),
     }
     schedule_section(&mut s, p.schedule);
     let (watts, all_stated) = installed_watts(p.schedule);
     grids_section(&mut s, j, p.plots, watts, all_stated);
     observers_section(&mut s, j);
-    let _ = write!(
-        s,
-        "<h2>How these numbers were computed</h2>\n<p>Grids: {}.</p>\n<p>Glare: {}.</p>\n\
-         <p>Every value is maintained illuminance (MF × E, the grid's maintenance factor) in lux \
+    s.push(Block::Heading("How these numbers were computed".into()));
+    s.push(para(format!(
+        "Grids: {}.",
+        j["method"].as_str().unwrap_or("")
+    )));
+    s.push(para(format!(
+        "Glare: {}.",
+        j["observers_method"].as_str().unwrap_or("")
+    )));
+    s.push(para(
+        "Every value is maintained illuminance (MF × E, the grid's maintenance factor) in lux \
          unless marked; U0 = Emin / Ē, Ud = Emin / Emax. The lighting power density is the \
          installed watts of the lights that are on (their files' input watts) over the grid's \
-         area as the scene draws it (its border included).</p>\n</body></html>\n",
-        escape(j["method"].as_str().unwrap_or("")),
-        escape(j["observers_method"].as_str().unwrap_or("")),
-    );
+         area as the scene draws it (its border included)."
+            .into(),
+    ));
     s
 }
 
-fn schedule_section(s: &mut String, rows: &[ScheduleRow]) {
-    s.push_str(
-        "<h2>Luminaire schedule</h2>\n<table><tr><th>file</th><th>manufacturer</th>\
-         <th>product</th><th>catalogue no.</th><th>flux (lm)</th><th>watts</th><th>count</th>\
-         <th>on</th></tr>\n",
-    );
-    let opt = |o: &Option<String>| escape(o.as_deref().unwrap_or("–"));
+fn table(header_rows: usize, rows: Vec<Vec<Cell>>) -> Block {
+    Block::Table(Table {
+        header_rows,
+        rows,
+        ..Table::default()
+    })
+}
+
+fn schedule_section(s: &mut Vec<Block>, rows: &[ScheduleRow]) {
+    s.push(Block::Heading("Luminaire schedule".into()));
+    let mut t = vec![
+        [
+            "file",
+            "manufacturer",
+            "product",
+            "catalogue no.",
+            "flux (lm)",
+            "watts",
+            "count",
+            "on",
+        ]
+        .map(Cell::th)
+        .to_vec(),
+    ];
+    let opt = |o: &Option<String>| Cell::td(o.as_deref().unwrap_or("–"));
     for r in rows {
-        let _ = writeln!(
-            s,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"n\">{}</td>\
-             <td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
-            escape(&r.file),
+        t.push(vec![
+            Cell::td(r.file.clone()),
             opt(&r.manufacturer),
             opt(&r.product),
             opt(&r.catalogue),
-            r.lumens.map_or("–".into(), |x| format!("{x:.0}")),
-            r.watts.map_or("–".into(), |x| format!("{x:.1}")),
-            r.count,
-            r.on,
-        );
+            Cell::n(r.lumens.map_or("–".into(), |x| format!("{x:.0}"))),
+            Cell::n(r.watts.map_or("–".into(), |x| format!("{x:.1}"))),
+            Cell::n(r.count.to_string()),
+            Cell::n(r.on.to_string()),
+        ]);
     }
-    s.push_str("</table>\n");
+    s.push(table(1, t));
     for r in rows {
         if r.rescaled > 0 {
-            let _ = writeln!(
-                s,
-                "<p>{} of the lights with {} scale it in the scene (candela or lumens): their \
-                 flux differs from the file's.</p>",
-                r.rescaled,
-                escape(&r.file)
-            );
+            s.push(para(format!(
+                "{} of the lights with {} scale it in the scene (candela or lumens): their \
+                 flux differs from the file's.",
+                r.rescaled, r.file
+            )));
         }
         if let Some(n) = &r.note {
-            let _ = writeln!(s, "<p>{}: {}.</p>", escape(&r.file), escape(n));
+            s.push(para(format!("{}: {n}.", r.file)));
         }
         if let Some(svg) = &r.polar_svg {
-            let _ = writeln!(
-                s,
-                "<figure style=\"max-width:420px\">{svg}<figcaption>{}: polar diagram \
-                 (candela)</figcaption></figure>",
-                escape(&r.file)
-            );
+            s.push(Block::Figures {
+                class: None,
+                figures: vec![Figure {
+                    svg: svg.clone(),
+                    caption: Some(format!("{}: polar diagram (candela)", r.file)),
+                    max_width_px: Some(420),
+                }],
+            });
         }
     }
 }
 
-fn grids_section(s: &mut String, j: &Value, plots: &[String], watts: f64, all_stated: bool) {
+/// The verdict cell: PASS or FAIL in colour, or `none` in plain text.
+fn verdict(pass: Option<bool>, none: &str) -> Cell {
+    match pass {
+        Some(true) => Cell::td("PASS").in_span("pass"),
+        Some(false) => Cell::td("FAIL").in_span("fail"),
+        None => Cell::td(none),
+    }
+}
+
+fn grids_section(s: &mut Vec<Block>, j: &Value, plots: &[String], watts: f64, all_stated: bool) {
     let empty = Vec::new();
     let grids = j["grids"].as_array().unwrap_or(&empty);
     if grids.is_empty() {
         return;
     }
-    s.push_str("<h2>Calculation grids</h2>\n");
+    s.push(Block::Heading("Calculation grids".into()));
     for (k, g) in grids.iter().enumerate() {
-        let _ = writeln!(s, "<h3>{}</h3>", escape(g["name"].as_str().unwrap_or("")));
-        let verdict = match g["pass"].as_bool() {
-            Some(true) => "<span class=\"pass\">PASS</span>",
-            Some(false) => "<span class=\"fail\">FAIL</span>",
-            None => "no requirements",
-        };
+        s.push(Block::Subheading(g["name"].as_str().unwrap_or("").into()));
         let required = |key: &str, digits| {
             g[key]
                 .as_f64()
@@ -265,73 +298,79 @@ fn grids_section(s: &mut String, j: &Value, plots: &[String], watts: f64, all_st
             (Some(_), false) => "– (a file states no watts)".to_string(),
             _ => "–".to_string(),
         };
-        let _ = writeln!(
-            s,
-            "<table>\
-             <tr><td>points</td><td class=\"n\">{} × {}</td></tr>\
-             <tr><td>maintenance factor</td><td class=\"n\">{}</td></tr>\
-             <tr><td>Ē</td><td class=\"n\">{} lx{}</td></tr>\
-             <tr><td>Ē direct</td><td class=\"n\">{} lx</td></tr>\
-             <tr><td>Emin</td><td class=\"n\">{} lx</td></tr>\
-             <tr><td>Emax</td><td class=\"n\">{} lx</td></tr>\
-             <tr><td>U0</td><td class=\"n\">{}{}</td></tr>\
-             <tr><td>Ud</td><td class=\"n\">{}</td></tr>\
-             <tr><td>lighting power density</td><td class=\"n\">{lpd}</td></tr>\
-             <tr><td>verdict</td><td>{verdict}</td></tr></table>",
-            g["nx"],
-            g["ny"],
-            num(&g["maintenance_factor"], 2),
-            num(&g["e_avg"], 1),
-            required("required_lux", 0),
-            num(&g["e_avg_direct"], 1),
-            num(&g["e_min"], 1),
-            num(&g["e_max"], 1),
-            num(&g["u0"], 2),
-            required("required_u0", 2),
-            num(&g["ud"], 2),
-        );
-        let _ = writeln!(
-            s,
-            "<p>{}</p>",
-            escape(&format!(
-                "Computed: {}.",
-                g["method"].as_str().unwrap_or("")
-            ))
-        );
+        let rows = [
+            ("points", format!("{} × {}", g["nx"], g["ny"])),
+            ("maintenance factor", num(&g["maintenance_factor"], 2)),
+            (
+                "Ē",
+                format!("{} lx{}", num(&g["e_avg"], 1), required("required_lux", 0)),
+            ),
+            ("Ē direct", format!("{} lx", num(&g["e_avg_direct"], 1))),
+            ("Emin", format!("{} lx", num(&g["e_min"], 1))),
+            ("Emax", format!("{} lx", num(&g["e_max"], 1))),
+            (
+                "U0",
+                format!("{}{}", num(&g["u0"], 2), required("required_u0", 2)),
+            ),
+            ("Ud", num(&g["ud"], 2)),
+            ("lighting power density", lpd),
+        ];
+        let mut t: Vec<Vec<Cell>> = rows
+            .into_iter()
+            .map(|(k, v)| vec![Cell::td(k), Cell::n(v)])
+            .collect();
+        t.push(vec![
+            Cell::td("verdict"),
+            verdict(g["pass"].as_bool(), "no requirements"),
+        ]);
+        s.push(table(0, t));
+        s.push(para(format!(
+            "Computed: {}.",
+            g["method"].as_str().unwrap_or("")
+        )));
         if let Some(svg) = plots.get(k) {
-            let _ = writeln!(s, "<figure>{svg}</figure>");
+            s.push(Block::Figures {
+                class: None,
+                figures: vec![Figure {
+                    svg: svg.clone(),
+                    caption: None,
+                    max_width_px: None,
+                }],
+            });
         }
     }
 }
 
-fn observers_section(s: &mut String, j: &Value) {
+fn observers_section(s: &mut Vec<Block>, j: &Value) {
     let empty = Vec::new();
     let observers = j["observers"].as_array().unwrap_or(&empty);
     if observers.is_empty() {
         return;
     }
-    s.push_str(
-        "<h2>Glare at the observers (UGR)</h2>\n<table><tr><th>observer</th><th>UGR</th>\
-         <th>limit</th><th>background (cd/m²)</th><th>luminaires counted</th><th>verdict</th></tr>\n",
-    );
+    s.push(Block::Heading("Glare at the observers (UGR)".into()));
+    let mut t = vec![
+        [
+            "observer",
+            "UGR",
+            "limit",
+            "background (cd/m²)",
+            "luminaires counted",
+            "verdict",
+        ]
+        .map(Cell::th)
+        .to_vec(),
+    ];
     for o in observers {
-        let verdict = match o["pass"].as_bool() {
-            Some(true) => "<span class=\"pass\">PASS</span>",
-            Some(false) => "<span class=\"fail\">FAIL</span>",
-            None => "–",
-        };
-        let _ = writeln!(
-            s,
-            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
-             <td class=\"n\">{}</td><td>{verdict}</td></tr>",
-            escape(o["name"].as_str().unwrap_or("")),
-            escape(o["ugr_text"].as_str().unwrap_or("")),
-            num(&o["max_ugr"], 1),
-            num(&o["background_cd_m2"], 2),
-            o["sources"].as_array().map_or(0, Vec::len),
-        );
+        t.push(vec![
+            Cell::td(o["name"].as_str().unwrap_or("")),
+            Cell::n(o["ugr_text"].as_str().unwrap_or("")),
+            Cell::n(num(&o["max_ugr"], 1)),
+            Cell::n(num(&o["background_cd_m2"], 2)),
+            Cell::n(o["sources"].as_array().map_or(0, Vec::len).to_string()),
+            verdict(o["pass"].as_bool(), "–"),
+        ]);
     }
-    s.push_str("</table>\n");
+    s.push(table(1, t));
 }
 
 /// The scene from its own camera as `gonio render` draws it by default (interreflections when

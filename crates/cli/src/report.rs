@@ -1,6 +1,7 @@
-//! `gonio report FILE -o sheet.html|.json|.svg`: the photometric data sheet of an IES or
-//! EULUMDAT file (computed by `gonio-datasheet`): one self-contained HTML page, every number as
-//! JSON, or the polar and linear candela plots as one SVG page.
+//! `gonio report FILE -o sheet.html|.pdf|.json|.svg`: the photometric data sheet of an IES or
+//! EULUMDAT file (computed by `gonio-datasheet`): one self-contained HTML page, the same as A4
+//! PDF pages (vector plots, text in an embedded font), every number as JSON, or the polar and
+//! linear candela plots as one SVG page.
 //!
 //! The input is told apart by content; the output format comes from OUT's extension. The write
 //! is atomic, never replaces an input, and replaces an existing OUT only with `--force`. Exit
@@ -17,13 +18,15 @@ use crate::Failure;
 #[derive(Debug, Clone, clap::Args)]
 #[command(
     after_help = "Examples:\n  gonio report downlight.ies -o downlight.html    the data sheet page\n  \
+                  gonio report downlight.ies -o downlight.pdf     the same, A4 PDF pages\n  \
                   gonio report catalogue.ldt -o catalogue.json    every number\n  \
                   gonio report spot.ies -o spot.svg               polar and linear plots"
 )]
 pub struct Args {
     /// The photometric file to read (IES or EULUMDAT, told apart by content).
     pub input: PathBuf,
-    /// The file to write: `.html` (the sheet), `.json` (every number) or `.svg` (the plots).
+    /// The file to write: `.html` (the sheet), `.pdf` (the sheet on A4 pages), `.json` (every
+    /// number) or `.svg` (the plots); the extension decides.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Replace OUT if it exists (never an input).
@@ -38,6 +41,7 @@ pub struct Args {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Target {
     Html,
+    Pdf,
     Json,
     Svg,
 }
@@ -51,11 +55,12 @@ pub fn run(args: &Args, warn: &mut dyn FnMut(String)) -> Result<String, Failure>
         &[
             ("html", Target::Html),
             ("htm", Target::Html),
+            ("pdf", Target::Pdf),
             ("json", Target::Json),
             ("svg", Target::Svg),
         ],
         "the output",
-        ".html (the data sheet), .json (every number) or .svg (the plots)",
+        ".html (the data sheet), .pdf (the data sheet, A4), .json (every number) or .svg (the plots)",
     )?;
     if args.lamp_set == 0 {
         return Err(Failure::BadInput(
@@ -75,16 +80,16 @@ pub fn run(args: &Args, warn: &mut dyn FnMut(String)) -> Result<String, Failure>
     );
     let sheet =
         Datasheet::from_photometry(&p, &name, args.lamp_set - 1).map_err(|e| bad(e.to_string()))?;
-    let text = match target {
-        Target::Html => gonio_datasheet::html::page(&sheet),
-        Target::Json => sheet
-            .to_json()
-            .map_err(|e| Failure::Failed(e.to_string()))?,
-        Target::Svg => gonio_datasheet::plot::figures_svg(&sheet.figures),
+    let failed = |e: gonio_datasheet::Error| Failure::Failed(e.to_string());
+    let bytes = match target {
+        Target::Html => gonio_datasheet::html::page(&sheet).into_bytes(),
+        Target::Pdf => gonio_datasheet::pdf::sheet(&sheet).map_err(failed)?,
+        Target::Json => sheet.to_json().map_err(failed)?.into_bytes(),
+        Target::Svg => gonio_datasheet::plot::figures_svg(&sheet.figures).into_bytes(),
     };
     crate::options::write_output(
         output,
-        text.as_bytes(),
+        &bytes,
         args.force,
         std::slice::from_ref(input),
     )?;

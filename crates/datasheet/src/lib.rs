@@ -2,7 +2,8 @@
 //! designer reads before choosing it (`gonio report`).
 //!
 //! [`Datasheet::new`] reads the bytes (either format, told apart by content) and computes every
-//! block; [`Datasheet::to_json`], [`html::page`] and [`plot::figures_svg`] write it out. Each
+//! block; [`Datasheet::to_json`], [`html::page`], [`pdf::sheet`] and [`plot::figures_svg`] write it
+//! out (the page and the PDF from the same [`doc`] blocks). Each
 //! block is its own module and says which standard it follows and which of the file's data it
 //! used ([`Block`]):
 //!
@@ -24,9 +25,11 @@ pub mod candela;
 pub mod cone;
 pub mod cu;
 mod error;
+pub mod doc;
 pub mod header;
 pub mod html;
 pub mod luminance;
+pub mod pdf;
 pub mod plot;
 pub mod spacing;
 pub mod ugr;

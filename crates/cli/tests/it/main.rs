@@ -66,6 +66,47 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Runs poppler's `PROGRAM ARGS… PDF` (`pdftotext`, `pdffonts`), which must succeed, and returns
+/// what it printed.
+pub fn poppler(program: &str, args: &[&str], pdf: &Path) -> String {
+    let out = Command::new(program)
+        .args(args)
+        .arg(pdf)
+        .args(if program == "pdftotext" { &["-"][..] } else { &[] })
+        .output()
+        .unwrap_or_else(|e| panic!("run {program} (apt-get install poppler-utils): {e}"));
+    assert!(out.status.success(), "{program}: {}", stderr(&out));
+    String::from_utf8(out.stdout).expect("UTF-8 text")
+}
+
+/// The PDF's text as pdftotext reads it (`-layout`: each cell of a table stays a word of its
+/// own), split into its words.
+pub fn pdf_words(pdf: &Path) -> Vec<String> {
+    poppler("pdftotext", &["-layout"], pdf)
+        .split_whitespace()
+        .map(str::to_owned)
+        .collect()
+}
+
+/// Checks the PDF's fonts as pdffonts lists them: every one embedded (and a subset), DejaVu Sans
+/// among them.
+pub fn assert_fonts_embedded(pdf: &Path) {
+    let list = poppler("pdffonts", &[], pdf);
+    // name, type, encoding, emb, sub, uni, object ID: two heading lines, then a font a line.
+    let fonts: Vec<&str> = list.lines().skip(2).collect();
+    assert!(
+        fonts.iter().any(|l| l.contains("DejaVuSans")),
+        "no DejaVu Sans: {list}"
+    );
+    for l in &fonts {
+        let cols: Vec<&str> = l.split_whitespace().collect();
+        let n = cols.len();
+        assert!(n >= 7, "{l}");
+        // emb, sub, uni are the 4th, 3rd and 2nd columns from the object ID's two.
+        assert_eq!(cols[n - 5], "yes", "not embedded: {l}");
+    }
+}
+
 /// A scratch copy of every file of `fixtures/scenes/NAME`, for tests that write beside a scene.
 pub fn copy_of_fixture_scene(name: &str) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();

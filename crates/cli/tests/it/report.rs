@@ -1,12 +1,14 @@
-//! `gonio report`: the data sheet written as HTML, JSON and SVG; every number on the page equals
-//! the JSON; the page renders in a real browser (headless Chromium); bad input exits 2; and
-//! `gonio info --json` carries the zonal lumens and spacing criteria.
+//! `gonio report`: the data sheet written as HTML, PDF, JSON and SVG; every number on the page
+//! equals the JSON; the page renders in a real browser (headless Chromium); the PDF's text, as
+//! poppler reads it back, holds every number of the page, in an embedded font; bad input exits
+//! 2; and `gonio info --json` carries the zonal lumens and spacing criteria.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use crate::{gonio, stderr};
+use crate::{assert_fonts_embedded, gonio, pdf_words, poppler, stderr};
 
 /// A real file with a luminous opening (0.24 m × 0.27 m) and 37 × 37 angles.
 const IES: &str =
@@ -210,7 +212,7 @@ fn bad_input_exits_2() {
             vec![
                 path(IES).display().to_string(),
                 "-o".into(),
-                dir.path().join("x.pdf").display().to_string(),
+                dir.path().join("x.docx").display().to_string(),
             ],
             "must end in .html",
         ),
@@ -232,16 +234,110 @@ fn bad_input_exits_2() {
 #[test]
 fn an_existing_output_is_kept_without_force() {
     let dir = tempfile::tempdir().unwrap();
-    let out_path = dir.path().join("sheet.json");
-    std::fs::write(&out_path, "keep").unwrap();
-    let args = ["report", IES, "-o", out_path.to_str().unwrap()];
-    let out = crate::gonio_command()
-        .current_dir(crate::repo())
-        .args(args)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert_eq!(std::fs::read_to_string(&out_path).unwrap(), "keep");
+    for name in ["sheet.json", "sheet.pdf"] {
+        let out_path = dir.path().join(name);
+        std::fs::write(&out_path, "keep").unwrap();
+        let args = ["report", IES, "-o", out_path.to_str().unwrap()];
+        let out = crate::gonio_command()
+            .current_dir(crate::repo())
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{name}: {}", stderr(&out));
+        assert_eq!(std::fs::read_to_string(&out_path).unwrap(), "keep");
+    }
+}
+
+#[test]
+fn the_pdf_sheet_holds_every_number_of_the_page_in_an_embedded_font() {
+    let dir = tempfile::tempdir().unwrap();
+    for (input, stem) in [(IES, "ies"), (LDT, "ldt")] {
+        let html = report(&path(input), dir.path(), &format!("{stem}.html"));
+        let json: Value =
+            serde_json::from_str(&report(&path(input), dir.path(), &format!("{stem}.json")))
+                .unwrap();
+        // The page's cells are the JSON's numbers (checked cell by cell against the pointers).
+        page_matches_json(&html, &json);
+        let pdf = dir.path().join(format!("{stem}.pdf"));
+        let out = gonio(&["report", &path(input).display().to_string(), "-o", pdf.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let bytes = std::fs::read(&pdf).unwrap();
+        assert!(bytes.starts_with(b"%PDF-"), "{stem}: no PDF header");
+        // The face is embedded as a TrueType font program, and pdffonts agrees.
+        assert!(
+            bytes.windows(9).any(|w| w == b"FontFile2"),
+            "{stem}: no FontFile2 stream"
+        );
+        assert_fonts_embedded(&pdf);
+        // Every number of the page is a word of the PDF's text, as often as the page shows it
+        // (the PDF may hold more: the figures' axis labels, the foot line).
+        let mut have: BTreeMap<String, usize> = BTreeMap::new();
+        for w in pdf_words(&pdf) {
+            *have.entry(w).or_default() += 1;
+        }
+        let mut need: BTreeMap<String, usize> = BTreeMap::new();
+        for (_, text) in cells(&html) {
+            *need.entry(text).or_default() += 1;
+        }
+        assert!(need.len() > 100, "{stem}: only {} distinct numbers", need.len());
+        for (text, n) in &need {
+            let got = have.get(text).copied().unwrap_or(0);
+            assert!(
+                got >= *n,
+                "{stem}: {text} is on the page {n}×, in the PDF's text {got}×"
+            );
+        }
+        // The designer's headline numbers straight from the JSON, as the page formats them.
+        let h = &json["header"];
+        let flux = format!("{:.1}", h["luminaire_lumens"].as_f64().unwrap());
+        assert!(have.contains_key(&flux), "{stem}: flux {flux}");
+        if let Some(e) = h["efficacy_lm_per_w"].as_f64() {
+            assert!(have.contains_key(&format!("{e:.1}")), "{stem}: efficacy {e}");
+        }
+        for row in json["coefficients_of_utilisation"]["values"]["cu"]
+            .as_array()
+            .unwrap()
+        {
+            for v in row.as_array().unwrap() {
+                let shown = format!("{:.2}", v.as_f64().unwrap());
+                assert!(have.contains_key(&shown), "{stem}: CU {shown}");
+            }
+        }
+        // The tables run over A4: several pages, each with its foot line.
+        let info = poppler("pdfinfo", &[], &pdf);
+        let pages: usize = info
+            .lines()
+            .find_map(|l| l.strip_prefix("Pages:"))
+            .and_then(|n| n.trim().parse().ok())
+            .unwrap_or_else(|| panic!("{stem}: no page count in {info}"));
+        assert!(pages > 1, "{stem}: {pages} page");
+        let text = poppler("pdftotext", &[], &pdf);
+        assert!(
+            text.contains(&format!("page {pages} of {pages}")),
+            "{stem}: the last page's foot line"
+        );
+        // The figures' labels are text too (krilla-svg embeds them), not outlines.
+        assert!(text.contains("C90"), "{stem}: the plots' labels");
+    }
+    // Written atomically: nothing but the six outputs is left in the folder.
+    assert_eq!(
+        crate::file_names(dir.path()),
+        ["ies.html", "ies.json", "ies.pdf", "ldt.html", "ldt.json", "ldt.pdf"]
+    );
+}
+
+#[test]
+fn a_pdf_never_replaces_its_input_even_with_force() {
+    let dir = tempfile::tempdir().unwrap();
+    // The content decides the format, so an IES file may well be named lamp.pdf.
+    let input = dir.path().join("lamp.pdf");
+    std::fs::copy(path(IES), &input).unwrap();
+    let before = std::fs::read(&input).unwrap();
+    let i = input.to_str().unwrap();
+    let out = gonio(&["report", i, "-o", i, "--force"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("refusing to overwrite the input"));
+    assert_eq!(std::fs::read(&input).unwrap(), before);
 }
 
 #[test]
