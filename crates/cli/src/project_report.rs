@@ -216,22 +216,23 @@ fn table(header_rows: usize, rows: Vec<Vec<Cell>>) -> Block {
     })
 }
 
+/// A table's heading row.
+fn head(names: &[&str]) -> Vec<Cell> {
+    names.iter().map(|n| Cell::th(*n)).collect()
+}
+
 fn schedule_section(s: &mut Vec<Block>, rows: &[ScheduleRow]) {
     s.push(Block::Heading("Luminaire schedule".into()));
-    let mut t = vec![
-        [
-            "file",
-            "manufacturer",
-            "product",
-            "catalogue no.",
-            "flux (lm)",
-            "watts",
-            "count",
-            "on",
-        ]
-        .map(Cell::th)
-        .to_vec(),
-    ];
+    let mut t = vec![head(&[
+        "file",
+        "manufacturer",
+        "product",
+        "catalogue no.",
+        "flux (lm)",
+        "watts",
+        "count",
+        "on",
+    ])];
     let opt = |o: &Option<String>| Cell::td(o.as_deref().unwrap_or("–"));
     for r in rows {
         t.push(vec![
@@ -348,18 +349,14 @@ fn observers_section(s: &mut Vec<Block>, j: &Value) {
         return;
     }
     s.push(Block::Heading("Glare at the observers (UGR)".into()));
-    let mut t = vec![
-        [
-            "observer",
-            "UGR",
-            "limit",
-            "background (cd/m²)",
-            "luminaires counted",
-            "verdict",
-        ]
-        .map(Cell::th)
-        .to_vec(),
-    ];
+    let mut t = vec![head(&[
+        "observer",
+        "UGR",
+        "limit",
+        "background (cd/m²)",
+        "luminaires counted",
+        "verdict",
+    ])];
     for o in observers {
         t.push(vec![
             Cell::td(o["name"].as_str().unwrap_or("")),

@@ -87,12 +87,7 @@ pub fn run(args: &Args, warn: &mut dyn FnMut(String)) -> Result<String, Failure>
         Target::Json => sheet.to_json().map_err(failed)?.into_bytes(),
         Target::Svg => gonio_datasheet::plot::figures_svg(&sheet.figures).into_bytes(),
     };
-    crate::options::write_output(
-        output,
-        &bytes,
-        args.force,
-        std::slice::from_ref(input),
-    )?;
+    crate::options::write_output(output, &bytes, args.force, std::slice::from_ref(input))?;
     Ok(format!(
         "wrote {} (data sheet of {})",
         output.display(),

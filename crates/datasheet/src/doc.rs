@@ -238,7 +238,12 @@ fn table_html(o: &mut String, t: &Table) {
                 let _ = write!(o, " data-json=\"{}\"", escape(p));
             }
             o.push('>');
-            let text = c.text.split('\n').map(escape).collect::<Vec<_>>().join("<br>");
+            let text = c
+                .text
+                .split('\n')
+                .map(escape)
+                .collect::<Vec<_>>()
+                .join("<br>");
             match c.span {
                 Some(s) => {
                     let _ = write!(o, "<span class=\"{s}\">{text}</span>");

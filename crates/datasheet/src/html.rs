@@ -17,7 +17,11 @@ th{background:#f4f4f4}table.head th,table.head td{text-align:left}\
 
 /// A table cell (`th` when `header`) holding `text`, pointing at `ptr`.
 fn cell(header: bool, ptr: String, text: String) -> Cell {
-    let c = if header { Cell::th(text) } else { Cell::td(text) };
+    let c = if header {
+        Cell::th(text)
+    } else {
+        Cell::td(text)
+    };
     c.at(ptr)
 }
 
@@ -61,15 +65,15 @@ fn section<T>(
     body: impl FnOnce(&mut Vec<Block>, &T),
 ) {
     out.push(Block::Heading(title.into()));
-    out.push(std_para(format!("Method: {}. Uses: {}.", b.standard, b.uses)));
+    out.push(std_para(format!(
+        "Method: {}. Uses: {}.",
+        b.standard, b.uses
+    )));
     match (&b.values, &b.not_applicable) {
         (Some(v), _) => body(out, v),
         (None, why) => out.push(Block::Para {
             class: Some("na"),
-            text: format!(
-                "Not applicable: {}.",
-                why.as_deref().unwrap_or("no data")
-            ),
+            text: format!("Not applicable: {}.", why.as_deref().unwrap_or("no data")),
         }),
     }
 }
@@ -183,8 +187,7 @@ pub fn blocks(d: &Datasheet) -> Vec<Block> {
         let p = "/candela/values";
         if t.subset {
             o.push(std_para(
-                "More planes are stated than fit; the planes at multiples of 15° are shown."
-                    .into(),
+                "More planes are stated than fit; the planes at multiples of 15° are shown.".into(),
             ));
         }
         let mut head = vec![Cell::th("γ \\ C")];
@@ -193,7 +196,12 @@ pub fn blocks(d: &Datasheet) -> Vec<Block> {
         }
         let mut rows = vec![head];
         for (k, row) in t.candela.iter().enumerate() {
-            let mut r = vec![num(true, format!("{p}/vertical_deg/{k}"), t.vertical_deg[k], 1)];
+            let mut r = vec![num(
+                true,
+                format!("{p}/vertical_deg/{k}"),
+                t.vertical_deg[k],
+                1,
+            )];
             for (i, v) in row.iter().enumerate() {
                 r.push(num(false, format!("{p}/candela/{k}/{i}"), *v, 1));
             }

@@ -24,8 +24,8 @@
 pub mod candela;
 pub mod cone;
 pub mod cu;
-mod error;
 pub mod doc;
+mod error;
 pub mod header;
 pub mod html;
 pub mod luminance;

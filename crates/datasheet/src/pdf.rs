@@ -298,8 +298,8 @@ impl Writer {
     }
 
     fn image(&mut self, png: &[u8], caption: &str) -> Result<(), Error> {
-        let img = krilla::image::Image::from_png(png.to_vec().into(), true)
-            .map_err(Error::Picture)?;
+        let img =
+            krilla::image::Image::from_png(png.to_vec().into(), true).map_err(Error::Picture)?;
         let (pw, ph) = img.size();
         let mut w = (pw as f32 * PX).min(WIDTH);
         let mut h = w * ph as f32 / (pw as f32).max(1.0);
@@ -678,7 +678,11 @@ mod tests {
         }
         // Every row once, in order.
         let all: Vec<&str> = laid.pages.iter().flat_map(|p| texts(p)).collect();
-        let rows: Vec<&str> = all.iter().copied().filter(|t| t.starts_with('r') && *t != "row").collect();
+        let rows: Vec<&str> = all
+            .iter()
+            .copied()
+            .filter(|t| t.starts_with('r') && *t != "row")
+            .collect();
         let want: Vec<String> = (0..200).map(|r| format!("r{r}")).collect();
         assert_eq!(rows, want.iter().map(String::as_str).collect::<Vec<_>>());
     }
@@ -708,7 +712,8 @@ mod tests {
     #[test]
     fn wrapped_lines_fit_and_keep_every_word() {
         let m = Measure::new().unwrap();
-        let text = "The lighting power density is the installed watts of the lights over the grid's area";
+        let text =
+            "The lighting power density is the installed watts of the lights over the grid's area";
         let lines = m.wrap(text, 9.0, 120.0);
         assert!(lines.len() > 2);
         for l in &lines {

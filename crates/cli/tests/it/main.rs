@@ -72,7 +72,11 @@ pub fn poppler(program: &str, args: &[&str], pdf: &Path) -> String {
     let out = Command::new(program)
         .args(args)
         .arg(pdf)
-        .args(if program == "pdftotext" { &["-"][..] } else { &[] })
+        .args(if program == "pdftotext" {
+            &["-"][..]
+        } else {
+            &[]
+        })
         .output()
         .unwrap_or_else(|e| panic!("run {program} (apt-get install poppler-utils): {e}"));
     assert!(out.status.success(), "{program}: {}", stderr(&out));

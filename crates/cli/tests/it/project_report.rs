@@ -3,22 +3,31 @@
 //! over the grid's area by hand; the page renders in headless Chromium; the PDF's text, read
 //! back by poppler, holds the same numbers, its font embedded and the picture inside.
 
-use crate::{assert_fonts_embedded, copy_of_fixture_scene, gonio, info_json, pdf_words, poppler, stderr};
+use std::path::Path;
+
+use crate::{
+    assert_fonts_embedded, copy_of_fixture_scene, gonio, info_json, pdf_words, poppler, stderr,
+};
+
+/// Runs `gonio calc SCENE --json --report REPORT`, which must succeed, and returns the JSON.
+fn calc_with_report(scene: &Path, report: &Path) -> serde_json::Value {
+    let out = gonio(&[
+        "calc",
+        scene.to_str().unwrap(),
+        "--json",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    serde_json::from_slice(&out.stdout).expect("the JSON")
+}
 
 #[test]
 fn the_report_holds_the_json_s_numbers_the_schedule_and_the_power_density() {
     let dir = copy_of_fixture_scene("living-room");
     let scene = dir.path().join("living-room.toml");
     let html_path = dir.path().join("report.html");
-    let out = gonio(&[
-        "calc",
-        scene.to_str().unwrap(),
-        "--json",
-        "--report",
-        html_path.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the JSON");
+    let j = calc_with_report(&scene, &html_path);
     let html = std::fs::read_to_string(&html_path).expect("the report");
     // Per grid, Ē, Emin, Emax, U0 and Ud as the JSON has them, and the verdict.
     for g in j["grids"].as_array().unwrap() {
@@ -110,15 +119,7 @@ fn the_pdf_report_holds_every_number_of_the_json_and_the_picture() {
     );
     std::fs::write(&scene, text).unwrap();
     let pdf = dir.path().join("out/report.pdf");
-    let out = gonio(&[
-        "calc",
-        scene.to_str().unwrap(),
-        "--json",
-        "--report",
-        pdf.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the JSON");
+    let j = calc_with_report(&scene, &pdf);
     let words = pdf_words(&pdf);
     let has = |w: &str| words.iter().any(|x| x == w);
     let count = |w: &str| words.iter().filter(|x| *x == w).count();
@@ -166,21 +167,35 @@ fn the_pdf_report_holds_every_number_of_the_json_and_the_picture() {
         info["total_flux_lm"].as_f64().unwrap(),
         info["input_watts"].as_f64().unwrap(),
     );
-    let row = ["downlight.ies".to_string(), format!("{flux:.0}"), format!("{watts:.1}"), "8".into()];
-    let at = words.iter().position(|w| *w == row[0]).expect("the schedule's file");
+    let row = [
+        "downlight.ies".to_string(),
+        format!("{flux:.0}"),
+        format!("{watts:.1}"),
+        "8".into(),
+    ];
+    let at = words
+        .iter()
+        .position(|w| *w == row[0])
+        .expect("the schedule's file");
     let rest = &words[at..(at + 12).min(words.len())];
     for w in &row[1..] {
         assert!(rest.contains(w), "the schedule's row {rest:?} lacks {w}");
     }
     for area in [1.6, 8.0 * 2.7] {
         let lpd = format!("{:.2}", 8.0 * watts / area);
-        let k = words.iter().position(|w| *w == lpd).unwrap_or_else(|| panic!("{lpd} W/m²"));
+        let k = words
+            .iter()
+            .position(|w| *w == lpd)
+            .unwrap_or_else(|| panic!("{lpd} W/m²"));
         assert_eq!(words[k + 1], "W/m²");
     }
     // How it was computed.
     let text = poppler("pdftotext", &[], &pdf);
     assert!(text.contains("final gather"), "the method");
-    assert!(text.contains("polar diagram"), "the polar diagram's caption");
+    assert!(
+        text.contains("polar diagram"),
+        "the polar diagram's caption"
+    );
     // The font embedded; more than one page; the picture inside at its own size (the
     // scene's 1280 × 720 at most 960 wide), and no PNG written beside the PDF.
     assert_fonts_embedded(&pdf);
@@ -214,6 +229,10 @@ fn a_report_of_another_kind_is_refused_as_bad_input() {
         docx.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains(".html") && stderr(&out).contains(".pdf"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains(".html") && stderr(&out).contains(".pdf"),
+        "{}",
+        stderr(&out)
+    );
     assert!(!docx.exists());
 }

@@ -20,7 +20,8 @@ fn path(rel: &str) -> PathBuf {
     crate::repo().join(rel)
 }
 
-/// Runs `gonio report IN -o DIR/NAME`, which must succeed, and returns what it wrote.
+/// Runs `gonio report IN -o DIR/NAME`, which must succeed, and returns what it wrote (as text;
+/// a PDF's binary parts lossily).
 fn report(input: &Path, dir: &Path, name: &str) -> String {
     let out_path = dir.join(name);
     let out = gonio(&[
@@ -30,7 +31,7 @@ fn report(input: &Path, dir: &Path, name: &str) -> String {
         out_path.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
-    std::fs::read_to_string(&out_path).unwrap()
+    String::from_utf8_lossy(&std::fs::read(&out_path).unwrap()).into_owned()
 }
 
 /// Every `data-json="PTR">TEXT<` of the page: pointer and shown text.
@@ -82,8 +83,76 @@ fn page_matches_json(html: &str, json: &Value) -> usize {
     cells.len()
 }
 
+/// Checks the PDF sheet `pdf` of `stem` against its HTML page and JSON: every number of the
+/// page is a word of the PDF's text, as often as the page shows it (the PDF may hold more: the
+/// figures' axis labels, the foot line); the flux, efficacy and CU straight from the JSON; the
+/// font embedded; more than one page.
+fn pdf_holds_the_page(pdf: &Path, html: &str, json: &Value, stem: &str) {
+    let bytes = std::fs::read(pdf).unwrap();
+    assert!(bytes.starts_with(b"%PDF-"), "{stem}: no PDF header");
+    // The face is embedded as a TrueType font program, and pdffonts agrees.
+    assert!(
+        bytes.windows(9).any(|w| w == b"FontFile2"),
+        "{stem}: no FontFile2 stream"
+    );
+    assert_fonts_embedded(pdf);
+    let mut have: BTreeMap<String, usize> = BTreeMap::new();
+    for w in pdf_words(pdf) {
+        *have.entry(w).or_default() += 1;
+    }
+    let mut need: BTreeMap<String, usize> = BTreeMap::new();
+    for (_, text) in cells(html) {
+        *need.entry(text).or_default() += 1;
+    }
+    assert!(
+        need.len() > 100,
+        "{stem}: only {} distinct numbers",
+        need.len()
+    );
+    for (text, n) in &need {
+        let got = have.get(text).copied().unwrap_or(0);
+        assert!(
+            got >= *n,
+            "{stem}: {text} is on the page {n}×, in the PDF's text {got}×"
+        );
+    }
+    let h = &json["header"];
+    let flux = format!("{:.1}", h["luminaire_lumens"].as_f64().unwrap());
+    assert!(have.contains_key(&flux), "{stem}: flux {flux}");
+    if let Some(e) = h["efficacy_lm_per_w"].as_f64() {
+        assert!(
+            have.contains_key(&format!("{e:.1}")),
+            "{stem}: efficacy {e}"
+        );
+    }
+    for row in json["coefficients_of_utilisation"]["values"]["cu"]
+        .as_array()
+        .unwrap()
+    {
+        for v in row.as_array().unwrap() {
+            let shown = format!("{:.2}", v.as_f64().unwrap());
+            assert!(have.contains_key(&shown), "{stem}: CU {shown}");
+        }
+    }
+    // The tables run over A4: several pages, the last one's foot line says so.
+    let info = poppler("pdfinfo", &[], pdf);
+    let pages: usize = info
+        .lines()
+        .find_map(|l| l.strip_prefix("Pages:"))
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or_else(|| panic!("{stem}: no page count in {info}"));
+    assert!(pages > 1, "{stem}: {pages} page");
+    let text = poppler("pdftotext", &[], pdf);
+    assert!(
+        text.contains(&format!("page {pages} of {pages}")),
+        "{stem}: the last page's foot line"
+    );
+    // The figures' labels are text too (krilla-svg embeds them), not outlines.
+    assert!(text.contains("C90"), "{stem}: the plots' labels");
+}
+
 #[test]
-fn every_number_on_the_page_equals_the_json() {
+fn every_number_on_the_page_equals_the_json_and_the_pdf_holds_them() {
     let dir = tempfile::tempdir().unwrap();
     for (input, stem) in [(IES, "ies"), (LDT, "ldt")] {
         let html = report(&path(input), dir.path(), &format!("{stem}.html"));
@@ -93,6 +162,9 @@ fn every_number_on_the_page_equals_the_json() {
         let n = page_matches_json(&html, &json);
         // Header, candela table, zonal, CU (11 × 18), spacing, luminance, UGR (19 × 10): many.
         assert!(n > 500, "{stem}: only {n} numbers checked");
+        // The PDF of the same sheet holds them all.
+        report(&path(input), dir.path(), &format!("{stem}.pdf"));
+        pdf_holds_the_page(&dir.path().join(format!("{stem}.pdf")), &html, &json, stem);
         for block in [
             "zonal_lumens",
             "coefficients_of_utilisation",
@@ -119,6 +191,13 @@ fn every_number_on_the_page_equals_the_json() {
             ugr_in_range(&json);
         }
     }
+    // Written atomically (a temporary file renamed): nothing but the six outputs is left.
+    assert_eq!(
+        crate::file_names(dir.path()),
+        [
+            "ies.html", "ies.json", "ies.pdf", "ldt.html", "ldt.json", "ldt.pdf"
+        ]
+    );
 }
 
 fn ugr_in_range(json: &Value) {
@@ -246,84 +325,6 @@ fn an_existing_output_is_kept_without_force() {
         assert_eq!(out.status.code(), Some(1), "{name}: {}", stderr(&out));
         assert_eq!(std::fs::read_to_string(&out_path).unwrap(), "keep");
     }
-}
-
-#[test]
-fn the_pdf_sheet_holds_every_number_of_the_page_in_an_embedded_font() {
-    let dir = tempfile::tempdir().unwrap();
-    for (input, stem) in [(IES, "ies"), (LDT, "ldt")] {
-        let html = report(&path(input), dir.path(), &format!("{stem}.html"));
-        let json: Value =
-            serde_json::from_str(&report(&path(input), dir.path(), &format!("{stem}.json")))
-                .unwrap();
-        // The page's cells are the JSON's numbers (checked cell by cell against the pointers).
-        page_matches_json(&html, &json);
-        let pdf = dir.path().join(format!("{stem}.pdf"));
-        let out = gonio(&["report", &path(input).display().to_string(), "-o", pdf.to_str().unwrap()]);
-        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-        let bytes = std::fs::read(&pdf).unwrap();
-        assert!(bytes.starts_with(b"%PDF-"), "{stem}: no PDF header");
-        // The face is embedded as a TrueType font program, and pdffonts agrees.
-        assert!(
-            bytes.windows(9).any(|w| w == b"FontFile2"),
-            "{stem}: no FontFile2 stream"
-        );
-        assert_fonts_embedded(&pdf);
-        // Every number of the page is a word of the PDF's text, as often as the page shows it
-        // (the PDF may hold more: the figures' axis labels, the foot line).
-        let mut have: BTreeMap<String, usize> = BTreeMap::new();
-        for w in pdf_words(&pdf) {
-            *have.entry(w).or_default() += 1;
-        }
-        let mut need: BTreeMap<String, usize> = BTreeMap::new();
-        for (_, text) in cells(&html) {
-            *need.entry(text).or_default() += 1;
-        }
-        assert!(need.len() > 100, "{stem}: only {} distinct numbers", need.len());
-        for (text, n) in &need {
-            let got = have.get(text).copied().unwrap_or(0);
-            assert!(
-                got >= *n,
-                "{stem}: {text} is on the page {n}×, in the PDF's text {got}×"
-            );
-        }
-        // The designer's headline numbers straight from the JSON, as the page formats them.
-        let h = &json["header"];
-        let flux = format!("{:.1}", h["luminaire_lumens"].as_f64().unwrap());
-        assert!(have.contains_key(&flux), "{stem}: flux {flux}");
-        if let Some(e) = h["efficacy_lm_per_w"].as_f64() {
-            assert!(have.contains_key(&format!("{e:.1}")), "{stem}: efficacy {e}");
-        }
-        for row in json["coefficients_of_utilisation"]["values"]["cu"]
-            .as_array()
-            .unwrap()
-        {
-            for v in row.as_array().unwrap() {
-                let shown = format!("{:.2}", v.as_f64().unwrap());
-                assert!(have.contains_key(&shown), "{stem}: CU {shown}");
-            }
-        }
-        // The tables run over A4: several pages, each with its foot line.
-        let info = poppler("pdfinfo", &[], &pdf);
-        let pages: usize = info
-            .lines()
-            .find_map(|l| l.strip_prefix("Pages:"))
-            .and_then(|n| n.trim().parse().ok())
-            .unwrap_or_else(|| panic!("{stem}: no page count in {info}"));
-        assert!(pages > 1, "{stem}: {pages} page");
-        let text = poppler("pdftotext", &[], &pdf);
-        assert!(
-            text.contains(&format!("page {pages} of {pages}")),
-            "{stem}: the last page's foot line"
-        );
-        // The figures' labels are text too (krilla-svg embeds them), not outlines.
-        assert!(text.contains("C90"), "{stem}: the plots' labels");
-    }
-    // Written atomically: nothing but the six outputs is left in the folder.
-    assert_eq!(
-        crate::file_names(dir.path()),
-        ["ies.html", "ies.json", "ies.pdf", "ldt.html", "ldt.json", "ldt.pdf"]
-    );
 }
 
 #[test]
