@@ -9,6 +9,16 @@ use crate::{
     assert_fonts_embedded, copy_of_fixture_scene, gonio, info_json, pdf_words, poppler, stderr,
 };
 
+/// A grid's numbers on the report and the decimals the page shows them with.
+const GRID_NUMBERS: [(&str, usize); 6] = [
+    ("e_avg", 1),
+    ("e_min", 1),
+    ("e_max", 1),
+    ("u0", 2),
+    ("ud", 2),
+    ("maintenance_factor", 2),
+];
+
 /// Runs `gonio calc SCENE --json --report REPORT`, which must succeed, and returns the JSON.
 fn calc_with_report(scene: &Path, report: &Path) -> serde_json::Value {
     let out = gonio(&[
@@ -29,17 +39,11 @@ fn the_report_holds_the_json_s_numbers_the_schedule_and_the_power_density() {
     let html_path = dir.path().join("report.html");
     let j = calc_with_report(&scene, &html_path);
     let html = std::fs::read_to_string(&html_path).expect("the report");
-    // Per grid, Ē, Emin, Emax, U0 and Ud as the JSON has them, and the verdict.
+    // Per grid, Ē, Emin, Emax, U0, Ud and MF as the JSON has them, and the verdict.
     for g in j["grids"].as_array().unwrap() {
         let name = g["name"].as_str().unwrap();
         assert!(html.contains(&format!("<h3>{name}</h3>")), "{name}");
-        for (key, digits) in [
-            ("e_avg", 1),
-            ("e_min", 1),
-            ("e_max", 1),
-            ("u0", 2),
-            ("ud", 2),
-        ] {
+        for (key, digits) in GRID_NUMBERS {
             let v = g[key].as_f64().unwrap();
             let shown = format!(">{v:.digits$}");
             assert!(
@@ -123,20 +127,13 @@ fn the_pdf_report_holds_every_number_of_the_json_and_the_picture() {
     let words = pdf_words(&pdf);
     let has = |w: &str| words.iter().any(|x| x == w);
     let count = |w: &str| words.iter().filter(|x| *x == w).count();
-    // Per grid: its name, Ē, Emin, Emax, U0 and Ud as the JSON has them, formatted as on the
+    // Per grid: its name, Ē, Emin, Emax, U0, Ud and MF as the JSON has them, formatted as on the
     // HTML page; the verdicts, as many as the JSON has.
     let mut verdicts = [0, 0];
     for g in j["grids"].as_array().unwrap() {
         let name = g["name"].as_str().unwrap();
         assert!(has(name), "grid {name}");
-        for (key, digits) in [
-            ("e_avg", 1),
-            ("e_min", 1),
-            ("e_max", 1),
-            ("u0", 2),
-            ("ud", 2),
-            ("maintenance_factor", 2),
-        ] {
+        for (key, digits) in GRID_NUMBERS {
             let shown = format!("{:.digits$}", g[key].as_f64().unwrap());
             assert!(has(&shown), "{name} {key}: {shown} not in the PDF");
         }
