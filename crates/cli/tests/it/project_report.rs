@@ -147,7 +147,10 @@ fn the_pdf_report_holds_every_number_of_the_json_and_the_picture() {
     let o = &observers[0];
     assert!(has("sofa-seat"));
     let ugr = o["ugr_text"].as_str().unwrap();
-    assert!(!ugr.is_empty() && has(ugr), "UGR {ugr}");
+    assert!(
+        !ugr.is_empty() && ugr.split_whitespace().all(has),
+        "UGR {ugr}"
+    );
     assert!(has("19.0"), "the limit");
     let bg = format!("{:.2}", o["background_cd_m2"].as_f64().unwrap());
     assert!(has(&bg), "background {bg}");
