@@ -453,7 +453,7 @@ impl Writer {
                 Some("fail") => FAIL,
                 _ => INK,
             };
-            for (i, line) in lines.iter().enumerate() {
+            for (i, line) in lines.iter().enumerate().filter(|(_, l)| !l.is_empty()) {
                 let lw = self.m.width(line, TABLE);
                 let lx = if right {
                     rect[0] + w - PAD_X - lw
