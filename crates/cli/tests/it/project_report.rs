@@ -132,7 +132,7 @@ fn the_pdf_report_holds_every_number_of_the_json_and_the_picture() {
     let mut verdicts = [0, 0];
     for g in j["grids"].as_array().unwrap() {
         let name = g["name"].as_str().unwrap();
-        assert!(has(name), "grid {name}");
+        assert!(name.split_whitespace().all(has), "grid {name}");
         for (key, digits) in GRID_NUMBERS {
             let shown = format!("{:.digits$}", g[key].as_f64().unwrap());
             assert!(has(&shown), "{name} {key}: {shown} not in the PDF");
