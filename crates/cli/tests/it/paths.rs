@@ -25,7 +25,7 @@ use crate::repo;
 
 /// The repository's top folders that the documents name paths under.
 const TOP: &[&str] = &[
-    "crates", "docs", "fixtures", "fuzz", "shaders", "tests", "xtask",
+    "crates", "docs", "fixtures", "fonts", "fuzz", "shaders", "tests", "xtask",
 ];
 
 /// Folders that tools make and git ignores: named in the guide, absent from a clean clone.
