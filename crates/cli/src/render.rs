@@ -255,8 +255,8 @@ pub fn run(args: &Args, log: &mut dyn FnMut(String)) -> Result<Outcome, Failure>
 }
 
 /// The `--verbose` line on the clustered light lists of the frame just rendered: whether they
-/// were used, their tolerance, how many lights a cluster shades on average and at most, and
-/// how many clusters shade every light (and why).
+/// were used, their tolerance, the cut (or list) sizes on average and at most, how many
+/// clusters shade every light (and why), and the time to make them.
 fn cluster_summary(gpu: &gonio_render::GpuScene, lights: usize) -> String {
     let s = gpu.cluster_stats();
     if !s.enabled {
@@ -273,20 +273,26 @@ fn cluster_summary(gpu: &gonio_render::GpuScene, lights: usize) -> String {
     let every = s.dense + s.overflowed;
     let count = gonio_render::gpu::clusters::CLUSTER_COUNT;
     let mean = (s.indices + lights * every) as f64 / count as f64;
+    let made = if s.tolerance > 0.0 {
+        format!(
+            "light-tree cuts within {} lx + {} % of each pixel's lux: {:.1} entries per cut on \
+             average, at most {}",
+            s.cull_lux,
+            s.tolerance * 100.0,
+            s.mean_lights,
+            s.max_lights
+        )
+    } else {
+        format!(
+            "lists exact to {} lx: {:.1} lights per list on average, at most {}",
+            s.cull_lux, s.mean_lights, s.max_lights
+        )
+    };
     format!(
-        "clusters: {count} per view, tolerance {} lx{}: {mean:.1} of {lights} lights per cluster \
-         on average, at most {} in a list; {every} clusters shade every light ({} dense, {} \
-         over the list buffer); lists made in {:.0} ms",
-        s.cull_lux,
-        if s.cull_relative > 0.0 {
-            format!(" + {} of each pixel's lux", s.cull_relative)
-        } else {
-            String::new()
-        },
-        s.max_lights,
-        s.dense,
-        s.overflowed,
-        s.assign_ms
+        "clusters: {count} per view, {made}; {mean:.1} of {lights} lights shaded per cluster; \
+         {every} clusters shade every light ({} dense, {} over the list buffer); made in \
+         {:.1} ms",
+        s.dense, s.overflowed, s.assign_ms
     )
 }
 

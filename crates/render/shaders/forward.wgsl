@@ -152,6 +152,30 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
     return out;
 }
 
+// The light of the list `range` (see `cluster_range`) at `world`: each entry's light times
+// its scale (1 in exact lists; every light, in index order, for ALL_LIGHTS).
+fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
+    var sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
+    let every = range.y == ALL_LIGHTS;
+    let count = select(range.y, scene.light_count, every);
+    let stride = select(1u, 2u, clusters.tolerance > 0.0);
+    for (var k = 0u; k < count; k++) {
+        var i = k;
+        var scale = 1.0;
+        if !every {
+            let at = range.x + k * stride;
+            i = cluster_lights[at];
+            if stride == 2u {
+                scale = bitcast<f32>(cluster_lights[at + 1u]);
+            }
+        }
+        let lit = shade(lights[i], world, n, v, m);
+        sum.lum += scale * lit.lum;
+        sum.ill += scale * lit.ill;
+    }
+    return sum;
+}
+
 @fragment
 fn fs_main(in: VsOut) -> FsOut {
     var m = materials[in.material];
@@ -168,32 +192,15 @@ fn fs_main(in: VsOut) -> FsOut {
     if back {
         n = -n;
     }
-    var lum = vec3<f32>(0.0);
-    var ill = vec3<f32>(0.0);
-    // Only the lights of this fragment's cluster, in index order (see cluster.wgsl); every
-    // light where the cluster says so. With a relative tolerance, brightest bound first, until
-    // what the rest of the list could add is below that fraction of what is gathered.
+    // Only the lights of this fragment's cluster (see cluster.wgsl); every light where the
+    // cluster says so, or where its cut through the light tree is not fine enough here.
     let range = cluster_range(in.world);
-    let every = range.y == ALL_LIGHTS;
-    let count = select(range.y, scene.light_count, every);
-    let relative = clusters.relative;
-    let stride = select(1u, 2u, relative > 0.0);
-    for (var k = 0u; k < count; k++) {
-        var i = k;
-        if !every {
-            let at = range.x + k * stride;
-            if stride == 2u {
-                let rest = bitcast<f32>(cluster_lights[at + 1u]);
-                if rest < relative * min(ill.r, min(ill.g, ill.b)) {
-                    break;
-                }
-            }
-            i = cluster_lights[at];
-        }
-        let lit = shade(lights[i], in.world, n, v, m);
-        lum += lit.lum;
-        ill += lit.ill;
+    var lit = gather(range, in.world, n, v, m);
+    if !cut_is_fine(range, lit.ill) {
+        lit = gather(vec4<u32>(0u, ALL_LIGHTS, 0u, 0u), in.world, n, v, m);
     }
+    var lum = lit.lum;
+    var ill = lit.ill;
     // Interreflections: a diffuse surface reflects ρ/π of the irradiance as luminance.
     let e_indirect = indirect_at(in.cell, in.uv, u32(back));
     lum += m.kd * INV_PI * e_indirect;

@@ -40,7 +40,7 @@ pub mod shaders;
 pub use gonio_scene::desc as scene;
 pub use gonio_scene::{
     ArrayDesc, ArrayKind, ArrayMember, AssetReader, BakeCache, Basis, CCT_MAX_K, CCT_MIN_K, Camera,
-    DEFAULT_CULL_LUX, DEFAULT_CULL_RELATIVE, DEFAULT_LDT_SIZE, Exposure, FalseColour, HdrImage,
+    DEFAULT_CULL_LUX, DEFAULT_LDT_SIZE, DEFAULT_TOLERANCE, Exposure, FalseColour, HdrImage,
     IndirectDesc, IndirectMap, Light, LightDesc, LightSize, LightSource, LoadStep, Location,
     MAX_LIGHTS, Material, MaterialOrigin, MemoryAssets, Mesh, ModelDesc, NEAR_M, Opening,
     RenderSettings, RenderedImage, Scene, SceneDesc, Shading, ToneCurve, Transform, Vertex,

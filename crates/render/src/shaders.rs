@@ -141,8 +141,7 @@ mod tests {
         assert_mirrors(&forward(), "View", size_of::<ViewRecord>(), &view);
         let scene = record_fields!(SceneParams: light_count, mono, shadow_inv_range);
         assert_mirrors(&forward(), "SceneParams", size_of::<SceneParams>(), &scene);
-        let clusters =
-            record_fields!(ClusterParams: view_proj, dims, enabled, z1, log_scale, relative);
+        let clusters = record_fields!(ClusterParams: view_proj, dims, enabled, z1, log_scale, tolerance, merge_lux);
         let size = size_of::<ClusterParams>();
         assert_mirrors(&forward(), "ClusterParams", size, &clusters);
         let material = record_fields!(Material: kd, ns, ks, texture, alpha_cutoff, _pad);

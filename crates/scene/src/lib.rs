@@ -43,8 +43,8 @@ pub use assets::{AssetReader, MemoryAssets, normalise, sibling};
 pub use camera::{Basis, Camera, NEAR_M};
 pub use colour::{CCT_MAX_K, CCT_MIN_K, luminance, white};
 pub use desc::{
-    ArrayDesc, ArrayKind, ArrayMember, CircleLayout, DEFAULT_CULL_LUX, DEFAULT_CULL_RELATIVE,
-    DEFAULT_LDT_SIZE, Exposure, FieldLayout, Height, IndirectDesc, LightDesc, LightSize,
+    ArrayDesc, ArrayKind, ArrayMember, CircleLayout, DEFAULT_CULL_LUX, DEFAULT_LDT_SIZE,
+    DEFAULT_TOLERANCE, Exposure, FieldLayout, Height, IndirectDesc, LightDesc, LightSize,
     LightSource, MAX_LIGHTS, ModelDesc, RenderSettings, SceneDesc, Shading, ToneCurve, Transform,
     default_orient, orthogonalise, parse_scene,
 };

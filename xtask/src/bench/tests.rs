@@ -71,7 +71,18 @@ fn check_office(office: &serde_json::Value) {
     let rows = office["rows"].as_array().expect("office rows");
     let lights: Vec<u64> = rows.iter().map(|r| r["lights"].as_u64().unwrap()).collect();
     assert_eq!(lights, [2, 3, 2, 3], "exact, then at a relative tolerance");
-    assert_eq!(rows[2]["layout"], "grid, cull_relative 0.05");
+    assert_eq!(rows[2]["layout"], "grid, tolerance 0.02");
+    // The cut rows' error against the exact frame: within the tolerance.
+    for r in &rows[2..] {
+        if r["refused"].is_string() {
+            continue;
+        }
+        let share = r["error"]["max_share"].as_f64().unwrap();
+        assert!(
+            (0.0..=1.0).contains(&share),
+            "{share} of the allowance in {r}"
+        );
+    }
     for r in rows {
         if r["refused"].is_string() {
             continue;

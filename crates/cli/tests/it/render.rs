@@ -253,10 +253,14 @@ fn no_shadows_lets_light_through_the_table_and_verbose_reports_the_maps_and_clus
         let mut args = vec!["--illuminance", lux.to_str().unwrap(), "--verbose"];
         args.extend(extra);
         let said = render_ok(&scene, &png, &args);
-        // The lists of 16 × 9 × 24 clusters at the default 0.1 lx, over the room's 2 lights.
+        // The cuts of 16 × 9 × 24 clusters at the default 0.1 lx and 2 %, over the room's 2
+        // lights, their sizes and the time to make them.
         assert!(
-            said.contains("clusters: 3456 per view, tolerance 0.1 lx:")
-                && said.contains(" of 2 lights per cluster on average"),
+            said.contains(
+                "clusters: 3456 per view, light-tree cuts within 0.1 lx + 2 % of each pixel's lux:"
+            ) && said.contains(" entries per cut on average, at most ")
+                && said.contains(" of 2 lights shaded per cluster")
+                && said.contains(" ms"),
             "{said}"
         );
         if extra.is_none() {

@@ -147,7 +147,7 @@ impl GpuScene {
             t.iter()
                 .filter_map(|&i| mesh.vertices.get(i as usize).map(|v| v.position))
         }));
-        let clusters = Clusters::new(ctx, lights.len(), bounds, (r.cull_lux, r.cull_relative));
+        let clusters = Clusters::new(ctx, lights.len(), bounds, (r.cull_lux, r.tolerance));
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("scene params"),
             size: std::mem::size_of::<SceneParams>() as u64,
@@ -283,7 +283,7 @@ impl GpuScene {
                 ctx,
                 packed.len(),
                 self.clusters.bounds(),
-                (self.clusters.cull_lux, self.clusters.cull_relative),
+                (self.clusters.cull_lux, self.clusters.tolerance),
             );
         }
         self.clusters.invalidate(ctx);
@@ -443,27 +443,28 @@ impl GpuScene {
         Ok(())
     }
 
-    /// The clustered lists' relative tolerance (0: exact to [`GpuScene::cull_lux`]).
-    pub fn cull_relative(&self) -> f64 {
-        self.clusters.cull_relative
+    /// The picture's relative tolerance (0: lists exact to [`GpuScene::cull_lux`], no light
+    /// tree).
+    pub fn tolerance(&self) -> f64 {
+        self.clusters.tolerance
     }
 
-    /// Sets the clustered lists' relative tolerance: a fragment may stop shading once the
-    /// lights left in its list could add less than `fraction` of what it has gathered, so it
-    /// leaves out less than `cull_lux` + `fraction` × its illuminance; 0 is exact to
-    /// `cull_lux`. Refused unless 0 ≤ `fraction` < 0.5 (`[render] cull_relative`'s range).
-    pub fn set_cull_relative(
+    /// Sets the picture's relative tolerance: far lights are merged in a light tree so that
+    /// each pixel's illuminance is within `fraction` of itself plus `cull_lux` of the exact sum
+    /// of all lights; 0 is exact to `cull_lux`. Refused unless 0 ≤ `fraction` < 0.5
+    /// (`[render] tolerance`'s range).
+    pub fn set_tolerance(
         &mut self,
         ctx: &impl AsRef<GpuContext>,
         fraction: f64,
     ) -> Result<(), Error> {
         if !(0.0..0.5).contains(&fraction) {
             return Err(Error::Invalid {
-                what: "cull_relative".into(),
+                what: "tolerance".into(),
                 message: format!("{fraction}; expected a fraction 0 ≤ f < 0.5"),
             });
         }
-        self.clusters.cull_relative = fraction;
+        self.clusters.tolerance = fraction;
         self.clusters.invalidate(ctx.as_ref());
         Ok(())
     }

@@ -1,7 +1,9 @@
 //! Clustered light lists on the GPU: a culled frame's illuminance equals the unculled one's
 //! (threshold 0: every fragment shades every light) within the threshold everywhere, on a
-//! floor of 64 downlights seen at a grazing angle and on the living room; and a light outside
-//! the view that lights the visible floor keeps lighting it, by the hand value E = I cos ε / d².
+//! floor of 64 downlights seen at a grazing angle and on the living room; a light outside
+//! the view that lights the visible floor keeps lighting it, by the hand value E = I cos ε / d²;
+//! and cuts through the light tree (tolerance 2 %) are within 2 % + 0.1 lx of the exact frame
+//! at every pixel, on the office floor and on a floor of 2,048 downlights, at three views.
 
 use crate::common::{self, floor_point, rel};
 use gonio_render::gpu::clusters::CLUSTER_COUNT;
@@ -90,6 +92,8 @@ fn downlight_floor() -> Scene {
     let mut scene = common::scene(common::floor(), vec![ldt], lights, camera, 160);
     scene.desc.render.ldt_size = 256;
     scene.desc.render.shadows = false;
+    // Lists exact to the threshold: the light tree is tested on the office floor below.
+    scene.desc.render.tolerance = 0.0;
     scene
 }
 
@@ -124,6 +128,7 @@ fn the_living_room_culled_at_2_lx_equals_unculled_within_it() {
     // test. At 2 lx the lists are sparse (each cluster keeps under 7 of the 8 lights), and the
     // guarantee is the same.
     scene.desc.render.cull_lux = 2.0;
+    scene.desc.render.tolerance = 0.0;
     let (culled, all, stats) = culled_and_unculled(&scene);
     assert!(stats.enabled, "{stats:?}");
     assert!(stats.indices > 0 && stats.max_lights < 7, "{stats:?}");
@@ -145,6 +150,7 @@ fn a_light_outside_the_view_that_lights_the_visible_floor_is_kept() {
     };
     let mut scene = common::scene(common::floor(), vec![], vec![light], camera, 160);
     scene.desc.render.shadows = false;
+    scene.desc.render.tolerance = 0.0;
     let (w, h) = (160, 90);
     let aspect = f64::from(w) / f64::from(h);
     assert!(
@@ -195,47 +201,145 @@ fn lists_made_for_a_view_are_reused_after_a_frame_in_another_mode() {
     assert!(sum(&p) > 2.0 * sum(&first));
 }
 
-/// A relative tolerance f: every pixel and channel of the lux is within `cull_lux` + f × the
-/// unculled value of it (plus the half-float rounding), on the 64-downlight floor where the
-/// lights' faint glows add up everywhere, and it is used: somewhere the frame leaves out more
-/// than the 0.1 lx an exact list may.
-#[test]
-fn a_relative_tolerance_leaves_out_less_than_cull_lux_plus_that_fraction_of_each_pixel() {
-    let mut scene = downlight_floor();
-    let f = 0.05;
-    scene.desc.render.cull_relative = f;
+/// The committed office floor (40 m × 25 m, 380 downlights and 20 wall-washers dimmed to
+/// 0.25, aimed at the two long walls: three kinds of light in the tree).
+fn office() -> Scene {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes/office");
+    let file = dir.join("office.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let root = dir.clone();
+    let assets = move |p: &Path| std::fs::read(root.join(p));
+    Scene::load(&text, &file.display().to_string(), &assets).unwrap()
+}
+
+/// Views of a floor of `scene`'s extent: its own camera, one across the floor from a corner
+/// at eye height, and one from above looking down at the middle.
+fn views(scene: &Scene) -> Vec<Camera> {
+    let own = scene.desc.camera;
+    vec![
+        own,
+        Camera {
+            position: [18.0, 1.6, -11.0],
+            look_at: [-5.0, 0.8, 5.0],
+            ..own
+        },
+        Camera {
+            position: [2.0, 2.8, 3.0],
+            look_at: [0.0, 0.0, -1.0],
+            ..own
+        },
+    ]
+}
+
+/// At each of `views`: renders `scene` at its tolerance f and exactly (`cull_lux` 0, every
+/// light at every pixel), and asserts every pixel and channel of the lux within f × the exact
+/// value + `cull_lux` (plus the half-float rounding of both). Returns the largest share of
+/// that allowance used and the stats of the cut frames.
+#[track_caller]
+fn assert_cut_within_tolerance(scene: &Scene, views: &[Camera]) -> (f64, Vec<ClusterStats>) {
     let r = common::renderer();
-    let mut gpu = r.upload(&scene, scene.desc.render.ldt_size).unwrap();
-    assert_eq!(gpu.cull_relative(), f);
-    let frame = FrameSettings::from_desc(&scene.desc);
-    let culled = r.render_image(&gpu, &frame, &out()).unwrap().illuminance;
-    let stats = gpu.cluster_stats();
-    assert!(
-        stats.enabled && stats.dense == 0 && stats.overflowed == 0,
-        "{stats:?}"
-    );
-    gpu.set_cull_lux(&r, 0.0).unwrap();
-    let all = r.render_image(&gpu, &frame, &out()).unwrap().illuminance;
-    let mut worst = 0.0f64;
-    for (k, (c, a)) in culled.pixels.iter().zip(&all.pixels).enumerate() {
-        for ch in 0..3 {
-            let (c, a) = (f64::from(c[ch]), f64::from(a[ch]));
-            worst = worst.max(a - c);
-            let allowed = DEFAULT_CULL_LUX + f * a + (c.abs() + a.abs()) / 2048.0;
-            assert!(
-                (c - a).abs() <= allowed,
-                "pixel ({}, {}) channel {ch}: culled {c} lx, unculled {a} lx",
-                k as u32 % culled.width,
-                k as u32 / culled.width
-            );
+    let mut gpu = r.upload(scene, scene.desc.render.ldt_size).unwrap();
+    let f = scene.desc.render.tolerance;
+    let cull = scene.desc.render.cull_lux;
+    assert!(f > 0.0 && cull > 0.0);
+    let mut share = 0.0f64;
+    let mut stats = Vec::new();
+    for (v, camera) in views.iter().enumerate() {
+        let frame = FrameSettings {
+            camera: *camera,
+            ..FrameSettings::from_desc(&scene.desc)
+        };
+        gpu.set_cull_lux(&r, cull).unwrap();
+        let cut = r.render_image(&gpu, &frame, &out()).unwrap().illuminance;
+        stats.push(gpu.cluster_stats());
+        gpu.set_cull_lux(&r, 0.0).unwrap();
+        let all = r.render_image(&gpu, &frame, &out()).unwrap().illuminance;
+        let mut lit = 0;
+        for (k, (c, a)) in cut.pixels.iter().zip(&all.pixels).enumerate() {
+            lit += usize::from(a[1] > 1.0);
+            for ch in 0..3 {
+                let (c, a) = (f64::from(c[ch]), f64::from(a[ch]));
+                let allowed = cull + f * a + (c.abs() + a.abs()) / 2048.0;
+                share = share.max((c - a).abs() / allowed);
+                assert!(
+                    (c - a).abs() <= allowed,
+                    "view {v}, pixel ({}, {}) channel {ch}: cut {c} lx, exact {a} lx",
+                    k as u32 % cut.width,
+                    k as u32 / cut.width
+                );
+            }
         }
+        assert!(lit > cut.pixels.len() / 3, "view {v}: {lit} lit pixels");
+    }
+    (share, stats)
+}
+
+#[test]
+fn the_office_floor_cut_through_the_light_tree_is_within_2_percent_plus_cull_lux_at_three_views() {
+    let mut scene = office();
+    assert_eq!(scene.desc.render.tolerance, DEFAULT_TOLERANCE);
+    assert_eq!(DEFAULT_TOLERANCE, 0.02, "the issue's decision");
+    // Shadows on, the representatives' maps standing for their nodes (small maps: the test
+    // is about the lights, not the maps' detail).
+    scene.desc.render.shadows = true;
+    scene.desc.render.shadow_map_size = 64;
+    let n = scene.lights.len();
+    let (share, stats) = assert_cut_within_tolerance(&scene, &views(&scene));
+    // The cuts merge: a cluster shades fewer entries than the 400 lights.
+    for s in &stats {
+        assert!(s.enabled && s.tolerance == 0.02, "{s:?}");
+        assert!(s.mean_lights < 0.9 * n as f64, "{s:?}");
+    }
+    // The bounds are a cluster's (nearest distance, cos ε ≤ 1, visibility ≤ 1), so the real
+    // error is a small share of what they allow; but the merging is seen, beyond the
+    // half-float rounding, somewhere.
+    assert!(
+        share > 0.01,
+        "nothing merged: {share} of the tolerance at most"
+    );
+}
+
+/// A floor of the office's extent under `n` copies of its downlight on a grid 2.98 m up.
+fn grid_floor(n: usize) -> Scene {
+    let mut scene = office();
+    let template = scene.lights[0].clone();
+    let (cols, rows) = (64, n / 64);
+    scene.lights = (0..n)
+        .map(|k| Light {
+            name: format!("grid-{k}"),
+            position: [
+                -19.7 + 39.4 * ((k % cols) as f64 + 0.5) / cols as f64,
+                2.98,
+                -12.2 + 24.4 * ((k / cols) as f64 + 0.5) / rows as f64,
+            ],
+            ..template.clone()
+        })
+        .collect();
+    scene
+}
+
+#[test]
+fn a_floor_of_2048_downlights_cut_through_the_light_tree_is_within_2_percent_plus_cull_lux() {
+    let mut scene = grid_floor(2048);
+    // Without shadows: 2,048 shadow atlases are another test's (and the benchmark's) work.
+    scene.desc.render.shadows = false;
+    let (share, stats) = assert_cut_within_tolerance(&scene, &views(&scene));
+    for s in &stats {
+        assert!(s.enabled && s.mean_lights < 0.9 * 2048.0, "{s:?}");
     }
     assert!(
-        worst > DEFAULT_CULL_LUX,
-        "the tolerance went unused: {worst} lx at most"
+        share > 0.01,
+        "nothing merged: {share} of the tolerance at most"
     );
-    assert!(
-        gpu.set_cull_relative(&r, 0.5).is_err(),
-        "0.5 is out of range"
-    );
+}
+
+#[test]
+fn the_old_relative_key_is_gone_and_a_tolerance_out_of_range_is_refused() {
+    let scene = downlight_floor();
+    let r = common::renderer();
+    let mut gpu = r.upload(&scene, scene.desc.render.ldt_size).unwrap();
+    assert_eq!(gpu.tolerance(), 0.0);
+    assert!(gpu.set_tolerance(&r, 0.5).is_err(), "0.5 is out of range");
+    assert!(gpu.set_tolerance(&r, 0.02).is_ok());
+    assert_eq!(gpu.tolerance(), 0.02);
 }

@@ -25,7 +25,7 @@
 //! shadow_map_size = 1024        # texels per cube face of the strongest lights (a power of two)
 //! shadow_budget_mb = 512        # the shadow atlas; the weakest lights' faces halve to fit, to 64²
 //! cull_lux = 0.1                # clustered lights: what they may leave out, lux (0 = off)
-//! cull_relative = 0.0           # and a fraction of each point's lux on top (0 = exact to cull_lux)
+//! tolerance = 0.02              # and a fraction of each pixel's lux on top: far lights merged (0 = exact)
 //! indirect = true               # interreflections (front ends compute them; see [indirect])
 //!
 //! [indirect]                    # optional, every key optional
@@ -106,12 +106,13 @@ pub const DEFAULT_SHADOW_BUDGET_MB: u32 = 512;
 /// fragment leaves out add less than this together (a thousandth of a 100 lx corridor), so the
 /// picture and the lux equal the unculled ones within it. 0 turns clustering off.
 pub const DEFAULT_CULL_LUX: f64 = 0.1;
-/// Default relative part of the clustered lists' tolerance: 0, so the lists are exact to
-/// [`DEFAULT_CULL_LUX`]. A fraction f > 0 lets a fragment stop shading once the lights left
-/// in its cluster's list could add less than f of what it has gathered: the lux then differ
-/// from the unculled frame's by less than `cull_lux` + f × E. A live preview of a building
-/// (hundreds of lights, each adding a little everywhere) wants 0.02 to 0.05.
-pub const DEFAULT_CULL_RELATIVE: f64 = 0.0;
+/// Default relative tolerance of the picture: each pixel's illuminance may differ from the
+/// exact sum of all lights by at most this fraction of itself plus [`DEFAULT_CULL_LUX`] (2 %,
+/// below the eye's contrast threshold, the one Lightcuts uses). Far lights are then merged in
+/// a light tree, a group shaded as one of its lights carrying the group's intensity, so a
+/// building of thousands of lights draws live. 0 = exact to `cull_lux`. `gonio calc` and the
+/// viewer's grids never use it.
+pub const DEFAULT_TOLERANCE: f64 = 0.02;
 
 /// How the exposure of the tone-mapped image is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,9 +213,10 @@ pub struct RenderSettings {
     /// The clustered light lists' threshold, lux: the lights a fragment leaves out add less
     /// than this at it (see [`DEFAULT_CULL_LUX`]); 0 = every fragment shades every light.
     pub cull_lux: f64,
-    /// The relative part of the lists' tolerance (see [`DEFAULT_CULL_RELATIVE`]): a fragment
-    /// may leave out less than `cull_lux` + this × its illuminance; 0 = exact to `cull_lux`.
-    pub cull_relative: f64,
+    /// The relative part of the picture's tolerance (see [`DEFAULT_TOLERANCE`]): a pixel's
+    /// illuminance is within `cull_lux` + this × itself of the exact sum; 0 = exact to
+    /// `cull_lux`.
+    pub tolerance: f64,
     /// Whether front ends add interreflections (computed by gonio-radiosity, handed to the
     /// renderer as data); the renderer itself draws direct light only unless given them.
     pub indirect: bool,
@@ -253,7 +255,7 @@ impl Default for RenderSettings {
             shadow_map_size: DEFAULT_SHADOW_MAP_SIZE,
             shadow_budget_mb: DEFAULT_SHADOW_BUDGET_MB,
             cull_lux: DEFAULT_CULL_LUX,
-            cull_relative: DEFAULT_CULL_RELATIVE,
+            tolerance: DEFAULT_TOLERANCE,
             indirect: true,
         }
     }

@@ -61,7 +61,9 @@ struct RawRender {
     shadow_map_size: Option<Spanned<i64>>,
     shadow_budget_mb: Option<Spanned<i64>>,
     cull_lux: Option<Spanned<f64>>,
-    cull_relative: Option<Spanned<f64>>,
+    /// Folded into `tolerance`: refused with a message naming it.
+    cull_relative: Option<Spanned<toml::Value>>,
+    tolerance: Option<Spanned<f64>>,
     indirect: Option<bool>,
 }
 
@@ -220,12 +222,20 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneDesc, Error> {
                 "an illuminance in lux, 0..=1000000 (0 = every light everywhere)",
             )?;
         }
-        if let Some(f) = &r.cull_relative {
-            render.cull_relative = cx.number(
-                f,
+        if let Some(old) = &r.cull_relative {
+            return Err(cx.err(
+                old.span().start,
                 "render.cull_relative",
+                "is now `tolerance` (a fraction of each pixel's illuminance, 0 ≤ f < 0.5; \
+                 the light tree merges far lights rather than skipping them)",
+            ));
+        }
+        if let Some(f) = &r.tolerance {
+            render.tolerance = cx.number(
+                f,
+                "render.tolerance",
                 |x| (0.0..0.5).contains(&x),
-                "a fraction of each point's illuminance, 0 ≤ f < 0.5 (0 = exact to cull_lux)",
+                "a fraction of each pixel's illuminance, 0 ≤ f < 0.5 (0 = exact to cull_lux)",
             )?;
         }
         if let Some(on) = r.indirect {

@@ -62,16 +62,22 @@ fn a_full_scene_parses_with_normalised_frames() {
     let cam = "[camera]\nposition = [0, 1, 2]\nlook_at = [0, 0, 0]\n";
     let set = parse_scene(&format!("{cam}[render]\ncull_lux = 0\n"), "c.toml").unwrap();
     assert_eq!(set.render.cull_lux, 0.0, "0 turns clustering off");
-    assert_eq!(
-        s.render.cull_relative, 0.0,
-        "exact to cull_lux unless asked"
-    );
-    let rel = parse_scene(&format!("{cam}[render]\ncull_relative = 0.05\n"), "r.toml").unwrap();
-    assert_eq!(rel.render.cull_relative, 0.05);
-    let bad = parse_scene(&format!("{cam}[render]\ncull_relative = 0.5\n"), "b.toml");
+    assert_eq!(s.render.tolerance, 0.02, "the issue's 2 % unless asked");
+    let exact = parse_scene(&format!("{cam}[render]\ntolerance = 0\n"), "t.toml").unwrap();
+    assert_eq!(exact.render.tolerance, 0.0);
+    let bad = parse_scene(&format!("{cam}[render]\ntolerance = 0.5\n"), "b.toml");
     let msg = bad.unwrap_err().to_string();
     assert!(
-        msg.contains("render.cull_relative") && msg.contains("b.toml:5"),
+        msg.contains("render.tolerance") && msg.contains("b.toml:5"),
+        "{msg}"
+    );
+    // The old key is refused, naming the new one.
+    let old = parse_scene(&format!("{cam}[render]\ncull_relative = 0.05\n"), "o.toml");
+    let msg = old.unwrap_err().to_string();
+    assert!(
+        msg.contains("render.cull_relative")
+            && msg.contains("`tolerance`")
+            && msg.contains("o.toml:5"),
         "{msg}"
     );
     assert_eq!(s.render.shading, Shading::Point);

@@ -152,7 +152,7 @@ impl App {
         let fast = self.model.look.fast;
         if fast != self.gpu_fast {
             let f = if fast { self.model.fast_fraction } else { 0.0 };
-            g.gpu.set_cull_relative(&g.renderer, f)?;
+            g.gpu.set_tolerance(&g.renderer, f)?;
             self.gpu_fast = fast;
             self.need_3d = true;
         }

@@ -186,7 +186,7 @@ struct App {
     indirect_map: Option<gonio_render::IndirectMap>,
     /// Whether the GPU holds `indirect_values` (else zeros).
     gpu_indirect: bool,
-    /// Whether the GPU's lists take the "fast" relative tolerance (else exact to cull_lux).
+    /// Whether the GPU's lists are cuts at the switch's tolerance (else exact to cull_lux).
     gpu_fast: bool,
     /// The catalogue's search thread (`--catalogue` only).
     catalogue: Option<CatalogueWorker>,
@@ -335,9 +335,9 @@ pub fn run(launch: Launch, options: Options) -> Result<Report, Error> {
             false_colour: options.false_colour,
             shadows: r.shadows && !options.no_shadows,
             indirect: indirect.is_some() && !options.no_indirect,
-            fast: r.cull_relative > 0.0,
+            fast: r.tolerance > 0.0,
         },
-        fast_fraction: crate::ui::fast_fraction(r.cull_relative),
+        fast_fraction: crate::ui::fast_fraction(r.tolerance),
         ev100: 0.0,
         scale: None,
         adapter: String::new(),

@@ -93,7 +93,7 @@ impl App {
         gpu.set_lights(&renderer, &gpu_lights(&self.model))?;
         self.gpu_shadows = self.model.look.shadows;
         let fast = self.model.look.fast;
-        gpu.set_cull_relative(&renderer, if fast { self.model.fast_fraction } else { 0.0 })?;
+        gpu.set_tolerance(&renderer, if fast { self.model.fast_fraction } else { 0.0 })?;
         self.gpu_fast = fast;
         if let Some(map) = &self.indirect_map {
             gpu.set_indirect_map(&renderer, map)?;

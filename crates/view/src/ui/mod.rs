@@ -44,19 +44,19 @@ pub struct Look {
     pub shadows: bool,
     /// Interreflections (when the scene has them prepared).
     pub indirect: bool,
-    /// A faster frame for a building of many luminaires: each pixel may also leave out the
-    /// fraction [`fast_fraction`] of its own lux (`[render] cull_relative`).
+    /// Far lights merged in the light tree, each pixel within [`fast_fraction`] of its own lux
+    /// (`[render] tolerance`): a live frame of a building; off, exact to `cull_lux`.
     pub fast: bool,
 }
 
-/// The relative tolerance the viewer's "fast" switch turns on: the scene's `[render]
-/// cull_relative` where it sets one, else 5 % (what a live look at a building can spare; the
-/// numbers one signs off come from `gonio calc`, which is exact).
-pub fn fast_fraction(scene_cull_relative: f64) -> f64 {
-    if scene_cull_relative > 0.0 {
-        scene_cull_relative
+/// The relative tolerance the viewer's "merge far lights" switch turns on: the scene's
+/// `[render] tolerance` where it sets one, else the default 2 % (below the eye's contrast
+/// threshold; the numbers one signs off come from `gonio calc`, which is exact).
+pub fn fast_fraction(scene_tolerance: f64) -> f64 {
+    if scene_tolerance > 0.0 {
+        scene_tolerance
     } else {
-        0.05
+        gonio_render::DEFAULT_TOLERANCE
     }
 }
 
@@ -318,12 +318,12 @@ pub fn draw(ui: &mut egui::Ui, m: &mut Model) -> UiOutput {
 mod tests {
     use super::*;
 
-    /// The "fast" switch keeps a scene's own relative tolerance and gives 5 % to a scene that
-    /// sets none (the scene-file guide's suggestion for a building).
+    /// The "merge far lights" switch keeps a scene's own tolerance and gives the 2 % to
+    /// a scene that asks for exact lists (tolerance 0).
     #[test]
-    fn the_fast_switch_takes_the_scenes_tolerance_or_five_percent() {
-        assert_eq!(fast_fraction(0.0), 0.05);
-        assert_eq!(fast_fraction(0.02), 0.02);
+    fn the_merge_switch_takes_the_scenes_tolerance_or_two_percent() {
+        assert_eq!(fast_fraction(0.0), 0.02);
+        assert_eq!(fast_fraction(0.05), 0.05);
     }
 
     #[test]

@@ -100,12 +100,15 @@ pub(super) fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
     if m.indirect_available && m.look.indirect && !m.indirect_note.is_empty() {
         ui.label(&m.indirect_note);
     }
-    ui.checkbox(&mut m.look.fast, "fast with many lights")
-        .on_hover_text(format!(
-            "each pixel may skip up to {:.0} % of its lux (cull_relative) for a faster frame; \
-             gonio calc stays exact",
-            100.0 * m.fast_fraction
-        ));
+    ui.checkbox(
+        &mut m.look.fast,
+        format!("merge far lights (within {:.0} %)", 100.0 * m.fast_fraction),
+    )
+    .on_hover_text(
+        "far lights are shaded in groups (a light tree), each pixel within this share of its \
+         lux plus cull_lux ([render] tolerance): a live frame of a building; off, every light \
+         exactly; gonio calc stays exact",
+    );
     ui.checkbox(&mut m.look.false_colour, "false-colour lux");
     if m.look.false_colour
         && let Some(s) = &m.scale

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{Result, ensure};
-use gonio_render::{FrameSettings, GpuScene, Scene, Shading};
+use gonio_render::{Exposure, FrameSettings, GpuScene, OutputSettings, Scene, Shading, ToneCurve};
 use serde::{Deserialize, Serialize};
 
 use super::super::harness::gpu::Span;
@@ -13,7 +13,7 @@ use super::super::harness::markdown::Align::{Left as L, Right as R};
 use super::super::harness::markdown::{Table, f2, ms_fps};
 use super::super::harness::scene::light_grid;
 use super::super::harness::{Bench, Gpu, median};
-use super::{GOALS, OFFICE, Sizes};
+use super::{GOAL_TOLERANCE, GOALS, OFFICE, Sizes};
 
 /// One lighting of the floor: shadows on, timed cached, first frame and one light moved; or
 /// the renderer's refusal.
@@ -45,12 +45,32 @@ pub struct LightsRow {
     pub moved_light_ms: f64,
     /// Faces that frame rendered.
     pub moved_light_faces: usize,
+    /// The relative tolerance (0: lists exact to `cull_lux`).
+    #[serde(default)]
+    pub tolerance: f64,
+    /// With a tolerance: the illuminance's error against the exact frame (every light at
+    /// every pixel), see [`FrameError`].
+    #[serde(default)]
+    pub error: Option<FrameError>,
+}
+
+/// A frame's illuminance against the exact one's, over the pixels that hold geometry and at
+/// least 1 lx exactly: |ΔE| / E.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FrameError {
+    /// 99th percentile of |ΔE| / E, %.
+    pub p99_pct: f64,
+    /// Largest |ΔE| / E, %.
+    pub max_pct: f64,
+    /// Largest |ΔE| / (f E + cull_lux) over every pixel (the half-float rounding of both
+    /// allowed for): at most 1 is within the tolerance.
+    pub max_share: f64,
 }
 
 /// The layout name of the grid rows at relative tolerance `f`: `"grid"` when exact.
 fn grid_layout(f: f64) -> String {
     if f > 0.0 {
-        format!("grid, cull_relative {f}")
+        format!("grid, tolerance {f}")
     } else {
         "grid".into()
     }
@@ -59,11 +79,11 @@ fn grid_layout(f: f64) -> String {
 /// The rows: the grid lightings at each relative tolerance, then the committed luminaires.
 pub(super) fn rows(b: &mut Bench, office: &Scene, sizes: &Sizes) -> Result<Vec<LightsRow>> {
     let mut lightings: Vec<(String, Scene)> = Vec::new();
-    for f in std::iter::once(0.0).chain(sizes.relative.iter().copied()) {
+    for f in std::iter::once(0.0).chain(sizes.tolerances.iter().copied()) {
         for &n in &sizes.counts {
             let mut s = office.clone();
             s.lights = light_grid(office, n);
-            s.desc.render.cull_relative = f;
+            s.desc.render.tolerance = f;
             lightings.push((grid_layout(f), s));
         }
     }
@@ -122,6 +142,8 @@ fn lighting(
         first_frame_faces: 0,
         moved_light_ms: 0.0,
         moved_light_faces: 0,
+        tolerance: scene.desc.render.tolerance,
+        error: None,
     };
     // Only the upload is allowed to refuse: a failing frame is a failed run.
     let mut uploaded = match gpu.renderer.upload(scene, scene.desc.render.ldt_size) {
@@ -160,7 +182,59 @@ fn lighting(
         &target,
         sizes.move_frames,
     )?;
+    if row.tolerance > 0.0 {
+        row.error = Some(error(gpu, scene, &mut uploaded, &frame, (width, height))?);
+    }
     Ok(row)
+}
+
+/// The illuminance of `scene`'s frame at its tolerance against the exact frame (`cull_lux` 0:
+/// every light at every pixel).
+fn error(
+    gpu: &Gpu,
+    scene: &Scene,
+    uploaded: &mut GpuScene,
+    frame: &FrameSettings,
+    (width, height): (u32, u32),
+) -> Result<FrameError> {
+    let out = OutputSettings {
+        width,
+        height,
+        exposure: Exposure::Ev100(0.0),
+        tone_curve: ToneCurve::Aces,
+        false_colour: None,
+    };
+    let r = &gpu.renderer;
+    let cut = r.render_image(uploaded, frame, &out)?.illuminance;
+    let cull = uploaded.cull_lux();
+    uploaded.set_cull_lux(r, 0.0)?;
+    let exact = r.render_image(uploaded, frame, &out)?.illuminance;
+    uploaded.set_cull_lux(r, cull)?;
+    let f = scene.desc.render.tolerance;
+    let (mut rel, mut share) = (Vec::new(), 0.0f64);
+    for (c, e) in cut.pixels.iter().zip(&exact.pixels) {
+        if e[3] == 0.0 {
+            continue;
+        }
+        for ch in 0..3 {
+            let (c, e) = (f64::from(c[ch]), f64::from(e[ch]));
+            let d = (c - e).abs();
+            share = share.max(d / (f * e + cull + (c.abs() + e.abs()) / 2048.0));
+            if e >= 1.0 {
+                rel.push(100.0 * d / e);
+            }
+        }
+    }
+    rel.sort_by(f64::total_cmp);
+    let at = |q: f64| {
+        rel.get(((rel.len() as f64 - 1.0) * q).round() as usize)
+            .copied()
+    };
+    Ok(FrameError {
+        p99_pct: at(0.99).unwrap_or(0.0),
+        max_pct: rel.last().copied().unwrap_or(0.0),
+        max_share: share,
+    })
 }
 
 /// Frames after light 0 moved by 1 cm (back and forth, so each is a move): median ms and the
@@ -204,9 +278,13 @@ pub(super) fn markdown(s: &mut String, rows: &[LightsRow]) {
          with copies of its downlight on a grid under the ceiling, \"office\" with its own 400 \
          luminaires. Cached: median of frames that render no shadow face; first frame: every face \
          rendered; one light moved: 1 cm before each frame. Ratio: cached frame ÷ the cached frame \
-         of the first row of the same layout. Goals (issue 25): 512 lights ≤ 3×, 2,048 ≤ 6×, \
-         with lists exact to `cull_lux` (\"grid\"); the \"cull_relative f\" rows let a \
-         fragment leave out up to f of its lux as well (not what the goals ask).\n"
+         of the first row of the same layout. \"grid\" rows have lists exact to `cull_lux` \
+         (tolerance 0); \"tolerance f\" rows shade cuts through the light tree, each pixel \
+         within f of its lux + `cull_lux` of the exact sum. Goals (issues 25 and 33): 512 lights \
+         ≤ 3×, 2,048 ≤ 6× at tolerance {GOAL_TOLERANCE}. Error: that frame's illuminance \
+         against the exact one (every light at every pixel), |ΔE| / E over the pixels of at \
+         least 1 lx, 99th percentile and largest, and the largest |ΔE| / (f E + `cull_lux`) \
+         (≤ 1: within the tolerance).\n"
     );
     let base = |layout: &str| {
         rows.iter()
@@ -225,12 +303,17 @@ pub(super) fn markdown(s: &mut String, rows: &[LightsRow]) {
             ("faces (first)", R),
             ("one light moved", R),
             ("faces (moved)", R),
+            ("error p99", R),
+            ("error max", R),
+            ("of allowance", R),
         ],
     );
     for x in rows {
         let goal = GOALS
             .iter()
-            .find(|(n, _)| *n == x.lights && x.layout.starts_with("grid"))
+            .find(|(n, _)| {
+                *n == x.lights && x.layout.starts_with("grid") && x.tolerance == GOAL_TOLERANCE
+            })
             .map(|&(_, g)| g);
         let ratio = base(&x.layout)
             .filter(|_| x.refused.is_none())
@@ -252,6 +335,9 @@ pub(super) fn markdown(s: &mut String, rows: &[LightsRow]) {
                 &"",
                 &"",
                 &"",
+                &"",
+                &"",
+                &"",
             ]),
             None => t.row(&[
                 &x.lights,
@@ -264,6 +350,12 @@ pub(super) fn markdown(s: &mut String, rows: &[LightsRow]) {
                 &x.first_frame_faces,
                 &format!("{:.1} ms", x.moved_light_ms),
                 &x.moved_light_faces,
+                &x.error
+                    .map_or(String::new(), |e| format!("{:.2} %", e.p99_pct)),
+                &x.error
+                    .map_or(String::new(), |e| format!("{:.2} %", e.max_pct)),
+                &x.error
+                    .map_or(String::new(), |e| format!("{:.2}", e.max_share)),
             ]),
         }
     }

@@ -57,8 +57,11 @@ use work_plane::OfficeCalc;
 /// The committed office, relative to the workspace root.
 const OFFICE: &str = "fixtures/scenes/office/office.toml";
 
-/// The goals of issue 25: (lights, most frame time as a multiple of the 8-light frame).
+/// The goals of issues 25 and 33: (lights, most frame time as a multiple of the 8-light
+/// frame), at tolerance [`GOAL_TOLERANCE`].
 const GOALS: [(usize, f64); 2] = [(512, 3.0), (2048, 6.0)];
+/// The relative tolerance the goals are for (issue 33's decision).
+const GOAL_TOLERANCE: f64 = 0.02;
 
 /// The sizes of this run.
 struct Sizes {
@@ -76,8 +79,9 @@ struct Sizes {
     calc_one_grid: bool,
     /// Shadow-map face side instead of the scene's (the smoke run's tiny maps).
     map_size: Option<u32>,
-    /// Relative tolerances (`[render] cull_relative`) the grid rows are also timed at.
-    relative: Vec<f64>,
+    /// Relative tolerances (`[render] tolerance`, light-tree cuts) the grid rows are also
+    /// timed at, beside the exact lists (tolerance 0).
+    tolerances: Vec<f64>,
     /// Spacing of the oracle's points on the floor and the desk-top plane, metres.
     oracle_spacing: f64,
     /// The far-field estimate's runs: (lights, near reach in metres), its grid spacing and the
@@ -96,7 +100,7 @@ impl Sizes {
                 calc_runs: 1,
                 calc_one_grid: true,
                 map_size: Some(32),
-                relative: vec![0.05],
+                tolerances: vec![0.02],
                 oracle_spacing: 8.0,
                 far_field: (vec![(32, 3.0)], 1.0, 2.0),
             }
@@ -109,7 +113,7 @@ impl Sizes {
                 calc_runs: 3,
                 calc_one_grid: false,
                 map_size: None,
-                relative: vec![0.02, 0.05],
+                tolerances: vec![0.02],
                 oracle_spacing: 1.0,
                 // The reaches that leave about the goals' 24 and 48 lights per point.
                 far_field: (vec![(512, 3.5), (2048, 3.0)], 0.125, 10.0),

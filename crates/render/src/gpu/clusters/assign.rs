@@ -1,19 +1,22 @@
 //! The light lists of every cluster: which lights each cluster keeps so that those it leaves
-//! out add less than the threshold together, made on all CPU threads.
+//! out add less than the threshold together, or, with a relative tolerance, the cut through
+//! the light tree each cluster shades; made on all CPU threads.
 
 use super::grid::{Grid, distance2};
 use super::reach::Reach;
+use super::tree::LightTree;
 use super::{ALL_LIGHTS, CLUSTER_COUNT, CLUSTER_DIMS};
 
 /// The light lists of every cluster.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub(crate) struct Assignment {
     /// Per cluster (index (slice · tiles up + tile y) · tiles across + tile x): the offset of
-    /// its list in `indices` and its length, or [`ALL_LIGHTS`].
-    pub ranges: Vec<[u32; 2]>,
+    /// its list in `indices`, its length (or [`ALL_LIGHTS`]), the bits of the f32 error bound
+    /// of its merged entries (0 for exact lists) and a word of padding.
+    pub ranges: Vec<[u32; 4]>,
     /// The lists, one after another: each in ascending light order, or, with a relative
-    /// tolerance, brightest bound first with each light index followed by the bits of the f32
-    /// sum of the bounds from it to the end of its list (two words per light).
+    /// tolerance, cut entries in ascending order of their representative, each light index
+    /// followed by the bits of its f32 scale (two words per entry).
     pub indices: Vec<u32>,
     /// Clusters that shade every light because their list did not fit.
     pub overflowed: usize,
@@ -21,15 +24,29 @@ pub(crate) struct Assignment {
     pub dense: usize,
 }
 
+/// How the lists are made.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Mode<'a> {
+    /// Exact to the threshold: lights kept or left out.
+    Exact,
+    /// Cuts through `tree` at relative tolerance `.1` (see [`LightTree::cut`]).
+    Tree(&'a LightTree, f64),
+}
+
+/// A cluster's list (its words) and the bits of its merged entries' error bound, or `None`
+/// for every light.
+type List = Option<(Vec<u32>, u32)>;
+
 /// The light lists of `grid`'s clusters for `lights`, leaving out of each cluster lights whose
-/// bounds add up to less than `cull_lux` (> 0), in at most `capacity` words; `relative`: the
-/// lists of a relative tolerance (brightest first, with their sums; see the module doc). The
+/// bounds add up to less than `cull_lux` (> 0), in at most `capacity` words; with
+/// [`Mode::Tree`], cuts whose dropped nodes add less than half `cull_lux` and whose merged
+/// nodes err by at most the tolerance's share plus the other half (see the module doc). The
 /// depth slices are shared among the CPU's threads; their lists are joined in cluster order.
 pub(crate) fn assign(
     grid: &Grid,
     lights: &[Reach],
     cull_lux: f64,
-    relative: bool,
+    mode: Mode<'_>,
     capacity: usize,
 ) -> Assignment {
     let [nx, ny, nz] = CLUSTER_DIMS;
@@ -37,21 +54,21 @@ pub(crate) fn assign(
     // Below this, a light's bound is taken from its peak without finding its angle: all such
     // lights together stay below a quarter of the threshold.
     let faint = cull_lux / (4.0 * lights.len().max(1) as f64);
-    let slice_lists = |iz: u32| -> Vec<Option<Vec<u32>>> {
+    let slice_lists = |iz: u32| -> Vec<List> {
         let (mut keep, mut left_out) = (Vec::new(), Vec::new());
         let mut lists = Vec::with_capacity(per_slice);
         for iy in 0..ny {
             for ix in 0..nx {
                 let c = [ix, iy, iz];
-                lists.push(cluster_list(
-                    grid,
-                    lights,
-                    (cull_lux, relative),
-                    faint,
-                    c,
-                    &mut keep,
-                    &mut left_out,
-                ));
+                lists.push(match mode {
+                    Mode::Exact => {
+                        cluster_list(grid, lights, cull_lux, faint, c, &mut keep, &mut left_out)
+                            .map(|l| (l, 0))
+                    }
+                    Mode::Tree(tree, tolerance) => {
+                        cluster_cut(grid, tree, (tolerance, cull_lux), lights.len(), c)
+                    }
+                });
             }
         }
         lists
@@ -59,7 +76,7 @@ pub(crate) fn assign(
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, nz as usize);
-    let mut slices: Vec<Vec<Option<Vec<u32>>>> = vec![Vec::new(); nz as usize];
+    let mut slices: Vec<Vec<List>> = vec![Vec::new(); nz as usize];
     if threads == 1 {
         for (iz, slice) in slices.iter_mut().enumerate() {
             *slice = slice_lists(iz as u32);
@@ -89,7 +106,10 @@ pub(crate) fn assign(
         ranges: Vec::with_capacity(CLUSTER_COUNT),
         ..Default::default()
     };
-    let stride = if relative { 2 } else { 1 };
+    let stride = match mode {
+        Mode::Exact => 1,
+        Mode::Tree(..) => 2,
+    };
     for slice in slices {
         let slice = if slice.len() == per_slice {
             slice
@@ -100,16 +120,16 @@ pub(crate) fn assign(
             let offset = out.indices.len();
             match list {
                 None => {
-                    out.ranges.push([0, ALL_LIGHTS]);
+                    out.ranges.push([0, ALL_LIGHTS, 0, 0]);
                     out.dense += 1;
                 }
-                Some(keep) if offset + keep.len() > capacity => {
-                    out.ranges.push([0, ALL_LIGHTS]);
+                Some((keep, _)) if offset + keep.len() > capacity => {
+                    out.ranges.push([0, ALL_LIGHTS, 0, 0]);
                     out.overflowed += 1;
                 }
-                Some(keep) => {
+                Some((keep, err)) => {
                     out.ranges
-                        .push([offset as u32, (keep.len() / stride) as u32]);
+                        .push([offset as u32, (keep.len() / stride) as u32, err, 0]);
                     out.indices.extend_from_slice(&keep);
                 }
             }
@@ -118,16 +138,61 @@ pub(crate) fn assign(
     out
 }
 
+/// The cut of cluster `[ix, iy, iz]` of `grid` through `tree` at relative `tolerance` over
+/// `n` lights (empty where the cluster holds no geometry): its entries in ascending order of
+/// their representative, each the light's index and its scale's bits, with the bits of the
+/// merged entries' summed bound rounded up; the faintest entries left out while they add less
+/// than half `cull_lux`. `None` (every light) when the cut would hold at least 7/8 of the
+/// lights.
+fn cluster_cut(
+    grid: &Grid,
+    tree: &LightTree,
+    (tolerance, cull_lux): (f64, f64),
+    n: usize,
+    [ix, iy, iz]: [u32; 3],
+) -> List {
+    let Some(aabb) = grid.occupied_box(ix, iy, iz) else {
+        return Some((Vec::new(), 0));
+    };
+    // 7/8 of the lights, less one: a cut that long is no cheaper than every light.
+    let most = (n * 7).div_ceil(8).saturating_sub(1);
+    let mut cut = tree.cut(aabb, (tolerance, cull_lux * 0.5), most)?;
+    let entries = &mut cut.entries;
+    entries.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+    let mut dropped = 0.0;
+    let skip = entries
+        .iter()
+        .take_while(|e| {
+            dropped += e.1;
+            dropped < cull_lux * 0.5 * (1.0 - 1e-9)
+        })
+        .count();
+    let keep = &mut entries[skip..];
+    let node = |n: u32| &tree.nodes[n as usize];
+    keep.sort_unstable_by_key(|e| node(e.0).rep);
+    let err: f64 = keep
+        .iter()
+        .filter(|e| node(e.0).children.is_some())
+        .map(|e| e.1)
+        .sum();
+    // Rounded up, so the f32 never says less than the f64 sum.
+    let e = err as f32;
+    let e = if f64::from(e) < err { e.next_up() } else { e };
+    let words = keep
+        .iter()
+        .flat_map(|e| [node(e.0).rep, node(e.0).scale.to_bits()])
+        .collect();
+    Some((words, e.to_bits()))
+}
+
 /// The list of cluster `[ix, iy, iz]` of `grid` in ascending light order (empty where it holds
 /// no geometry), or `None` when it would hold at least 7/8 of the lights: shading the few
 /// others too (they add what they add, exactly as unculled) is cheaper than reading an index
-/// per light. With `relative`, the list of a relative tolerance instead: brightest bound
-/// first, each index followed by its sum's bits, never `None`. `keep` and `left_out` are
-/// scratch space.
+/// per light. `keep` and `left_out` are scratch space.
 fn cluster_list(
     grid: &Grid,
     lights: &[Reach],
-    (cull_lux, relative): (f64, bool),
+    cull_lux: f64,
     faint: f64,
     [ix, iy, iz]: [u32; 3],
     keep: &mut Vec<(f64, u32)>,
@@ -170,20 +235,6 @@ fn cluster_list(
             sum -= b;
         }
     }
-    if relative {
-        keep.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        let mut words = vec![0; 2 * keep.len()];
-        let mut rest = 0.0f64;
-        for (k, &(b, i)) in keep.iter().enumerate().rev() {
-            rest += b;
-            words[2 * k] = i;
-            // Rounded up, so the f32 never says less than the f64 sum.
-            let r = rest as f32;
-            let r = if f64::from(r) < rest { r.next_up() } else { r };
-            words[2 * k + 1] = r.to_bits();
-        }
-        return Some(words);
-    }
     if !keep.is_empty() && keep.len() * 8 >= lights.len() * 7 {
         return None;
     }
@@ -194,6 +245,7 @@ fn cluster_list(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gpu::clusters::tree::LightTree;
     use crate::gpu::ldt_reach::{PROFILE_BINS, Profile};
     use glam::{DVec3, Mat4};
     use gonio_scene::Camera;
@@ -303,7 +355,7 @@ mod tests {
         let with_peaks = lights();
         let lights: Vec<Reach> = with_peaks.iter().map(|l| l.0).collect();
         let cull = 0.1;
-        let a = assign(&grid, &lights, cull, false, usize::MAX);
+        let a = assign(&grid, &lights, cull, Mode::Exact, usize::MAX);
         assert_eq!(a.ranges.len(), CLUSTER_COUNT);
         assert_eq!(a.overflowed, 0);
         let [nx, ny, nz] = CLUSTER_DIMS;
@@ -313,7 +365,8 @@ mod tests {
             for iy in 0..ny {
                 for ix in 0..nx {
                     let k = ((iz * ny + iy) * nx + ix) as usize;
-                    let [off, n] = a.ranges[k];
+                    let [off, n, err, _] = a.ranges[k];
+                    assert_eq!(err, 0, "exact lists err by nothing");
                     if n == ALL_LIGHTS {
                         // Every light: nothing left out.
                         listed_total += lights.len();
@@ -412,73 +465,128 @@ mod tests {
         assert!(!a.indices.contains(&4) && !a.indices.contains(&9));
     }
 
+    /// The lights of node `n` of `tree`.
+    fn members(tree: &LightTree, n: u32, out: &mut Vec<u32>) {
+        match tree.nodes[n as usize].children {
+            None => out.push(tree.nodes[n as usize].rep),
+            Some([a, b]) => {
+                members(tree, a, out);
+                members(tree, b, out);
+            }
+        }
+    }
+
     #[test]
-    fn relative_lists_hold_the_same_lights_brightest_first_with_sums_that_bound_their_rest() {
+    fn cuts_bound_at_sampled_points_what_their_merged_nodes_and_left_out_lights_can_add() {
         let (cam, w, h) = camera();
         let grid = Grid::new(cam.view_proj(w, h), floor_box()).unwrap();
         let with_peaks = lights();
-        let lights: Vec<Reach> = with_peaks.iter().map(|l| l.0).collect();
-        let exact = assign(&grid, &lights, 0.1, false, usize::MAX);
-        let rel = assign(&grid, &lights, 0.1, true, usize::MAX);
-        assert_eq!(rel.dense, 0, "never the every-light path for being dense");
-        let (scene_lo, scene_hi) = floor_box();
-        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
-        let mut checked = 0;
-        for (k, (&[off, n], &[eoff, en])) in rel.ranges.iter().zip(&exact.ranges).enumerate() {
-            assert_ne!(n, ALL_LIGHTS);
-            let words = &rel.indices[off as usize..(off + 2 * n) as usize];
-            let listed: Vec<u32> = words.iter().step_by(2).copied().collect();
-            let sums: Vec<f64> = words
-                .iter()
-                .skip(1)
-                .step_by(2)
-                .map(|b| f64::from(f32::from_bits(*b)))
-                .collect();
-            // The same lights as the exact list (all of them where that one is dense).
-            let mut sorted = listed.clone();
-            sorted.sort_unstable();
-            if en == ALL_LIGHTS {
-                assert!(8 * sorted.len() >= 7 * lights.len(), "cluster {k}");
-            } else {
-                let e = &exact.indices[eoff as usize..(eoff + en) as usize];
-                assert_eq!(sorted, e, "cluster {k}");
-            }
-            // Sums never grow along the list, and each is at least what the lights from there
-            // on can add at points of the cluster (the hand bound `most_lux`).
+        let reach: Vec<Reach> = with_peaks.iter().map(|l| l.0).collect();
+        let shape: Vec<i32> = (0..reach.len())
+            .map(|k| if k == 64 { 2 } else { (k % 3) as i32 })
+            .collect();
+        let c: Vec<f64> = with_peaks.iter().map(|l| l.1).collect();
+        let tree = LightTree::new(&reach, &shape, &vec![[1.0; 3]; reach.len()], &c);
+        // The tree: three kinds, each lit light in one leaf; a node's scale times its
+        // representative's candela is its lights' together, and they are of one kind.
+        assert_eq!(tree.roots.len(), 3);
+        let mut all = Vec::new();
+        for &r in &tree.roots {
+            members(&tree, r, &mut all);
+        }
+        all.sort_unstable();
+        let lit: Vec<u32> = (0..65u32).filter(|&i| c[i as usize] > 0.0).collect();
+        assert_eq!(all, lit);
+        let mut by_entry = std::collections::HashMap::new();
+        for (n, node) in tree.nodes.iter().enumerate() {
+            let mut m = Vec::new();
+            members(&tree, n as u32, &mut m);
+            let sum: f64 = m.iter().map(|&i| c[i as usize]).sum();
+            let rep = f64::from(node.scale) * c[node.rep as usize];
+            assert!((rep - sum).abs() <= 1e-6 * sum, "node {n}: {rep} vs {sum}");
+            assert!(m.contains(&node.rep));
             assert!(
-                sums.windows(2).all(|p| p[0] >= p[1]),
-                "cluster {k}: {sums:?}"
+                m.iter()
+                    .all(|&i| shape[i as usize] == shape[node.rep as usize])
             );
+            by_entry.insert((node.rep, node.scale.to_bits()), m);
+        }
+        let (tol, cull) = (0.02, 0.1);
+        let a = assign(&grid, &reach, cull, Mode::Tree(&tree, tol), usize::MAX);
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        let (mut checked, mut merged_clusters, mut entries) = (0, 0, 0);
+        for (k, &[off, n, err, _]) in a.ranges.iter().enumerate() {
+            if n == ALL_LIGHTS {
+                continue;
+            }
+            let words = &a.indices[off as usize..(off + 2 * n) as usize];
+            let err = f64::from(f32::from_bits(err));
+            entries += n as usize;
+            // Each entry one node, no light in two.
+            let nodes: Vec<(&Vec<u32>, u32, f64)> = words
+                .chunks_exact(2)
+                .map(|e| {
+                    (
+                        &by_entry[&(e[0], e[1])],
+                        e[0],
+                        f64::from(f32::from_bits(e[1])),
+                    )
+                })
+                .collect();
+            let mut covered: Vec<u32> = nodes.iter().flat_map(|e| e.0.iter().copied()).collect();
+            covered.sort_unstable();
+            assert!(covered.windows(2).all(|p| p[0] < p[1]), "cluster {k}");
+            if nodes.iter().any(|e| e.0.len() > 1) {
+                merged_clusters += 1;
+            }
             let (iz, rest) = (k as u32 / (CLUSTER_DIMS[0] * CLUSTER_DIMS[1]), k as u32);
             let (iy, ix) = (
                 (rest / CLUSTER_DIMS[0]) % CLUSTER_DIMS[1],
                 rest % CLUSTER_DIMS[0],
             );
-            let (lo, hi) = grid.cluster_box(ix, iy, iz);
-            let (lo, hi) = (lo.max(scene_lo), hi.min(scene_hi));
-            if listed.is_empty() || !lo.cmple(hi).all() {
+            let Some((lo, hi)) = grid.occupied_box(ix, iy, iz) else {
+                assert_eq!(n, 0, "cluster {k} holds no geometry");
                 continue;
-            }
-            for _ in 0..4 {
+            };
+            for _ in 0..6 {
                 let t = DVec3::new(rng.next(), rng.next(), rng.next());
                 let p = lo + (hi - lo) * t;
-                for (j, &sum) in sums.iter().enumerate() {
-                    let most: f64 = listed[j..]
-                        .iter()
-                        .map(|&i| {
-                            let (l, peak) = &with_peaks[i as usize];
-                            most_lux(i as usize, l, *peak, p)
-                        })
-                        .sum();
-                    assert!(
-                        most <= sum * (1.0 + 1e-6),
-                        "cluster {k} at {j}: {most} > {sum}"
-                    );
-                }
+                let most = |i: u32| {
+                    let (l, peak) = &with_peaks[i as usize];
+                    most_lux(i as usize, l, *peak, p)
+                };
+                // Left out: less than half the threshold together.
+                let left_out: f64 = (0..65u32)
+                    .filter(|i| covered.binary_search(i).is_err())
+                    .map(most)
+                    .sum();
+                assert!(
+                    left_out < 0.5 * cull,
+                    "cluster {k}: {left_out} lx left out at {p}"
+                );
+                // Merged: the node's lights and its scaled representative each add between 0
+                // and their most, so they differ by at most the larger; together within ε.
+                let worst: f64 = nodes
+                    .iter()
+                    .filter(|e| e.0.len() > 1)
+                    .map(|&(m, rep, scale)| {
+                        let exact: f64 = m.iter().map(|&i| most(i)).sum();
+                        exact.max(scale * most(rep))
+                    })
+                    .sum();
+                assert!(
+                    worst <= err * (1.0 + 1e-6),
+                    "cluster {k}: {worst} > ε {err} at {p}"
+                );
                 checked += 1;
             }
         }
         assert!(checked > 100, "{checked} points checked");
+        // And it merges: many clusters shade merged nodes, and a cut holds under a quarter of
+        // the lights on average.
+        assert!(merged_clusters > 100, "{merged_clusters} clusters merge");
+        let mean = entries as f64 / CLUSTER_COUNT as f64;
+        assert!(mean < 65.0 / 4.0, "{mean} entries per cut");
     }
 
     #[test]
@@ -487,7 +595,7 @@ mod tests {
         let grid = Grid::new(cam.view_proj(w, h), floor_box()).unwrap();
         let lights: Vec<Reach> = lights().iter().map(|l| l.0).collect();
         // Room for 100 indices: the clusters past it shade every light.
-        let a = assign(&grid, &lights, 0.1, false, 100);
+        let a = assign(&grid, &lights, 0.1, Mode::Exact, 100);
         assert!(a.indices.len() <= 100);
         assert!(a.overflowed > 0);
         let all = a.ranges.iter().filter(|r| r[1] == ALL_LIGHTS).count();

@@ -37,14 +37,21 @@
 //! the few lights it would skip (on lavapipe every storage read is a loop over the SIMD lanes),
 //! and shading every light is the unculled frame itself.
 //!
-//! **A relative tolerance** (`[render] cull_relative`, a fraction f, default 0: off) is for
+//! **A relative tolerance** (`[render] tolerance`, a fraction f, default 0.02) is for
 //! buildings, where hundreds of lights each add a little everywhere and a list exact to
-//! 0.1 lx in total must keep nearly all of them. The lists then keep their lights brightest
-//! bound first, each with the sum of the bounds from it to the end of the list; a fragment
-//! stops as soon as that sum is below f times the least channel of what it has gathered. What
-//! it skips is then less than `cull_lux` (the lights left out of the list) plus f × E (the rest
-//! of the list), E its unculled illuminance in each channel. Such lists never take the
-//! every-light path for being dense: the order is what lets a fragment stop.
+//! 0.1 lx in total must keep nearly all of them. Far lights are then merged, not dropped: a
+//! light tree (module `tree`, after Walter et al., "Lightcuts", 2005) groups lights of one
+//! kind, each node shaded as one of its lights carrying the node's intensity, and each cluster
+//! gets a cut through it, entries (representative, scale) in ascending light order, with the
+//! sum ε of its merged entries' error bounds over the cluster (visibility bounded by 1). The
+//! faintest entries are left out while they add less than `cull_lux` / 2, as above. The cut
+//! is planned from an estimate of the cluster's lux; the fragment then checks it against what
+//! it gathered, Ẽ (the least channel): the exact lux E of what it shaded is at least Ẽ − ε, so
+//! where ε (1 + f) ≤ f Ẽ + `cull_lux` / 2 the merged entries err by at most f E + `cull_lux` /
+//! 2, and with the entries left out the pixel is within f E + `cull_lux` of the exact sum of
+//! all lights. Where the check fails (a wall facing away, deep shadow) the fragment shades
+//! every light instead, exactly. A cut that would hold at least 7/8 of the lights takes the
+//! every-light path at once. `cull_lux` 0 is still clustering off, the exact frame.
 //!
 //! The lists are made on the CPU (the depth slices spread over its threads), when the view,
 //! the shading mode, the lights, their LDTs or the threshold changed since the last frame; the
@@ -55,15 +62,17 @@
 mod assign;
 mod grid;
 mod reach;
+mod tree;
 
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4};
 
-use self::assign::{Assignment, assign};
+use self::assign::{Assignment, Mode, assign};
 use self::grid::Grid;
 use self::reach::Reach;
+use self::tree::LightTree;
 use super::context::GpuContext;
 use super::ldt_reach::Profile;
 use super::lights::ResolvedLight;
@@ -75,7 +84,7 @@ pub const CLUSTER_COUNT: usize = (CLUSTER_DIMS[0] * CLUSTER_DIMS[1] * CLUSTER_DI
 /// The count of a cluster whose fragments shade every light (`ALL_LIGHTS` in `cluster.wgsl`).
 pub(crate) const ALL_LIGHTS: u32 = u32::MAX;
 /// Most words the list buffer holds (64 MiB; 4,854 lights per cluster on average at the full
-/// grid, half as many with a relative tolerance's two words per light), within the adapter's
+/// grid, half as many with a relative tolerance's two words per entry), within the adapter's
 /// storage-binding limit.
 const MAX_INDICES: u64 = 1 << 24;
 /// `ClusterParams` in `shaders/cluster.wgsl` (96 bytes).
@@ -88,9 +97,11 @@ pub(crate) struct ClusterParams {
     pub enabled: u32,
     pub z1: f32,
     pub log_scale: f32,
-    /// The relative tolerance; 0: lists in light order, one word per light.
-    pub relative: f32,
-    pub _pad: f32,
+    /// The relative tolerance; 0: lists in light order, one word per light; else cuts
+    /// through the light tree, two words per entry (light, scale).
+    pub tolerance: f32,
+    /// The absolute part of the error the merged entries may make, lux (half `cull_lux`).
+    pub merge_lux: f32,
 }
 
 /// What the last frame's clustering did (for the benchmarks and `--verbose`).
@@ -100,12 +111,15 @@ pub struct ClusterStats {
     pub enabled: bool,
     /// The threshold, lux.
     pub cull_lux: f64,
-    /// The relative tolerance (0: off).
-    pub cull_relative: f64,
-    /// Light indices in all lists together.
+    /// The relative tolerance (0: exact lists, no light tree).
+    pub tolerance: f64,
+    /// Entries (light indices, or with a tolerance representatives of tree nodes) in all
+    /// lists together.
     pub indices: usize,
-    /// The longest list.
+    /// The longest list (with a tolerance: the largest cut).
     pub max_lights: usize,
+    /// Entries per list, on average over the clusters that hold geometry and a list.
+    pub mean_lights: f64,
     /// Clusters that shade every light because their list did not fit.
     pub overflowed: usize,
     /// Clusters that shade every light because they would list at least 7/8 of them (reading
@@ -128,7 +142,7 @@ pub(crate) struct Clusters {
     /// The threshold, lux; 0 = off.
     pub cull_lux: f64,
     /// The relative tolerance, a fraction; 0 = off (exact to `cull_lux`).
-    pub cull_relative: f64,
+    pub tolerance: f64,
     /// The scene's bounding box, `None` without geometry.
     bounds: Option<(DVec3, DVec3)>,
     /// What is uploaded and what was made lately.
@@ -155,10 +169,12 @@ struct State {
     stats: ClusterStats,
     /// The lists made last, oldest first, at most [`RECENT`].
     recent: Vec<(Key, Made)>,
+    /// The light tree of the lights, made for point shading or not (kept until they change).
+    tree: Option<(bool, Arc<LightTree>)>,
 }
 
 /// Words the list buffer gets for `lights` lights on `device`: every light in every cluster,
-/// two words each (a relative tolerance's lists), if that fits, else what the limits allow.
+/// two words each (a relative tolerance's cuts), if that fits, else what the limits allow.
 fn capacity_for(device: &wgpu::Device, lights: usize) -> usize {
     let limits = device.limits();
     let by_limit = limits
@@ -171,12 +187,12 @@ fn capacity_for(device: &wgpu::Device, lights: usize) -> usize {
 
 impl Clusters {
     /// Buffers for `lights` lights over geometry within `bounds`, with threshold `cull_lux`
-    /// and relative tolerance `cull_relative`.
+    /// and relative tolerance `tolerance`.
     pub fn new(
         ctx: &GpuContext,
         lights: usize,
         bounds: Option<(DVec3, DVec3)>,
-        (cull_lux, cull_relative): (f64, f64),
+        (cull_lux, tolerance): (f64, f64),
     ) -> Clusters {
         let device = ctx.device();
         let buffer = |label, size: u64, usage| {
@@ -196,7 +212,7 @@ impl Clusters {
             ),
             ranges: buffer(
                 "cluster ranges",
-                8 * CLUSTER_COUNT as u64,
+                16 * CLUSTER_COUNT as u64,
                 wgpu::BufferUsages::STORAGE,
             ),
             indices: buffer(
@@ -206,7 +222,7 @@ impl Clusters {
             ),
             capacity,
             cull_lux,
-            cull_relative,
+            tolerance,
             bounds,
             state: Mutex::new(State::default()),
         };
@@ -230,6 +246,7 @@ impl Clusters {
         let state = self.state.get_mut().unwrap_or_else(PoisonError::into_inner);
         state.uploaded = None;
         state.recent.clear();
+        state.tree = None;
         self.write_off(ctx);
     }
 
@@ -293,7 +310,7 @@ impl Clusters {
             assignment: Assignment::default(),
             stats: ClusterStats {
                 cull_lux: self.cull_lux,
-                cull_relative: self.cull_relative,
+                tolerance: self.tolerance,
                 ..Default::default()
             },
         };
@@ -302,31 +319,50 @@ impl Clusters {
                 .iter()
                 .map(|g| Reach::of(g, profiles, point))
                 .collect();
-            let relative = self.cull_relative > 0.0;
-            let a = assign(&grid, &reach, self.cull_lux, relative, self.capacity);
+            let merged = self.tolerance > 0.0;
+            let cached = state
+                .tree
+                .as_ref()
+                .filter(|(p, _)| *p == point)
+                .map(|(_, t)| Arc::clone(t));
+            let tree = match cached {
+                _ if !merged => None,
+                Some(t) => Some(t),
+                None => {
+                    let t = Arc::new(tree_of(lights, &reach, point));
+                    state.tree = Some((point, Arc::clone(&t)));
+                    Some(t)
+                }
+            };
+            let mode = match &tree {
+                Some(t) if merged => Mode::Tree(t, self.tolerance),
+                _ => Mode::Exact,
+            };
+            let a = assign(&grid, &reach, self.cull_lux, mode, self.capacity);
             made.params = ClusterParams {
                 view_proj: grid.view_proj.to_cols_array_2d(),
                 dims: CLUSTER_DIMS,
                 enabled: 1,
                 z1: grid.z1 as f32,
                 log_scale: grid.log_scale() as f32,
-                relative: if relative {
-                    self.cull_relative as f32
+                tolerance: if merged { self.tolerance as f32 } else { 0.0 },
+                merge_lux: if merged {
+                    (self.cull_lux * 0.5) as f32
                 } else {
                     0.0
                 },
-                _pad: 0.0,
             };
+            let listed: Vec<usize> = a
+                .ranges
+                .iter()
+                .filter(|r| r[1] != ALL_LIGHTS && r[1] > 0)
+                .map(|r| r[1] as usize)
+                .collect();
             made.stats = ClusterStats {
                 enabled: true,
-                indices: a.indices.len() / if relative { 2 } else { 1 },
-                max_lights: a
-                    .ranges
-                    .iter()
-                    .filter(|r| r[1] != ALL_LIGHTS)
-                    .map(|r| r[1] as usize)
-                    .max()
-                    .unwrap_or(0),
+                indices: a.indices.len() / if merged { 2 } else { 1 },
+                max_lights: listed.iter().copied().max().unwrap_or(0),
+                mean_lights: listed.iter().sum::<usize>() as f64 / listed.len().max(1) as f64,
                 overflowed: a.overflowed,
                 dense: a.dense,
                 ..made.stats
@@ -355,6 +391,24 @@ impl Clusters {
         }
         queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&made.params));
     }
+}
+
+/// The light tree of `lights` (their `reach` as the frame sees them; `point`: LDTs ignored).
+fn tree_of(lights: &[ResolvedLight], reach: &[Reach], point: bool) -> LightTree {
+    let shape: Vec<i32> = lights
+        .iter()
+        .map(|g| if point || g.layer < 0 { -1 } else { g.layer })
+        .collect();
+    let c: Vec<f64> = lights
+        .iter()
+        .map(|g| f64::from(g.colour.iter().fold(0.0f32, |m, c| m.max(*c))))
+        .collect();
+    let chroma: Vec<[f32; 3]> = lights
+        .iter()
+        .zip(&c)
+        .map(|(g, &c)| g.colour.map(|v| (f64::from(v) / c) as f32))
+        .collect();
+    LightTree::new(reach, &shape, &chroma, &c)
 }
 
 /// The bounding box of `points`, `None` if there are none.
