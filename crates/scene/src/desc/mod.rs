@@ -109,8 +109,8 @@ pub const DEFAULT_CULL_LUX: f64 = 0.1;
 /// Default relative tolerance of the picture: each pixel's illuminance may differ from the
 /// exact sum of all lights by at most this fraction of itself plus [`DEFAULT_CULL_LUX`] (2 %,
 /// below the eye's contrast threshold, the one Lightcuts uses). Far lights are then merged in
-/// a light tree, a group shaded as one of its lights carrying the group's intensity, so a
-/// building of thousands of lights draws live. 0 = exact to `cull_lux`. `gonio calc` and the
+/// a light tree, a group shaded as one of its lights carrying the group's intensity, where
+/// that promise allows. 0 = exact to `cull_lux`. `gonio calc` and the
 /// viewer's grids never use it.
 pub const DEFAULT_TOLERANCE: f64 = 0.02;
 

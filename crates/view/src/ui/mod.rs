@@ -45,7 +45,7 @@ pub struct Look {
     /// Interreflections (when the scene has them prepared).
     pub indirect: bool,
     /// Far lights merged in the light tree, each pixel within [`fast_fraction`] of its own lux
-    /// (`[render] tolerance`): a live frame of a building; off, exact to `cull_lux`.
+    /// (`[render] tolerance`); off, exact to `cull_lux`.
     pub fast: bool,
 }
 

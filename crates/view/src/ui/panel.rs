@@ -106,8 +106,8 @@ pub(super) fn panel(ui: &mut egui::Ui, m: &mut Model, out: &mut UiOutput) {
     )
     .on_hover_text(
         "far lights are shaded in groups (a light tree), each pixel within this share of its \
-         lux plus cull_lux ([render] tolerance): a live frame of a building; off, every light \
-         exactly; gonio calc stays exact",
+         lux plus cull_lux ([render] tolerance); off, lists exact to cull_lux; gonio calc \
+         stays exact",
     );
     ui.checkbox(&mut m.look.false_colour, "false-colour lux");
     if m.look.false_colour

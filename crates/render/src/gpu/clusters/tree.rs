@@ -120,7 +120,7 @@ impl LightTree {
                 (-2 - i as i64, [0; 3], [0; 3])
             };
             kinds
-                .entry(key.clone())
+                .entry(key)
                 .or_insert_with(|| {
                     order.push(key);
                     Vec::new()
