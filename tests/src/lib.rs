@@ -11,6 +11,8 @@
 //! binary.
 
 #[cfg(test)]
+mod area_picture;
+#[cfg(test)]
 mod harness;
 #[cfg(test)]
 mod ies_floor;

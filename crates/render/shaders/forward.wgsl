@@ -117,6 +117,14 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
     let d2 = dot(to_light, to_light);
     let dl = to_light * inverseSqrt(d2);
     let ndl = dot(n, dl);
+    // Nearer than five sizes of its opening, an area source (area.wgsl); elsewhere a point.
+    if SHADING == 0u {
+        let cells = area_near(l, world);
+        if cells.x > 0u {
+            let a = area_light(l, cube, world, n, cells);
+            return Lit(brdf_physical(m, n, a.dir, v) * a.ill, a.ill);
+        }
+    }
     // A surface facing away from the light receives nothing: skip the texture fetch.
     if ndl <= 0.0 {
         return out;

@@ -12,7 +12,7 @@ struct SceneParams {
     shadow_inv_range: f32,
 }
 
-// One luminaire (48 bytes). It is kept small on purpose: on lavapipe, every component a fragment
+// One luminaire (64 bytes). It is kept small on purpose: on lavapipe, every component a fragment
 // reads from this buffer costs a loop over the SIMD lanes, so the frame is one quaternion rather
 // than three axes, and "off" is a negative layer rather than a flag of its own.
 struct Light {
@@ -27,6 +27,10 @@ struct Light {
     colour: vec3<f32>,
     // cos θ beyond which every LDT texel the lookup could read is zero (−2: reaches everywhere).
     cos_reach: f32,
+    // The luminous opening (see area.wgsl): half its length along O, half its width along W,
+    // its shape (0 rectangle, 1 ellipse) and its size (the diagonal; 0 = a point, read alone
+    // unless a point is within five sizes).
+    opening: vec4<f32>,
 }
 
 @group(GROUP_SCENE) @binding(BINDING_SCENE_PARAMS) var<uniform> scene: SceneParams;

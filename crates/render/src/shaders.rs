@@ -4,7 +4,9 @@
 //! `light.wgsl` (the light record, its frame, the LDT lookup), `cluster.wgsl` (which lights a
 //! fragment shades: its cluster's list), `shadow.wgsl` (the shadow-map lookup;
 //! `shadow_atlas.wgsl` before it says how the atlas is read),
-//! `brdf.wgsl` (materials and the BRDFs), `forward.wgsl` (the lit pass's entry points),
+//! `brdf.wgsl` (materials and the BRDFs), `area.wgsl` (a luminous opening near the luminaire
+//! and its soft shadow), `forward.wgsl` (the lit pass's entry points), `face.wgsl` (the luminous
+//! openings drawn with their luminance),
 //! `shadow_depth.wgsl` (the shadow-map faces) and `tonemap.wgsl` (the display pass).
 //! A pass's shader is their plain concatenation in a fixed order, after the binding slots
 //! generated from [`crate::gpu::bindings`]: no preprocessor, no imports, so what the GPU compiles
@@ -25,22 +27,28 @@ pub const SHADOW: &str = include_str!("../shaders/shadow.wgsl");
 pub const SHADOW_ATLAS: &str = include_str!("../shaders/shadow_atlas.wgsl");
 /// `shaders/shadow_depth.wgsl`.
 pub const SHADOW_DEPTH: &str = include_str!("../shaders/shadow_depth.wgsl");
+/// `shaders/area.wgsl`.
+pub const AREA: &str = include_str!("../shaders/area.wgsl");
 /// `shaders/brdf.wgsl`.
 pub const BRDF: &str = include_str!("../shaders/brdf.wgsl");
 /// `shaders/forward.wgsl`.
 pub const FORWARD: &str = include_str!("../shaders/forward.wgsl");
+/// `shaders/face.wgsl`.
+pub const FACE: &str = include_str!("../shaders/face.wgsl");
 /// `shaders/tonemap.wgsl`.
 pub const TONEMAP: &str = include_str!("../shaders/tonemap.wgsl");
 
 /// The modules of the forward pass, in composition order.
-pub const FORWARD_MODULES: [(&str, &str); 7] = [
+pub const FORWARD_MODULES: [(&str, &str); 9] = [
     ("common.wgsl", COMMON),
     ("light.wgsl", LIGHT),
     ("cluster.wgsl", CLUSTER),
     ("shadow_atlas.wgsl", SHADOW_ATLAS),
     ("shadow.wgsl", SHADOW),
     ("brdf.wgsl", BRDF),
+    ("area.wgsl", AREA),
     ("forward.wgsl", FORWARD),
+    ("face.wgsl", FACE),
 ];
 /// The modules of the shadow-depth pass, in composition order.
 pub const SHADOW_DEPTH_MODULES: [(&str, &str); 3] = [

@@ -74,6 +74,24 @@ pub fn srgb_by_hand(v: u8) -> f64 {
     }
 }
 
+/// An LM-63-2002 file of a Lambertian luminaire (I = 1000 cd · cos θ below, nothing above,
+/// every 5°) whose photometric line states the luminous opening `width length height`
+/// (metres, LM-63's signs): the distribution whose area-source closed forms are known.
+pub fn lambertian_ies(width: f64, length: f64, height: f64) -> String {
+    let angles: Vec<String> = (0..=36).map(|k| format!("{}", 5 * k)).collect();
+    let values: Vec<String> = (0..=36)
+        .map(|k| {
+            let c = (5.0 * k as f64).to_radians().cos().max(0.0) * 1000.0;
+            format!("{c:.4}")
+        })
+        .collect();
+    format!(
+        "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 37 1 1 2 {width} {length} {height}\n1 1 0\n{}\n0\n{}\n",
+        angles.join(" "),
+        values.join(" ")
+    )
+}
+
 /// An OBJ quad with corners `a`, `a + u`, `a + u + v`, `a + v` (its normal is u × v).
 pub fn quad_obj(a: [f64; 3], u: [f64; 3], v: [f64; 3]) -> String {
     let p = |s: f64, t: f64| [0, 1, 2].map(|k| a[k] + s * u[k] + t * v[k]);

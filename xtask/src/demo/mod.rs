@@ -17,6 +17,7 @@ mod fig5;
 mod fig6;
 mod fig7;
 mod fig8;
+mod fig_area;
 mod fig_calc;
 mod fig_gltf;
 mod fig_indirect;
@@ -43,7 +44,7 @@ pub struct FigureKind {
 }
 
 /// The figures, in gallery order.
-pub const FIGURES: [FigureKind; 13] = [
+pub const FIGURES: [FigureKind; 14] = [
     FigureKind {
         name: "fig1",
         render: Demo::fig1,
@@ -87,6 +88,10 @@ pub const FIGURES: [FigureKind; 13] = [
     FigureKind {
         name: "fig-calc",
         render: Demo::fig_calc,
+    },
+    FigureKind {
+        name: "fig-area",
+        render: Demo::fig_area,
     },
     FigureKind {
         name: "fig-office",

@@ -3,26 +3,9 @@
 //! made a point) giving exactly the point source's numbers.
 
 use gonio_scene::MemoryAssets;
-use gonio_testkit::quad_obj;
+use gonio_testkit::{lambertian_ies, quad_obj};
 
 use crate::run;
-
-/// A Lambertian luminaire (I = 1000 cd · cos θ below, nothing above) whose file states the
-/// luminous opening `width length height` (metres, LM-63's signs).
-fn lambertian_ies(width: f64, length: f64, height: f64) -> String {
-    let angles: Vec<String> = (0..=36).map(|k| format!("{}", 5 * k)).collect();
-    let values: Vec<String> = (0..=36)
-        .map(|k| {
-            let c = (5.0 * k as f64).to_radians().cos().max(0.0) * 1000.0;
-            format!("{c:.4}")
-        })
-        .collect();
-    format!(
-        "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 37 1 1 2 {width} {length} {height}\n1 1 0\n{}\n0\n{}\n",
-        angles.join(" "),
-        values.join(" ")
-    )
-}
 
 /// A floor, a plate at `edge_h` over x < 0 (its edge along z at x = 0) when `plate`, and the
 /// light `ies` at height 2 m over the origin with its length along x; a line of points along x

@@ -157,7 +157,8 @@ impl Layouts {
                 "scene",
                 &[
                     entry(BINDING_SCENE_PARAMS, fs, buffer(uniform, false)),
-                    entry(BINDING_LIGHTS, fs, buffer(storage, false)),
+                    // The vertex stage too: the luminous faces' quads come from the records.
+                    entry(BINDING_LIGHTS, vf, buffer(storage, false)),
                     entry(BINDING_MATERIALS, fs, buffer(storage, false)),
                     entry(
                         BINDING_INDIRECT,

@@ -2,8 +2,9 @@
 //!
 //! A [`Light`] (what the viewer edits) is resolved into a [`ResolvedLight`] (its frame as three
 //! unit axes, its LDT layer, reach and shadow slot: what the clusters and the shadow atlas read
-//! on the CPU; never uploaded as such) and then packed into the 48-byte `LightRecord` the
-//! buffer holds. The
+//! on the CPU; never uploaded as such) and then packed into the 64-byte `LightRecord` the
+//! buffer holds (48 bytes of a point's data, and its luminous opening, which the shader reads
+//! one component of unless a point is near the luminaire). The
 //! record is small on purpose: on lavapipe every component a fragment reads from the light buffer
 //! costs a loop over the SIMD lanes, and those reads were a third of the LDT lookup's cost. The
 //! frame travels as one quaternion (4 components instead of S, O and O × S, 9), and "off" is a
@@ -43,6 +44,37 @@ pub struct ResolvedLight {
     pub colour: [f32; 3],
     /// Padding.
     pub _pad2: f32,
+    /// The luminous opening as the picture draws it ([`opening_record`]): half length along O,
+    /// half width along W, shape (0 rectangle, 1 ellipse), size (0 for a point).
+    pub opening: [f32; 4],
+}
+
+/// The opening as the shader reads it (`Light.opening`, `shaders/area.wgsl`): half its length
+/// along O, half its width along W, its shape (0 rectangle or line, 1 ellipse or disc) and its
+/// size, the diagonal the five-times rule measures against (as gonio-raycast's, height
+/// included). The picture draws flat openings only: a solid is drawn by its outline across
+/// the photometric axis (a box by its rectangle, a vertical cylinder or a sphere by its disc, a
+/// horizontal cylinder by the rectangle of its length and diameter). A point is all zeros.
+pub fn opening_record(opening: &gonio_scene::Opening) -> [f32; 4] {
+    use gonio_scene::Opening as O;
+    if opening.is_point() {
+        return [0.0; 4];
+    }
+    let [length, width, _] = opening.extents();
+    let round = matches!(
+        opening,
+        O::Disc { .. }
+            | O::Ellipse { .. }
+            | O::Sphere { .. }
+            | O::Ellipsoid { .. }
+            | O::VerticalCylinder { .. }
+    );
+    [
+        (length / 2.0) as f32,
+        (width / 2.0) as f32,
+        if round { 1.0 } else { 0.0 },
+        opening.size() as f32,
+    ]
 }
 
 impl ResolvedLight {
@@ -61,11 +93,12 @@ impl ResolvedLight {
             shadow_slot: -1,
             colour: l.colour(),
             _pad2: 0.0,
+            opening: opening_record(&l.opening),
         }
     }
 }
 
-/// The light as the shader reads it (48 bytes; `Light` in `shaders/light.wgsl`).
+/// The light as the shader reads it (64 bytes; `Light` in `shaders/light.wgsl`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub(crate) struct LightRecord {
@@ -77,6 +110,7 @@ pub(crate) struct LightRecord {
     pub frame: [f32; 4],
     pub colour: [f32; 3],
     pub cos_reach: f32,
+    pub opening: [f32; 4],
 }
 
 /// Bits of [`LightRecord::layer`] that hold the texture-array layer (`& 0xFFF` in the shader);
@@ -99,6 +133,7 @@ impl LightRecord {
             frame: [q.x as f32, q.y as f32, q.z as f32, q.w as f32],
             colour: g.colour,
             cos_reach: g.cos_reach,
+            opening: g.opening,
         }
     }
 }
@@ -221,7 +256,7 @@ mod tests {
                 .map(|(_, o)| *o)
                 .unwrap_or_else(|| panic!("no member {field}"))
         };
-        assert_eq!(stride, 48, "the record is 48 bytes for the shader");
+        assert_eq!(stride, 64, "the record is 64 bytes for the shader");
         // Frames with every kind of rotation, including half turns (w = 0), where building a
         // quaternion from a matrix is most fragile; orientations not yet orthogonal to the aim.
         let frames = [
@@ -237,6 +272,14 @@ mod tests {
             .map(|(k, (a, o))| light(*a, *o, k.checked_sub(1), true))
             .chain([light([0.0, -1.0, 0.0], [1.0, 0.0, 0.0], Some(0), false)])
             .collect();
+        // Light 2 is a 1.2 m × 0.1 m rectangle: half length 0.6 along O, half width 0.05
+        // along W, shape 0, size √(1.2² + 0.1²); the others are points (all zeros).
+        let mut lights = lights;
+        lights[2].opening = crate::Opening::Rectangle {
+            width: 0.1,
+            length: 1.2,
+        };
+        let rect = [0.6, 0.05, 0.0, (1.44f64 + 0.01).sqrt()];
         let reach = [0.25, 0.5, 0.75, -0.5];
         // Lights 1 and 3 cast shadows from cubes 0 and 7.
         let cubes = [-1, 0, -1, 7, -1, -1];
@@ -269,6 +312,11 @@ mod tests {
             );
             assert_eq!((layer >> 12) - 1, cubes[k], "light {k}");
             assert_eq!(f32s(base + at("position"), 3), vec![1.0, 2.0, 3.0]);
+            let opening = f32s(base + at("opening"), 4);
+            let want = if k == 2 { rect } else { [0.0; 4] };
+            for (got, want) in opening.iter().zip(want) {
+                assert!((got - want).abs() < 1e-6, "light {k}: opening {opening:?}");
+            }
             assert_eq!(f32s(base + at("colour"), 3), vec![500.0; 3]);
             let want_reach = l.ldt.map_or(-2.0, |k| reach[k]);
             assert_eq!(f32s(base + at("cos_reach"), 1), vec![f64::from(want_reach)]);

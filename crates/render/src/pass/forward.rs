@@ -28,11 +28,13 @@ pub struct ForwardPass<'a> {
     pub target: &'a RenderTarget,
 }
 
-/// The forward pass's pipelines: per shading mode, without and with shadow lookups.
+/// The forward pass's pipelines: per shading mode, without and with shadow lookups; and the
+/// luminous faces (`shaders/face.wgsl`), drawn after the scene in physical shading.
 pub(crate) struct ForwardPipelines {
     physical: [wgpu::RenderPipeline; 2],
     paper: [wgpu::RenderPipeline; 2],
     point: [wgpu::RenderPipeline; 2],
+    faces: wgpu::RenderPipeline,
 }
 
 /// The value of the shader's `SHADING` constant for `shading`.
@@ -89,6 +91,7 @@ impl ForwardPipelines {
             physical: both(Shading::Physical),
             paper: both(Shading::Paper),
             point: both(Shading::Point),
+            faces: face_pipeline(device, &layout, &module),
         }
     }
 
@@ -155,5 +158,62 @@ impl ForwardPipelines {
         pass.set_vertex_buffer(0, scene.vertices.slice(..));
         pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..scene.index_count, 0, 0..1);
+        // The luminous openings over the scene (a light without one draws nothing; a scene of
+        // points records no draw at all).
+        let packed = scene.packed_lights();
+        let lights = packed.len() as u32;
+        if shading == Shading::Physical && packed.iter().any(|l| l.opening[3] > 0.0) {
+            pass.set_pipeline(&self.faces);
+            pass.draw(0..6, 0..lights);
+        }
     }
+}
+
+/// The luminous faces' pipeline: no vertex buffer (the quads come from the light records),
+/// depth tested against the scene (a face wins a tie with the housing it lies on), both sides,
+/// and the illuminance attachment not written (a face is a source, not a receiver).
+fn face_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+) -> wgpu::RenderPipeline {
+    let targets = [
+        Some(HDR_FORMAT.into()),
+        Some(wgpu::ColorTargetState {
+            format: HDR_FORMAT,
+            blend: None,
+            write_mask: wgpu::ColorWrites::empty(),
+        }),
+    ];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("luminous faces"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_face"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            // Reversed depth: nearer is larger.
+            depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_face"),
+            compilation_options: Default::default(),
+            targets: &targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }

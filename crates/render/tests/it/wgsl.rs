@@ -20,7 +20,11 @@ fn validate(name: &str, source: &str) -> naga::Module {
 #[test]
 fn the_composed_shaders_validate_and_have_their_entry_points() {
     for (name, source, entries) in [
-        ("forward", shaders::forward(), vec!["vs_main", "fs_main"]),
+        (
+            "forward",
+            shaders::forward(),
+            vec!["vs_main", "fs_main", "vs_face", "fs_face"],
+        ),
         (
             "shadow depth",
             shaders::shadow_depth(),

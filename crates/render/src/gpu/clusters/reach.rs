@@ -86,6 +86,7 @@ mod tests {
             shadow_slot: -1,
             colour: [100.0, 250.0, 80.0],
             _pad2: 0.0,
+            opening: [0.0; 4],
         };
         let profiles = [[0.5; PROFILE_BINS], [3.0; PROFILE_BINS]];
         assert_eq!(

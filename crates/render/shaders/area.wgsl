@@ -1,0 +1,211 @@
+// Luminaires with size: the luminous opening as an area source near the luminaire, and the
+// soft shadow it throws. The same rule as gonio-raycast's area.rs (what `gonio calc` computes):
+// nearer a point than five times the opening's size the luminaire is no point, so its opening
+// is cut into cells sharing the distribution (each cell a point source with I in its own
+// direction to the point, times its share of the area); beyond, the point source, exactly as
+// for a light without an opening. The cells are a fixed grid (their centres), as fine as the
+// point needs: no cell larger than AREA_CELL_RATIO times the distance to the opening. So the
+// pattern is deterministic: nothing moves between frames.
+//
+// The picture draws flat openings: a rectangle (a line when its width is 0) or an ellipse
+// (a disc); a solid (a box with luminous sides, a cylinder, a sphere) is drawn by its outline
+// across the photometric axis (see gpu/lights.rs).
+//
+// Shadows (percentage-closer soft shadows from the light's cube): a blocker search through the
+// cube from the opening's centre finds the mean depth z_b (along S) of what lies between the
+// point and the opening; each of a fixed set of taps over the opening then asks whether the segment from
+// the tap to the point is blocked where it crosses that depth (the cube seen from the centre in
+// that direction holds something nearer than halfway to the receiver's plane). The fraction of
+// clear taps dims the cells' sum, so the penumbra is as wide as similar triangles make it.
+
+// No cell larger than this fraction of its distance to the point shaded: the five-times rule
+// itself; its sum stays within 1 % of calc's finer cells (the renderer-vs-calc test).
+const AREA_CELL_RATIO: f32 = 0.2;
+// Cells along each side, at most (a point touching the opening would ask for any number).
+const AREA_MAX_CELLS: f32 = 12.0;
+// Beyond this many times the opening's size (the diagonal, as calc measures it) from its
+// centre a luminaire is a point.
+const AREA_FIVE_TIMES: f32 = 5.0;
+// Shadow taps over the opening: about this many in all, spread by its aspect (16 along a
+// strip, 4 × 4 over a square panel).
+const AREA_SHADOW_TAPS: f32 = 16.0;
+
+// What an opening gives at a point: the illuminance (lux per channel, unshadowed cells summed
+// and dimmed by the soft shadow) and the mean direction towards the opening (weighted by each
+// cell's illuminance) for the BRDF.
+struct AreaLit {
+    ill: vec3<f32>,
+    dir: vec3<f32>,
+}
+
+// The direction `d` (local axes O, S × O, S) in world axes: rotated by the frame quaternion.
+fn to_world(d: vec3<f32>, q: vec4<f32>) -> vec3<f32> {
+    let t = 2.0 * cross(q.xyz, d);
+    return d + q.w * t + cross(q.xyz, t);
+}
+
+// The cells along O and along W the opening `op` (see `Light.opening`) needs for a point at
+// local position `pl` (relative to its centre): none larger than AREA_CELL_RATIO times the
+// distance from the point to the box holding the opening. (1, 1) means a point will do.
+fn area_cells(op: vec4<f32>, pl: vec3<f32>) -> vec2<u32> {
+    let q = max(abs(pl) - vec3<f32>(op.x, op.y, 0.0), vec3<f32>(0.0));
+    let h = max(AREA_CELL_RATIO * length(q), 1e-4);
+    return vec2<u32>(clamp(ceil(2.0 * op.xy / h), vec2<f32>(1.0), vec2<f32>(AREA_MAX_CELLS)));
+}
+
+// Whether the light `l` is an area source at `world`: it has an opening, the point is within
+// five times its size, and the point needs more than one cell. Returns the cells (0 when not).
+fn area_near(l: Light, world: vec3<f32>) -> vec2<u32> {
+    let size = l.opening.w;
+    let v = world - l.position;
+    if size <= 0.0 || dot(v, v) >= AREA_FIVE_TIMES * AREA_FIVE_TIMES * size * size {
+        return vec2<u32>(0u);
+    }
+    let cells = area_cells(l.opening, to_local(v, l.frame));
+    if cells.x * cells.y <= 1u {
+        return vec2<u32>(0u);
+    }
+    return cells;
+}
+
+// The point of the opening `op` at square coordinates `uv` ∈ [−1, 1]² (local axes, on the
+// plane through its centre ⟂ S). An ellipse maps the square onto the disc by Shirley and
+// Chiu's concentric map, which keeps areas: equal cells of the square are equal shares.
+fn opening_point(op: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
+    var p = uv;
+    if op.z > 0.5 && any(uv != vec2<f32>(0.0)) {
+        if abs(uv.x) > abs(uv.y) {
+            let a = 0.25 * PI * uv.y / uv.x;
+            p = uv.x * vec2<f32>(cos(a), sin(a));
+        } else {
+            let a = 0.5 * PI - 0.25 * PI * uv.x / uv.y;
+            p = uv.y * vec2<f32>(cos(a), sin(a));
+        }
+    }
+    return vec3<f32>(p * op.xy, 0.0);
+}
+
+// The stored depth (distance ÷ range) of slot `cube` in direction `v`, unfiltered.
+fn shadow_depth_at(v: vec3<f32>, cube: i32) -> f32 {
+    let f = cube_face(v);
+    let r = shadow_faces[cube * 6 + i32(f.z)];
+    let page = f32(textureDimensions(shadow_atlas).x);
+    let texel = clamp(
+        vec2<i32>((r.xy + f.xy * r.z) * page),
+        vec2<i32>(r.xy * page),
+        vec2<i32>((r.xy + vec2<f32>(r.z)) * page) - vec2<i32>(1),
+    );
+    return textureLoad(shadow_atlas, texel, i32(r.w), 0);
+}
+
+// The distance from the light along unit `u` to the plane through `v0` (relative to the light)
+// with normal `n`: what the receiver's own surface would store in that direction (the range
+// where the direction misses it).
+fn receiver_depth(u: vec3<f32>, v0: vec3<f32>, n: vec3<f32>, range: f32) -> f32 {
+    let c = dot(u, n);
+    let t = dot(v0, n) / c;
+    return select(range, min(t, range), c < 0.0 && t > 0.0);
+}
+
+// The fraction of the opening of `l` (cube `cube`) that point `world` (unit normal `n`) sees
+// past the scene's geometry, `ndl` = n · the unit direction to the light's centre (for the
+// bias, as in `visibility`).
+fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32) -> f32 {
+    let range = 1.0 / scene.shadow_inv_range;
+    let d = distance(world, l.position);
+    let texel = shadow_texel(cube) * d;
+    let v0 = world + n * texel - l.position;
+    let zr = length(v0);
+    let tan_e = min(sqrt(max(1.0 - ndl * ndl, 0.0)) / max(ndl, 0.05), 8.0);
+    // Blocker search: 3 × 3 points over the opening (3 × 1 over a strip), each seen halfway
+    // along its segment to the point; something nearer than the receiver's plane there (less
+    // its texel bias) is a blocker.
+    let op = l.opening;
+    let search = select(vec2<u32>(3u), vec2<u32>(3u, 1u), op.y < 0.25 * op.x);
+    let search_t = select(vec2<u32>(3u), vec2<u32>(1u, 3u), op.x < 0.25 * op.y);
+    let grid = min(search, search_t);
+    // Depths along the light's axis S: a segment from the opening to the point crosses a
+    // plane ⟂ S (a desk, a shelf under a ceiling luminaire) at the same fraction of its
+    // length whichever point of the opening it leaves from. A point level with the light
+    // (a wall beside it) measures by distance instead.
+    var axis = to_world(vec3<f32>(0.0, 0.0, 1.0), l.frame);
+    if dot(v0, axis) < 0.25 * zr {
+        axis = v0 / zr;
+    }
+    var blockers = 0.0;
+    var depth = 0.0;
+    for (var a = 0u; a < grid.x; a++) {
+        for (var b = 0u; b < grid.y; b++) {
+            let uv = (vec2<f32>(f32(a), f32(b)) - 0.5 * vec2<f32>(grid - 1u)) * (2.0 / 3.0);
+            let s = to_world(opening_point(op, uv), l.frame);
+            let c = mix(s, v0, 0.5);
+            let u = normalize(c);
+            let r = receiver_depth(u, v0, n, range);
+            let stored = shadow_depth_at(c, cube) * range;
+            if stored < r * 0.98 - texel * (1.0 + 2.0 * tan_e) {
+                blockers += 1.0;
+                depth += stored * dot(u, axis);
+            }
+        }
+    }
+    if blockers == 0.0 {
+        return 1.0;
+    }
+    // Where each tap's segment crosses the blockers' mean depth.
+    let f = clamp(depth / blockers / dot(v0, axis), 0.0, 1.0);
+    let aspect = max(op.x, 1e-4) / max(op.y, 1e-4);
+    let nx = clamp(round(sqrt(AREA_SHADOW_TAPS * aspect)), 1.0, AREA_SHADOW_TAPS);
+    let ny = clamp(round(AREA_SHADOW_TAPS / nx), 1.0, AREA_SHADOW_TAPS);
+    var lit = 0.0;
+    for (var a = 0.0; a < nx; a += 1.0) {
+        for (var b = 0.0; b < ny; b += 1.0) {
+            let uv = (vec2<f32>(a, b) + 0.5) / vec2<f32>(nx, ny) * 2.0 - 1.0;
+            let s = to_world(opening_point(op, uv), l.frame);
+            let c = mix(s, v0, f);
+            let r = receiver_depth(normalize(c), v0, n, range);
+            // Halfway between the crossing and the receiver's plane: a blocker at the crossing
+            // is nearer, the receiver's own surface farther.
+            let reference = 0.5 * (length(c) + r) * scene.shadow_inv_range;
+            lit += shadow_compare(c, cube, min(reference, 1.0));
+        }
+    }
+    return lit / (nx * ny);
+}
+
+// The light `l` (layer unpacked, shadow cube `cube`, −1 for none) at `world` with unit normal
+// `n` as an area source of `cells` (from `area_near`).
+fn area_light(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, cells: vec2<u32>) -> AreaLit {
+    var e = vec3<f32>(0.0);
+    var dir = vec3<f32>(0.0);
+    let nc = vec2<f32>(cells);
+    for (var i = 0u; i < cells.x; i++) {
+        for (var j = 0u; j < cells.y; j++) {
+            let uv = (vec2<f32>(f32(i), f32(j)) + 0.5) / nc * 2.0 - 1.0;
+            let to_cell = l.position + to_world(opening_point(l.opening, uv), l.frame) - world;
+            let r2 = dot(to_cell, to_cell);
+            let dl = to_cell * inverseSqrt(r2);
+            let ndl = dot(n, dl);
+            if ndl <= 0.0 {
+                continue;
+            }
+            let p = to_local(-dl, l.frame);
+            if p.z < l.cos_reach {
+                continue;
+            }
+            let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer, 0.0);
+            let ek = l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * (ndl / r2);
+            e += ek;
+            dir += dl * (ek.r + ek.g + ek.b);
+        }
+    }
+    e /= nc.x * nc.y;
+    var out = AreaLit(e, normalize(l.position - world));
+    if any(dir != vec3<f32>(0.0)) {
+        out.dir = normalize(dir);
+    }
+    if SHADOWS != 0u && cube >= 0 && any(e != vec3<f32>(0.0)) {
+        let dc = normalize(l.position - world);
+        out.ill *= area_visibility(l, cube, world, n, max(dot(n, dc), 0.0));
+    }
+    return out;
+}

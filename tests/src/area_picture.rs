@@ -1,0 +1,204 @@
+//! Luminaires with size in the picture: the rendered floor's lux under a linear luminaire near
+//! it against `gonio calc`'s area source (and the point source it would be otherwise), and the
+//! penumbra the strip throws over a straight edge against similar triangles.
+
+use glam::DVec3;
+use gonio_calc::{Occluder, point_illuminance};
+use gonio_render::{MemoryAssets, Opening, Scene};
+use gonio_testkit::{lambertian_ies, quad_obj, rel, renderer};
+
+use crate::harness::{LightToml, TopDown, floor_obj, pixel_ray, render};
+
+/// A strip over the origin at `height`, its length along x.
+fn strip(height: f64) -> LightToml<'static> {
+    LightToml {
+        name: "strip",
+        source: ("ies", "strip.ies"),
+        position: [0.0, height, 0.0],
+        aim: [0.0, -1.0, 0.0],
+        orient: [1.0, 0.0, 0.0],
+    }
+}
+
+#[test]
+fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_point() {
+    // A 1.5 m × 0.05 m Lambertian strip 0.8 m over the floor: well inside five sizes.
+    let mut assets = MemoryAssets::new();
+    assets
+        .insert("floor.obj", floor_obj(20.0))
+        .insert("strip.ies", lambertian_ies(0.05, 1.5, 0.0));
+    let n = 96;
+    let toml = TopDown {
+        height: 3.0,
+        fov_deg: 90.0,
+        n,
+        render: "",
+        models: &["floor.obj"],
+        lights: &[strip(0.8)],
+    }
+    .toml();
+    let scene = Scene::load(&toml, "floor.toml", &assets).unwrap();
+    assert!(
+        matches!(scene.lights[0].opening, Opening::Rectangle { .. }),
+        "{:?}",
+        scene.lights[0].opening
+    );
+    let img = render(&renderer(), &scene);
+    let occluder = Occluder::new(&scene.mesh);
+    let mut point = scene.lights[0].clone();
+    point.opening = Opening::Point;
+    let mut rows = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let (c, d) = pixel_ray(&scene.desc.camera, i, j, n);
+            let p = c + (-c.y / d.y) * d;
+            let area = point_illuminance(&scene, &occluder, &scene.lights[0], p, DVec3::Y);
+            let pt = point_illuminance(&scene, &occluder, &point, p, DVec3::Y);
+            rows.push((p, f64::from(img.illuminance.get(i, j)[1]), area, pt));
+        }
+    }
+    let max = rows.iter().map(|r| r.2).fold(0.0, f64::max);
+    // Under the strip's centre, by hand: a Lambertian strip of length L and luminous
+    // intensity I0 (per the whole) at height H gives E = (I0 / L) · ∫ H² / (H² + x²)² dx
+    // = (I0 / (L H²)) · [x H / (2(H² + x²)) + ½ atan(x / H)] from −L/2 to L/2.
+    let (l, h) = (1.5f64, 0.8f64);
+    let x = l / 2.0;
+    let by_hand = 1000.0 / (l * h * h) * (x * h / (h * h + x * x) + (x / h).atan());
+    assert!(rel(max, by_hand) < 0.01, "calc's peak {max} vs {by_hand}");
+    // Where the floor is lit (a tenth of the peak and more), every pixel within 2 % of calc.
+    let lit: Vec<_> = rows.iter().filter(|r| r.2 >= 0.1 * max).collect();
+    assert!(lit.len() > 1000, "{} lit pixels", lit.len());
+    let worst = |k: fn(&(DVec3, f64, f64, f64)) -> f64| {
+        lit.iter()
+            .map(|r| (rel(k(r), r.2), r.0))
+            .fold((0.0, DVec3::ZERO), |a, b| if b.0 > a.0 { b } else { a })
+    };
+    let (gpu, at) = worst(|r| r.1);
+    let (pt, pt_at) = worst(|r| r.3);
+    let message = format!(
+        "largest difference from calc's area source: the picture {:.2} % (at {at:.2}), \
+         the point source {:.1} % (at {pt_at:.2})",
+        100.0 * gpu,
+        100.0 * pt
+    );
+    assert!(gpu <= 0.02, "{message}");
+    // The point source is far off here: the picture's agreement is the area source's.
+    assert!(pt > 0.1, "{message}");
+    println!("{message}");
+}
+
+/// The plate's height, metres.
+const EDGE_H: f64 = 0.75;
+
+#[test]
+fn a_strip_over_an_edge_throws_the_penumbra_similar_triangles_give_within_a_texel() {
+    // A 1.2 m × 0.05 m strip at H = 2 m over the edge of a plate at h = 0.75 m (x < 0): the
+    // floor sees all of the strip from x = (L/2) · h / (H − h) and none of it up to minus that,
+    // so the penumbra is L · h / (H − h) = 1.2 · 0.75 / 1.25 = 0.72 m wide, centred under
+    // the edge, and across it the share of the strip seen rises linearly.
+    let (length, big_h) = (1.2, 2.0);
+    let want = length * EDGE_H / (big_h - EDGE_H);
+    let shadow_map_size = 1024.0;
+    let mut assets = MemoryAssets::new();
+    assets
+        .insert("floor.obj", floor_obj(20.0))
+        .insert(
+            "plate.obj",
+            quad_obj([-3.0, EDGE_H, 3.0], [3.0, 0.0, 0.0], [0.0, 0.0, -6.0]),
+        )
+        .insert("strip.ies", lambertian_ies(0.05, length, 0.0));
+    let n = 480;
+    // The camera looks down from under the plate, 0.5 m over the floor: 1.19 m of floor
+    // across 480 pixels, 2.5 mm a pixel.
+    let frame = |models: &[&str]| {
+        let toml = TopDown {
+            height: 0.5,
+            fov_deg: 100.0,
+            n,
+            render: &format!("shadows = true\nshadow_map_size = {shadow_map_size}"),
+            models,
+            lights: &[strip(big_h)],
+        }
+        .toml();
+        let scene = Scene::load(&toml, "edge.toml", &assets).unwrap();
+        (render(&renderer(), &scene), scene)
+    };
+    let (shadowed, scene) = frame(&["floor.obj", "plate.obj"]);
+    let (open, _) = frame(&["floor.obj"]);
+    // Along the row of pixels over z ≈ 0: the share seen, against x.
+    let j = n / 2;
+    let mut profile = Vec::new();
+    for i in 0..n {
+        let (c, d) = pixel_ray(&scene.desc.camera, i, j, n);
+        let p = c + (-c.y / d.y) * d;
+        let (a, b) = (
+            shadowed.illuminance.get(i, j)[1],
+            open.illuminance.get(i, j)[1],
+        );
+        profile.push((p.x, f64::from(a) / f64::from(b)));
+    }
+    assert!(profile.first().unwrap().1 < 0.01 && profile.last().unwrap().1 > 0.99);
+    // The rise as a distribution over x: a linear ramp over [a, b] has mean (a + b) / 2 and
+    // variance (b − a)² / 12 (16 equal steps at the taps' centres: (b − a)² / 12 · (1 −
+    // 1/16²), a 0.2 % narrower reading, far below a texel).
+    let steps: Vec<(f64, f64)> = profile
+        .windows(2)
+        .map(|w| (0.5 * (w[0].0 + w[1].0), w[1].1 - w[0].1))
+        .collect();
+    let total: f64 = steps.iter().map(|s| s.1).sum();
+    let mean = steps.iter().map(|s| s.0 * s.1).sum::<f64>() / total;
+    let var = steps
+        .iter()
+        .map(|s| (s.0 - mean).powi(2) * s.1)
+        .sum::<f64>()
+        / total;
+    let width = (12.0 * var * 256.0 / 255.0).sqrt();
+    // One texel of the light's cube at the floor under it: 2 · H / size.
+    let texel = 2.0 * big_h / shadow_map_size;
+    assert!(
+        (width - want).abs() < texel && mean.abs() < texel,
+        "penumbra {width:.4} m wide centred at {mean:.4} m; similar triangles {want:.4} m at 0 \
+         (one texel {texel:.4} m)"
+    );
+}
+
+#[test]
+fn a_lambertian_panels_face_reads_its_intensity_over_its_projected_area() {
+    // A 0.6 m square Lambertian panel (I = 1000 cd · cos θ) 2.5 m up, seen obliquely from
+    // below: towards the eye L = I(θ) / (A cos θ) = 1000 / 0.36 = 2778 cd/m² at every θ.
+    let mut assets = MemoryAssets::new();
+    assets
+        .insert("floor.obj", floor_obj(20.0))
+        .insert("panel.ies", lambertian_ies(0.6, 0.6, 0.0));
+    let n = 64;
+    let eye = DVec3::new(1.2, 0.6, 0.3);
+    let toml = format!(
+        "[camera]\nposition = [{}, {}, {}]\nlook_at = [0.0, 2.5, 0.0]\nfov_y_deg = 40\n\n\
+         [render]\nwidth = {n}\nheight = {n}\nexposure_ev = 0\n\n[[model]]\npath = \"floor.obj\"\n\n\
+         [[light]]\nname = \"panel\"\nies = \"panel.ies\"\nposition = [0.0, 2.5, 0.0]\n\
+         aim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\n",
+        eye.x, eye.y, eye.z
+    );
+    let scene = Scene::load(&toml, "panel.toml", &assets).unwrap();
+    let img = render(&renderer(), &scene);
+    let mut seen = 0;
+    for j in 0..n {
+        for i in 0..n {
+            let (c, d) = pixel_ray(&scene.desc.camera, i, j, n);
+            let p = c + ((2.5 - c.y) / d.y) * d;
+            // Well inside the face (its rim's pixels are partly the background).
+            if p.x.abs() > 0.27 || p.z.abs() > 0.27 {
+                continue;
+            }
+            let cos = (c - p).normalize().y.abs();
+            let want = 1000.0 * cos / (0.36 * cos);
+            let got = f64::from(img.luminance.get(i, j)[1]);
+            assert!(
+                rel(got, want) < 0.01,
+                "pixel ({i}, {j}): {got} cd/m², by hand {want}"
+            );
+            seen += 1;
+        }
+    }
+    assert!(seen > 100, "{seen} pixels on the face");
+}

@@ -1,0 +1,136 @@
+//! A 1.2 m linear pendant over a desk as a point and with its luminous opening: the picture,
+//! the desk's lux in false colour and the penumbra of the desk's edge on the floor.
+
+use anyhow::{Context, Result};
+use gonio_render::{Camera, Exposure, FalseColour, FrameSettings, MemoryAssets, Scene, Shading};
+use gonio_testkit::{lambertian_ies, quad_obj};
+
+use super::{Demo, Figure};
+use crate::canvas::{grid, labelled};
+use crate::gallery::Entry;
+
+/// The desk's top: 1.6 m × 0.8 m at 0.75 m, its long side along x.
+const DESK: ([f64; 3], [f64; 3], [f64; 3]) = ([-0.8, 0.75, 0.4], [1.6, 0.0, 0.0], [0.0, 0.0, -0.8]);
+/// The pendant's photometric centre, 0.8 m over the desk, its length along x.
+const PENDANT: [f64; 3] = [0.0, 1.55, 0.0];
+
+/// The scene: a floor, the desk top and the pendant, a Lambertian 1.2 m × 0.05 m strip
+/// (`size` "file" or "point").
+fn scene(size: &str) -> Result<Scene> {
+    let mut assets = MemoryAssets::new();
+    assets
+        .insert(
+            "floor.obj",
+            quad_obj([-4.0, 0.0, 4.0], [8.0, 0.0, 0.0], [0.0, 0.0, -8.0]),
+        )
+        .insert("desk.obj", quad_obj(DESK.0, DESK.1, DESK.2))
+        .insert("pendant.ies", lambertian_ies(0.05, 1.2, 0.0));
+    let [x, y, z] = PENDANT;
+    let toml = format!(
+        "[camera]\nposition = [2.2, 1.9, 2.6]\nlook_at = [0.0, 0.6, 0.0]\nfov_y_deg = 50\n\n\
+         [render]\nwidth = 640\nheight = 480\nshadows = true\nambient_cd_m2 = 0.5\n\n\
+         [[model]]\npath = \"floor.obj\"\n\n[[model]]\npath = \"desk.obj\"\n\n\
+         [[light]]\nname = \"pendant\"\nies = \"pendant.ies\"\nposition = [{x}, {y}, {z}]\n\
+         aim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\nsize = \"{size}\"\n"
+    );
+    Scene::load(&toml, "fig-area.toml", &assets).context("the fig-area scene does not load")
+}
+
+/// A camera straight down on `at` from `height` over it, image top towards −z.
+fn top_down(at: [f64; 3], height: f64, fov_deg: f64) -> Camera {
+    Camera {
+        position: [at[0], at[1] + height, at[2]],
+        look_at: at,
+        up: [0.0, 0.0, -1.0],
+        fov_y: fov_deg.to_radians(),
+    }
+}
+
+impl Demo {
+    pub(super) fn fig_area(&self) -> Result<Figure> {
+        let mut panels = Vec::new();
+        let mut shots = Vec::new();
+        let mut facts = Vec::new();
+        let fc = FalseColour {
+            max_lux: Some(1000.0),
+            ..FalseColour::default()
+        };
+        // One exposure for both pictures, metered on the area source's.
+        let area = scene("file")?;
+        let area_gpu = self.upload(&area, area.desc.render.ldt_size)?;
+        let ev = self.meter(&area, &area_gpu, Shading::Physical)?;
+        // The desk from above (seen from 0.7 m over its top, under the pendant), and the floor
+        // past the desk's end, where the end's shadow falls: from the strip's centre through
+        // the end (0.8 m, 0.75 m) it reaches the floor at 0.8 · 1.55 / 0.8 = 1.55 m, its
+        // penumbra L · h / (H − h) = 1.2 · 0.75 / 0.8 = 1.125 m wide (the camera is under the
+        // desk top's height but past its end).
+        let desk = top_down([0.0, 0.75, 0.0], 0.7, 100.0);
+        let edge = top_down([1.55, 0.0, 0.0], 0.6, 100.0);
+        for (size, label) in [("point", "as a point"), ("file", "with its opening")] {
+            let s = scene(size)?;
+            let gpu = self.upload(&s, s.desc.render.ldt_size)?;
+            let frame = Self::frame(&s, Shading::Physical);
+            let views: [(&str, FrameSettings, Option<&FalseColour>, Exposure); 3] = [
+                ("picture", frame, None, Exposure::Ev100(ev)),
+                (
+                    "desk, lux",
+                    FrameSettings {
+                        camera: desk,
+                        ..frame
+                    },
+                    Some(&fc),
+                    Exposure::Ev100(ev),
+                ),
+                (
+                    "penumbra past the desk's end",
+                    FrameSettings {
+                        camera: edge,
+                        ..frame
+                    },
+                    None,
+                    Exposure::Ev100(ev),
+                ),
+            ];
+            for (what, f, colour, exposure) in views {
+                let shot = self.shot_frame(&s, &gpu, &f, exposure, colour)?;
+                panels.push(labelled(&shot.image, &format!("{label}: {what}")));
+                facts.push((format!("{label}: {what}"), format!("{:.0} ms", shot.ms)));
+                shots.push(shot);
+            }
+        }
+        let image = grid(
+            &panels,
+            3,
+            8,
+            "A 1.2 m linear pendant 0.8 m over a desk: as a point (top) and with its luminous opening (bottom)",
+        );
+        facts.push((
+            "luminaire".into(),
+            "Lambertian strip 1.2 m × 0.05 m, 1000 cd down, 0.8 m over the desk (within five sizes)"
+                .into(),
+        ));
+        facts.push((
+            "exposure".into(),
+            format!("EV100 {ev:.2}, metered on the opening"),
+        ));
+        Ok(Figure {
+            image,
+            panels: shots.iter().map(|s| s.image.clone()).collect(),
+            gallery: Entry {
+                file: "fig-area.png".into(),
+                title: "Luminaires with size — a linear pendant over a desk".into(),
+                caption: "A 1.2 m linear pendant 0.8 m over a desk, drawn as a point (top row) and \
+                          with the luminous opening its file states (bottom row): the picture, the \
+                          desk's illuminance in false colour (0–1000 lx) seen from above, and the \
+                          floor beside the desk's front edge. As a point all the light leaves the \
+                          centre: the desk is too bright under it and too dark past the ends, and \
+                          the edge throws a hard shadow. With its opening the light leaves the whole \
+                          strip (the same near field as gonio calc), the strip's face is drawn \
+                          with its luminance, and the edge's shadow has the penumbra similar \
+                          triangles give."
+                    .into(),
+                facts,
+            },
+        })
+    }
+}
