@@ -60,10 +60,12 @@ fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_poi
     let max = rows.iter().map(|r| r.2).fold(0.0, f64::max);
     // Under the strip's centre, by hand: a Lambertian strip of length L and luminous
     // intensity I0 (per the whole) at height H gives E = (I0 / L) · ∫ H² / (H² + x²)² dx
-    // = (I0 / (L H²)) · [x H / (2(H² + x²)) + ½ atan(x / H)] from −L/2 to L/2.
+    // = (I0 / L) · H² · [x / (2H²(H² + x²)) + atan(x / H) / (2H³)] from −L/2 to L/2
+    // = (I0 / L) · [X / (H² + X²) + atan(X / H) / H] with X = L/2 (the peak's pixel lies a
+    // little off the centre: within 1 %).
     let (l, h) = (1.5f64, 0.8f64);
     let x = l / 2.0;
-    let by_hand = 1000.0 / (l * h * h) * (x * h / (h * h + x * x) + (x / h).atan());
+    let by_hand = 1000.0 / l * (x / (h * h + x * x) + (x / h).atan() / h);
     assert!(rel(max, by_hand) < 0.01, "calc's peak {max} vs {by_hand}");
     // Where the floor is lit (a tenth of the peak and more), every pixel within 2 % of calc.
     let lit: Vec<_> = rows.iter().filter(|r| r.2 >= 0.1 * max).collect();
@@ -155,11 +157,15 @@ fn a_strip_over_an_edge_throws_the_penumbra_similar_triangles_give_within_a_texe
     let width = (12.0 * var * 256.0 / 255.0).sqrt();
     // One texel of the light's cube at the floor under it: 2 · H / size.
     let texel = 2.0 * big_h / shadow_map_size;
-    assert!(
-        (width - want).abs() < texel && mean.abs() < texel,
+    let message = format!(
         "penumbra {width:.4} m wide centred at {mean:.4} m; similar triangles {want:.4} m at 0 \
          (one texel {texel:.4} m)"
     );
+    assert!(
+        (width - want).abs() < texel && mean.abs() < texel,
+        "{message}"
+    );
+    println!("{message}");
 }
 
 #[test]

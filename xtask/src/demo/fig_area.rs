@@ -134,3 +134,41 @@ impl Demo {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use image::RgbImage;
+
+    use super::super::shots::small_demo;
+
+    /// The largest step in green between neighbouring pixels of the middle row, as a fraction
+    /// of the row's brightest.
+    fn steepest(img: &RgbImage) -> f64 {
+        let y = img.height() / 2;
+        let row: Vec<f64> = (0..img.width())
+            .map(|x| f64::from(img.get_pixel(x, y)[1]))
+            .collect();
+        let max = row.iter().copied().fold(0.0, f64::max);
+        let step = row
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        step / max
+    }
+
+    /// Past the desk's end the point source's shadow edge is one step from dark to lit
+    /// across a pixel; the strip's penumbra (1.125 m over 1.43 m of floor) rises over most of
+    /// the panel, by small steps.
+    #[test]
+    fn the_strips_penumbra_is_wide_where_the_points_edge_is_hard() {
+        let (_, demo) = small_demo();
+        let fig = demo.figure("fig-area").unwrap();
+        assert_eq!(fig.panels.len(), 6);
+        let (point, area) = (steepest(&fig.panels[2]), steepest(&fig.panels[5]));
+        assert!(
+            point > 0.3,
+            "the point's shadow edge: largest step {point:.3}"
+        );
+        assert!(area < 0.1, "the strip's penumbra: largest step {area:.3}");
+    }
+}

@@ -131,7 +131,8 @@ pub struct OfficeReport {
     pub far_field: Vec<FarFieldRow>,
 }
 
-fn load() -> Result<Scene> {
+/// The office floor as committed (also the area experiment's second scene).
+pub(super) fn load() -> Result<Scene> {
     let file = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("..")
         .join(OFFICE);
