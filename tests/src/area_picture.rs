@@ -208,3 +208,36 @@ fn a_lambertian_panels_face_reads_its_intensity_over_its_projected_area() {
     }
     assert!(seen > 100, "{seen} pixels on the face");
 }
+
+#[test]
+fn no_opening_and_size_point_render_the_point_source_bit_for_bit() {
+    // The same Lambertian distribution stating no opening, and stating a 1.5 m strip with
+    // size = "point": the same picture and lux, bit for bit; the strip with its opening
+    // differs (it is 0.8 m from the floor, well within five sizes).
+    let frame = |ies: String, point: bool| {
+        let mut assets = MemoryAssets::new();
+        assets
+            .insert("floor.obj", floor_obj(20.0))
+            .insert("strip.ies", ies);
+        let mut toml = TopDown {
+            height: 3.0,
+            fov_deg: 90.0,
+            n: 48,
+            render: "shadows = true",
+            models: &["floor.obj"],
+            lights: &[strip(0.8)],
+        }
+        .toml();
+        if point {
+            // The last table is the light's.
+            toml += "size = \"point\"\n";
+        }
+        let scene = Scene::load(&toml, "floor.toml", &assets).unwrap();
+        render(&renderer(), &scene)
+    };
+    let none = frame(lambertian_ies(0.0, 0.0, 0.0), false);
+    let point = frame(lambertian_ies(0.05, 1.5, 0.0), true);
+    let strip = frame(lambertian_ies(0.05, 1.5, 0.0), false);
+    assert!(none.illuminance == point.illuminance && none.rgba8 == point.rgba8);
+    assert!(none.illuminance != strip.illuminance);
+}
