@@ -16,7 +16,9 @@
 // point and the opening; each of a fixed set of taps over the opening then asks whether the segment from
 // the tap to the point is blocked where it crosses that depth (the cube seen from the centre in
 // that direction holds something nearer than halfway to the receiver's plane). The fraction of
-// clear taps dims the cells' sum, so the penumbra is as wide as similar triangles make it.
+// clear taps dims the cells' sum, so the penumbra is as wide as similar triangles make it; each
+// pixel shifts the taps within their cells by its own fixed offset (`frag_xy`), so the taps'
+// steps dither into a ramp rather than bands.
 
 // No cell larger than this fraction of its distance to the point shaded: the five-times rule
 // itself; its sum stays within 1 % of calc's finer cells (the renderer-vs-calc test).
@@ -29,6 +31,19 @@ const AREA_FIVE_TIMES: f32 = 5.0;
 // Shadow taps over the opening: about this many in all, spread by its aspect (16 along a
 // strip, 4 × 4 over a square panel).
 const AREA_SHADOW_TAPS: f32 = 16.0;
+
+// The fragment's framebuffer position (fs_main sets it): the soft shadow's taps are shifted
+// within their cells by a fixed pattern per pixel (interleaved gradient noise, Jimenez 2014),
+// so the taps' steps across a penumbra dither into a smooth ramp. It never moves between
+// frames of a still view.
+var<private> frag_xy: vec2<f32>;
+
+// Two fixed offsets in [0, 1) for the pixel at `xy`.
+fn pixel_pattern(xy: vec2<f32>) -> vec2<f32> {
+    let a = fract(52.9829189 * fract(dot(xy, vec2<f32>(0.06711056, 0.00583715))));
+    let b = fract(52.9829189 * fract(dot(xy.yx + vec2<f32>(17.0, 5.0), vec2<f32>(0.06711056, 0.00583715))));
+    return vec2<f32>(a, b);
+}
 
 // What an opening gives at a point: the illuminance (lux per channel, unshadowed cells summed
 // and dimmed by the soft shadow) and the mean direction towards the opening (weighted by each
@@ -117,9 +132,10 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     let v0 = world + n * texel - l.position;
     let zr = length(v0);
     let tan_e = min(sqrt(max(1.0 - ndl * ndl, 0.0)) / max(ndl, 0.05), 8.0);
-    // Blocker search: 3 × 3 points over the opening (3 × 1 over a strip), each seen halfway
-    // along its segment to the point; something nearer than the receiver's plane there (less
-    // its texel bias) is a blocker.
+    // Blocker search: 3 × 3 points over the opening, its corners, edges' middles and centre
+    // (3 × 1 along a strip), each seen halfway along its segment to the point; something
+    // nearer than the receiver's plane there (less its texel bias) is a blocker. The corners
+    // reach the penumbra's outer edge of any blocker in the far half of the way.
     let op = l.opening;
     let search = select(vec2<u32>(3u), vec2<u32>(3u, 1u), op.y < 0.25 * op.x);
     let search_t = select(vec2<u32>(3u), vec2<u32>(1u, 3u), op.x < 0.25 * op.y);
@@ -136,7 +152,7 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     var depth = 0.0;
     for (var a = 0u; a < grid.x; a++) {
         for (var b = 0u; b < grid.y; b++) {
-            let uv = (vec2<f32>(f32(a), f32(b)) - 0.5 * vec2<f32>(grid - 1u)) * (2.0 / 3.0);
+            let uv = vec2<f32>(f32(a), f32(b)) - 0.5 * vec2<f32>(grid - 1u);
             let s = to_world(opening_point(op, uv), l.frame);
             let c = mix(s, v0, 0.5);
             let u = normalize(c);
@@ -156,10 +172,11 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     let aspect = max(op.x, 1e-4) / max(op.y, 1e-4);
     let nx = clamp(round(sqrt(AREA_SHADOW_TAPS * aspect)), 1.0, AREA_SHADOW_TAPS);
     let ny = clamp(round(AREA_SHADOW_TAPS / nx), 1.0, AREA_SHADOW_TAPS);
+    let shift = pixel_pattern(frag_xy);
     var lit = 0.0;
     for (var a = 0.0; a < nx; a += 1.0) {
         for (var b = 0.0; b < ny; b += 1.0) {
-            let uv = (vec2<f32>(a, b) + 0.5) / vec2<f32>(nx, ny) * 2.0 - 1.0;
+            let uv = (vec2<f32>(a, b) + shift) / vec2<f32>(nx, ny) * 2.0 - 1.0;
             let s = to_world(opening_point(op, uv), l.frame);
             let c = mix(s, v0, f);
             let r = receiver_depth(normalize(c), v0, n, range);

@@ -178,6 +178,8 @@ fn fs_main(in: VsOut) -> FsOut {
     }
     var lum = vec3<f32>(0.0);
     var ill = vec3<f32>(0.0);
+    // The pixel, for the soft shadows' fixed pattern (area.wgsl).
+    frag_xy = in.clip.xy;
     // Only the lights of this fragment's cluster, in index order (see cluster.wgsl); every
     // light where the cluster says so. With a relative tolerance, brightest bound first, until
     // what the rest of the list could add is below that fraction of what is gathered.

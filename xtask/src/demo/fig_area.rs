@@ -27,7 +27,7 @@ fn scene(size: &str) -> Result<Scene> {
         .insert("pendant.ies", lambertian_ies(0.05, 1.2, 0.0));
     let [x, y, z] = PENDANT;
     let toml = format!(
-        "[camera]\nposition = [2.2, 1.9, 2.6]\nlook_at = [0.0, 0.6, 0.0]\nfov_y_deg = 50\n\n\
+        "[camera]\nposition = [2.0, 1.35, 2.2]\nlook_at = [0.0, 0.85, 0.0]\nfov_y_deg = 50\n\n\
          [render]\nwidth = 640\nheight = 480\nshadows = true\nambient_cd_m2 = 0.5\n\n\
          [[model]]\npath = \"floor.obj\"\n\n[[model]]\npath = \"desk.obj\"\n\n\
          [[light]]\nname = \"pendant\"\nies = \"pendant.ies\"\nposition = [{x}, {y}, {z}]\n\
@@ -51,14 +51,16 @@ impl Demo {
         let mut panels = Vec::new();
         let mut shots = Vec::new();
         let mut facts = Vec::new();
+        // Half stops from 1600 lx down to 50 lx: the desk's 100–1600 lx in ten bands.
         let fc = FalseColour {
-            max_lux: Some(1000.0),
-            ..FalseColour::default()
+            max_lux: Some(1600.0),
+            bands: 10,
+            log2_step: 0.5,
         };
-        // One exposure for both pictures, metered on the area source's.
-        let area = scene("file")?;
-        let area_gpu = self.upload(&area, area.desc.render.ldt_size)?;
-        let ev = self.meter(&area, &area_gpu, Shading::Physical)?;
+        // One fixed exposure for every panel, the desk's 1000 lx or so near white and the floor
+        // past its end (about 100 lx) mid-grey: a meter's log-average would follow the dark
+        // floor far off and burn the desk out.
+        let ev = 8.0;
         // The desk from above (seen from 0.7 m over its top, under the pendant), and the floor
         // past the desk's end, where the end's shadow falls: from the strip's centre through
         // the end (0.8 m, 0.75 m) it reaches the floor at 0.8 · 1.55 / 0.8 = 1.55 m, its
@@ -121,7 +123,7 @@ impl Demo {
                 title: "Luminaires with size — a linear pendant over a desk".into(),
                 caption: "A 1.2 m linear pendant 0.8 m over a desk, drawn as a point (top row) and \
                           with the luminous opening its file states (bottom row): the picture, the \
-                          desk's illuminance in false colour (0–1000 lx) seen from above, and the \
+                          desk's illuminance in false colour (half-stop bands from 1600 lx) seen from above, and the \
                           floor beside the desk's front edge. As a point all the light leaves the \
                           centre: the desk is too bright under it and too dark past the ends, and \
                           the edge throws a hard shadow. With its opening the light leaves the whole \
@@ -137,16 +139,22 @@ impl Demo {
 
 #[cfg(test)]
 mod tests {
+    use gonio_testkit::srgb_by_hand;
     use image::RgbImage;
 
     use super::super::shots::small_demo;
 
-    /// The largest step in green between neighbouring pixels of the middle row, as a fraction
-    /// of the row's brightest.
+    /// The largest step in green (linear light, each column's mean over the middle 9 rows)
+    /// between neighbouring columns, as a fraction of the brightest column.
     fn steepest(img: &RgbImage) -> f64 {
         let y = img.height() / 2;
         let row: Vec<f64> = (0..img.width())
-            .map(|x| f64::from(img.get_pixel(x, y)[1]))
+            .map(|x| {
+                (y - 4..=y + 4)
+                    .map(|y| srgb_by_hand(img.get_pixel(x, y)[1]))
+                    .sum::<f64>()
+                    / 9.0
+            })
             .collect();
         let max = row.iter().copied().fold(0.0, f64::max);
         let step = row
