@@ -86,7 +86,11 @@ fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_poi
     assert!(gpu <= 0.02, "{message}");
     // The point source is far off here: the picture's agreement is the area source's.
     assert!(pt > 0.1, "{message}");
-    println!("{message}");
+    // Both numbers in the log (`--nocapture`) when it passes too.
+    #[allow(clippy::print_stderr)]
+    {
+        eprintln!("{message}");
+    }
 }
 
 /// The plate's height, metres.
@@ -165,7 +169,11 @@ fn a_strip_over_an_edge_throws_the_penumbra_similar_triangles_give_within_a_texe
         (width - want).abs() < texel && mean.abs() < texel,
         "{message}"
     );
-    println!("{message}");
+    // Both numbers in the log (`--nocapture`) when it passes too.
+    #[allow(clippy::print_stderr)]
+    {
+        eprintln!("{message}");
+    }
 }
 
 #[test]
