@@ -132,10 +132,10 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     let v0 = world + n * texel - l.position;
     let zr = length(v0);
     let tan_e = min(sqrt(max(1.0 - ndl * ndl, 0.0)) / max(ndl, 0.05), 8.0);
-    // Blocker search: 3 × 3 points over the opening, its corners, edges' middles and centre
-    // (3 × 1 along a strip), each seen halfway along its segment to the point; something
-    // nearer than the receiver's plane there (less its texel bias) is a blocker. The corners
-    // reach the penumbra's outer edge of any blocker in the far half of the way.
+    // Blocker search: the opening's four corners and centre (3 × 1 along a strip), each seen
+    // halfway along its segment to the point; something nearer than the receiver's plane
+    // there (less its texel bias) is a blocker. The corners reach the penumbra's outer edge
+    // of any blocker in the far half of the way.
     let op = l.opening;
     let search = select(vec2<u32>(3u), vec2<u32>(3u, 1u), op.y < 0.25 * op.x);
     let search_t = select(vec2<u32>(3u), vec2<u32>(1u, 3u), op.x < 0.25 * op.y);
@@ -152,6 +152,10 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     var depth = 0.0;
     for (var a = 0u; a < grid.x; a++) {
         for (var b = 0u; b < grid.y; b++) {
+            // Over a panel the edges' middles add little to its corners and centre.
+            if grid.y == 3u && grid.x == 3u && (a == 1u) != (b == 1u) {
+                continue;
+            }
             let uv = vec2<f32>(f32(a), f32(b)) - 0.5 * vec2<f32>(grid - 1u);
             let s = to_world(opening_point(op, uv), l.frame);
             let c = mix(s, v0, 0.5);

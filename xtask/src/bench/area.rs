@@ -4,9 +4,9 @@
 //! The goal is the openings issue's: area ÷ point ≤ 2.
 //!
 //! And the picture: frames of the living room and the office floor with every light an area
-//! source (the openings their files state; then every light given a 0.6 m square panel, whose
-//! near field reaches 4.2 m) against the same lights as points, rendered alternately on one
-//! adapter, shadows as each scene says (goal ≤ 1.3).
+//! source (the openings their files state; and the living room with every light given a 0.6 m
+//! square panel, whose near field reaches 4.2 m) against the same lights as points, rendered
+//! alternately on one adapter, shadows as each scene says (goal ≤ 1.3).
 
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -100,7 +100,12 @@ fn frame_row(
     } else {
         (640, 480)
     };
-    let frames = if b.config.quick { 2 } else { 20 };
+    // The office floor's frames take about 16 s each on lavapipe (400 shadowed lights).
+    let frames = match (b.config.quick, scene.lights.len() > 100) {
+        (true, _) => 2,
+        (false, false) => 20,
+        (false, true) => 3,
+    };
     let gpu = b.gpu;
     let ldt = scene.desc.render.ldt_size;
     let uploads = [
@@ -139,8 +144,8 @@ fn frame_row(
     Ok(row)
 }
 
-/// The frame rows: the living room and the office floor, with their files' openings and with
-/// every light a 0.6 m panel.
+/// The frame rows: the living room and the office floor with their files' openings, and the
+/// living room with every light a 0.6 m panel.
 fn frame_rows(b: &mut Bench) -> Result<Vec<AreaFrameRow>> {
     let panel = Opening::Rectangle {
         width: 0.6,
@@ -149,10 +154,16 @@ fn frame_rows(b: &mut Bench) -> Result<Vec<AreaFrameRow>> {
     let office = super::office::load()?;
     let living = b.base.clone();
     let mut rows = Vec::new();
-    for (name, scene) in [("living room", &living), ("office floor", &office)] {
-        rows.push(frame_row(b, name, scene, None)?);
-        rows.push(frame_row(b, name, scene, Some(("panel 0.6 m", panel)))?);
-    }
+    rows.push(frame_row(b, "living room", &living, None)?);
+    rows.push(frame_row(
+        b,
+        "living room",
+        &living,
+        Some(("panel 0.6 m", panel)),
+    )?);
+    // The office's 400 lights as panels would take most of an hour on lavapipe: its own
+    // openings only.
+    rows.push(frame_row(b, "office floor", &office, None)?);
     Ok(rows)
 }
 
@@ -243,9 +254,9 @@ pub fn markdown(s: &mut String, r: &AreaRow) {
     let _ = writeln!(
         s,
         "\n### Luminous openings in the picture\n\n\
-         Forward-pass time with every light an area source (the openings the files state, \
-         then every light a 0.6 m square panel) against the same lights as points, frames \
-         alternating; goal ≤ 1.3.\n\n\
+         Forward-pass time with every light an area source (the openings the files state; \
+         and the living room with every light a 0.6 m square panel) against the same lights \
+         as points, frames alternating; goal ≤ 1.3.\n\n\
          | scene | openings | lights (with an opening) | shadows | size | points, ms | openings, ms | paired ratio |\n\
          |---|---|---:|---|---|---:|---:|---:|"
     );
