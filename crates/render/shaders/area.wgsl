@@ -100,10 +100,19 @@ fn opening_point(op: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
     return vec3<f32>(p * op.xy, 0.0);
 }
 
-// The stored depth (distance ÷ range) of slot `cube` in direction `v`, unfiltered.
-fn shadow_depth_at(v: vec3<f32>, cube: i32) -> f32 {
-    let f = cube_face(v);
-    let r = shadow_faces[cube * 6 + i32(f.z)];
+// The face record of slot `cube` for (s, t, face) `f`: `r0`, the record of face `f0`, when
+// that is the face (the taps of one point mostly share the centre's), else read.
+fn face_record(cube: i32, f: vec3<f32>, f0: f32, r0: vec4<f32>) -> vec4<f32> {
+    var r = r0;
+    if f.z != f0 {
+        r = shadow_faces[cube * 6 + i32(f.z)];
+    }
+    return r;
+}
+
+// The stored depth (distance ÷ range) at (s, t, face) `f` of the tile whose record is `r`,
+// unfiltered.
+fn shadow_depth_at(f: vec3<f32>, r: vec4<f32>) -> f32 {
     let page = f32(textureDimensions(shadow_atlas).x);
     let texel = clamp(
         vec2<i32>((r.xy + f.xy * r.z) * page),
@@ -128,7 +137,10 @@ fn receiver_depth(u: vec3<f32>, v0: vec3<f32>, n: vec3<f32>, range: f32) -> f32 
 fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32) -> f32 {
     let range = 1.0 / scene.shadow_inv_range;
     let d = distance(world, l.position);
-    let texel = shadow_texel(cube) * d;
+    // The centre's face and its record (every face of a cube has one size: its texel).
+    let f0 = cube_face(world - l.position);
+    let r0 = shadow_faces[cube * 6 + i32(f0.z)];
+    let texel = 2.0 / (r0.z * f32(textureDimensions(shadow_atlas).x)) * d;
     let v0 = world + n * texel - l.position;
     let zr = length(v0);
     let tan_e = min(sqrt(max(1.0 - ndl * ndl, 0.0)) / max(ndl, 0.05), 8.0);
@@ -161,7 +173,8 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
             let c = mix(s, v0, 0.5);
             let u = normalize(c);
             let r = receiver_depth(u, v0, n, range);
-            let stored = shadow_depth_at(c, cube) * range;
+            let fc = cube_face(c);
+            let stored = shadow_depth_at(fc, face_record(cube, fc, f0.z, r0)) * range;
             if stored < r * 0.98 - texel * (1.0 + 2.0 * tan_e) {
                 blockers += 1.0;
                 depth += stored * dot(u, axis);
@@ -187,7 +200,8 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
             // Halfway between the crossing and the receiver's plane: a blocker at the crossing
             // is nearer, the receiver's own surface farther.
             let reference = 0.5 * (length(c) + r) * scene.shadow_inv_range;
-            lit += shadow_compare(c, cube, min(reference, 1.0));
+            let fc = cube_face(c);
+            lit += shadow_compare_at(fc, face_record(cube, fc, f0.z, r0), min(reference, 1.0));
         }
     }
     return lit / (nx * ny);

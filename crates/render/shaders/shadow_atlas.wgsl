@@ -41,7 +41,12 @@ fn shadow_texel(cube: i32) -> f32 {
 // The 2×2-filtered comparison of `reference` with slot `cube`'s depth in direction `v`.
 fn shadow_compare(v: vec3<f32>, cube: i32, reference: f32) -> f32 {
     let f = cube_face(v);
-    let r = shadow_faces[cube * 6 + i32(f.z)];
+    return shadow_compare_at(f, shadow_faces[cube * 6 + i32(f.z)], reference);
+}
+
+// The same at (s, t, face) `f` of the tile whose record is `r` (a caller that looks up many
+// directions reads a face's record once: on lavapipe each storage read is a loop over lanes).
+fn shadow_compare_at(f: vec3<f32>, r: vec4<f32>, reference: f32) -> f32 {
     // Half a texel inside the tile's edge: the filter's footprint stays within the tile.
     let half = 0.5 / f32(textureDimensions(shadow_atlas).x);
     let uv = clamp(r.xy + f.xy * r.z, r.xy + vec2<f32>(half), r.xy + vec2<f32>(r.z - half));
