@@ -219,16 +219,18 @@ fn area_light(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, cells: vec2<u
             let to_cell = l.position + to_world(opening_point(l.opening, uv), l.frame) - world;
             let r2 = dot(to_cell, to_cell);
             let dl = to_cell * inverseSqrt(r2);
-            let ndl = dot(n, dl);
-            if ndl <= 0.0 {
+            // (Spelled unlike `shade`'s lines: the bench's lookup variants edit those, each
+            // found once in the composed shader.)
+            let cos_e = dot(n, dl);
+            if cos_e <= 0.0 {
                 continue;
             }
             let p = to_local(-dl, l.frame);
-            if p.z < l.cos_reach {
+            if l.cos_reach > p.z {
                 continue;
             }
             let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer, 0.0);
-            let ek = l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * (ndl / r2);
+            let ek = l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * (cos_e / r2);
             e += ek;
             dir += dl * (ek.r + ek.g + ek.b);
         }
