@@ -5,6 +5,7 @@
 // shares the light (either side). Drawn after the scene in the forward pass, one instance per
 // light, two triangles each (a light without an opening, or with no area, a line, gives a
 // degenerate quad: nothing is drawn); the illuminance attachment is left as the scene made it.
+// Seen from a side the opening sends nothing to, it is not drawn at all.
 
 struct FaceOut {
     @builtin(position) clip: vec4<f32>,
@@ -48,6 +49,12 @@ fn fs_face(in: FaceOut) -> FsOut {
     if p.z >= l.cos_reach {
         let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer & 0xFFF, 0.0);
         intensity = l.colour * select(t.rgb, t.rrr, scene.mono != 0u);
+    }
+    // Where the opening sends nothing towards the eye (a downlight seen from above) nothing
+    // of it is drawn: the housing is not modelled, so the face is a source only, never a
+    // black disc over what lies behind it.
+    if all(intensity <= vec3<f32>(0.0)) {
+        discard;
     }
     let area = select(4.0, PI, l.opening.z > 0.5) * l.opening.x * l.opening.y;
     let lum = intensity / (area * max(abs(p.z), 1e-3));
