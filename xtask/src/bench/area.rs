@@ -153,17 +153,13 @@ fn frame_rows(b: &mut Bench) -> Result<Vec<AreaFrameRow>> {
     };
     let office = super::office::load()?;
     let living = b.base.clone();
-    let mut rows = Vec::new();
-    rows.push(frame_row(b, "living room", &living, None)?);
-    rows.push(frame_row(
-        b,
-        "living room",
-        &living,
-        Some(("panel 0.6 m", panel)),
-    )?);
     // The office's 400 lights as panels would take most of an hour on lavapipe: its own
     // openings only.
-    rows.push(frame_row(b, "office floor", &office, None)?);
+    let rows = vec![
+        frame_row(b, "living room", &living, None)?,
+        frame_row(b, "living room", &living, Some(("panel 0.6 m", panel)))?,
+        frame_row(b, "office floor", &office, None)?,
+    ];
     Ok(rows)
 }
 
