@@ -70,7 +70,12 @@ fn shadow_texel(cube: i32) -> f32 {
 // The 2×2-filtered comparison of `reference` with slot `cube`'s depth in direction `v`.
 fn shadow_compare(v: vec3<f32>, cube: i32, reference: f32) -> f32 {
     let f = cube_face(v);
-    let r = shadow_tile(shadow_cubes[cube], u32(f.z));
+    return shadow_compare_at(f, shadow_tile(shadow_cubes[cube], u32(f.z)), reference);
+}
+
+// The same at (s, t, face) `f` of the tile `r` (as `shadow_tile` gives it: a caller that looks
+// up many directions finds a face's tile once).
+fn shadow_compare_at(f: vec3<f32>, r: vec4<f32>, reference: f32) -> f32 {
     // Half a texel inside the tile's edge: the filter's footprint stays within the tile.
     let half = 0.5 / f32(textureDimensions(shadow_atlas).x);
     let uv = clamp(r.xy + f.xy * r.z, r.xy + vec2<f32>(half), r.xy + vec2<f32>(r.z - half));
