@@ -12,6 +12,9 @@
 // 0 = physical (Lambert + normalised Blinn–Phong), 1 = paper (the paper's Eq. 1), 2 = point
 // (physical shading, LDT ignored). Set from the Rust `Shading` enum.
 override SHADING: u32 = 0u;
+// 1: luminous openings are shaded as area sources (area.wgsl), in physical shading; 0: every
+// light is a point, and the area code is not in the shader at all (see pass/forward.rs).
+override AREA: u32 = 0u;
 
 struct VsIn {
     @builtin(vertex_index) index: u32,
@@ -118,7 +121,7 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
     let dl = to_light * inverseSqrt(d2);
     let ndl = dot(n, dl);
     // Nearer than five sizes of its opening, an area source (area.wgsl); elsewhere a point.
-    if SHADING == 0u {
+    if SHADING == 0u && AREA != 0u {
         let cells = area_near(l, world);
         if cells.x > 0u {
             let a = area_light(l, cube, world, n, cells);

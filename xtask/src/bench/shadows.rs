@@ -121,6 +121,12 @@ pub fn run(b: &mut Bench) -> Result<ShadowReport> {
     );
     let all: Vec<usize> = (0..paper_scene.lights.len()).collect();
     let mut scene = with_shadow_maps(paper_scene, config.shadow_map_size);
+    // Point sources, as these rows were measured before luminous openings: they time the
+    // shadow lookups themselves (what openings cost, soft shadows included, is the area
+    // bench's).
+    for l in &mut scene.lights {
+        l.opening = gonio_render::Opening::Point;
+    }
     let mut uploaded = gpu.renderer.upload(&scene, config.fixed_ldt_size)?;
     b.say(&format!(
         "shadows: {} triangles, {} lights, {}×{}, maps {}², {frames} frames per mode",

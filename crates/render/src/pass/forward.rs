@@ -28,10 +28,17 @@ pub struct ForwardPass<'a> {
     pub target: &'a RenderTarget,
 }
 
-/// The forward pass's pipelines: per shading mode, without and with shadow lookups; and the
-/// luminous faces (`shaders/face.wgsl`), drawn after the scene in physical shading.
+/// The forward pass's pipelines: per shading mode, without and with shadow lookups (physical
+/// shading also with luminous openings); and the luminous faces (`shaders/face.wgsl`), drawn
+/// after the scene in physical shading.
 pub(crate) struct ForwardPipelines {
     physical: [wgpu::RenderPipeline; 2],
+    /// Physical shading with the area sources of `area.wgsl` compiled in (`AREA` = 1), for
+    /// scenes with a light that has an opening. lavapipe runs every branch of a fragment
+    /// shader whether a lane takes it or not: with the area code in it, the paper's workload
+    /// lit by points took 1,016 ms with shadows and 561 ms without, against 443 and 312 ms
+    /// without it (one run each, idle machine).
+    physical_area: [wgpu::RenderPipeline; 2],
     paper: [wgpu::RenderPipeline; 2],
     point: [wgpu::RenderPipeline; 2],
     faces: wgpu::RenderPipeline,
@@ -61,10 +68,11 @@ impl ForwardPipelines {
                 (GROUP_SHADOW, &layouts.shadow),
             ],
         );
-        let make = |shading: Shading, shadows: bool| {
+        let make_with = |shading: Shading, shadows: bool, area: bool| {
             let constants = [
                 ("SHADING", shading_constant(shading)),
                 ("SHADOWS", f64::from(u8::from(shadows))),
+                ("AREA", f64::from(u8::from(area))),
             ];
             let options = wgpu::PipelineCompilationOptions {
                 constants: &constants,
@@ -86,17 +94,24 @@ impl ForwardPipelines {
                 },
             )
         };
-        let both = |shading| [make(shading, false), make(shading, true)];
+        let both = |shading, area| {
+            [
+                make_with(shading, false, area),
+                make_with(shading, true, area),
+            ]
+        };
         ForwardPipelines {
-            physical: both(Shading::Physical),
-            paper: both(Shading::Paper),
-            point: both(Shading::Point),
+            physical: both(Shading::Physical, false),
+            physical_area: both(Shading::Physical, true),
+            paper: both(Shading::Paper, false),
+            point: both(Shading::Point, false),
             faces: face_pipeline(device, &layout, &module),
         }
     }
 
-    fn pipeline(&self, shading: Shading, shadows: bool) -> &wgpu::RenderPipeline {
+    fn pipeline(&self, shading: Shading, shadows: bool, area: bool) -> &wgpu::RenderPipeline {
         let pair = match shading {
+            Shading::Physical if area => &self.physical_area,
             Shading::Physical => &self.physical,
             Shading::Paper => &self.paper,
             Shading::Point => &self.point,
@@ -150,7 +165,9 @@ impl ForwardPipelines {
             return;
         }
         let (view_group, offset) = views.bind(view);
-        pass.set_pipeline(self.pipeline(shading, shadows));
+        // The area sources' shader only where a light has an opening.
+        let area = scene.packed_lights().iter().any(|l| l.opening[3] > 0.0);
+        pass.set_pipeline(self.pipeline(shading, shadows, area));
         pass.set_bind_group(GROUP_VIEW, view_group, &[offset]);
         pass.set_bind_group(GROUP_SCENE, &scene.scene_group, &[]);
         pass.set_bind_group(GROUP_LDT, &scene.ldts.bind_group, &[]);
