@@ -85,7 +85,8 @@ impl ForwardPipelines {
                     layout: &layout,
                     module: &module,
                     vertex_entry: "vs_main",
-                    fragment_entry: "fs_main",
+                    vertex_buffer: true,
+                    fragment_entry: Some("fs_main"),
                     options,
                     depth_format: DEPTH_FORMAT,
                     // Reversed depth: nearer is larger.
@@ -202,35 +203,20 @@ fn face_pipeline(
             write_mask: wgpu::ColorWrites::empty(),
         }),
     ];
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("luminous faces"),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
+    scene_pipeline(
+        device,
+        ScenePipeline {
+            label: "luminous faces",
+            layout,
             module,
-            entry_point: Some("vs_face"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState {
-            cull_mode: None,
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
+            vertex_entry: "vs_face",
+            vertex_buffer: false,
+            fragment_entry: Some("fs_face"),
+            options: Default::default(),
+            depth_format: DEPTH_FORMAT,
             // Reversed depth: nearer is larger.
-            depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some("fs_face"),
-            compilation_options: Default::default(),
+            depth_compare: wgpu::CompareFunction::GreaterEqual,
             targets: &targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+        },
+    )
 }

@@ -52,24 +52,31 @@ fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
     }
 }
 
-/// What differs between the pipelines that draw the scene's triangles (the forward pass and
-/// the shadow-depth pass); [`scene_pipeline`] fixes the rest.
+/// What differs between the pipelines of the passes (the forward pass, its luminous faces, the
+/// shadow-depth pass and its clear); [`scene_pipeline`] fixes the rest.
 pub(crate) struct ScenePipeline<'a> {
     pub label: &'a str,
     pub layout: &'a wgpu::PipelineLayout,
     pub module: &'a wgpu::ShaderModule,
     pub vertex_entry: &'a str,
-    pub fragment_entry: &'a str,
+    /// Whether the vertices come from the scene's vertex buffer ([`vertex_layout`]); else the
+    /// vertex shader makes them from its index (the faces' quads, the clear's triangle).
+    pub vertex_buffer: bool,
+    /// `None`: depth only.
+    pub fragment_entry: Option<&'a str>,
     pub options: wgpu::PipelineCompilationOptions<'a>,
     pub depth_format: wgpu::TextureFormat,
     pub depth_compare: wgpu::CompareFunction,
     pub targets: &'a [Option<wgpu::ColorTargetState>],
 }
 
-/// A pipeline over the one vertex layout ([`vertex_layout`]) that draws triangles from both
-/// sides (surfaces are two-sided: the forward shader flips the normal towards the camera, and
-/// the back of a table top shadows the floor as its front would), writing depth.
+/// A pipeline over the one vertex layout ([`vertex_layout`]), or none, that draws triangles
+/// from both sides (surfaces are two-sided: the forward shader flips the normal towards the
+/// camera, and the back of a table top shadows the floor as its front would), writing depth.
 pub(crate) fn scene_pipeline(device: &wgpu::Device, p: ScenePipeline<'_>) -> wgpu::RenderPipeline {
+    let layout = [Some(vertex_layout())];
+    let buffers: &[Option<wgpu::VertexBufferLayout<'_>>] =
+        if p.vertex_buffer { &layout } else { &[] };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(p.label),
         layout: Some(p.layout),
@@ -77,7 +84,7 @@ pub(crate) fn scene_pipeline(device: &wgpu::Device, p: ScenePipeline<'_>) -> wgp
             module: p.module,
             entry_point: Some(p.vertex_entry),
             compilation_options: p.options.clone(),
-            buffers: &[Some(vertex_layout())],
+            buffers,
         },
         primitive: wgpu::PrimitiveState {
             cull_mode: None,
@@ -91,9 +98,9 @@ pub(crate) fn scene_pipeline(device: &wgpu::Device, p: ScenePipeline<'_>) -> wgp
             bias: Default::default(),
         }),
         multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
+        fragment: p.fragment_entry.map(|entry| wgpu::FragmentState {
             module: p.module,
-            entry_point: Some(p.fragment_entry),
+            entry_point: Some(entry),
             compilation_options: p.options,
             targets: p.targets,
         }),

@@ -35,7 +35,8 @@ impl ShadowPass {
                 layout: &layout,
                 module: &module,
                 vertex_entry: "vs_depth",
-                fragment_entry: "fs_depth",
+                vertex_buffer: true,
+                fragment_entry: Some("fs_depth"),
                 options: Default::default(),
                 depth_format: SHADOW_FORMAT,
                 depth_compare: wgpu::CompareFunction::Less,
@@ -47,31 +48,21 @@ impl ShadowPass {
             bind_group_layouts: &[],
             immediate_size: 0,
         });
-        let clear = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow clear"),
-            layout: Some(&clear_layout),
-            vertex: wgpu::VertexState {
+        let clear = scene_pipeline(
+            device,
+            ScenePipeline {
+                label: "shadow clear",
+                layout: &clear_layout,
                 module: &module,
-                entry_point: Some("vs_clear"),
-                compilation_options: Default::default(),
-                buffers: &[],
+                vertex_entry: "vs_clear",
+                vertex_buffer: false,
+                fragment_entry: None,
+                options: Default::default(),
+                depth_format: SHADOW_FORMAT,
+                depth_compare: wgpu::CompareFunction::Always,
+                targets: &[],
             },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         ShadowPass { pipeline, clear }
     }
 
