@@ -32,6 +32,16 @@ const AREA_FIVE_TIMES: f32 = 5.0;
 // strip, 4 × 4 over a square panel).
 const AREA_SHADOW_TAPS: f32 = 16.0;
 
+// At most this many area sources per fragment: the lights nearer than five sizes of their
+// opening, which `gather` (forward.wgsl) lists instead of shading them as points. A fragment
+// near more openings than this (a ceiling of panels seen from under it) shades the rest as
+// points.
+const AREA_MAX_NEAR: u32 = 16u;
+
+// The near lights `gather` listed for this fragment: (light index, scale's bits, cells).
+var<private> near_lights: array<vec4<u32>, AREA_MAX_NEAR>;
+var<private> near_count: u32;
+
 // The fragment's framebuffer position (fs_main sets it): the soft shadow's taps are shifted
 // within their cells by a fixed pattern per pixel (interleaved gradient noise, Jimenez 2014),
 // so the taps' steps across a penumbra dither into a smooth ramp. It never moves between
@@ -245,4 +255,22 @@ fn area_light(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, cells: vec2<u
         out.ill *= area_visibility(l, cube, world, n, max(dot(n, dc), 0.0));
     }
     return out;
+}
+
+// The lights `gather` listed in `near_lights` at `world` (unit normal `n`, towards the camera
+// `v`, material `m`), each as an area source, times its scale.
+fn gather_near(world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
+    var sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var k = 0u; k < near_count; k++) {
+        let entry = near_lights[k];
+        // Unpack the texture layer and the shadow cube (see `Light` in light.wgsl).
+        var l = lights[entry.x];
+        let cube = (l.layer >> 12u) - 1;
+        l.layer = l.layer & 0xFFF;
+        let a = area_light(l, cube, world, n, entry.zw);
+        let scale = bitcast<f32>(entry.y);
+        sum.lum += scale * brdf_physical(m, n, a.dir, v) * a.ill;
+        sum.ill += scale * a.ill;
+    }
+    return sum;
 }

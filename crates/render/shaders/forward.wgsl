@@ -120,14 +120,6 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
     let d2 = dot(to_light, to_light);
     let dl = to_light * inverseSqrt(d2);
     let ndl = dot(n, dl);
-    // Nearer than five sizes of its opening, an area source (area.wgsl); elsewhere a point.
-    if SHADING == 0u && AREA != 0u {
-        let cells = area_near(l, world);
-        if cells.x > 0u {
-            let a = area_light(l, cube, world, n, cells);
-            return Lit(brdf_physical(m, n, a.dir, v) * a.ill, a.ill);
-        }
-    }
     // A surface facing away from the light receives nothing: skip the texture fetch.
     if ndl <= 0.0 {
         return out;
@@ -164,9 +156,12 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
 }
 
 // The light of the list `range` (see `cluster_range`) at `world`: each entry's light times
-// its scale (1 in exact lists; every light, in index order, for ALL_LIGHTS).
+// its scale (1 in exact lists; every light, in index order, for ALL_LIGHTS). Lights nearer than
+// five sizes of their opening are not shaded here but listed in `near_lights` for
+// `gather_near` (area.wgsl).
 fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
     var sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
+    near_count = 0u;
     let every = range.y == ALL_LIGHTS;
     let count = select(range.y, scene.light_count, every);
     let stride = select(1u, 2u, clusters.tolerance > 0.0);
@@ -180,7 +175,16 @@ fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Mat
                 scale = bitcast<f32>(cluster_lights[at + 1u]);
             }
         }
-        let lit = shade(lights[i], world, n, v, m);
+        let light = lights[i];
+        if SHADING == 0u && AREA != 0u && light.layer >= 0 && near_count < AREA_MAX_NEAR {
+            let cells = area_near(light, world);
+            if cells.x > 0u {
+                near_lights[near_count] = vec4<u32>(i, bitcast<u32>(scale), cells);
+                near_count += 1u;
+                continue;
+            }
+        }
+        let lit = shade(light, world, n, v, m);
         sum.lum += scale * lit.lum;
         sum.ill += scale * lit.ill;
     }
@@ -211,6 +215,15 @@ fn fs_main(in: VsOut) -> FsOut {
     var lit = gather(range, in.world, n, v, m);
     if !cut_is_fine(range, lit.ill) {
         lit = gather(vec4<u32>(0u, ALL_LIGHTS, 0u, 0u), in.world, n, v, m);
+    }
+    // The area sources near this fragment, after the loop: lavapipe runs a branch's code for
+    // every lane whether any takes it or not, so inside the loop the area code would cost every
+    // light at every pixel; here it costs once per pixel, and its loops end where no pixel of
+    // the group has a near light.
+    if SHADING == 0u && AREA != 0u {
+        let near = gather_near(in.world, n, v, m);
+        lit.lum += near.lum;
+        lit.ill += near.ill;
     }
     var lum = lit.lum;
     var ill = lit.ill;

@@ -42,11 +42,31 @@ pub fn gonio_command() -> Command {
         cmd.env("XDG_RUNTIME_DIR", "/tmp");
     }
     // Interreflection transfers are cached outside the user's own cache folder.
-    cmd.env(
-        "GONIO_CACHE_DIR",
-        std::env::temp_dir().join(format!("gonio-test-cache-{}", std::process::id())),
-    );
+    cmd.env("GONIO_CACHE_DIR", test_cache_dir());
     cmd
+}
+
+/// This run's interreflection cache: one folder per test process, so no run reads another's
+/// transfers, under cargo's own scratch folder for tests. The folders of earlier runs whose
+/// process has ended are removed first: each holds about 150 MB, and they used to pile up in
+/// `/tmp` run after run.
+fn test_cache_dir() -> &'static Path {
+    static DIR: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let parent = Path::new(env!("CARGO_TARGET_TMPDIR"));
+        if let Ok(entries) = std::fs::read_dir(parent) {
+            for entry in entries.flatten() {
+                let name = entry.file_name();
+                let pid = name.to_str().and_then(|n| n.strip_prefix("gonio-test-cache-"));
+                // A process that still runs (`/proc/PID` exists) may be another run using it.
+                let ended = pid.is_some_and(|p| !Path::new("/proc").join(p).exists());
+                if ended && Path::new("/proc/self").exists() {
+                    let _ = std::fs::remove_dir_all(entry.path());
+                }
+            }
+        }
+        parent.join(format!("gonio-test-cache-{}", std::process::id()))
+    })
 }
 
 /// Runs `gonio ARGS…` to the end.
