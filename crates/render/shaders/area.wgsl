@@ -38,8 +38,8 @@ const AREA_SHADOW_TAPS: f32 = 16.0;
 // points.
 const AREA_MAX_NEAR: u32 = 16u;
 
-// The near lights `gather` listed for this fragment: (light index, scale's bits, cells).
-var<private> near_lights: array<vec4<u32>, AREA_MAX_NEAR>;
+// The near lights `gather` listed for this fragment: (light index, scale's bits).
+var<private> near_lights: array<vec2<u32>, AREA_MAX_NEAR>;
 var<private> near_count: u32;
 
 // The fragment's framebuffer position (fs_main sets it): the soft shadow's taps are shifted
@@ -78,19 +78,13 @@ fn area_cells(op: vec4<f32>, pl: vec3<f32>) -> vec2<u32> {
     return vec2<u32>(clamp(ceil(2.0 * op.xy / h), vec2<f32>(1.0), vec2<f32>(AREA_MAX_CELLS)));
 }
 
-// Whether the light `l` is an area source at `world`: it has an opening, the point is within
-// five times its size, and the point needs more than one cell. Returns the cells (0 when not).
-fn area_near(l: Light, world: vec3<f32>) -> vec2<u32> {
-    let size = l.opening.w;
+// Whether the light `l` is an area source at `world`: it has an opening and the point is
+// within five times its size. Only a distance, for every light of a fragment's list: the cells
+// (`area_cells`, one cell is the point source) are counted for the lights that pass.
+fn area_near(l: Light, world: vec3<f32>) -> bool {
     let v = world - l.position;
-    if size <= 0.0 || dot(v, v) >= AREA_FIVE_TIMES * AREA_FIVE_TIMES * size * size {
-        return vec2<u32>(0u);
-    }
-    let cells = area_cells(l.opening, to_local(v, l.frame));
-    if cells.x * cells.y <= 1u {
-        return vec2<u32>(0u);
-    }
-    return cells;
+    let reach = AREA_FIVE_TIMES * l.opening.w;
+    return dot(v, v) < reach * reach;
 }
 
 // The point of the opening `op` at square coordinates `uv` ∈ [−1, 1]² (local axes, on the
@@ -108,16 +102,6 @@ fn opening_point(op: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
         }
     }
     return vec3<f32>(p * op.xy, 0.0);
-}
-
-// The tile of slot `cube` for (s, t, face) `f`: `r0`, the tile of face `f0`, when that is the
-// face (the taps of one point mostly share the centre's), else found from the cube's record.
-fn face_record(cube: i32, f: vec3<f32>, f0: f32, r0: vec4<f32>) -> vec4<f32> {
-    var r = r0;
-    if f.z != f0 {
-        r = shadow_tile(shadow_cubes[cube], u32(f.z));
-    }
-    return r;
 }
 
 // The stored depth (distance ÷ range) at (s, t, face) `f` of the tile whose record is `r`,
@@ -149,7 +133,10 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     let d = distance(world, l.position);
     // The centre's face and its record (every face of a cube has one size: its texel).
     let f0 = cube_face(world - l.position);
-    let r0 = shadow_tile(shadow_cubes[cube], u32(f0.z));
+    // The cube's record, read once: each tap's tile is a few shifts from it (a read per tap
+    // would be a loop over the lanes on lavapipe).
+    let rec = shadow_cubes[cube];
+    let r0 = shadow_tile(rec, u32(f0.z));
     let texel = 2.0 / (r0.z * f32(textureDimensions(shadow_atlas).x)) * d;
     let v0 = world + n * texel - l.position;
     let zr = length(v0);
@@ -172,24 +159,28 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     }
     var blockers = 0.0;
     var depth = 0.0;
-    for (var a = 0u; a < grid.x; a++) {
-        for (var b = 0u; b < grid.y; b++) {
-            // Over a panel the edges' middles add little to its corners and centre.
-            if grid.y == 3u && grid.x == 3u && (a == 1u) != (b == 1u) {
-                continue;
-            }
+    // Single loops over (a, b), as the cells' in `area_light`.
+    var a = 0u;
+    var b = 0u;
+    for (var k = 0u; k < grid.x * grid.y; k++) {
+        // Over a panel the edges' middles add little to its corners and centre.
+        if !(grid.y == 3u && grid.x == 3u && (a == 1u) != (b == 1u)) {
             let uv = vec2<f32>(f32(a), f32(b)) - 0.5 * vec2<f32>(grid - 1u);
             let s = to_world(opening_point(op, uv), l.frame);
             let c = mix(s, v0, 0.5);
             let u = normalize(c);
             let r = receiver_depth(u, v0, n, range);
             let fc = cube_face(c);
-            let stored = shadow_depth_at(fc, face_record(cube, fc, f0.z, r0)) * range;
+            let stored = shadow_depth_at(fc, shadow_tile(rec, u32(fc.z))) * range;
             if stored < r * 0.98 - texel * (1.0 + 2.0 * tan_e) {
                 blockers += 1.0;
                 depth += stored * dot(u, axis);
             }
         }
+        b += 1u;
+        let next = b == grid.y;
+        a += u32(next);
+        b = select(b, 0u, next);
     }
     if blockers == 0.0 {
         return 1.0;
@@ -201,18 +192,22 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     let ny = clamp(round(AREA_SHADOW_TAPS / nx), 1.0, AREA_SHADOW_TAPS);
     let shift = pixel_pattern(frag_xy);
     var lit = 0.0;
-    for (var a = 0.0; a < nx; a += 1.0) {
-        for (var b = 0.0; b < ny; b += 1.0) {
-            let uv = (vec2<f32>(a, b) + shift) / vec2<f32>(nx, ny) * 2.0 - 1.0;
-            let s = to_world(opening_point(op, uv), l.frame);
-            let c = mix(s, v0, f);
-            let r = receiver_depth(normalize(c), v0, n, range);
-            // Halfway between the crossing and the receiver's plane: a blocker at the crossing
-            // is nearer, the receiver's own surface farther.
-            let reference = 0.5 * (length(c) + r) * scene.shadow_inv_range;
-            let fc = cube_face(c);
-            lit += shadow_compare_at(fc, face_record(cube, fc, f0.z, r0), min(reference, 1.0));
-        }
+    var ta = 0.0;
+    var tb = 0.0;
+    for (var k = 0.0; k < nx * ny; k += 1.0) {
+        let uv = (vec2<f32>(ta, tb) + shift) / vec2<f32>(nx, ny) * 2.0 - 1.0;
+        let s = to_world(opening_point(op, uv), l.frame);
+        let c = mix(s, v0, f);
+        let r = receiver_depth(normalize(c), v0, n, range);
+        // Halfway between the crossing and the receiver's plane: a blocker at the crossing
+        // is nearer, the receiver's own surface farther.
+        let reference = 0.5 * (length(c) + r) * scene.shadow_inv_range;
+        let fc = cube_face(c);
+        lit += shadow_compare_at(fc, shadow_tile(rec, u32(fc.z)), min(reference, 1.0));
+        tb += 1.0;
+        let next = tb == ny;
+        ta += select(0.0, 1.0, next);
+        tb = select(tb, 0.0, next);
     }
     return lit / (nx * ny);
 }
@@ -223,27 +218,29 @@ fn area_light(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, cells: vec2<u
     var e = vec3<f32>(0.0);
     var dir = vec3<f32>(0.0);
     let nc = vec2<f32>(cells);
-    for (var i = 0u; i < cells.x; i++) {
-        for (var j = 0u; j < cells.y; j++) {
-            let uv = (vec2<f32>(f32(i), f32(j)) + 0.5) / nc * 2.0 - 1.0;
-            let to_cell = l.position + to_world(opening_point(l.opening, uv), l.frame) - world;
-            let r2 = dot(to_cell, to_cell);
-            let dl = to_cell * inverseSqrt(r2);
-            // (Spelled unlike `shade`'s lines: the bench's lookup variants edit those, each
-            // found once in the composed shader.)
-            let cos_e = dot(n, dl);
-            if cos_e <= 0.0 {
-                continue;
-            }
-            let p = to_local(-dl, l.frame);
-            if l.cos_reach > p.z {
-                continue;
-            }
+    // One loop over the cells (i, j), not two nested: lavapipe runs a loop's body once more
+    // than any lane needs, and this costs every pixel of a near light's group once.
+    var i = 0u;
+    var j = 0u;
+    for (var c = 0u; c < cells.x * cells.y; c++) {
+        let uv = (vec2<f32>(f32(i), f32(j)) + 0.5) / nc * 2.0 - 1.0;
+        let to_cell = l.position + to_world(opening_point(l.opening, uv), l.frame) - world;
+        let r2 = dot(to_cell, to_cell);
+        let dl = to_cell * inverseSqrt(r2);
+        // (Spelled unlike `shade`'s lines: the bench's lookup variants edit those, each
+        // found once in the composed shader.)
+        let cos_e = dot(n, dl);
+        let p = to_local(-dl, l.frame);
+        if cos_e > 0.0 && l.cos_reach <= p.z {
             let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer, 0.0);
             let ek = l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * (cos_e / r2);
             e += ek;
             dir += dl * (ek.r + ek.g + ek.b);
         }
+        j += 1u;
+        let next_row = j == cells.y;
+        i += u32(next_row);
+        j = select(j, 0u, next_row);
     }
     e /= nc.x * nc.y;
     var out = AreaLit(e, normalize(l.position - world));
@@ -255,22 +252,4 @@ fn area_light(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, cells: vec2<u
         out.ill *= area_visibility(l, cube, world, n, max(dot(n, dc), 0.0));
     }
     return out;
-}
-
-// The lights `gather` listed in `near_lights` at `world` (unit normal `n`, towards the camera
-// `v`, material `m`), each as an area source, times its scale.
-fn gather_near(world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
-    var sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
-    for (var k = 0u; k < near_count; k++) {
-        let entry = near_lights[k];
-        // Unpack the texture layer and the shadow cube (see `Light` in light.wgsl).
-        var l = lights[entry.x];
-        let cube = (l.layer >> 12u) - 1;
-        l.layer = l.layer & 0xFFF;
-        let a = area_light(l, cube, world, n, entry.zw);
-        let scale = bitcast<f32>(entry.y);
-        sum.lum += scale * brdf_physical(m, n, a.dir, v) * a.ill;
-        sum.ill += scale * a.ill;
-    }
-    return sum;
 }

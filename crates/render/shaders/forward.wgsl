@@ -13,7 +13,8 @@
 // (physical shading, LDT ignored). Set from the Rust `Shading` enum.
 override SHADING: u32 = 0u;
 // 1: luminous openings are shaded as area sources (area.wgsl), in physical shading; 0: every
-// light is a point, and the area code is not in the shader at all (see pass/forward.rs).
+// light is a point, and the area code is not in the shader at all. The forward pass draws the
+// triangles near an opening with 1 and all others with 0 (pass/forward.rs, gpu/near.rs).
 override AREA: u32 = 0u;
 
 struct VsIn {
@@ -158,7 +159,7 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
 // The light of the list `range` (see `cluster_range`) at `world`: each entry's light times
 // its scale (1 in exact lists; every light, in index order, for ALL_LIGHTS). Lights nearer than
 // five sizes of their opening are not shaded here but listed in `near_lights` for
-// `gather_near` (area.wgsl).
+// `gather_near`.
 fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
     var sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
     near_count = 0u;
@@ -177,9 +178,8 @@ fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Mat
         }
         let light = lights[i];
         if SHADING == 0u && AREA != 0u && light.layer >= 0 && near_count < AREA_MAX_NEAR {
-            let cells = area_near(light, world);
-            if cells.x > 0u {
-                near_lights[near_count] = vec4<u32>(i, bitcast<u32>(scale), cells);
+            if area_near(light, world) {
+                near_lights[near_count] = vec2<u32>(i, bitcast<u32>(scale));
                 near_count += 1u;
                 continue;
             }
@@ -187,6 +187,25 @@ fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Mat
         let lit = shade(light, world, n, v, m);
         sum.lum += scale * lit.lum;
         sum.ill += scale * lit.ill;
+    }
+    return sum;
+}
+
+// The lights `gather` listed in `near_lights` at `world` (unit normal `n`, towards the camera
+// `v`, material `m`), each as an area source, times its scale.
+fn gather_near(world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
+    var sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var k = 0u; k < near_count; k++) {
+        let entry = near_lights[k];
+        // Unpack the texture layer and the shadow cube (see `Light` in light.wgsl).
+        var l = lights[entry.x];
+        let cube = (l.layer >> 12u) - 1;
+        l.layer = l.layer & 0xFFF;
+        let cells = area_cells(l.opening, to_local(world - l.position, l.frame));
+        let a = area_light(l, cube, world, n, cells);
+        let scale = bitcast<f32>(entry.y);
+        sum.lum += scale * brdf_physical(m, n, a.dir, v) * a.ill;
+        sum.ill += scale * a.ill;
     }
     return sum;
 }
@@ -218,8 +237,8 @@ fn fs_main(in: VsOut) -> FsOut {
     }
     // The area sources near this fragment, after the loop: lavapipe runs a branch's code for
     // every lane whether any takes it or not, so inside the loop the area code would cost every
-    // light at every pixel; here it costs once per pixel, and its loops end where no pixel of
-    // the group has a near light.
+    // light at every pixel; here it costs one pass per pixel. Only triangles near an opening
+    // are drawn with this code at all (AREA = 1, gpu/near.rs).
     if SHADING == 0u && AREA != 0u {
         let near = gather_near(in.world, n, v, m);
         lit.lum += near.lum;

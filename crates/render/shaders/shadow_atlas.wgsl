@@ -40,25 +40,24 @@ fn shadow_tile(rec: u32, face: u32) -> vec4<f32> {
     return vec4<f32>(tile * inv_page, f32(1u << log_size) * inv_page, f32(t >> per_page));
 }
 
-// (s, t, face) of direction `v`.
+// (s, t, face) of direction `v`. Selects, not branches: lavapipe runs every branch for every
+// lane, so six returns cost six faces' arithmetic; these cost one (the same arithmetic, bit for
+// bit: s = ½(1 + sc/ma), t = ½(1 + tc/ma) with the table's signs).
 fn cube_face(v: vec3<f32>) -> vec3<f32> {
     let a = abs(v);
-    if a.x >= a.y && a.x >= a.z {
-        if v.x > 0.0 {
-            return vec3<f32>(0.5 * (1.0 - v.z / a.x), 0.5 * (1.0 - v.y / a.x), 0.0);
-        }
-        return vec3<f32>(0.5 * (1.0 + v.z / a.x), 0.5 * (1.0 - v.y / a.x), 1.0);
-    }
-    if a.y >= a.z {
-        if v.y > 0.0 {
-            return vec3<f32>(0.5 * (1.0 + v.x / a.y), 0.5 * (1.0 + v.z / a.y), 2.0);
-        }
-        return vec3<f32>(0.5 * (1.0 + v.x / a.y), 0.5 * (1.0 - v.z / a.y), 3.0);
-    }
-    if v.z > 0.0 {
-        return vec3<f32>(0.5 * (1.0 + v.x / a.z), 0.5 * (1.0 - v.y / a.z), 4.0);
-    }
-    return vec3<f32>(0.5 * (1.0 - v.x / a.z), 0.5 * (1.0 - v.y / a.z), 5.0);
+    let x_major = a.x >= a.y && a.x >= a.z;
+    let y_major = !x_major && a.y >= a.z;
+    let pos = v > vec3<f32>(0.0);
+    let ma = select(select(a.z, a.y, y_major), a.x, x_major);
+    let sc_x = select(v.z, -v.z, pos.x);
+    let sc_z = select(-v.x, v.x, pos.z);
+    let sc = select(select(sc_z, v.x, y_major), sc_x, x_major);
+    let tc = select(-v.y, select(-v.z, v.z, pos.y), y_major);
+    let face_x = select(1.0, 0.0, pos.x);
+    let face_y = select(3.0, 2.0, pos.y);
+    let face_z = select(5.0, 4.0, pos.z);
+    let face = select(select(face_z, face_y, y_major), face_x, x_major);
+    return vec3<f32>(0.5 * (1.0 + sc / ma), 0.5 * (1.0 + tc / ma), face);
 }
 
 // The angular size of a texel of slot `cube`'s faces, 2 / (face size): a face spans 90°, 2

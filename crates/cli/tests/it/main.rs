@@ -57,7 +57,9 @@ fn test_cache_dir() -> &'static Path {
         if let Ok(entries) = std::fs::read_dir(parent) {
             for entry in entries.flatten() {
                 let name = entry.file_name();
-                let pid = name.to_str().and_then(|n| n.strip_prefix("gonio-test-cache-"));
+                let pid = name
+                    .to_str()
+                    .and_then(|n| n.strip_prefix("gonio-test-cache-"));
                 // A process that still runs (`/proc/PID` exists) may be another run using it.
                 let ended = pid.is_some_and(|p| !Path::new("/proc").join(p).exists());
                 if ended && Path::new("/proc/self").exists() {

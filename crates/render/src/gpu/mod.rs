@@ -9,6 +9,7 @@
 //!   as a texture;
 //! - `ldt_array`: the LDT texture array, its format and upload;
 //! - `ldt_reach`: what a layer's lookup can return by polar angle (its reach and profile);
+//! - `near`: which triangles lie near a luminous opening (drawn with the area shader);
 //! - `scene`: a scene's buffers and bind groups ([`GpuScene`]);
 //! - `target`: the HDR attachments a frame renders into;
 //! - `readback`: the one read-back of textures to the CPU.
@@ -23,6 +24,7 @@ pub mod indirect;
 pub(crate) mod ldt_array;
 pub(crate) mod ldt_reach;
 pub mod lights;
+pub(crate) mod near;
 pub(crate) mod readback;
 pub(crate) mod scene;
 pub mod shadows;

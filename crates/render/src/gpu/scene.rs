@@ -14,6 +14,7 @@ use super::context::GpuContext;
 use super::indirect::LightMap;
 use super::ldt_array::{LdtArray, LdtStorage};
 use super::lights::{self, LightBuffer};
+use super::near::NearSplit;
 use super::shadows::{SHADOW_RANGE_M, ShadowMaps, ShadowSettings};
 use super::surface::{SurfaceTextures, gpu_materials};
 use super::views::Views;
@@ -40,8 +41,14 @@ const SCENE_VIEWS: usize = 1;
 /// A scene uploaded to the GPU.
 pub struct GpuScene {
     pub(crate) vertices: wgpu::Buffer,
+    /// The mesh's triangles, those near a luminous opening last (see [`NearSplit`]).
     pub(crate) indices: wgpu::Buffer,
     pub(crate) index_count: u32,
+    /// How many triangles at the end of `indices` lie near an opening of a light that is on:
+    /// the forward pass draws them with the area sources' shader.
+    pub(crate) near_triangles: u32,
+    /// The triangles' boxes, to find the near ones again when the lights change.
+    near: NearSplit,
     /// The materials and their diffuse textures.
     textures: SurfaceTextures,
     /// The light map of indirect irradiance (layer 0 front, 1 back), lux; one zero texel
@@ -84,12 +91,7 @@ impl GpuScene {
         } else {
             bytemuck::cast_slice(&mesh.vertices)
         };
-        let indices: &[u8] = if mesh.indices.is_empty() {
-            &[0u8; 12]
-        } else {
-            bytemuck::cast_slice(&mesh.indices)
-        };
-        let init = |label, contents, usage| {
+        let init = |label: &str, contents: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
                 contents,
@@ -97,7 +99,6 @@ impl GpuScene {
             })
         };
         let vertices = init("vertices", vertices, wgpu::BufferUsages::VERTEX);
-        let indices = init("indices", indices, wgpu::BufferUsages::INDEX);
         let materials = init(
             "materials",
             bytemuck::cast_slice(&gpu_materials(mesh)),
@@ -130,6 +131,19 @@ impl GpuScene {
             .collect();
         let shadows = ShadowMaps::new(ctx, settings, &scene.lights, &shadowed)?;
         let packed = lights::pack(&scene.lights, &ldts.reach, shadows.cubes());
+        let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
+        let near = NearSplit::new(&positions, &mesh.indices);
+        let split = near.split(&packed);
+        let indices: &[u8] = if split.indices.is_empty() {
+            &[0u8; 12]
+        } else {
+            bytemuck::cast_slice(&split.indices)
+        };
+        let indices = init(
+            "indices",
+            indices,
+            wgpu::BufferUsages::INDEX | wgpu::BufferUsages::COPY_DST,
+        );
         let lights = LightBuffer::new(device, packed);
         // The box of what can be drawn: the corners of triangles with an area (a degenerate
         // triangle or an unused vertex must not move the cluster grid, or the picture).
@@ -167,6 +181,8 @@ impl GpuScene {
             vertices,
             indices,
             index_count: mesh.indices.len() as u32,
+            near_triangles: split.near_triangles,
+            near,
             textures,
             indirect,
             indirect_map,
@@ -277,6 +293,15 @@ impl GpuScene {
         }
         self.shadows.set_lights(ctx, lights, &shadowed(lights))?;
         let packed = lights::pack(lights, &self.ldts.reach, self.shadows.cubes());
+        let split = self.near.split(&packed);
+        // Without an opening near anything, before or now, the mesh's order stands as it is.
+        if split.near_triangles > 0 || self.near_triangles > 0 {
+            if !split.indices.is_empty() {
+                ctx.queue()
+                    .write_buffer(&self.indices, 0, bytemuck::cast_slice(&split.indices));
+            }
+            self.near_triangles = split.near_triangles;
+        }
         let grown = self.clusters.too_small_for(ctx.device(), packed.len());
         if grown {
             self.clusters = Clusters::new(

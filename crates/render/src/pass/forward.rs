@@ -34,10 +34,10 @@ pub struct ForwardPass<'a> {
 pub(crate) struct ForwardPipelines {
     physical: [wgpu::RenderPipeline; 2],
     /// Physical shading with the area sources of `area.wgsl` compiled in (`AREA` = 1), for
-    /// scenes with a light that has an opening. lavapipe runs every branch of a fragment
-    /// shader whether a lane takes it or not: with the area code in it, the paper's workload
-    /// lit by points took 1,016 ms with shadows and 561 ms without, against 443 and 312 ms
-    /// without it (one run each, idle machine).
+    /// the triangles near a luminous opening (gpu/near.rs). lavapipe runs every branch of a
+    /// fragment shader whether a lane takes it or not: with the area code in it, the paper's
+    /// workload lit by points took 1,016 ms with shadows and 561 ms without, against 443 and
+    /// 312 ms without it (one run each, idle machine).
     physical_area: [wgpu::RenderPipeline; 2],
     paper: [wgpu::RenderPipeline; 2],
     point: [wgpu::RenderPipeline; 2],
@@ -166,16 +166,27 @@ impl ForwardPipelines {
             return;
         }
         let (view_group, offset) = views.bind(view);
-        // The area sources' shader only where a light has an opening.
-        let area = scene.packed_lights().iter().any(|l| l.opening[3] > 0.0);
-        pass.set_pipeline(self.pipeline(shading, shadows, area));
+        pass.set_pipeline(self.pipeline(shading, shadows, false));
         pass.set_bind_group(GROUP_VIEW, view_group, &[offset]);
         pass.set_bind_group(GROUP_SCENE, &scene.scene_group, &[]);
         pass.set_bind_group(GROUP_LDT, &scene.ldts.bind_group, &[]);
         pass.set_bind_group(GROUP_SHADOW, &scene.shadows.bind_group, &[]);
         pass.set_vertex_buffer(0, scene.vertices.slice(..));
         pass.set_index_buffer(scene.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..scene.index_count, 0, 0..1);
+        // The triangles near a luminous opening (the last ones, see gpu/near.rs) with the
+        // area sources' shader; all others, and all in the other shadings, with points.
+        let near = match shading {
+            Shading::Physical => scene.near_triangles * 3,
+            Shading::Paper | Shading::Point => 0,
+        };
+        let far = scene.index_count - near;
+        if far > 0 {
+            pass.draw_indexed(0..far, 0, 0..1);
+        }
+        if near > 0 {
+            pass.set_pipeline(self.pipeline(shading, shadows, true));
+            pass.draw_indexed(far..scene.index_count, 0, 0..1);
+        }
         // The luminous openings over the scene (a light without one draws nothing; a scene of
         // points records no draw at all).
         let packed = scene.packed_lights();
