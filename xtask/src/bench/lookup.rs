@@ -235,10 +235,23 @@ fn variants() -> Vec<Variant> {
     ]
 }
 
+/// `scene` with every light a point source: the variants change the point lookup (`shade`),
+/// and a luminous opening's area shader reads the distribution its own way (with `Corners`
+/// storage it would read the wrong texels), so with openings a variant would time and draw
+/// something else.
+fn as_points(scene: &gonio_render::Scene) -> gonio_render::Scene {
+    let mut points = scene.clone();
+    for l in &mut points.lights {
+        l.opening = gonio_render::Opening::Point;
+    }
+    points
+}
+
 /// Times the lookup from naive to shipped, one change per row, on the paper's scene at the
 /// scaling tables' size, each variant on a renderer of its own.
 pub fn run(b: &mut Bench) -> Result<Vec<VariantRow>> {
-    let (scene, config) = (b.paper_scene, b.config);
+    let config = b.config;
+    let scene = &as_points(b.paper_scene);
     let mut rows = Vec::new();
     for (name, change, edits, naive, storage, shipped) in variants() {
         let wgsl = shader_variant(&edits, naive)?;
@@ -330,7 +343,7 @@ mod tests {
     /// may differ), or the log would compare a wrong lookup; the diagnostic must not.
     #[test]
     fn every_lookup_variant_draws_the_shipped_picture() {
-        let scene = load_base_scene(&crate::workspace_root().unwrap()).unwrap();
+        let scene = as_points(&load_base_scene(&crate::workspace_root().unwrap()).unwrap());
         let frame = FrameSettings {
             camera: scene.desc.camera,
             shading: Shading::Physical,
