@@ -20,29 +20,27 @@ fn strip(height: f64) -> LightToml<'static> {
     }
 }
 
-#[test]
-fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_point() {
-    // A 1.5 m × 0.05 m Lambertian strip 0.8 m over the floor: well inside five sizes.
+/// One pixel of the floor: where it is, the picture's lux, calc's with the opening and calc's
+/// as a point.
+type FloorRow = (DVec3, f64, f64, f64);
+
+/// The floor seen from 3 m up under the luminaire of `ies` at `height` (the strip's frame),
+/// `n` × `n` pixels, each against `gonio calc`; and the light's opening.
+fn floor_against_calc(ies: String, height: f64, n: u32) -> (Vec<FloorRow>, Opening) {
     let mut assets = MemoryAssets::new();
     assets
         .insert("floor.obj", floor_obj(20.0))
-        .insert("strip.ies", lambertian_ies(0.05, 1.5, 0.0));
-    let n = 96;
+        .insert("strip.ies", ies);
     let toml = TopDown {
         height: 3.0,
         fov_deg: 90.0,
         n,
         render: "",
         models: &["floor.obj"],
-        lights: &[strip(0.8)],
+        lights: &[strip(height)],
     }
     .toml();
     let scene = Scene::load(&toml, "floor.toml", &assets).unwrap();
-    assert!(
-        matches!(scene.lights[0].opening, Opening::Rectangle { .. }),
-        "{:?}",
-        scene.lights[0].opening
-    );
     let img = render(&renderer(), &scene);
     let occluder = Occluder::new(&scene.mesh);
     let mut point = scene.lights[0].clone();
@@ -57,6 +55,22 @@ fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_poi
             rows.push((p, f64::from(img.illuminance.get(i, j)[1]), area, pt));
         }
     }
+    (rows, scene.lights[0].opening)
+}
+
+/// Over the pixels lit to a tenth of calc's peak and more: the largest difference of the
+/// picture (`k` = 1) or of the point source (`k` = 3) from calc's area source, and where.
+fn worst_of(lit: &[&FloorRow], k: fn(&FloorRow) -> f64) -> (f64, DVec3) {
+    lit.iter()
+        .map(|r| (rel(k(r), r.2), r.0))
+        .fold((0.0, DVec3::ZERO), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+#[test]
+fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_point() {
+    // A 1.5 m × 0.05 m Lambertian strip 0.8 m over the floor: well inside five sizes.
+    let (rows, opening) = floor_against_calc(lambertian_ies(0.05, 1.5, 0.0), 0.8, 96);
+    assert!(matches!(opening, Opening::Rectangle { .. }), "{opening:?}");
     let max = rows.iter().map(|r| r.2).fold(0.0, f64::max);
     // Under the strip's centre, by hand: a Lambertian strip of length L and luminous
     // intensity I0 (per the whole) at height H gives E = (I0 / L) · ∫ H² / (H² + x²)² dx
@@ -70,13 +84,8 @@ fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_poi
     // Where the floor is lit (a tenth of the peak and more), every pixel within 2 % of calc.
     let lit: Vec<_> = rows.iter().filter(|r| r.2 >= 0.1 * max).collect();
     assert!(lit.len() > 1000, "{} lit pixels", lit.len());
-    let worst = |k: fn(&(DVec3, f64, f64, f64)) -> f64| {
-        lit.iter()
-            .map(|r| (rel(k(r), r.2), r.0))
-            .fold((0.0, DVec3::ZERO), |a, b| if b.0 > a.0 { b } else { a })
-    };
-    let (gpu, at) = worst(|r| r.1);
-    let (pt, pt_at) = worst(|r| r.3);
+    let (gpu, at) = worst_of(&lit, |r| r.1);
+    let (pt, pt_at) = worst_of(&lit, |r| r.3);
     let message = format!(
         "largest difference from calc's area source: the picture {:.2} % (at {at:.2}), \
          the point source {:.1} % (at {pt_at:.2})",
@@ -174,6 +183,111 @@ fn a_strip_over_an_edge_throws_the_penumbra_similar_triangles_give_within_a_texe
     {
         eprintln!("{message}");
     }
+}
+
+#[test]
+fn solid_openings_light_the_floor_as_calcs_area_sources_do() {
+    // Each solid just over the floor, its light leaving its sides as well as its bottom
+    // (a Lambertian distribution below the horizon): the picture's floor within 2 % of calc's
+    // area source wherever it is lit to a tenth of the peak, and the point source far off.
+    let solids = [
+        // LM-63's width, length, height; the centre's height over the floor.
+        ("rectangle with luminous sides", (0.3, 0.6, 0.2), 0.5),
+        ("vertical cylinder", (-0.3, -0.3, 0.5), 0.6),
+        (
+            "horizontal cylinder along the length",
+            (0.0, 0.8, -0.2),
+            0.5,
+        ),
+        ("sphere", (-0.4, -0.4, -0.4), 0.6),
+    ];
+    for (what, (w, l, h), height) in solids {
+        let (rows, opening) = floor_against_calc(lambertian_ies(w, l, h), height, 64);
+        assert_eq!(opening.name(), what);
+        let max = rows.iter().map(|r| r.2).fold(0.0, f64::max);
+        let lit: Vec<_> = rows.iter().filter(|r| r.2 >= 0.1 * max).collect();
+        assert!(lit.len() > 150, "{what}: {} lit pixels", lit.len());
+        let (gpu, at) = worst_of(&lit, |r| r.1);
+        let (pt, _) = worst_of(&lit, |r| r.3);
+        let message = format!(
+            "{what}: the picture {:.2} % from calc's area source at {at:.2}, the point {:.1} %",
+            100.0 * gpu,
+            100.0 * pt
+        );
+        assert!(gpu <= 0.02, "{message}");
+        assert!(pt > 0.05, "{message}");
+        #[allow(clippy::print_stderr)]
+        {
+            eprintln!("{message}");
+        }
+    }
+}
+
+#[test]
+fn a_luminous_boxs_faces_read_its_intensity_over_its_projected_area() {
+    // A 0.6 × 0.6 × 0.3 m box with luminous sides (Lambertian below: I = 1000 cd · cos θ)
+    // centred 2.5 m up, seen obliquely from below, so that its bottom and two sides show.
+    // Towards the eye (unit d, local O = x, W = z, S = −y) every face reads the one luminance
+    // L = I(d) / A⊥(d), A⊥ = 4 (e_W e_S |d_O| + e_O e_S |d_W| + e_O e_W |d_S|), e the half sides.
+    let mut assets = MemoryAssets::new();
+    assets
+        .insert("floor.obj", floor_obj(20.0))
+        .insert("box.ies", lambertian_ies(0.6, 0.6, 0.3));
+    let n = 64;
+    let eye = DVec3::new(1.4, 1.2, 1.0);
+    let centre = DVec3::new(0.0, 2.5, 0.0);
+    let toml = format!(
+        "[camera]\nposition = [{}, {}, {}]\nlook_at = [0.0, 2.5, 0.0]\nfov_y_deg = 30\n\n\
+         [render]\nwidth = {n}\nheight = {n}\nexposure_ev = 0\n\n[[model]]\npath = \"floor.obj\"\n\n\
+         [[light]]\nname = \"box\"\nies = \"box.ies\"\nposition = [0.0, 2.5, 0.0]\n\
+         aim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\n",
+        eye.x, eye.y, eye.z
+    );
+    let scene = Scene::load(&toml, "box.toml", &assets).unwrap();
+    assert_eq!(
+        scene.lights[0].opening.name(),
+        "rectangle with luminous sides"
+    );
+    let img = render(&renderer(), &scene);
+    let half = DVec3::new(0.3, 0.15, 0.3);
+    let mut seen = [0; 3];
+    for j in 0..n {
+        for i in 0..n {
+            let (c, d) = pixel_ray(&scene.desc.camera, i, j, n);
+            // The ray's entry into the box (slabs), and which face it enters by.
+            let (lo, hi) = (centre - half - c, centre + half - c);
+            let t0 = (lo / d).min(hi / d);
+            let t1 = (lo / d).max(hi / d);
+            let enter = t0.max_element();
+            if enter >= t1.min_element() || enter <= 0.0 {
+                continue;
+            }
+            let hit = c + enter * d - centre;
+            let axis = (0..3).find(|&k| t0[k] == enter).unwrap();
+            // Well inside the face: 3 cm from its edges.
+            let inside = (0..3).all(|k| k == axis || hit[k].abs() < half[k] - 0.03);
+            if !inside {
+                continue;
+            }
+            let to_eye = -d;
+            let cos = to_eye.y.abs();
+            let projected = 4.0
+                * (half.z * half.y * to_eye.x.abs()
+                    + half.x * half.y * to_eye.z.abs()
+                    + half.x * half.z * to_eye.y.abs());
+            let want = 1000.0 * cos / projected;
+            let got = f64::from(img.luminance.get(i, j)[1]);
+            assert!(
+                rel(got, want) < 0.01,
+                "pixel ({i}, {j}) on face {axis}: {got} cd/m², by hand {want}"
+            );
+            seen[axis] += 1;
+        }
+    }
+    assert!(
+        seen.iter().all(|&k| k > 20),
+        "pixels on the faces x, y, z: {seen:?}"
+    );
 }
 
 #[test]

@@ -7,9 +7,13 @@
 // point needs: no cell larger than AREA_CELL_RATIO times the distance to the opening. So the
 // pattern is deterministic: nothing moves between frames.
 //
-// The picture draws flat openings: a rectangle (a line when its width is 0) or an ellipse
-// (a disc); a solid (a box with luminous sides, a cylinder, a sphere) is drawn by its outline
-// across the photometric axis (see gpu/lights.rs).
+// Flat openings (a rectangle, a line when its width is 0, an ellipse or disc) share the light
+// by area, on either side. A solid (a box with luminous sides, an ellipsoid or sphere, a
+// cylinder along any axis; its shape code in `Light.opening.z`, see gpu/lights.rs) is taken
+// closed, as calc takes it: the luminance is uniform over what one sees of it from a direction
+// d, L(d) = I(d) / A⊥(d), so a cell of vector area a gives I(d) · max(0, a · d) / A⊥(d) towards
+// d and each face radiates from its own side. The soft shadows' taps lie on the cross-section
+// across S (a box's rectangle, a cylinder's or sphere's disc), as for a flat opening.
 //
 // Shadows (percentage-closer soft shadows from the light's cube): a blocker search through the
 // cube from the opening's centre finds the mean depth z_b (along S) of what lies between the
@@ -19,6 +23,10 @@
 // clear taps dims the cells' sum, so the penumbra is as wide as similar triangles make it; each
 // pixel shifts the taps within their cells by its own fixed offset (`frag_xy`), so the taps'
 // steps dither into a ramp rather than bands.
+
+// 1: flat openings shaded as area sources; 2: solids too. 0: no area code at all (the forward
+// pass draws the triangles near an opening with 1 or 2, every other with 0; pass/forward.rs).
+override AREA: u32 = 0u;
 
 // No cell larger than this fraction of its distance to the point shaded: the five-times rule
 // itself; its sum stays within 1 % of calc's finer cells (the renderer-vs-calc test).
@@ -73,7 +81,7 @@ fn to_world(d: vec3<f32>, q: vec4<f32>) -> vec3<f32> {
 // local position `pl` (relative to its centre): none larger than AREA_CELL_RATIO times the
 // distance from the point to the box holding the opening. (1, 1) means a point will do.
 fn area_cells(op: vec4<f32>, pl: vec3<f32>) -> vec2<u32> {
-    let q = max(abs(pl) - vec3<f32>(op.x, op.y, 0.0), vec3<f32>(0.0));
+    let q = max(abs(pl) - opening_half(op), vec3<f32>(0.0));
     let h = max(AREA_CELL_RATIO * length(q), 1e-4);
     return vec2<u32>(clamp(ceil(2.0 * op.xy / h), vec2<f32>(1.0), vec2<f32>(AREA_MAX_CELLS)));
 }
@@ -87,12 +95,25 @@ fn area_near(l: Light, world: vec3<f32>) -> bool {
     return dot(v, v) < reach * reach;
 }
 
+// Whether the opening `op`'s cross-section across S is round (a disc or ellipse; a sphere's,
+// an ellipsoid's or a vertical cylinder's), not a rectangle.
+fn opening_round(op: vec4<f32>) -> bool {
+    return op.z == 1.0 || op.z == 3.0 || op.z == 4.0;
+}
+
+// Half the opening's extents along (O, W, S): the half height is what the size (the diagonal)
+// leaves beside the other two, 0 for a flat opening.
+fn opening_half(op: vec4<f32>) -> vec3<f32> {
+    let h2 = op.w * op.w - 4.0 * (op.x * op.x + op.y * op.y);
+    return vec3<f32>(op.x, op.y, select(0.0, 0.5 * sqrt(max(h2, 0.0)), op.z >= 2.0));
+}
+
 // The point of the opening `op` at square coordinates `uv` ∈ [−1, 1]² (local axes, on the
 // plane through its centre ⟂ S). An ellipse maps the square onto the disc by Shirley and
 // Chiu's concentric map, which keeps areas: equal cells of the square are equal shares.
 fn opening_point(op: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
     var p = uv;
-    if op.z > 0.5 && any(uv != vec2<f32>(0.0)) {
+    if opening_round(op) && any(uv != vec2<f32>(0.0)) {
         if abs(uv.x) > abs(uv.y) {
             let a = 0.25 * PI * uv.y / uv.x;
             p = uv.x * vec2<f32>(cos(a), sin(a));
@@ -215,6 +236,22 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
 // The light `l` (layer unpacked, shadow cube `cube`, −1 for none) at `world` with unit normal
 // `n` as an area source of `cells` (from `area_near`).
 fn area_light(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, cells: vec2<u32>) -> AreaLit {
+    var out: AreaLit;
+    if AREA == 2u && l.opening.z >= 2.0 {
+        out = solid_light(l, world, n);
+    } else {
+        out = flat_light(l, world, n, cells);
+    }
+    if SHADOWS != 0u && cube >= 0 && any(out.ill != vec3<f32>(0.0)) {
+        let dc = normalize(l.position - world);
+        out.ill *= area_visibility(l, cube, world, n, max(dot(n, dc), 0.0));
+    }
+    return out;
+}
+
+// A flat opening of `cells` (from `area_cells`) at `world`: the cells' equal shares, summed,
+// and the mean direction towards them (weighted by each cell's illuminance) for the BRDF.
+fn flat_light(l: Light, world: vec3<f32>, n: vec3<f32>, cells: vec2<u32>) -> AreaLit {
     var e = vec3<f32>(0.0);
     var dir = vec3<f32>(0.0);
     let nc = vec2<f32>(cells);
@@ -247,9 +284,162 @@ fn area_light(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, cells: vec2<u
     if any(dir != vec3<f32>(0.0)) {
         out.dir = normalize(dir);
     }
-    if SHADOWS != 0u && cube >= 0 && any(e != vec3<f32>(0.0)) {
-        let dc = normalize(l.position - world);
-        out.ill *= area_visibility(l, cube, world, n, max(dot(n, dc), 0.0));
+    return out;
+}
+
+// Unit vector along local axis k (0 O, 1 W, 2 S) and component k of `v`.
+fn axis_unit(k: u32) -> vec3<f32> {
+    return vec3<f32>(f32(k == 0u), f32(k == 1u), f32(k == 2u));
+}
+fn axis_of(v: vec3<f32>, k: u32) -> f32 {
+    return select(select(v.z, v.y, k == 1u), v.x, k == 0u);
+}
+
+// The axis of a cylinder of shape `code` (4 along S, 5 along O, 6 along W).
+fn cylinder_axis(code: f32) -> u32 {
+    return select(select(1u, 0u, code == 5.0), 2u, code == 4.0);
+}
+
+// How many faces the solid of shape `code` has: a box six, an ellipsoid one, a cylinder its
+// side and two ends.
+fn solid_faces(code: f32) -> u32 {
+    return select(select(3u, 1u, code == 3.0), 6u, code == 2.0);
+}
+
+// A point of a solid's face and its vector area per unit (s, t) (local axes).
+struct SolidAt {
+    pos: vec3<f32>,
+    area: vec3<f32>,
+}
+
+// Face `face` of the solid of shape `code` and half extents `e` at (s, t) ∈ [0, 1]², as calc's
+// faces (gonio-raycast's area.rs): a box's faces ±O, ±W, ±S; an ellipsoid's shell (s the height,
+// equal areas); a cylinder's side (s along its axis, t the angle) and its two ends (s the
+// radius's square, so that equal steps are equal areas).
+fn solid_at(code: f32, e: vec3<f32>, face: u32, st: vec2<f32>) -> SolidAt {
+    let phi = 2.0 * PI * st.y;
+    let cs = vec2<f32>(cos(phi), sin(phi));
+    if code == 2.0 {
+        let k = face / 2u;
+        let sgn = select(-1.0, 1.0, face % 2u == 0u);
+        let i = (k + 1u) % 3u;
+        let j = (k + 2u) % 3u;
+        let ei = axis_of(e, i);
+        let ej = axis_of(e, j);
+        let pos = sgn * axis_of(e, k) * axis_unit(k) + (2.0 * st.x - 1.0) * ei * axis_unit(i)
+            + (2.0 * st.y - 1.0) * ej * axis_unit(j);
+        return SolidAt(pos, sgn * axis_unit(k) * (4.0 * ei * ej));
+    }
+    if code == 3.0 {
+        let z = 1.0 - 2.0 * st.x;
+        let r = sqrt(max(1.0 - z * z, 0.0));
+        let u = vec3<f32>(r * cs.x, r * cs.y, z);
+        let area = 4.0 * PI * vec3<f32>(e.y * e.z * u.x, e.x * e.z * u.y, e.x * e.y * u.z);
+        return SolidAt(e * u, area);
+    }
+    let k = cylinder_axis(code);
+    let i = (k + 1u) % 3u;
+    let j = (k + 2u) % 3u;
+    let a = axis_of(e, i);
+    let b = axis_of(e, j);
+    let hk = axis_of(e, k);
+    if face == 0u {
+        let pos = (2.0 * st.x - 1.0) * hk * axis_unit(k) + a * cs.x * axis_unit(i)
+            + b * cs.y * axis_unit(j);
+        let area = 4.0 * PI * hk * (b * cs.x * axis_unit(i) + a * cs.y * axis_unit(j));
+        return SolidAt(pos, area);
+    }
+    let sgn = select(-1.0, 1.0, face == 1u);
+    let rr = sqrt(st.x);
+    let pos = sgn * hk * axis_unit(k) + rr * (a * cs.x * axis_unit(i) + b * cs.y * axis_unit(j));
+    return SolidAt(pos, sgn * axis_unit(k) * (PI * a * b));
+}
+
+// The solid's projected area towards unit direction `d` (local), A⊥(d), as calc's.
+fn solid_projected(code: f32, e: vec3<f32>, d: vec3<f32>) -> f32 {
+    if code == 2.0 {
+        return 4.0 * dot(vec3<f32>(e.y * e.z, e.x * e.z, e.x * e.y), abs(d));
+    }
+    if code == 3.0 {
+        return PI * length(vec3<f32>(e.y * e.z * d.x, e.x * e.z * d.y, e.x * e.y * d.z));
+    }
+    let k = cylinder_axis(code);
+    let a = axis_of(e, (k + 1u) % 3u);
+    let b = axis_of(e, (k + 2u) % 3u);
+    let len = 2.0 * axis_of(e, k);
+    let dk = axis_of(d, k);
+    let di = axis_of(d, (k + 1u) % 3u);
+    let dj = axis_of(d, (k + 2u) % 3u);
+    return PI * a * b * abs(dk) + 2.0 * len * length(vec2<f32>(b * di, a * dj));
+}
+
+// Cells along s and t on face `face` of the solid `code` (half extents `e`) for cells no
+// larger than `h` metres: a curved face has at least 16 round it (an end 8, an ellipsoid 8
+// high), as calc's.
+fn solid_cells(code: f32, e: vec3<f32>, face: u32, h: f32) -> vec2<u32> {
+    var ext = vec2<f32>(0.0);
+    var least = vec2<f32>(1.0);
+    if code == 2.0 {
+        let k = face / 2u;
+        ext = 2.0 * vec2<f32>(axis_of(e, (k + 1u) % 3u), axis_of(e, (k + 2u) % 3u));
+    } else if code == 3.0 {
+        let r = max(e.x, max(e.y, e.z));
+        ext = vec2<f32>(2.0 * r, 2.0 * PI * r);
+        least = vec2<f32>(8.0, 16.0);
+    } else {
+        let k = cylinder_axis(code);
+        let r = max(axis_of(e, (k + 1u) % 3u), axis_of(e, (k + 2u) % 3u));
+        if face == 0u {
+            ext = vec2<f32>(2.0 * axis_of(e, k), 2.0 * PI * r);
+            least = vec2<f32>(1.0, 16.0);
+        } else {
+            ext = vec2<f32>(r, 2.0 * PI * r);
+            least = vec2<f32>(1.0, 8.0);
+        }
+    }
+    let most = vec2<f32>(AREA_MAX_CELLS, 2.0 * AREA_MAX_CELLS);
+    return vec2<u32>(clamp(ceil(ext / max(h, 1e-4)), least, max(least, most)));
+}
+
+// What the solid opening of `l` (layer unpacked) gives at `world` (unit normal `n`): each face's
+// cells with their shares max(0, a · d) / A⊥(d), summed; the mean direction as `area_light`'s.
+fn solid_light(l: Light, world: vec3<f32>, n: vec3<f32>) -> AreaLit {
+    let code = l.opening.z;
+    let e = opening_half(l.opening);
+    let pl = to_local(world - l.position, l.frame);
+    let h = max(AREA_CELL_RATIO * length(max(abs(pl) - e, vec3<f32>(0.0))), 1e-4);
+    var sum = vec3<f32>(0.0);
+    var dir = vec3<f32>(0.0);
+    for (var face = 0u; face < solid_faces(code); face++) {
+        let cells = solid_cells(code, e, face, h);
+        let nc = vec2<f32>(cells);
+        var i = 0u;
+        var j = 0u;
+        for (var c = 0u; c < cells.x * cells.y; c++) {
+            let st = (vec2<f32>(f32(i), f32(j)) + 0.5) / nc;
+            let at = solid_at(code, e, face, st);
+            let to_cell = l.position + to_world(at.pos, l.frame) - world;
+            let r2 = dot(to_cell, to_cell);
+            let dl = to_cell * inverseSqrt(r2);
+            let cos_e = dot(n, dl);
+            // Towards the point, from the cell (local).
+            let p = to_local(-dl, l.frame);
+            let share = max(dot(at.area, p), 0.0) / (nc.x * nc.y * solid_projected(code, e, p));
+            if cos_e > 0.0 && share > 0.0 && l.cos_reach <= p.z {
+                let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer, 0.0);
+                let ek = l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * (share * cos_e / r2);
+                sum += ek;
+                dir += dl * (ek.r + ek.g + ek.b);
+            }
+            j += 1u;
+            let next_row = j == cells.y;
+            i += u32(next_row);
+            j = select(j, 0u, next_row);
+        }
+    }
+    var out = AreaLit(sum, normalize(l.position - world));
+    if any(dir != vec3<f32>(0.0)) {
+        out.dir = normalize(dir);
     }
     return out;
 }

@@ -12,10 +12,7 @@
 // 0 = physical (Lambert + normalised Blinn–Phong), 1 = paper (the paper's Eq. 1), 2 = point
 // (physical shading, LDT ignored). Set from the Rust `Shading` enum.
 override SHADING: u32 = 0u;
-// 1: luminous openings are shaded as area sources (area.wgsl), in physical shading; 0: every
-// light is a point, and the area code is not in the shader at all. The forward pass draws the
-// triangles near an opening with 1 and all others with 0 (pass/forward.rs, gpu/near.rs).
-override AREA: u32 = 0u;
+// AREA (whether luminous openings are area sources) is declared in area.wgsl.
 
 struct VsIn {
     @builtin(vertex_index) index: u32,

@@ -49,30 +49,41 @@ pub struct ResolvedLight {
     pub opening: [f32; 4],
 }
 
-/// The opening as the shader reads it (`Light.opening`, `shaders/area.wgsl`): half its length
-/// along O, half its width along W, its shape (0 rectangle or line, 1 ellipse or disc) and its
-/// size, the diagonal the five-times rule measures against (as gonio-raycast's, height
-/// included). The picture draws flat openings only: a solid is drawn by its outline across
-/// the photometric axis (a box by its rectangle, a vertical cylinder or a sphere by its disc, a
-/// horizontal cylinder by the rectangle of its length and diameter). A point is all zeros.
+/// The opening as the shader reads it (`Light.opening`, `shaders/area.wgsl`): half its extent
+/// along O, half along W, its shape (below) and its size, the diagonal the five-times rule
+/// measures against (as gonio-raycast's, height included). The half height along S is not
+/// stored: the shader takes it from the size (size² = the three extents' squares), which keeps
+/// the light record at 64 bytes. A point is all zeros.
+///
+/// Shapes: 0 a flat rectangle (a line when its width is 0), 1 a flat ellipse or disc, 2 a box
+/// (a rectangle with luminous sides), 3 an ellipsoid or sphere, 4 a cylinder along S
+/// (vertical), 5 one along O, 6 one along W (horizontal). The first two are what the
+/// cross-section across S of every shape is too: the soft shadows' taps lie on it.
 pub fn opening_record(opening: &gonio_scene::Opening) -> [f32; 4] {
     use gonio_scene::Opening as O;
+    use gonio_scene::OpeningAxis as Axis;
     if opening.is_point() {
         return [0.0; 4];
     }
     let [length, width, _] = opening.extents();
-    let round = matches!(
-        opening,
-        O::Disc { .. }
-            | O::Ellipse { .. }
-            | O::Sphere { .. }
-            | O::Ellipsoid { .. }
-            | O::VerticalCylinder { .. }
-    );
+    let shape = match opening {
+        O::Point | O::Rectangle { .. } => 0.0,
+        O::Disc { .. } | O::Ellipse { .. } => 1.0,
+        O::RectangleWithSides { .. } => 2.0,
+        O::Sphere { .. } | O::Ellipsoid { .. } => 3.0,
+        O::VerticalCylinder { .. } => 4.0,
+        O::HorizontalCylinder {
+            along: Axis::Length,
+            ..
+        } => 5.0,
+        O::HorizontalCylinder {
+            along: Axis::Width, ..
+        } => 6.0,
+    };
     [
         (length / 2.0) as f32,
         (width / 2.0) as f32,
-        if round { 1.0 } else { 0.0 },
+        shape,
         opening.size() as f32,
     ]
 }

@@ -39,6 +39,13 @@ pub(crate) struct ForwardPipelines {
     /// workload lit by points took 1,016 ms with shadows and 561 ms without, against 443 and
     /// 312 ms without it (one run each, idle machine).
     physical_area: [wgpu::RenderPipeline; 2],
+    /// The same with solid openings too (`AREA` = 2): made on first use, since few scenes have
+    /// a solid and lavapipe takes a while to compile each pipeline.
+    physical_solid: std::sync::OnceLock<[wgpu::RenderPipeline; 2]>,
+    /// What `physical_solid` is made from.
+    device: wgpu::Device,
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
     paper: [wgpu::RenderPipeline; 2],
     point: [wgpu::RenderPipeline; 2],
     faces: wgpu::RenderPipeline,
@@ -68,51 +75,28 @@ impl ForwardPipelines {
                 (GROUP_SHADOW, &layouts.shadow),
             ],
         );
-        let make_with = |shading: Shading, shadows: bool, area: bool| {
-            let constants = [
-                ("SHADING", shading_constant(shading)),
-                ("SHADOWS", f64::from(u8::from(shadows))),
-                ("AREA", f64::from(u8::from(area))),
-            ];
-            let options = wgpu::PipelineCompilationOptions {
-                constants: &constants,
-                zero_initialize_workgroup_memory: false,
-            };
-            scene_pipeline(
-                device,
-                ScenePipeline {
-                    label: "forward",
-                    layout: &layout,
-                    module: &module,
-                    vertex_entry: "vs_main",
-                    vertex_buffer: true,
-                    fragment_entry: Some("fs_main"),
-                    options,
-                    depth_format: DEPTH_FORMAT,
-                    // Reversed depth: nearer is larger.
-                    depth_compare: wgpu::CompareFunction::Greater,
-                    targets: &[Some(HDR_FORMAT.into()), Some(HDR_FORMAT.into())],
-                },
-            )
-        };
-        let both = |shading, area| {
-            [
-                make_with(shading, false, area),
-                make_with(shading, true, area),
-            ]
-        };
+        let both = |shading, area| forward_pair(device, &layout, &module, shading, area);
         ForwardPipelines {
-            physical: both(Shading::Physical, false),
-            physical_area: both(Shading::Physical, true),
-            paper: both(Shading::Paper, false),
-            point: both(Shading::Point, false),
+            physical: both(Shading::Physical, 0),
+            physical_area: both(Shading::Physical, 1),
+            physical_solid: std::sync::OnceLock::new(),
+            paper: both(Shading::Paper, 0),
+            point: both(Shading::Point, 0),
             faces: face_pipeline(device, &layout, &module),
+            device: device.clone(),
+            module,
+            layout,
         }
     }
 
-    fn pipeline(&self, shading: Shading, shadows: bool, area: bool) -> &wgpu::RenderPipeline {
+    /// The pipeline for `shading`, shadows or not, and `area` (the `AREA` constant: 0 points,
+    /// 1 flat openings, 2 solids too; physical shading only).
+    fn pipeline(&self, shading: Shading, shadows: bool, area: u8) -> &wgpu::RenderPipeline {
         let pair = match shading {
-            Shading::Physical if area => &self.physical_area,
+            Shading::Physical if area == 2 => self
+                .physical_solid
+                .get_or_init(|| forward_pair(&self.device, &self.layout, &self.module, shading, 2)),
+            Shading::Physical if area == 1 => &self.physical_area,
             Shading::Physical => &self.physical,
             Shading::Paper => &self.paper,
             Shading::Point => &self.point,
@@ -166,7 +150,7 @@ impl ForwardPipelines {
             return;
         }
         let (view_group, offset) = views.bind(view);
-        pass.set_pipeline(self.pipeline(shading, shadows, false));
+        pass.set_pipeline(self.pipeline(shading, shadows, 0));
         pass.set_bind_group(GROUP_VIEW, view_group, &[offset]);
         pass.set_bind_group(GROUP_SCENE, &scene.scene_group, &[]);
         pass.set_bind_group(GROUP_LDT, &scene.ldts.bind_group, &[]);
@@ -184,7 +168,9 @@ impl ForwardPipelines {
             pass.draw_indexed(0..far, 0, 0..1);
         }
         if near > 0 {
-            pass.set_pipeline(self.pipeline(shading, shadows, true));
+            // Solids' faces only where a light that is on has one.
+            let solid = packed_solid(scene);
+            pass.set_pipeline(self.pipeline(shading, shadows, if solid { 2 } else { 1 }));
             pass.draw_indexed(far..scene.index_count, 0, 0..1);
         }
         // The luminous openings over the scene (a light without one draws nothing; a scene of
@@ -193,9 +179,74 @@ impl ForwardPipelines {
         let lights = packed.len() as u32;
         if shading == Shading::Physical && packed.iter().any(|l| l.opening[3] > 0.0) {
             pass.set_pipeline(&self.faces);
-            pass.draw(0..6, 0..lights);
+            pass.draw(0..face_vertices(packed), 0..lights);
         }
     }
+}
+
+/// Whether a light that is on has a solid opening (shape 2 or more, see
+/// [`opening_record`](crate::gpu::lights::opening_record)).
+fn packed_solid(scene: &GpuScene) -> bool {
+    scene
+        .packed_lights()
+        .iter()
+        .any(|l| l.enabled == 1 && l.opening[3] > 0.0 && l.opening[2] >= 2.0)
+}
+
+/// Vertices per light of the luminous faces' draw (`face.wgsl`): two triangles for a flat
+/// opening, a box's twelve, a cylinder's 16 quads round and two 16-triangle ends, an
+/// ellipsoid's 8 × 16 quads; the most any light needs (fewer are degenerate).
+fn face_vertices(packed: &[crate::gpu::ResolvedLight]) -> u32 {
+    packed
+        .iter()
+        .filter(|l| l.enabled == 1 && l.opening[3] > 0.0)
+        .map(|l| match l.opening[2] as u32 {
+            0 | 1 => 6,
+            2 => 36,
+            3 => 768,
+            _ => 192,
+        })
+        .max()
+        .unwrap_or(6)
+}
+
+/// The forward pipelines for `shading` and `area` (the `AREA` constant), without and with
+/// shadow lookups.
+fn forward_pair(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    shading: Shading,
+    area: u8,
+) -> [wgpu::RenderPipeline; 2] {
+    let make_with = |shadows: bool| {
+        let constants = [
+            ("SHADING", shading_constant(shading)),
+            ("SHADOWS", f64::from(u8::from(shadows))),
+            ("AREA", f64::from(area)),
+        ];
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            zero_initialize_workgroup_memory: false,
+        };
+        scene_pipeline(
+            device,
+            ScenePipeline {
+                label: "forward",
+                layout,
+                module,
+                vertex_entry: "vs_main",
+                vertex_buffer: true,
+                fragment_entry: Some("fs_main"),
+                options,
+                depth_format: DEPTH_FORMAT,
+                // Reversed depth: nearer is larger.
+                depth_compare: wgpu::CompareFunction::Greater,
+                targets: &[Some(HDR_FORMAT.into()), Some(HDR_FORMAT.into())],
+            },
+        )
+    };
+    [make_with(false), make_with(true)]
 }
 
 /// The luminous faces' pipeline: no vertex buffer (the quads come from the light records),
