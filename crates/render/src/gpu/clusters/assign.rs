@@ -212,7 +212,12 @@ fn cluster_list(
             continue;
         }
         let d2 = distance2(l.position, aabb);
-        let mut bound = if d2 > 0.0 { peak / d2 } else { f64::INFINITY };
+        let near = l.nearest_d2(d2);
+        let mut bound = if near > 0.0 {
+            peak / near
+        } else {
+            f64::INFINITY
+        };
         if bound >= faint {
             bound = l.bound(d2, centre, radius);
         }
@@ -301,6 +306,7 @@ mod tests {
                     position: DVec3::new(-8.75 + 2.5 * i, 3.0, -8.75 + 2.5 * j),
                     aim: DVec3::NEG_Y,
                     candela: exact_profile(k, peak),
+                    spread: 0.0,
                 };
                 (reach, peak)
             })
@@ -310,6 +316,7 @@ mod tests {
                 position: DVec3::new(0.0, 2.0, 13.0),
                 aim: DVec3::NEG_Y,
                 candela: [3.0; PROFILE_BINS],
+                spread: 0.0,
             },
             3.0,
         ));

@@ -16,6 +16,9 @@ pub(crate) struct Reach {
     /// The most candela it sends beyond each polar angle ([`Profile`] × its colour's largest
     /// channel); all zero when it gives nothing.
     pub candela: Profile,
+    /// How far from `position` its light may leave: half its luminous opening's size (the
+    /// picture shades an opening's cells up to there, area.wgsl), 0 for a point.
+    pub spread: f64,
 }
 
 impl Reach {
@@ -36,7 +39,18 @@ impl Reach {
             position: DVec3::from(g.position.map(f64::from)),
             aim: DVec3::from(g.aim.map(f64::from)).normalize_or(DVec3::Z),
             candela,
+            spread: f64::from(g.opening[3].max(0.0)) * 0.5,
         }
+    }
+
+    /// `d2`, a squared distance from `position`, as the squared distance from the nearest
+    /// point the light may leave from (`spread` nearer).
+    pub(super) fn nearest_d2(&self, d2: f64) -> f64 {
+        if self.spread <= 0.0 {
+            return d2;
+        }
+        let d = (d2.sqrt() - self.spread).max(0.0);
+        d * d
     }
 
     /// The most candela it sends in any direction.
@@ -45,8 +59,12 @@ impl Reach {
     }
 
     /// The most lux it can add anywhere in the ball of `radius` around `centre`, at least `d2`
-    /// square metres away.
+    /// square metres from `position`. A light with an opening sends from up to `spread` away:
+    /// the distance shrinks by it, and the directions into the ball from any point of the
+    /// opening are those from `position` into the ball grown by it.
     pub(super) fn bound(&self, d2: f64, centre: DVec3, radius: f64) -> f64 {
+        let d2 = self.nearest_d2(d2);
+        let radius = radius + self.spread;
         if d2 <= 0.0 {
             return f64::INFINITY;
         }
@@ -108,6 +126,44 @@ mod tests {
         assert_eq!(
             Reach::of(&off, &profiles, false).candela,
             [0.0; PROFILE_BINS]
+        );
+    }
+
+    #[test]
+    fn an_opening_bounds_from_its_nearest_point_and_its_widest_directions() {
+        // 10 cd everywhere but within 30° of the axis (straight down), where it sends 1000.
+        let mut candela = [10.0f32; PROFILE_BINS];
+        for (k, c) in candela.iter_mut().enumerate() {
+            let cos = 1.0 - (k as f32 + 1.0) / PROFILE_BINS as f32 * 2.0;
+            if cos >= 30f32.to_radians().cos() {
+                *c = 1000.0;
+            }
+        }
+        let point = Reach {
+            position: DVec3::ZERO,
+            aim: DVec3::NEG_Y,
+            candela,
+            spread: 0.0,
+        };
+        let strip = Reach {
+            spread: 0.75,
+            ..point
+        };
+        // A point 2 m beside the light, level with it: from the centre 10 cd over 4 m²; from a
+        // 1.5 m strip's end, 1.25 m away, at least the same 10 cd.
+        let beside = DVec3::new(2.0, 0.0, 0.0);
+        assert_eq!(point.bound(4.0, beside, 0.0), 10.0 / 4.0);
+        assert!((strip.bound(4.0, beside, 0.0) - 10.0 / 1.5625).abs() < 1e-9);
+        // 1.2 m below and 1 m aside: 40° off the axis from the centre (10 cd), but within 30°
+        // from the near end of the strip (0.75 m along x): the bound takes the 1000 cd.
+        let below = DVec3::new(1.0, -1.2, 0.0);
+        let d2 = below.length_squared();
+        assert!(point.bound(d2, below, 0.0) < 20.0 / d2);
+        assert!(strip.bound(d2, below, 0.0) >= 1000.0 / d2);
+        // Inside the spread: no bound.
+        assert_eq!(
+            strip.bound(0.25, DVec3::new(0.5, 0.0, 0.0), 0.0),
+            f64::INFINITY
         );
     }
 }

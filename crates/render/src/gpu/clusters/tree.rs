@@ -203,6 +203,10 @@ impl LightTree {
                 position: centre,
                 aim: lights[rep as usize].aim,
                 candela,
+                spread: members
+                    .iter()
+                    .map(|&i| lights[i as usize].spread)
+                    .fold(0.0, f64::max),
             },
             radius: ext.length() * 0.5,
             rep,
