@@ -223,27 +223,37 @@ fn solid_openings_light_the_floor_as_calcs_area_sources_do() {
     }
 }
 
+/// The luminaire of `ies`, aimed down from 2.5 m over a floor, seen from `eye` with a vertical
+/// field of `fov_deg`, `n` × `n` pixels: the scene to render.
+fn seen_from_below(ies: String, eye: DVec3, fov_deg: f64, n: u32) -> Scene {
+    let mut assets = MemoryAssets::new();
+    assets
+        .insert("floor.obj", floor_obj(20.0))
+        .insert("light.ies", ies);
+    let toml = format!(
+        "[camera]\nposition = [{}, {}, {}]\nlook_at = [0.0, 2.5, 0.0]\nfov_y_deg = {fov_deg}\n\n\
+         [render]\nwidth = {n}\nheight = {n}\nexposure_ev = 0\n\n[[model]]\npath = \"floor.obj\"\n\n\
+         [[light]]\nname = \"light\"\nies = \"light.ies\"\nposition = [0.0, 2.5, 0.0]\n\
+         aim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\n",
+        eye.x, eye.y, eye.z
+    );
+    Scene::load(&toml, "light.toml", &assets).unwrap()
+}
+
 #[test]
 fn a_luminous_boxs_faces_read_its_intensity_over_its_projected_area() {
     // A 0.6 × 0.6 × 0.3 m box with luminous sides (Lambertian below: I = 1000 cd · cos θ)
     // centred 2.5 m up, seen obliquely from below, so that its bottom and two sides show.
     // Towards the eye (unit d, local O = x, W = z, S = −y) every face reads the one luminance
     // L = I(d) / A⊥(d), A⊥ = 4 (e_W e_S |d_O| + e_O e_S |d_W| + e_O e_W |d_S|), e the half sides.
-    let mut assets = MemoryAssets::new();
-    assets
-        .insert("floor.obj", floor_obj(20.0))
-        .insert("box.ies", lambertian_ies(0.6, 0.6, 0.3));
     let n = 64;
-    let eye = DVec3::new(1.4, 1.2, 1.0);
     let centre = DVec3::new(0.0, 2.5, 0.0);
-    let toml = format!(
-        "[camera]\nposition = [{}, {}, {}]\nlook_at = [0.0, 2.5, 0.0]\nfov_y_deg = 30\n\n\
-         [render]\nwidth = {n}\nheight = {n}\nexposure_ev = 0\n\n[[model]]\npath = \"floor.obj\"\n\n\
-         [[light]]\nname = \"box\"\nies = \"box.ies\"\nposition = [0.0, 2.5, 0.0]\n\
-         aim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\n",
-        eye.x, eye.y, eye.z
+    let scene = seen_from_below(
+        lambertian_ies(0.6, 0.6, 0.3),
+        DVec3::new(1.4, 1.2, 1.0),
+        30.0,
+        n,
     );
-    let scene = Scene::load(&toml, "box.toml", &assets).unwrap();
     assert_eq!(
         scene.lights[0].opening.name(),
         "rectangle with luminous sides"
@@ -294,20 +304,13 @@ fn a_luminous_boxs_faces_read_its_intensity_over_its_projected_area() {
 fn a_lambertian_panels_face_reads_its_intensity_over_its_projected_area() {
     // A 0.6 m square Lambertian panel (I = 1000 cd · cos θ) 2.5 m up, seen obliquely from
     // below: towards the eye L = I(θ) / (A cos θ) = 1000 / 0.36 = 2778 cd/m² at every θ.
-    let mut assets = MemoryAssets::new();
-    assets
-        .insert("floor.obj", floor_obj(20.0))
-        .insert("panel.ies", lambertian_ies(0.6, 0.6, 0.0));
     let n = 64;
-    let eye = DVec3::new(1.2, 0.6, 0.3);
-    let toml = format!(
-        "[camera]\nposition = [{}, {}, {}]\nlook_at = [0.0, 2.5, 0.0]\nfov_y_deg = 40\n\n\
-         [render]\nwidth = {n}\nheight = {n}\nexposure_ev = 0\n\n[[model]]\npath = \"floor.obj\"\n\n\
-         [[light]]\nname = \"panel\"\nies = \"panel.ies\"\nposition = [0.0, 2.5, 0.0]\n\
-         aim = [0.0, -1.0, 0.0]\norient = [1.0, 0.0, 0.0]\n",
-        eye.x, eye.y, eye.z
+    let scene = seen_from_below(
+        lambertian_ies(0.6, 0.6, 0.0),
+        DVec3::new(1.2, 0.6, 0.3),
+        40.0,
+        n,
     );
-    let scene = Scene::load(&toml, "panel.toml", &assets).unwrap();
     let img = render(&renderer(), &scene);
     let mut seen = 0;
     for j in 0..n {

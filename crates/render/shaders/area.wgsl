@@ -125,6 +125,27 @@ fn opening_point(op: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
     return vec3<f32>(p * op.xy, 0.0);
 }
 
+// The cell after (i, j) in a grid of `rows` cells along j, row by row: the grids' loops are
+// single loops over their cells (lavapipe runs a loop's body once more than any lane needs, and
+// a nested loop costs that pass twice).
+fn next_cell(ij: vec2<u32>, rows: u32) -> vec2<u32> {
+    let wrap = ij.y + 1u == rows;
+    return vec2<u32>(ij.x + u32(wrap), select(ij.y + 1u, 0u, wrap));
+}
+
+// What a cell of light `l` sends towards local direction `p` (from the cell to the point),
+// times `w` (its share · cos ε / r²): lux per channel, 0 where `w` is not positive or the
+// distribution sends nothing.
+fn cell_lux(l: Light, p: vec3<f32>, w: f32) -> vec3<f32> {
+    if w <= 0.0 || l.cos_reach > p.z {
+        return vec3<f32>(0.0);
+    }
+    // (Spelled unlike `shade`'s lines: the bench's lookup variants edit those, each found
+    // once in the composed shader.)
+    let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer, 0.0);
+    return l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * w;
+}
+
 // The stored depth (distance ÷ range) at (s, t, face) `f` of the tile whose record is `r`,
 // unfiltered.
 fn shadow_depth_at(f: vec3<f32>, r: vec4<f32>) -> f32 {
@@ -180,13 +201,11 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
     }
     var blockers = 0.0;
     var depth = 0.0;
-    // Single loops over (a, b), as the cells' in `area_light`.
-    var a = 0u;
-    var b = 0u;
+    var ab = vec2<u32>(0u);
     for (var k = 0u; k < grid.x * grid.y; k++) {
         // Over a panel the edges' middles add little to its corners and centre.
-        if !(grid.y == 3u && grid.x == 3u && (a == 1u) != (b == 1u)) {
-            let uv = vec2<f32>(f32(a), f32(b)) - 0.5 * vec2<f32>(grid - 1u);
+        if !(grid.y == 3u && grid.x == 3u && (ab.x == 1u) != (ab.y == 1u)) {
+            let uv = vec2<f32>(ab) - 0.5 * vec2<f32>(grid - 1u);
             let s = to_world(opening_point(op, uv), l.frame);
             let c = mix(s, v0, 0.5);
             let u = normalize(c);
@@ -198,10 +217,7 @@ fn area_visibility(l: Light, cube: i32, world: vec3<f32>, n: vec3<f32>, ndl: f32
                 depth += stored * dot(u, axis);
             }
         }
-        b += 1u;
-        let next = b == grid.y;
-        a += u32(next);
-        b = select(b, 0u, next);
+        ab = next_cell(ab, grid.y);
     }
     if blockers == 0.0 {
         return 1.0;
@@ -255,29 +271,16 @@ fn flat_light(l: Light, world: vec3<f32>, n: vec3<f32>, cells: vec2<u32>) -> Are
     var e = vec3<f32>(0.0);
     var dir = vec3<f32>(0.0);
     let nc = vec2<f32>(cells);
-    // One loop over the cells (i, j), not two nested: lavapipe runs a loop's body once more
-    // than any lane needs, and this costs every pixel of a near light's group once.
-    var i = 0u;
-    var j = 0u;
+    var ij = vec2<u32>(0u);
     for (var c = 0u; c < cells.x * cells.y; c++) {
-        let uv = (vec2<f32>(f32(i), f32(j)) + 0.5) / nc * 2.0 - 1.0;
+        let uv = (vec2<f32>(ij) + 0.5) / nc * 2.0 - 1.0;
         let to_cell = l.position + to_world(opening_point(l.opening, uv), l.frame) - world;
         let r2 = dot(to_cell, to_cell);
         let dl = to_cell * inverseSqrt(r2);
-        // (Spelled unlike `shade`'s lines: the bench's lookup variants edit those, each
-        // found once in the composed shader.)
-        let cos_e = dot(n, dl);
-        let p = to_local(-dl, l.frame);
-        if cos_e > 0.0 && l.cos_reach <= p.z {
-            let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer, 0.0);
-            let ek = l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * (cos_e / r2);
-            e += ek;
-            dir += dl * (ek.r + ek.g + ek.b);
-        }
-        j += 1u;
-        let next_row = j == cells.y;
-        i += u32(next_row);
-        j = select(j, 0u, next_row);
+        let ek = cell_lux(l, to_local(-dl, l.frame), dot(n, dl) / r2);
+        e += ek;
+        dir += dl * (ek.r + ek.g + ek.b);
+        ij = next_cell(ij, cells.y);
     }
     e /= nc.x * nc.y;
     var out = AreaLit(e, normalize(l.position - world));
@@ -413,28 +416,21 @@ fn solid_light(l: Light, world: vec3<f32>, n: vec3<f32>) -> AreaLit {
     for (var face = 0u; face < solid_faces(code); face++) {
         let cells = solid_cells(code, e, face, h);
         let nc = vec2<f32>(cells);
-        var i = 0u;
-        var j = 0u;
+        var ij = vec2<u32>(0u);
         for (var c = 0u; c < cells.x * cells.y; c++) {
-            let st = (vec2<f32>(f32(i), f32(j)) + 0.5) / nc;
-            let at = solid_at(code, e, face, st);
+            let at = solid_at(code, e, face, (vec2<f32>(ij) + 0.5) / nc);
             let to_cell = l.position + to_world(at.pos, l.frame) - world;
             let r2 = dot(to_cell, to_cell);
             let dl = to_cell * inverseSqrt(r2);
-            let cos_e = dot(n, dl);
             // Towards the point, from the cell (local).
             let p = to_local(-dl, l.frame);
             let share = max(dot(at.area, p), 0.0) / (nc.x * nc.y * solid_projected(code, e, p));
-            if cos_e > 0.0 && share > 0.0 && l.cos_reach <= p.z {
-                let t = textureSampleLevel(ldts, ldt_sampler, ldt_st(p), l.layer, 0.0);
-                let ek = l.colour * select(t.rgb, t.rrr, scene.mono != 0u) * (share * cos_e / r2);
-                sum += ek;
-                dir += dl * (ek.r + ek.g + ek.b);
-            }
-            j += 1u;
-            let next_row = j == cells.y;
-            i += u32(next_row);
-            j = select(j, 0u, next_row);
+            // Both factors positive: a cell behind the point's surface gives nothing either.
+            let cos_e = max(dot(n, dl), 0.0);
+            let ek = cell_lux(l, p, share * cos_e / r2);
+            sum += ek;
+            dir += dl * (ek.r + ek.g + ek.b);
+            ij = next_cell(ij, cells.y);
         }
     }
     var out = AreaLit(sum, normalize(l.position - world));

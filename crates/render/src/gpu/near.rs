@@ -56,9 +56,15 @@ impl NearSplit {
         }
     }
 
+    /// The mesh's own order of the indices: the draw order while no opening is near anything.
+    pub fn mesh_order(&self) -> &[u32] {
+        &self.indices
+    }
+
     /// The draw order for `lights`: far triangles, then those within five sizes of an opening
-    /// of a light that is on. With no such light, the mesh's order and no near triangle.
-    pub fn split(&self, lights: &[ResolvedLight]) -> Split {
+    /// of a light that is on. `None` when no light that is on has an opening: the mesh's
+    /// order then ([`NearSplit::mesh_order`]), and no near triangle.
+    pub fn split(&self, lights: &[ResolvedLight]) -> Option<Split> {
         let mut fields: Vec<Field> = lights
             .iter()
             .filter(|l| l.enabled == 1 && l.opening[3] > 0.0)
@@ -73,10 +79,7 @@ impl NearSplit {
             })
             .collect();
         if fields.is_empty() {
-            return Split {
-                indices: self.indices.clone(),
-                near_triangles: 0,
-            };
+            return None;
         }
         // Sorted along x, so each box tests only the fields whose x range can reach it.
         fields.sort_by(|a, b| a.centre.x.total_cmp(&b.centre.x));
@@ -105,10 +108,10 @@ impl NearSplit {
                 indices.extend_from_slice(t);
             }
         }
-        Split {
+        Some(Split {
             indices,
             near_triangles: near.iter().filter(|&&n| n).count() as u32,
-        }
+        })
     }
 }
 
@@ -144,23 +147,23 @@ mod tests {
 
     #[test]
     fn without_an_opening_the_mesh_keeps_its_order_and_nothing_is_near() {
-        let s = strip().split(&[light([10.0, 0.0, 1.0], 0.0)]);
-        assert_eq!(s.indices, (0..9).collect::<Vec<u32>>());
-        assert_eq!(s.near_triangles, 0);
+        let near = strip();
+        assert_eq!(near.split(&[light([10.0, 0.0, 1.0], 0.0)]), None);
+        assert_eq!(near.mesh_order(), (0..9).collect::<Vec<u32>>());
     }
 
     #[test]
     fn a_triangle_within_five_sizes_of_an_opening_is_drawn_last_and_one_beyond_is_not() {
         // A 0.2 m opening reaches 1 m. 0.9 m above the middle triangle's corner: near.
-        let s = strip().split(&[light([10.0, 0.0, 0.9], 0.2)]);
+        let s = strip().split(&[light([10.0, 0.0, 0.9], 0.2)]).unwrap();
         assert_eq!(s.near_triangles, 1);
         assert_eq!(s.indices, vec![0, 1, 2, 6, 7, 8, 3, 4, 5]);
         // 1.1 m above it (and 9 m or more from the others): nothing is near.
-        let s = strip().split(&[light([10.0, 0.0, 1.1], 0.2)]);
+        let s = strip().split(&[light([10.0, 0.0, 1.1], 0.2)]).unwrap();
         assert_eq!(s.near_triangles, 0);
         // Beside the box: 0.7 m right of the middle triangle's right corner (x = 11) and
         // 0.7 m above it, √0.98 ≈ 0.99 m < 1 m away from the box.
-        let s = strip().split(&[light([11.7, 0.0, 0.7], 0.2)]);
+        let s = strip().split(&[light([11.7, 0.0, 0.7], 0.2)]).unwrap();
         assert_eq!(s.near_triangles, 1);
     }
 
@@ -168,9 +171,11 @@ mod tests {
     fn a_light_that_is_off_brings_no_near_field_and_every_light_on_brings_its_own() {
         let mut off = light([10.0, 0.0, 0.5], 0.2);
         off.enabled = 0;
-        assert_eq!(strip().split(&[off]).near_triangles, 0);
+        assert_eq!(strip().split(&[off]), None);
         // Lights near the first and last triangles, given out of order along x.
-        let s = strip().split(&[light([20.0, 0.0, 0.5], 0.2), light([0.0, 0.0, 0.5], 0.2)]);
+        let s = strip()
+            .split(&[light([20.0, 0.0, 0.5], 0.2), light([0.0, 0.0, 0.5], 0.2)])
+            .unwrap();
         assert_eq!(s.near_triangles, 2);
         assert_eq!(s.indices, vec![3, 4, 5, 0, 1, 2, 6, 7, 8]);
     }

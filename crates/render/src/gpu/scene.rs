@@ -134,10 +134,11 @@ impl GpuScene {
         let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
         let near = NearSplit::new(&positions, &mesh.indices);
         let split = near.split(&packed);
-        let indices: &[u8] = if split.indices.is_empty() {
+        let order = split.as_ref().map_or(near.mesh_order(), |s| &s.indices);
+        let indices: &[u8] = if order.is_empty() {
             &[0u8; 12]
         } else {
-            bytemuck::cast_slice(&split.indices)
+            bytemuck::cast_slice(order)
         };
         let indices = init(
             "indices",
@@ -181,7 +182,7 @@ impl GpuScene {
             vertices,
             indices,
             index_count: mesh.indices.len() as u32,
-            near_triangles: split.near_triangles,
+            near_triangles: split.map_or(0, |s| s.near_triangles),
             near,
             textures,
             indirect,
@@ -295,12 +296,16 @@ impl GpuScene {
         let packed = lights::pack(lights, &self.ldts.reach, self.shadows.cubes());
         let split = self.near.split(&packed);
         // Without an opening near anything, before or now, the mesh's order stands as it is.
-        if split.near_triangles > 0 || self.near_triangles > 0 {
-            if !split.indices.is_empty() {
+        let near = split.as_ref().map_or(0, |s| s.near_triangles);
+        if near > 0 || self.near_triangles > 0 {
+            let order = split
+                .as_ref()
+                .map_or(self.near.mesh_order(), |s| &s.indices);
+            if !order.is_empty() {
                 ctx.queue()
-                    .write_buffer(&self.indices, 0, bytemuck::cast_slice(&split.indices));
+                    .write_buffer(&self.indices, 0, bytemuck::cast_slice(order));
             }
-            self.near_triangles = split.near_triangles;
+            self.near_triangles = near;
         }
         let grown = self.clusters.too_small_for(ctx.device(), packed.len());
         if grown {

@@ -2,7 +2,9 @@
 //! [`clusters`](crate::gpu::clusters); every light when clustering is off), into the HDR
 //! luminance and illuminance attachments. One pipeline per [`Shading`] mode and shadows on or off, specialised by the
 //! `SHADING` and `SHADOWS` override constants, so no fragment branches on them (a frame without
-//! shadows runs exactly the unshadowed shader).
+//! shadows runs exactly the unshadowed shader). In physical shading the triangles near a
+//! luminous opening (`gpu/near.rs`) are drawn last with the `AREA` pipelines (1
+//! flat openings, 2 solids too), every other triangle with the point pipeline.
 
 use super::{ScenePipeline, program, scene_pipeline};
 use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_SHADOW, GROUP_VIEW, Layouts};
