@@ -154,16 +154,34 @@ fn shade(light: Light, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material
 }
 
 // The light of the list `range` (see `cluster_range`) at `world`: each entry's light times
-// its scale (1 in exact lists; every light, in index order, for ALL_LIGHTS). Lights nearer than
-// five sizes of their opening are not shaded here but listed in `near_lights` for
-// `gather_near`.
+// its scale (1 in exact lists; every light, in index order, for ALL_LIGHTS). Where the list is
+// a cut that is not fine enough for what it gathered (`cut_is_fine`), every light instead,
+// exactly. Lights nearer than five sizes of their opening are not shaded here but listed in
+// `near_lights` for `gather_near`.
+//
+// One loop for both: a fragment whose cut fails starts again over every light. lavapipe runs
+// a loop until its last lane leaves, plus one pass with every lane masked off, and runs an
+// `if` whether a lane takes it or not: a second loop for the fallback cost every fragment a
+// masked light (a shadowed frame 5 % more) where no fragment needed it.
 fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit {
     var sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
     near_count = 0u;
-    let every = range.y == ALL_LIGHTS;
-    let count = select(range.y, scene.light_count, every);
+    var every = range.y == ALL_LIGHTS;
+    var count = select(range.y, scene.light_count, every);
     let stride = select(1u, 2u, clusters.tolerance > 0.0);
-    for (var k = 0u; k < count; k++) {
+    var k = 0u;
+    loop {
+        if k >= count {
+            if every || cut_is_fine(range, sum.ill) {
+                break;
+            }
+            every = true;
+            count = scene.light_count;
+            k = 0u;
+            sum = Lit(vec3<f32>(0.0), vec3<f32>(0.0));
+            near_count = 0u;
+            continue;
+        }
         var i = k;
         var scale = 1.0;
         if !every {
@@ -173,6 +191,7 @@ fn gather(range: vec4<u32>, world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Mat
                 scale = bitcast<f32>(cluster_lights[at + 1u]);
             }
         }
+        k += 1u;
         let light = lights[i];
         if SHADING == 0u && AREA != 0u && light.layer >= 0 && near_count < AREA_MAX_NEAR {
             if area_near(light, world) {
@@ -227,11 +246,7 @@ fn fs_main(in: VsOut) -> FsOut {
     frag_xy = in.clip.xy;
     // Only the lights of this fragment's cluster (see cluster.wgsl); every light where the
     // cluster says so, or where its cut through the light tree is not fine enough here.
-    let range = cluster_range(in.world);
-    var lit = gather(range, in.world, n, v, m);
-    if !cut_is_fine(range, lit.ill) {
-        lit = gather(vec4<u32>(0u, ALL_LIGHTS, 0u, 0u), in.world, n, v, m);
-    }
+    var lit = gather(cluster_range(in.world), in.world, n, v, m);
     // The area sources near this fragment, after the loop: lavapipe runs a branch's code for
     // every lane whether any takes it or not, so inside the loop the area code would cost every
     // light at every pixel; here it costs one pass per pixel. Only triangles near an opening
