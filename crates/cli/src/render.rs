@@ -288,10 +288,15 @@ fn cluster_summary(gpu: &gonio_render::GpuScene, lights: usize) -> String {
             s.cull_lux, s.mean_lights, s.max_lights
         )
     };
+    let drawn = if s.every_light {
+        "; the lists save next to nothing here, so the frame reads none and shades every light"
+    } else {
+        ""
+    };
     format!(
         "clusters: {count} per view, {made}; {mean:.1} of {lights} lights shaded per cluster; \
          {every} clusters shade every light ({} dense, {} over the list buffer); made in \
-         {:.1} ms",
+         {:.1} ms{drawn}",
         s.dense, s.overflowed, s.assign_ms
     )
 }

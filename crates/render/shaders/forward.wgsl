@@ -13,6 +13,9 @@
 // (physical shading, LDT ignored). Set from the Rust `Shading` enum.
 override SHADING: u32 = 0u;
 // AREA (whether luminous openings are area sources) is declared in area.wgsl.
+// 0 = every fragment shades every light without finding its cluster (the CPU's lists would
+// skip none, see ClusterStats::every_light), 1 = the cluster's list.
+override CLUSTERED: u32 = 1u;
 
 struct VsIn {
     @builtin(vertex_index) index: u32,
@@ -246,7 +249,11 @@ fn fs_main(in: VsOut) -> FsOut {
     frag_xy = in.clip.xy;
     // Only the lights of this fragment's cluster (see cluster.wgsl); every light where the
     // cluster says so, or where its cut through the light tree is not fine enough here.
-    var lit = gather(cluster_range(in.world), in.world, n, v, m);
+    var range = vec4<u32>(0u, ALL_LIGHTS, 0u, 0u);
+    if CLUSTERED != 0u {
+        range = cluster_range(in.world);
+    }
+    var lit = gather(range, in.world, n, v, m);
     // The area sources near this fragment, after the loop: lavapipe runs a branch's code for
     // every lane whether any takes it or not, so inside the loop the area code would cost every
     // light at every pixel; here it costs one pass per pixel. Only triangles near an opening

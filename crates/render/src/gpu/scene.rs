@@ -504,6 +504,12 @@ impl GpuScene {
         self.clusters.stats()
     }
 
+    /// Whether the uploaded light lists save nothing, so the forward pass reads none (see
+    /// [`ClusterStats::every_light`]).
+    pub(crate) fn lists_save_nothing(&self) -> bool {
+        self.clusters.every_light()
+    }
+
     /// Makes the light lists for `view_proj` unless they were made for it (see
     /// [`Renderer::prepare_clusters`](crate::Renderer::prepare_clusters)).
     pub(crate) fn prepare_clusters(&self, ctx: &GpuContext, view_proj: glam::Mat4, point: bool) {

@@ -4,7 +4,9 @@
 //! `SHADING` and `SHADOWS` override constants, so no fragment branches on them (a frame without
 //! shadows runs exactly the unshadowed shader). In physical shading the triangles near a
 //! luminous opening (`gpu/near.rs`) are drawn last with the `AREA` pipelines (1
-//! flat openings, 2 solids too), every other triangle with the point pipeline.
+//! flat openings, 2 solids too), every other triangle with the point pipeline. Where the
+//! lists would skip no light (`ClusterStats::every_light`), the point pipeline is one made with
+//! `CLUSTERED` = 0, which reads none.
 
 use super::{ScenePipeline, program, scene_pipeline};
 use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_SHADOW, GROUP_VIEW, Layouts};
@@ -44,7 +46,13 @@ pub(crate) struct ForwardPipelines {
     /// The same with solid openings too (`AREA` = 2): made on first use, since few scenes have
     /// a solid and lavapipe takes a while to compile each pipeline.
     physical_solid: std::sync::OnceLock<[wgpu::RenderPipeline; 2]>,
-    /// What `physical_solid` is made from.
+    /// Physical, paper and point shading for frames whose lists save nothing (`CLUSTERED` = 0:
+    /// no cluster found, no list read; see `ClusterStats::every_light`), made on first use.
+    /// On lavapipe the lists' reads cost every light at every pixel: the paper's workload,
+    /// whose eight lights reach nearly every cluster, took 230 ms a frame with them and
+    /// 214 ms without, 298 against 322 ms with shadows (two runs each, idle machine).
+    unclustered: [std::sync::OnceLock<[wgpu::RenderPipeline; 2]>; 3],
+    /// What `physical_solid` and `unclustered` are made from.
     device: wgpu::Device,
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
@@ -77,11 +85,12 @@ impl ForwardPipelines {
                 (GROUP_SHADOW, &layouts.shadow),
             ],
         );
-        let both = |shading, area| forward_pair(device, &layout, &module, shading, area);
+        let both = |shading, area| forward_pair(device, &layout, &module, shading, (area, true));
         ForwardPipelines {
             physical: both(Shading::Physical, 0),
             physical_area: both(Shading::Physical, 1),
             physical_solid: std::sync::OnceLock::new(),
+            unclustered: Default::default(),
             paper: both(Shading::Paper, 0),
             point: both(Shading::Point, 0),
             faces: face_pipeline(device, &layout, &module),
@@ -92,12 +101,29 @@ impl ForwardPipelines {
     }
 
     /// The pipeline for `shading`, shadows or not, and `area` (the `AREA` constant: 0 points,
-    /// 1 flat openings, 2 solids too; physical shading only).
-    fn pipeline(&self, shading: Shading, shadows: bool, area: u8) -> &wgpu::RenderPipeline {
+    /// 1 flat openings, 2 solids too; physical shading only); for points, `clustered` or not
+    /// (the near triangles' area pipelines always read the lists).
+    fn pipeline(
+        &self,
+        shading: Shading,
+        shadows: bool,
+        area: u8,
+        clustered: bool,
+    ) -> &wgpu::RenderPipeline {
+        let make = |area, clustered| {
+            forward_pair(
+                &self.device,
+                &self.layout,
+                &self.module,
+                shading,
+                (area, clustered),
+            )
+        };
         let pair = match shading {
-            Shading::Physical if area == 2 => self
-                .physical_solid
-                .get_or_init(|| forward_pair(&self.device, &self.layout, &self.module, shading, 2)),
+            _ if area == 0 && !clustered => {
+                self.unclustered[shading_constant(shading) as usize].get_or_init(|| make(0, false))
+            }
+            Shading::Physical if area == 2 => self.physical_solid.get_or_init(|| make(2, true)),
             Shading::Physical if area == 1 => &self.physical_area,
             Shading::Physical => &self.physical,
             Shading::Paper => &self.paper,
@@ -152,7 +178,8 @@ impl ForwardPipelines {
             return;
         }
         let (view_group, offset) = views.bind(view);
-        pass.set_pipeline(self.pipeline(shading, shadows, 0));
+        let clustered = !scene.lists_save_nothing();
+        pass.set_pipeline(self.pipeline(shading, shadows, 0, clustered));
         pass.set_bind_group(GROUP_VIEW, view_group, &[offset]);
         pass.set_bind_group(GROUP_SCENE, &scene.scene_group, &[]);
         pass.set_bind_group(GROUP_LDT, &scene.ldts.bind_group, &[]);
@@ -172,7 +199,7 @@ impl ForwardPipelines {
         if near > 0 {
             // Solids' faces only where a light that is on has one.
             let solid = packed_solid(scene);
-            pass.set_pipeline(self.pipeline(shading, shadows, if solid { 2 } else { 1 }));
+            pass.set_pipeline(self.pipeline(shading, shadows, if solid { 2 } else { 1 }, true));
             pass.draw_indexed(far..scene.index_count, 0, 0..1);
         }
         // The luminous openings over the scene (a light without one draws nothing; a scene of
@@ -212,20 +239,21 @@ fn face_vertices(packed: &[crate::gpu::ResolvedLight]) -> u32 {
         .unwrap_or(6)
 }
 
-/// The forward pipelines for `shading` and `area` (the `AREA` constant), without and with
-/// shadow lookups.
+/// The forward pipelines for `shading`, `area` (the `AREA` constant) and `clustered` (the
+/// `CLUSTERED` constant), without and with shadow lookups.
 fn forward_pair(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     shading: Shading,
-    area: u8,
+    (area, clustered): (u8, bool),
 ) -> [wgpu::RenderPipeline; 2] {
     let make_with = |shadows: bool| {
         let constants = [
             ("SHADING", shading_constant(shading)),
             ("SHADOWS", f64::from(u8::from(shadows))),
             ("AREA", f64::from(area)),
+            ("CLUSTERED", f64::from(u8::from(clustered))),
         ];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,

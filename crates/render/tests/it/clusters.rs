@@ -108,6 +108,7 @@ fn a_grid_of_64_downlights_culled_equals_unculled_within_the_threshold() {
     let brightest = all.pixels.iter().map(|p| p[1]).fold(0.0f32, f32::max);
     assert!(brightest > 20.0, "{brightest} lx");
     assert!(stats.enabled && stats.overflowed == 0, "{stats:?}");
+    assert!(!stats.every_light, "the frame reads its lists: {stats:?}");
     let mean = (stats.indices + 64 * stats.dense) as f64 / CLUSTER_COUNT as f64;
     assert!(mean < 16.0, "{mean} lights per cluster");
     // Each glow alone is below the threshold from 4.5 m on, but together they add about
@@ -132,6 +133,7 @@ fn the_living_room_culled_at_2_lx_equals_unculled_within_it() {
     let (culled, all, stats) = culled_and_unculled(&scene);
     assert!(stats.enabled, "{stats:?}");
     assert!(stats.indices > 0 && stats.max_lights < 7, "{stats:?}");
+    assert!(!stats.every_light, "the frame reads its lists: {stats:?}");
     let brightest = all.pixels.iter().map(|p| p[1]).fold(0.0f32, f32::max);
     assert!(brightest > 50.0, "{brightest} lx");
     let worst = assert_within(&culled, &all, 2.0);
@@ -290,6 +292,12 @@ fn the_office_floor_cut_through_the_light_tree_is_within_2_percent_plus_cull_lux
         assert!(s.enabled && s.tolerance == 0.02, "{s:?}");
         assert!(s.mean_lights < 0.9 * n as f64, "{s:?}");
     }
+    // A view whose cuts save next to nothing is drawn without them (ClusterStats::
+    // every_light), exactly; the others read them.
+    assert!(
+        stats.iter().any(|s| !s.every_light),
+        "no view reads its cuts: {stats:?}"
+    );
     // The bounds are a cluster's (nearest distance, cos ε ≤ 1, visibility ≤ 1), so the real
     // error is a small share of what they allow; but the merging is seen, beyond the
     // half-float rounding, somewhere.
@@ -326,6 +334,7 @@ fn a_floor_of_2048_downlights_cut_through_the_light_tree_is_within_2_percent_plu
     let (share, stats) = assert_cut_within_tolerance(&scene, &views(&scene));
     for s in &stats {
         assert!(s.enabled && s.mean_lights < 0.9 * 2048.0, "{s:?}");
+        assert!(!s.every_light, "the frame reads its cuts: {s:?}");
     }
     assert!(
         share > 0.01,

@@ -22,6 +22,8 @@ pub(crate) struct Assignment {
     pub overflowed: usize,
     /// Clusters that shade every light because they would list at least 7/8 of them.
     pub dense: usize,
+    /// Clusters whose box meets the scene's (those a fragment can be in).
+    pub occupied: usize,
 }
 
 /// How the lists are made.
@@ -110,6 +112,12 @@ pub(crate) fn assign(
         Mode::Exact => 1,
         Mode::Tree(..) => 2,
     };
+    out.occupied = (0..CLUSTER_COUNT as u32)
+        .filter(|&k| {
+            let (ix, iy, iz) = (k % nx, (k / nx) % ny, k / (nx * ny));
+            grid.occupied_box(ix, iy, iz).is_some()
+        })
+        .count();
     for slice in slices {
         let slice = if slice.len() == per_slice {
             slice

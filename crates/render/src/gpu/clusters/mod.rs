@@ -125,8 +125,15 @@ pub struct ClusterStats {
     /// Clusters that shade every light because they would list at least 7/8 of them (reading
     /// an index per light would cost more than the few lights it skips).
     pub dense: usize,
+    /// Clusters whose box meets the scene's (those a fragment can be in).
+    pub occupied: usize,
     /// Milliseconds the CPU took to make the lists (0 when they were reused).
     pub assign_ms: f64,
+    /// Whether the lists save nothing: each cluster shades every light (dense or over the
+    /// buffer) or none (no geometry there, or no light reaches it by the threshold), or the
+    /// lists are off. The frame is then drawn with the forward pipeline that reads no list
+    /// and shades every light (within the threshold of the lists' sum, as unculled).
+    pub every_light: bool,
 }
 
 /// What the lists were made for: the view matrix's bits and whether LDTs were ignored.
@@ -165,7 +172,7 @@ struct State {
     /// The key of the lists in the buffers (`None`: nothing valid is uploaded, and the params
     /// say "every light").
     uploaded: Option<Key>,
-    /// The stats of the last frame.
+    /// The stats of the last frame (`every_light` says what the uploaded lists are).
     stats: ClusterStats,
     /// The lists made last, oldest first, at most [`RECENT`].
     recent: Vec<(Key, Made)>,
@@ -259,6 +266,15 @@ impl Clusters {
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
     }
 
+    /// Whether the uploaded lists save nothing (see [`ClusterStats::every_light`]) or none are
+    /// uploaded: the frame is drawn without reading them (the forward pass's `CLUSTERED` = 0
+    /// pipeline), since on lavapipe finding the cluster and reading its entries costs every
+    /// light a storage read whether the list is every light or not.
+    pub fn every_light(&self) -> bool {
+        let state = self.state.lock().unwrap_or_else(PoisonError::into_inner);
+        state.uploaded.is_none() || state.stats.every_light
+    }
+
     /// The stats of the last prepared frame.
     pub fn stats(&self) -> ClusterStats {
         self.state
@@ -311,6 +327,7 @@ impl Clusters {
             stats: ClusterStats {
                 cull_lux: self.cull_lux,
                 tolerance: self.tolerance,
+                every_light: true,
                 ..Default::default()
             },
         };
@@ -365,6 +382,8 @@ impl Clusters {
                 mean_lights: listed.iter().sum::<usize>() as f64 / listed.len().max(1) as f64,
                 overflowed: a.overflowed,
                 dense: a.dense,
+                occupied: a.occupied,
+                every_light: every_light(&a, lights.len(), merged),
                 ..made.stats
             };
             made.assignment = a;
@@ -393,6 +412,24 @@ impl Clusters {
     }
 }
 
+/// Whether the lists of `a` for `n` lights (two words an entry when `merged`) save less than
+/// [`SAVES_NOTHING`] of the shading: the clusters a fragment can be in shade all but that
+/// share of the lights on average (by cluster, not by pixel: the CPU does not know the
+/// pixels).
+fn every_light(a: &Assignment, n: usize, merged: bool) -> bool {
+    let entries = a.indices.len() / if merged { 2 } else { 1 };
+    let shaded = (entries + n * (a.dense + a.overflowed)) as f64;
+    let all = (n * a.occupied.max(1)) as f64;
+    shaded >= (1.0 - SAVES_NOTHING) * all
+}
+
+/// The share of the shading below which the lists save nothing worth their reads. On lavapipe
+/// finding the cluster and reading its entries made the paper's workload (its eight lights
+/// listed in nearly every cluster, 1.2 % of the shading saved) about 7 % slower than shading
+/// every light without them; on a GPU the reads are cheaper, so the rule is kept for views
+/// where the lists all but never skip a light.
+const SAVES_NOTHING: f64 = 1.0 / 32.0;
+
 /// The light tree of `lights` (their `reach` as the frame sees them; `point`: LDTs ignored).
 fn tree_of(lights: &[ResolvedLight], reach: &[Reach], point: bool) -> LightTree {
     let shape: Vec<i32> = lights
@@ -417,4 +454,39 @@ pub(crate) fn bounds(points: impl Iterator<Item = [f32; 3]>) -> Option<(DVec3, D
         let p = DVec3::from(p.map(f64::from));
         Some(b.map_or((p, p), |(lo, hi): (DVec3, DVec3)| (lo.min(p), hi.max(p))))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An assignment of `occupied` clusters: `dense` of them every light, the others lists of
+    /// `len` entries each (one word an entry).
+    fn lists(occupied: usize, dense: usize, len: u32) -> Assignment {
+        let listed = occupied - dense;
+        Assignment {
+            ranges: Vec::new(),
+            indices: vec![0; listed * len as usize],
+            overflowed: 0,
+            dense,
+            occupied,
+        }
+    }
+
+    #[test]
+    fn lists_that_save_under_a_32nd_of_the_shading_are_not_read() {
+        // 100 clusters of 8 lights: 90 dense, 10 lists of 6: 2 × 10 = 20 of 800 shadings
+        // saved, 2.5 % < 1/32.
+        assert!(every_light(&lists(100, 90, 6), 8, false));
+        // 10 lists of 4: 40 of 800, 5 % ≥ 1/32: read.
+        assert!(!every_light(&lists(100, 90, 4), 8, false));
+        // Two words an entry with a tolerance: the same count of entries.
+        let mut two = lists(100, 90, 4);
+        two.indices = vec![0; 2 * 10 * 4];
+        assert!(!every_light(&two, 8, true));
+        // Empty lists where a fragment can be (no light reaches there) save their lights.
+        assert!(!every_light(&lists(100, 90, 0), 8, false));
+        // Every cluster dense.
+        assert!(every_light(&lists(100, 100, 0), 8, false));
+    }
 }
