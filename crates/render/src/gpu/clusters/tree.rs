@@ -42,9 +42,11 @@ use super::reach::Reach;
 /// The share of the estimated illuminance the cut plans for. The estimate takes cos ε = 1 and
 /// no shadow, several times what a floor under a grid of downlights gets; a cut planned for
 /// too much light fails the fragment's check and costs every light there, one planned for too
-/// little is longer than it need be. On the office floor's 512-light grid 0.2 was the fastest
-/// of 0.05, 0.2, 0.5 and 1 (lavapipe, within the noise of a shared machine).
-pub(crate) const ESTIMATE_SHARE: f64 = 0.2;
+/// little is longer than it need be. On the office floor's grids (lavapipe, an idle machine,
+/// 2026-12-24; the cut frame ÷ the exact lists' in the same run) 0.05 gave 1.11 at 512 lights
+/// and 1.19 at 2,048, against 1.36 and 1.43 for 0.2, which a shared machine's noise had made
+/// look fastest before.
+pub(crate) const ESTIMATE_SHARE: f64 = 0.05;
 
 /// One node of the tree.
 #[derive(Debug, Clone, PartialEq)]
