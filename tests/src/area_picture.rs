@@ -66,6 +66,31 @@ fn worst_of(lit: &[&FloorRow], k: fn(&FloorRow) -> f64) -> (f64, DVec3) {
         .fold((0.0, DVec3::ZERO), |a, b| if b.0 > a.0 { b } else { a })
 }
 
+/// Over the pixels of `rows` lit to a tenth of calc's peak and more (more than `min_lit` of
+/// them): the picture within 2 % of calc's area source everywhere, and the point source off
+/// by more than `point_off` somewhere (so the agreement is the area source's). `what` names
+/// the luminaire in the messages; both figures go to the log when it passes too.
+#[track_caller]
+fn assert_floor_matches_calc(rows: &[FloorRow], what: &str, min_lit: usize, point_off: f64) {
+    let max = rows.iter().map(|r| r.2).fold(0.0, f64::max);
+    let lit: Vec<_> = rows.iter().filter(|r| r.2 >= 0.1 * max).collect();
+    assert!(lit.len() > min_lit, "{what}: {} lit pixels", lit.len());
+    let (gpu, at) = worst_of(&lit, |r| r.1);
+    let (pt, pt_at) = worst_of(&lit, |r| r.3);
+    let message = format!(
+        "{what}: largest difference from calc's area source: the picture {:.2} % (at \
+         {at:.2}), the point source {:.1} % (at {pt_at:.2})",
+        100.0 * gpu,
+        100.0 * pt
+    );
+    assert!(gpu <= 0.02, "{message}");
+    assert!(pt > point_off, "{message}");
+    #[allow(clippy::print_stderr)]
+    {
+        eprintln!("{message}");
+    }
+}
+
 #[test]
 fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_point() {
     // A 1.5 m × 0.05 m Lambertian strip 0.8 m over the floor: well inside five sizes.
@@ -81,25 +106,9 @@ fn the_floor_under_a_near_linear_luminaire_matches_calcs_area_source_not_the_poi
     let x = l / 2.0;
     let by_hand = 1000.0 / l * (x / (h * h + x * x) + (x / h).atan() / h);
     assert!(rel(max, by_hand) < 0.01, "calc's peak {max} vs {by_hand}");
-    // Where the floor is lit (a tenth of the peak and more), every pixel within 2 % of calc.
-    let lit: Vec<_> = rows.iter().filter(|r| r.2 >= 0.1 * max).collect();
-    assert!(lit.len() > 1000, "{} lit pixels", lit.len());
-    let (gpu, at) = worst_of(&lit, |r| r.1);
-    let (pt, pt_at) = worst_of(&lit, |r| r.3);
-    let message = format!(
-        "largest difference from calc's area source: the picture {:.2} % (at {at:.2}), \
-         the point source {:.1} % (at {pt_at:.2})",
-        100.0 * gpu,
-        100.0 * pt
-    );
-    assert!(gpu <= 0.02, "{message}");
-    // The point source is far off here: the picture's agreement is the area source's.
-    assert!(pt > 0.1, "{message}");
-    // Both numbers in the log (`--nocapture`) when it passes too.
-    #[allow(clippy::print_stderr)]
-    {
-        eprintln!("{message}");
-    }
+    // Where the floor is lit (a tenth of the peak and more), every pixel within 2 % of calc;
+    // the point source is far off here: the picture's agreement is the area source's.
+    assert_floor_matches_calc(&rows, "the strip", 1000, 0.1);
 }
 
 /// The plate's height, metres.
@@ -204,22 +213,7 @@ fn solid_openings_light_the_floor_as_calcs_area_sources_do() {
     for (what, (w, l, h), height) in solids {
         let (rows, opening) = floor_against_calc(lambertian_ies(w, l, h), height, 64);
         assert_eq!(opening.name(), what);
-        let max = rows.iter().map(|r| r.2).fold(0.0, f64::max);
-        let lit: Vec<_> = rows.iter().filter(|r| r.2 >= 0.1 * max).collect();
-        assert!(lit.len() > 150, "{what}: {} lit pixels", lit.len());
-        let (gpu, at) = worst_of(&lit, |r| r.1);
-        let (pt, _) = worst_of(&lit, |r| r.3);
-        let message = format!(
-            "{what}: the picture {:.2} % from calc's area source at {at:.2}, the point {:.1} %",
-            100.0 * gpu,
-            100.0 * pt
-        );
-        assert!(gpu <= 0.02, "{message}");
-        assert!(pt > 0.05, "{message}");
-        #[allow(clippy::print_stderr)]
-        {
-            eprintln!("{message}");
-        }
+        assert_floor_matches_calc(&rows, what, 150, 0.05);
     }
 }
 
