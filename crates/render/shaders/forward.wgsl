@@ -14,7 +14,7 @@
 override SHADING: u32 = 0u;
 // AREA (whether luminous openings are area sources) is declared in area.wgsl.
 // 0 = every fragment shades every light without finding its cluster (the CPU's lists would
-// skip none, see ClusterStats::every_light), 1 = the cluster's list.
+// save next to nothing, see ClusterStats::every_light), 1 = the cluster's list.
 override CLUSTERED: u32 = 1u;
 
 struct VsIn {

@@ -5,8 +5,8 @@
 //! shadows runs exactly the unshadowed shader). In physical shading the triangles near a
 //! luminous opening (`gpu/near.rs`) are drawn last with the `AREA` pipelines (1
 //! flat openings, 2 solids too), every other triangle with the point pipeline. Where the
-//! lists would skip no light (`ClusterStats::every_light`), the point pipeline is one made with
-//! `CLUSTERED` = 0, which reads none.
+//! lists save next to nothing (`ClusterStats::every_light`), the point pipeline is one made
+//! with `CLUSTERED` = 0, which reads none.
 
 use super::{ScenePipeline, program, scene_pipeline};
 use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_SHADOW, GROUP_VIEW, Layouts};

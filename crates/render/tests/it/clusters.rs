@@ -114,6 +114,12 @@ fn a_grid_of_64_downlights_culled_equals_unculled_within_the_threshold() {
     // Each glow alone is below the threshold from 4.5 m on, but together they add about
     // 0.8 lx on the floor: lists that dropped each light for itself would be caught above.
     assert!(worst < DEFAULT_CULL_LUX, "{worst} lx");
+    // And the frame did read them: they left faint lights out somewhere (a frame drawn with
+    // the list-free pipeline would equal the unculled one exactly).
+    assert!(
+        worst > 0.0,
+        "culled equals unculled exactly: no list was read"
+    );
 }
 
 #[test]

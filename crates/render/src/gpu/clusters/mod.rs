@@ -129,10 +129,10 @@ pub struct ClusterStats {
     pub occupied: usize,
     /// Milliseconds the CPU took to make the lists (0 when they were reused).
     pub assign_ms: f64,
-    /// Whether the lists save nothing: each cluster shades every light (dense or over the
-    /// buffer) or none (no geometry there, or no light reaches it by the threshold), or the
-    /// lists are off. The frame is then drawn with the forward pipeline that reads no list
-    /// and shades every light (within the threshold of the lists' sum, as unculled).
+    /// Whether the lists save next to nothing: under [`SAVES_NOTHING`] of the shading over
+    /// the clusters a fragment can be in (dense and overflowed clusters count every light), or
+    /// the lists are off. The frame is then drawn with the forward pipeline that reads no list
+    /// and shades every light: the unculled frame, within the threshold of the lists' sum.
     pub every_light: bool,
 }
 
@@ -428,7 +428,7 @@ fn every_light(a: &Assignment, n: usize, merged: bool) -> bool {
 /// listed in nearly every cluster, 1.2 % of the shading saved) about 7 % slower than shading
 /// every light without them; on a GPU the reads are cheaper, so the rule is kept for views
 /// where the lists all but never skip a light.
-const SAVES_NOTHING: f64 = 1.0 / 32.0;
+pub const SAVES_NOTHING: f64 = 1.0 / 32.0;
 
 /// The light tree of `lights` (their `reach` as the frame sees them; `point`: LDTs ignored).
 fn tree_of(lights: &[ResolvedLight], reach: &[Reach], point: bool) -> LightTree {
