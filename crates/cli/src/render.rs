@@ -275,10 +275,13 @@ fn cluster_summary(gpu: &gonio_render::GpuScene, lights: usize) -> String {
     let mean = (s.indices + lights * every) as f64 / count as f64;
     let made = if s.tolerance > 0.0 {
         format!(
-            "light-tree cuts within {} lx + {} % of each pixel's lux: {:.1} entries per cut on \
-             average, at most {}",
+            "light-tree cuts within {} lx + {} % of each pixel's lux in {} clusters (the others \
+             shade their exact list: a cut must hold at most {} of its entries to pay): {:.1} \
+             entries per cut or list on average, at most {}",
             s.cull_lux,
             s.tolerance * 100.0,
+            s.cuts,
+            gonio_render::gpu::clusters::CUT_SHARE,
             s.mean_lights,
             s.max_lights
         )

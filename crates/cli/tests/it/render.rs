@@ -257,8 +257,9 @@ fn no_shadows_lets_light_through_the_table_and_verbose_reports_the_maps_and_clus
         // lights, their sizes and the time to make them.
         assert!(
             said.contains(
-                "clusters: 3456 per view, light-tree cuts within 0.1 lx + 2 % of each pixel's lux:"
-            ) && said.contains(" entries per cut on average, at most ")
+                "clusters: 3456 per view, light-tree cuts within 0.1 lx + 2 % of each pixel's lux in "
+            ) && said.contains(" clusters (the others shade their exact list: a cut must hold at most 0.5 of its entries to pay): ")
+                && said.contains(" entries per cut or list on average, at most ")
                 && said.contains(" of 2 lights shaded per cluster")
                 && said.contains(" ms"),
             "{said}"

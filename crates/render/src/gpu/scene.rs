@@ -309,12 +309,14 @@ impl GpuScene {
         }
         let grown = self.clusters.too_small_for(ctx.device(), packed.len());
         if grown {
+            let share = self.clusters.cut_share;
             self.clusters = Clusters::new(
                 ctx,
                 packed.len(),
                 self.clusters.bounds(),
                 (self.clusters.cull_lux, self.clusters.tolerance),
             );
+            self.clusters.cut_share = share;
         }
         self.clusters.invalidate(ctx);
         if self.lights.write(ctx.device(), ctx.queue(), packed) || grown {
@@ -495,6 +497,22 @@ impl GpuScene {
             });
         }
         self.clusters.tolerance = fraction;
+        self.clusters.invalidate(ctx.as_ref());
+        Ok(())
+    }
+
+    /// Sets the share of the entries of a cluster's exact list that its light-tree cut may
+    /// hold and still be shaded (see [`CUT_SHARE`](crate::gpu::clusters::CUT_SHARE), the
+    /// default); `f64::INFINITY` takes every cut, 0 every exact list. For tests and
+    /// experiments: the cuts keep the tolerance's promise whichever a cluster takes.
+    pub fn set_cut_share(&mut self, ctx: &impl AsRef<GpuContext>, share: f64) -> Result<(), Error> {
+        if share.is_nan() || share < 0.0 {
+            return Err(Error::Invalid {
+                what: "cut share".into(),
+                message: format!("{share}; expected a share ≥ 0"),
+            });
+        }
+        self.clusters.cut_share = share;
         self.clusters.invalidate(ctx.as_ref());
         Ok(())
     }

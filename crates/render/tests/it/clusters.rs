@@ -6,7 +6,7 @@
 //! at every pixel, on the office floor and on a floor of 2,048 downlights, at three views.
 
 use crate::common::{self, floor_point, rel};
-use gonio_render::gpu::clusters::CLUSTER_COUNT;
+use gonio_render::gpu::clusters::{CLUSTER_COUNT, CUT_SHARE};
 use gonio_render::*;
 use std::path::Path;
 
@@ -239,14 +239,20 @@ fn views(scene: &Scene) -> Vec<Camera> {
     ]
 }
 
-/// At each of `views`: renders `scene` at its tolerance f and exactly (`cull_lux` 0, every
-/// light at every pixel), and asserts every pixel and channel of the lux within f × the exact
+/// At each of `views`: renders `scene` at its tolerance f, each cluster taking its cut where
+/// it holds at most `share` of its exact list's entries (∞: every cut), and exactly
+/// (`cull_lux` 0, every light at every pixel), and asserts every pixel and channel of the lux within f × the exact
 /// value + `cull_lux` (plus the half-float rounding of both). Returns the largest share of
 /// that allowance used and the stats of the cut frames.
 #[track_caller]
-fn assert_cut_within_tolerance(scene: &Scene, views: &[Camera]) -> (f64, Vec<ClusterStats>) {
+fn assert_cut_within_tolerance(
+    scene: &Scene,
+    views: &[Camera],
+    share: f64,
+) -> (f64, Vec<ClusterStats>) {
     let r = common::renderer();
     let mut gpu = r.upload(scene, scene.desc.render.ldt_size).unwrap();
+    gpu.set_cut_share(&r, share).unwrap();
     let f = scene.desc.render.tolerance;
     let cull = scene.desc.render.cull_lux;
     assert!(f > 0.0 && cull > 0.0);
@@ -292,7 +298,8 @@ fn the_office_floor_cut_through_the_light_tree_is_within_2_percent_plus_cull_lux
     scene.desc.render.shadows = true;
     scene.desc.render.shadow_map_size = 64;
     let n = scene.lights.len();
-    let (share, stats) = assert_cut_within_tolerance(&scene, &views(&scene));
+    // Every cut taken: the cuts themselves keep the promise.
+    let (share, stats) = assert_cut_within_tolerance(&scene, &views(&scene), f64::INFINITY);
     // The cuts merge: a cluster shades fewer entries than the 400 lights.
     for s in &stats {
         assert!(s.enabled && s.tolerance == 0.02, "{s:?}");
@@ -311,6 +318,12 @@ fn the_office_floor_cut_through_the_light_tree_is_within_2_percent_plus_cull_lux
         share > 0.01,
         "nothing merged: {share} of the tolerance at most"
     );
+    // With the default rule (a cut only where it holds at most half the exact list) the
+    // picture keeps it too, and fewer clusters shade cuts.
+    let (_, chosen) = assert_cut_within_tolerance(&scene, &views(&scene), CUT_SHARE);
+    for (c, s) in chosen.iter().zip(&stats) {
+        assert!(c.cuts < s.cuts, "{c:?} against {s:?}");
+    }
 }
 
 /// A floor of the office's extent under `n` copies of its downlight on a grid 2.98 m up.
@@ -337,7 +350,7 @@ fn a_floor_of_2048_downlights_cut_through_the_light_tree_is_within_2_percent_plu
     let mut scene = grid_floor(2048);
     // Without shadows: 2,048 shadow atlases are another test's (and the benchmark's) work.
     scene.desc.render.shadows = false;
-    let (share, stats) = assert_cut_within_tolerance(&scene, &views(&scene));
+    let (share, stats) = assert_cut_within_tolerance(&scene, &views(&scene), f64::INFINITY);
     for s in &stats {
         assert!(s.enabled && s.mean_lights < 0.9 * 2048.0, "{s:?}");
         assert!(!s.every_light, "the frame reads its cuts: {s:?}");

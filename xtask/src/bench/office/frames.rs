@@ -279,8 +279,9 @@ pub(super) fn markdown(s: &mut String, rows: &[LightsRow]) {
          luminaires. Cached: median of frames that render no shadow face; first frame: every face \
          rendered; one light moved: 1 cm before each frame. Ratio: cached frame ÷ the cached frame \
          of the first row of the same layout. \"grid\" rows have lists exact to `cull_lux` \
-         (tolerance 0); \"tolerance f\" rows shade cuts through the light tree, each pixel \
-         within f of its lux + `cull_lux` of the exact sum. Goals (issues 25 and 33): 512 lights \
+         (tolerance 0); \"tolerance f\" rows shade cuts through the light tree where a cut holds \
+         at most `CUT_SHARE` of a cluster's exact list (else that list), each pixel within f of \
+         its lux + `cull_lux` of the exact sum. Goals (issues 25 and 33): 512 lights \
          ≤ 3×, 2,048 ≤ 6× at tolerance {GOAL_TOLERANCE}. Error: that frame's illuminance \
          against the exact one (every light at every pixel), |ΔE| / E over the pixels of at \
          least 1 lx, 99th percentile and largest, and the largest |ΔE| / (f E + `cull_lux`) \

@@ -50,8 +50,11 @@
 //! where ε (1 + f) ≤ f Ẽ + `cull_lux` / 2 the merged entries err by at most f E + `cull_lux` /
 //! 2, and with the entries left out the pixel is within f E + `cull_lux` of the exact sum of
 //! all lights. Where the check fails (a wall facing away, deep shadow) the fragment shades
-//! every light instead, exactly. A cut that would hold at least 7/8 of the lights takes the
-//! every-light path at once. `cull_lux` 0 is still clustering off, the exact frame.
+//! every light instead, exactly. So a cut costs more than its entries, and a cluster takes
+//! it only where it holds at most [`CUT_SHARE`] of the entries of the cluster's exact list
+//! (made as without a tolerance), else that list (scales 1, ε = 0, never a second pass); a
+//! cluster whose list and cut would both hold at least 7/8 of the lights takes the every-light
+//! path. `cull_lux` 0 is still clustering off, the exact frame.
 //!
 //! The lists are made on the CPU (the depth slices spread over its threads), when the view,
 //! the shading mode, the lights, their LDTs or the threshold changed since the last frame; the
@@ -69,6 +72,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4};
 
+pub use self::assign::CUT_SHARE;
 use self::assign::{Assignment, Mode, assign};
 use self::grid::Grid;
 use self::reach::Reach;
@@ -127,6 +131,10 @@ pub struct ClusterStats {
     pub dense: usize,
     /// Clusters whose box meets the scene's (those a fragment can be in).
     pub occupied: usize,
+    /// With a relative tolerance: clusters that shade a cut with merged entries; the others
+    /// shade their exact list, where the cut would not hold at most [`CUT_SHARE`] of its
+    /// entries.
+    pub cuts: usize,
     /// Milliseconds the CPU took to make the lists (0 when they were reused).
     pub assign_ms: f64,
     /// Whether the lists save next to nothing: under [`SAVES_NOTHING`] of the shading over
@@ -150,6 +158,9 @@ pub(crate) struct Clusters {
     pub cull_lux: f64,
     /// The relative tolerance, a fraction; 0 = off (exact to `cull_lux`).
     pub tolerance: f64,
+    /// The share of its exact list's entries a cluster's cut may hold and be taken
+    /// ([`CUT_SHARE`] unless set).
+    pub cut_share: f64,
     /// The scene's bounding box, `None` without geometry.
     bounds: Option<(DVec3, DVec3)>,
     /// What is uploaded and what was made lately.
@@ -230,6 +241,7 @@ impl Clusters {
             capacity,
             cull_lux,
             tolerance,
+            cut_share: CUT_SHARE,
             bounds,
             state: Mutex::new(State::default()),
         };
@@ -352,7 +364,7 @@ impl Clusters {
                 }
             };
             let mode = match &tree {
-                Some(t) if merged => Mode::Tree(t, self.tolerance),
+                Some(t) if merged => Mode::Tree(t, self.tolerance, self.cut_share),
                 _ => Mode::Exact,
             };
             let a = assign(&grid, &reach, self.cull_lux, mode, self.capacity);
@@ -383,6 +395,7 @@ impl Clusters {
                 overflowed: a.overflowed,
                 dense: a.dense,
                 occupied: a.occupied,
+                cuts: a.cuts,
                 every_light: every_light(&a, lights.len(), merged),
                 ..made.stats
             };
@@ -470,6 +483,7 @@ mod tests {
             overflowed: 0,
             dense,
             occupied,
+            cuts: 0,
         }
     }
 
