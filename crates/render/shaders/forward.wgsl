@@ -16,6 +16,10 @@ override SHADING: u32 = 0u;
 // 0 = every fragment shades every light without finding its cluster (the CPU's lists would
 // save next to nothing, see ClusterStats::every_light), 1 = the cluster's list.
 override CLUSTERED: u32 = 1u;
+// 0 = no material has a texture (no texel sampled), 1 = materials may have one.
+override TEXTURED: u32 = 1u;
+// 0 = no light map (no indirect light read), 1 = the light map's interreflections.
+override INDIRECT: u32 = 1u;
 
 struct VsIn {
     @builtin(vertex_index) index: u32,
@@ -233,7 +237,12 @@ fn gather_near(world: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material) -> Lit
 fn fs_main(in: VsOut) -> FsOut {
     var m = materials[in.material];
     // Diffuse reflectance = factor × texel (the texel sRGB-decoded by the texture's format).
-    let t = texel(m, in.tex);
+    // lavapipe samples whether a material has a texture or not: a scene without any is drawn
+    // with TEXTURED = 0.
+    var t = vec4<f32>(1.0);
+    if TEXTURED != 0u {
+        t = texel(m, in.tex);
+    }
     if t.a < m.alpha_cutoff {
         discard;
     }
@@ -266,7 +275,12 @@ fn fs_main(in: VsOut) -> FsOut {
     var lum = lit.lum;
     var ill = lit.ill;
     // Interreflections: a diffuse surface reflects ρ/π of the irradiance as luminance.
-    let e_indirect = indirect_at(in.cell, in.uv, u32(back));
+    // (Read at every pixel on lavapipe, where a triangle has cuts or not: a scene without a
+    // light map is drawn with INDIRECT = 0.)
+    var e_indirect = vec3<f32>(0.0);
+    if INDIRECT != 0u {
+        e_indirect = indirect_at(in.cell, in.uv, u32(back));
+    }
     lum += m.kd * INV_PI * e_indirect;
     ill += e_indirect;
     lum += m.kd * view.ambient;

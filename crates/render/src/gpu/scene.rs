@@ -51,6 +51,8 @@ pub struct GpuScene {
     near: NearSplit,
     /// The materials and their diffuse textures.
     textures: SurfaceTextures,
+    /// Whether a material has a texture: the forward pass samples none otherwise.
+    textured: bool,
     /// The light map of indirect irradiance (layer 0 front, 1 back), lux; one zero texel
     /// until [`GpuScene::set_indirect_map`].
     indirect: wgpu::Texture,
@@ -99,9 +101,11 @@ impl GpuScene {
             })
         };
         let vertices = init("vertices", vertices, wgpu::BufferUsages::VERTEX);
+        let gpu_materials = gpu_materials(mesh);
+        let textured = gpu_materials.iter().any(|m| m.texture != 0);
         let materials = init(
             "materials",
-            bytemuck::cast_slice(&gpu_materials(mesh)),
+            bytemuck::cast_slice(&gpu_materials),
             wgpu::BufferUsages::STORAGE,
         );
         let textures = SurfaceTextures::new(ctx, mesh, materials)?;
@@ -185,6 +189,7 @@ impl GpuScene {
             near_triangles: split.map_or(0, |s| s.near_triangles),
             near,
             textures,
+            textured,
             indirect,
             indirect_map,
             light_map: None,
@@ -520,6 +525,18 @@ impl GpuScene {
     /// What the clustering of the last prepared frame did.
     pub fn cluster_stats(&self) -> ClusterStats {
         self.clusters.stats()
+    }
+
+    /// Whether a material has a texture (else the forward pass is drawn without sampling
+    /// one).
+    pub(crate) fn textured(&self) -> bool {
+        self.textured
+    }
+
+    /// Whether the scene has a light map ([`GpuScene::set_indirect_map`]; else the forward
+    /// pass is drawn without reading one).
+    pub(crate) fn has_light_map(&self) -> bool {
+        self.light_map.is_some()
     }
 
     /// Whether the uploaded light lists save nothing, so the forward pass reads none (see

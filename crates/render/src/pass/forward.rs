@@ -1,12 +1,13 @@
 //! The forward pass: every fragment lit by the lights of its cluster (see
 //! [`clusters`](crate::gpu::clusters); every light when clustering is off), into the HDR
-//! luminance and illuminance attachments. One pipeline per [`Shading`] mode and shadows on or off, specialised by the
-//! `SHADING` and `SHADOWS` override constants, so no fragment branches on them (a frame without
-//! shadows runs exactly the unshadowed shader). In physical shading the triangles near a
-//! luminous opening (`gpu/near.rs`) are drawn last with the `AREA` pipelines (1
-//! flat openings, 2 solids too), every other triangle with the point pipeline. Where the
-//! lists save next to nothing (`ClusterStats::every_light`), the point pipeline is one made
-//! with `CLUSTERED` = 0, which reads none.
+//! luminance and illuminance attachments. One pipeline per [`Shading`] mode, shadows on or
+//! off and the other override constants (`Variant`), so no fragment branches on them (a frame
+//! without shadows runs exactly the unshadowed shader). In physical shading the triangles near
+//! a luminous opening (`gpu/near.rs`) are drawn last with the `AREA` pipelines (1 flat
+//! openings, 2 solids too), every other triangle with the point pipeline. Where the lists save
+//! next to nothing (`ClusterStats::every_light`), the point pipeline is one made with
+//! `CLUSTERED` = 0, which reads none; a scene without textures or without a light map is drawn
+//! with `TEXTURED` or `INDIRECT` = 0, which sample none.
 
 use super::{ScenePipeline, program, scene_pipeline};
 use crate::gpu::bindings::{GROUP_LDT, GROUP_SCENE, GROUP_SHADOW, GROUP_VIEW, Layouts};
@@ -32,32 +33,55 @@ pub struct ForwardPass<'a> {
     pub target: &'a RenderTarget,
 }
 
-/// The forward pass's pipelines: per shading mode, without and with shadow lookups (physical
-/// shading also with luminous openings); and the luminous faces (`shaders/face.wgsl`), drawn
-/// after the scene in physical shading.
+/// What a draw's forward pipeline is specialised for beyond shadows on or off: the shader's
+/// `SHADING`, `AREA`, `CLUSTERED`, `TEXTURED` and `INDIRECT` constants. lavapipe runs every
+/// branch of a fragment shader whether a lane takes it or not, so code a draw cannot need is
+/// compiled out rather than skipped:
+/// - `area`: the area sources of `area.wgsl` (1 flat openings, 2 solids too; physical shading
+///   only), for the triangles near a luminous opening (gpu/near.rs). With the area code in
+///   it, the paper's workload lit by points took 1,016 ms with shadows and 561 ms without,
+///   against 443 and 312 ms without it (one run each, idle machine).
+/// - `clustered`: off for frames whose lists save nothing (no cluster found, no list read;
+///   see `ClusterStats::every_light`). The paper's workload, whose eight lights reach nearly
+///   every cluster, took 230 ms a frame with the lists and 214 ms without, 298 against
+///   322 ms with shadows (two runs each, idle machine).
+/// - `textured`, `indirect`: off for scenes without any material texture, or without a
+///   light map: the texel's sample and the light map's three loads at every pixel. The
+///   paper's workload (neither) took 268–352 ms a frame without them against 324–386 ms
+///   with them, 416–533 against 450–558 ms with shadows (three rounds, the machine loaded).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Variant {
+    shading: Shading,
+    area: u8,
+    clustered: bool,
+    textured: bool,
+    indirect: bool,
+}
+
+/// How many [`Variant`]s there are: 3 shadings × 3 areas × 2 × 2 × 2.
+const VARIANTS: usize = 72;
+
+impl Variant {
+    /// Its slot among [`VARIANTS`].
+    fn slot(self) -> usize {
+        let shading = shading_constant(self.shading) as usize;
+        let bits = usize::from(self.clustered) << 2
+            | usize::from(self.textured) << 1
+            | usize::from(self.indirect);
+        (shading * 3 + usize::from(self.area.min(2))) * 8 + bits
+    }
+}
+
+/// The forward pass's pipelines: per [`Variant`], without and with shadow lookups; and the
+/// luminous faces (`shaders/face.wgsl`), drawn after the scene in physical shading.
 pub(crate) struct ForwardPipelines {
-    physical: [wgpu::RenderPipeline; 2],
-    /// Physical shading with the area sources of `area.wgsl` compiled in (`AREA` = 1), for
-    /// the triangles near a luminous opening (gpu/near.rs). lavapipe runs every branch of a
-    /// fragment shader whether a lane takes it or not: with the area code in it, the paper's
-    /// workload lit by points took 1,016 ms with shadows and 561 ms without, against 443 and
-    /// 312 ms without it (one run each, idle machine).
-    physical_area: [wgpu::RenderPipeline; 2],
-    /// The same with solid openings too (`AREA` = 2): made on first use, since few scenes have
-    /// a solid and lavapipe takes a while to compile each pipeline.
-    physical_solid: std::sync::OnceLock<[wgpu::RenderPipeline; 2]>,
-    /// Physical, paper and point shading for frames whose lists save nothing (`CLUSTERED` = 0:
-    /// no cluster found, no list read; see `ClusterStats::every_light`), made on first use.
-    /// On lavapipe the lists' reads cost every light at every pixel: the paper's workload,
-    /// whose eight lights reach nearly every cluster, took 230 ms a frame with them and
-    /// 214 ms without, 298 against 322 ms with shadows (two runs each, idle machine).
-    unclustered: [std::sync::OnceLock<[wgpu::RenderPipeline; 2]>; 3],
-    /// What `physical_solid` and `unclustered` are made from.
+    /// Made on first use: lavapipe takes a while to compile each, and a scene draws with one
+    /// or two.
+    pairs: Box<[std::sync::OnceLock<[wgpu::RenderPipeline; 2]>]>,
+    /// What `pairs` are made from.
     device: wgpu::Device,
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
-    paper: [wgpu::RenderPipeline; 2],
-    point: [wgpu::RenderPipeline; 2],
     faces: wgpu::RenderPipeline,
 }
 
@@ -72,7 +96,7 @@ fn shading_constant(shading: Shading) -> f64 {
 
 impl ForwardPipelines {
     /// Builds the pipelines from `wgsl`, the composed forward shader (or a variant of it with
-    /// the same bindings, entry points and `SHADING` constant).
+    /// the same bindings, entry points and override constants).
     pub fn new(device: &wgpu::Device, layouts: &Layouts, wgsl: &str) -> ForwardPipelines {
         let (module, layout) = program(
             device,
@@ -85,14 +109,8 @@ impl ForwardPipelines {
                 (GROUP_SHADOW, &layouts.shadow),
             ],
         );
-        let both = |shading, area| forward_pair(device, &layout, &module, shading, (area, true));
         ForwardPipelines {
-            physical: both(Shading::Physical, 0),
-            physical_area: both(Shading::Physical, 1),
-            physical_solid: std::sync::OnceLock::new(),
-            unclustered: Default::default(),
-            paper: both(Shading::Paper, 0),
-            point: both(Shading::Point, 0),
+            pairs: (0..VARIANTS).map(|_| std::sync::OnceLock::new()).collect(),
             faces: face_pipeline(device, &layout, &module),
             device: device.clone(),
             module,
@@ -100,35 +118,10 @@ impl ForwardPipelines {
         }
     }
 
-    /// The pipeline for `shading`, shadows or not, and `area` (the `AREA` constant: 0 points,
-    /// 1 flat openings, 2 solids too; physical shading only); for points, `clustered` or not
-    /// (the near triangles' area pipelines always read the lists).
-    fn pipeline(
-        &self,
-        shading: Shading,
-        shadows: bool,
-        area: u8,
-        clustered: bool,
-    ) -> &wgpu::RenderPipeline {
-        let make = |area, clustered| {
-            forward_pair(
-                &self.device,
-                &self.layout,
-                &self.module,
-                shading,
-                (area, clustered),
-            )
-        };
-        let pair = match shading {
-            _ if area == 0 && !clustered => {
-                self.unclustered[shading_constant(shading) as usize].get_or_init(|| make(0, false))
-            }
-            Shading::Physical if area == 2 => self.physical_solid.get_or_init(|| make(2, true)),
-            Shading::Physical if area == 1 => &self.physical_area,
-            Shading::Physical => &self.physical,
-            Shading::Paper => &self.paper,
-            Shading::Point => &self.point,
-        };
+    /// The pipeline for `variant`, shadows or not.
+    fn pipeline(&self, variant: Variant, shadows: bool) -> &wgpu::RenderPipeline {
+        let pair = self.pairs[variant.slot()]
+            .get_or_init(|| forward_pair(&self.device, &self.layout, &self.module, variant));
         &pair[usize::from(shadows)]
     }
 
@@ -178,8 +171,15 @@ impl ForwardPipelines {
             return;
         }
         let (view_group, offset) = views.bind(view);
+        let variant = |area, clustered| Variant {
+            shading,
+            area,
+            clustered,
+            textured: scene.textured(),
+            indirect: scene.has_light_map(),
+        };
         let clustered = !scene.lists_save_nothing();
-        pass.set_pipeline(self.pipeline(shading, shadows, 0, clustered));
+        pass.set_pipeline(self.pipeline(variant(0, clustered), shadows));
         pass.set_bind_group(GROUP_VIEW, view_group, &[offset]);
         pass.set_bind_group(GROUP_SCENE, &scene.scene_group, &[]);
         pass.set_bind_group(GROUP_LDT, &scene.ldts.bind_group, &[]);
@@ -199,7 +199,8 @@ impl ForwardPipelines {
         if near > 0 {
             // Solids' faces only where a light that is on has one.
             let solid = packed_solid(scene);
-            pass.set_pipeline(self.pipeline(shading, shadows, if solid { 2 } else { 1 }, true));
+            let area = if solid { 2 } else { 1 };
+            pass.set_pipeline(self.pipeline(variant(area, true), shadows));
             pass.draw_indexed(far..scene.index_count, 0, 0..1);
         }
         // The luminous openings over the scene (a light without one draws nothing; a scene of
@@ -239,21 +240,22 @@ fn face_vertices(packed: &[crate::gpu::ResolvedLight]) -> u32 {
         .unwrap_or(6)
 }
 
-/// The forward pipelines for `shading`, `area` (the `AREA` constant) and `clustered` (the
-/// `CLUSTERED` constant), without and with shadow lookups.
+/// The forward pipelines for `variant`, without and with shadow lookups.
 fn forward_pair(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
-    shading: Shading,
-    (area, clustered): (u8, bool),
+    variant: Variant,
 ) -> [wgpu::RenderPipeline; 2] {
+    let flag = |on: bool| f64::from(u8::from(on));
     let make_with = |shadows: bool| {
         let constants = [
-            ("SHADING", shading_constant(shading)),
-            ("SHADOWS", f64::from(u8::from(shadows))),
-            ("AREA", f64::from(area)),
-            ("CLUSTERED", f64::from(u8::from(clustered))),
+            ("SHADING", shading_constant(variant.shading)),
+            ("SHADOWS", flag(shadows)),
+            ("AREA", f64::from(variant.area)),
+            ("CLUSTERED", flag(variant.clustered)),
+            ("TEXTURED", flag(variant.textured)),
+            ("INDIRECT", flag(variant.indirect)),
         ];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,

@@ -40,14 +40,24 @@ fn the_composed_shaders_validate_and_have_their_entry_points() {
             .collect();
         assert_eq!(found, entries, "{name}");
     }
-    // The forward shader's pipelines are specialised by this constant.
+    // The forward shader's pipelines are specialised by these constants (pass/forward.rs sets
+    // each; a pipeline given one the shader lacks is refused).
     let module = validate("forward", &shaders::forward());
-    assert!(
-        module
-            .overrides
-            .iter()
-            .any(|(_, o)| o.name.as_deref() == Some("SHADING"))
-    );
+    let names: Vec<&str> = module
+        .overrides
+        .iter()
+        .filter_map(|(_, o)| o.name.as_deref())
+        .collect();
+    for name in [
+        "SHADING",
+        "SHADOWS",
+        "AREA",
+        "CLUSTERED",
+        "TEXTURED",
+        "INDIRECT",
+    ] {
+        assert!(names.contains(&name), "{name} in {names:?}");
+    }
 }
 
 #[test]
