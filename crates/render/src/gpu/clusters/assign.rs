@@ -30,12 +30,15 @@ pub(crate) struct Assignment {
 }
 
 /// With a relative tolerance, a cluster shades its cut only where the cut as planned (before
-/// its faintest entries are left out) holds at most this share of the entries of its exact list
-/// (or of every light, where that list would be every light), else the exact list itself (ε = 0: its fragments never fail the check). A cut costs
-/// more than its entries: where a fragment's check fails it shades every light after the cut,
-/// and on lavapipe one failing lane makes its whole SIMD group do so. At eye height on the
-/// office floor's 2,048-light grid 23 % to 31 % of the pixels failed (lavapipe, 2026-12-24),
-/// and cuts 0.8 to 0.9 of the lists' length made the frame 1.1 to 1.2 × the exact lists'.
+/// its faintest entries are left out) holds at most this share of the entries of its exact
+/// list (or of every light, where that list would be every light), else the exact list itself
+/// (ε = 0: its fragments never fail the check). A cut costs more than its entries: where a
+/// fragment's check fails it shades every light after the cut, and on lavapipe one failing
+/// lane makes its whole SIMD group do so. On the office bench's grids of 512 and 2,048
+/// downlights (lavapipe, 2026-12-24) every cut taken made the frame 1.14 and 1.20 × the exact
+/// lists', shares of 0.75 and 1 about half that, and 0.5 the same as the lists within the
+/// noise; even the office's own view, whose cuts halve its lists, was 1.2 × slower with every
+/// cut.
 pub const CUT_SHARE: f64 = 0.5;
 
 /// How the lists are made.
