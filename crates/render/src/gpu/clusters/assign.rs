@@ -36,8 +36,8 @@ pub(crate) struct Assignment {
 /// fragment's check fails it shades every light after the cut, and on lavapipe one failing
 /// lane makes its whole SIMD group do so. On the office bench's grids of 512 and 2,048
 /// downlights (lavapipe, 2026-12-24) every cut taken made the frame 1.14 and 1.20 × the exact
-/// lists', shares of 0.75 and 1 about half that, and 0.5 the same as the lists within the
-/// noise; even the office's own view, whose cuts halve its lists, was 1.2 × slower with every
+/// lists', a share of 1 as much, 0.75 about half that, and 0.5 the same as the lists within
+/// the noise; even the office's own view, whose cuts halve its lists, was 1.2 × slower with every
 /// cut.
 pub const CUT_SHARE: f64 = 0.5;
 
