@@ -233,8 +233,19 @@ fn members(tree: &LightTree, n: u32, out: &mut Vec<u32>) {
     }
 }
 
-#[test]
-fn cuts_bound_at_sampled_points_what_their_merged_nodes_and_left_out_lights_can_add() {
+/// The test floor under a light tree: its grid, the lights with their peaks, their reaches,
+/// their shapes (`k % 3`; 2 for the light behind the camera), their peaks as colours, and the
+/// tree of them (one chromaticity).
+struct TreeFloor {
+    grid: Grid,
+    with_peaks: Vec<(Reach, f64)>,
+    reach: Vec<Reach>,
+    shape: Vec<i32>,
+    c: Vec<f64>,
+    tree: LightTree,
+}
+
+fn tree_floor() -> TreeFloor {
     let (cam, w, h) = camera();
     let grid = Grid::new(cam.view_proj(w, h), floor_box()).unwrap();
     let with_peaks = lights();
@@ -244,6 +255,26 @@ fn cuts_bound_at_sampled_points_what_their_merged_nodes_and_left_out_lights_can_
         .collect();
     let c: Vec<f64> = with_peaks.iter().map(|l| l.1).collect();
     let tree = LightTree::new(&reach, &shape, &vec![[1.0; 3]; reach.len()], &c);
+    TreeFloor {
+        grid,
+        with_peaks,
+        reach,
+        shape,
+        c,
+        tree,
+    }
+}
+
+#[test]
+fn cuts_bound_at_sampled_points_what_their_merged_nodes_and_left_out_lights_can_add() {
+    let TreeFloor {
+        grid,
+        with_peaks,
+        reach,
+        shape,
+        c,
+        tree,
+    } = tree_floor();
     // The tree: three kinds, each lit light in one leaf; a node's scale times its
     // representative's candela is its lights' together, and they are of one kind.
     assert_eq!(tree.roots.len(), 3);
@@ -354,15 +385,9 @@ fn cuts_bound_at_sampled_points_what_their_merged_nodes_and_left_out_lights_can_
 
 #[test]
 fn a_cluster_takes_its_cut_only_where_it_holds_at_most_the_share_of_its_exact_list() {
-    let (cam, w, h) = camera();
-    let grid = Grid::new(cam.view_proj(w, h), floor_box()).unwrap();
-    let with_peaks = lights();
-    let reach: Vec<Reach> = with_peaks.iter().map(|l| l.0).collect();
-    let shape: Vec<i32> = (0..reach.len())
-        .map(|k| if k == 64 { 2 } else { (k % 3) as i32 })
-        .collect();
-    let c: Vec<f64> = with_peaks.iter().map(|l| l.1).collect();
-    let tree = LightTree::new(&reach, &shape, &vec![[1.0; 3]; reach.len()], &c);
+    let TreeFloor {
+        grid, reach, tree, ..
+    } = tree_floor();
     let (tol, cull, n) = (0.02, 0.1, reach.len());
     // The same clusters three ways: exact lists, every cut taken, and the rule.
     let exact = assign(&grid, &reach, cull, Mode::Exact, usize::MAX);
